@@ -1,11 +1,15 @@
 //! Sweep points of a blade: the structure at the point's rotor speed and the trimmed strips
-//! (MODEL.md §5). Strip theory along the aerodynamic span, N equal strips evaluated at their
+//! (docs/MODEL.md §5). Strip theory along the aerodynamic span, N equal strips evaluated at their
 //! centres, no tip loss (the paper's strip model).
 //!
 //! - A rotor strip at radius r sees U = Ω·r; its pitch is θ = θ0 + twist(r) and its steady
-//!   inflow λ follows from the local momentum balance 2λ(λ + λ_c) = C_T,loc(r) with its own lift
-//!   (crate::aero::steady). The strip's c_lα is the airfoil's slope at the trim α_eff, and λ is
-//!   the trim of its linearised inflow state. Elastic deflection under the steady loads is not
+//!   inflow λ follows from the local momentum balance 2λ(|λ| + λ_c) = C_T,loc(r) with its own
+//!   lift (crate::aero::steady). Any collective trims: a strip with zero or negative thrust (the
+//!   washed-out tip at low collective, the whole outboard blade at negative collective) has λ
+//!   with the thrust's sign (crate::aero::inflow, "Any sign of thrust"), and its inflow state
+//!   stays strictly stable (the lift feedback damps it where the momentum term does not), so no
+//!   strip's inflow is switched off and the trim raises no warning. The strip's c_lα is the
+//!   airfoil's slope at the trim α_eff, and λ is the trim of its linearised inflow state. Elastic deflection under the steady loads is not
 //!   included in the trim: the linearisation is about the undeformed blade.
 //! - A typical section or wing in an airstream sees U = the sweep value everywhere; its pitch is
 //!   the collective plus twist and it has no inflow.
