@@ -10,14 +10,14 @@
 //!     ẋ = A·x + B·u,    y = C·x + D·u,    x = [x1, x2 | δλ]
 //! ```
 //!
-//! Equations (MODEL.md §2-3), ν = U/b:
+//! Equations (docs/MODEL.md §2-3), ν = U/b:
 //!
 //! ```text
 //!     w      = U·α + ḣ + b(1/2 - a_h)·α̇ - P·ΩR·δλ            3/4-chord downwash (Eqs. 3, 15)
 //!     ẋj     = -bj·ν·xj + w,  j = 1, 2                        Jones states (Eq. 2)
 //!     w_eff  = (1 - A1 - A2)·w + A1·b1·ν·x1 + A2·b2·ν·x2      (quasi-steady: w_eff = w)
 //!     L1     = (c_lα/2)·ρ·U·c·w_eff                           (Eq. 1; 2πρUb·w_eff when c_lα = 2π)
-//!     δλ̇     = (Ω/0.849)·(∂C_T/∂L'·L1 - (4λ0 + 2λ_c)·δλ)    (Eq. 10 linearised, local Eq. 14)
+//!     δλ̇     = (Ω/0.849)·(∂C_T/∂L'·L1 - (4|λ0| + 2λ_c)·δλ)  (Eq. 10 linearised, local Eq. 14)
 //!     L2     = ρπb²·(ḧ - a_h·b·α̈)                            (Eq. 4)
 //!     L3     = ρπb²·U·α̇                                      (Eq. 5)
 //!     Ma     = -ρπb⁴/8·α̈                                     (Eq. 6)

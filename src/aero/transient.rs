@@ -8,7 +8,7 @@
 //!     w      = U·θ + b(1/2 - a_h)·θ̇ - (λ + λ_c)·ΩR                     (Eq. 15)
 //!     ẋj     = -bj·ν·xj + w,   w_eff = (1 - A1 - A2)·w + Σ Aj·bj·ν·xj    (Eq. 2)
 //!     α_eff  = w_eff / U,      L1 = ½ρU²c·c_l(α_eff)                    (Eq. 1 with airfoil data)
-//!     λ̇      = (Ω/0.849)·(C_T,loc - 2λ(λ + λ_c)),  C_T,loc = ∂C_T/∂L'·L1 (Eqs. 10, 14)
+//!     λ̇      = (Ω/0.849)·(C_T,loc - 2λ(|λ| + λ_c)), C_T,loc = ∂C_T/∂L'·L1 (Eqs. 10, 14)
 //!     L2     = -ρπb²·a_h·b·θ̈,   L3 = ρπb²·U·θ̇,   Ma = -ρπb⁴/8·θ̈       (Eqs. 4-6, h = 0)
 //!     M      = (1/2 + a_h)·b·L1 + a_h·b·L2 - (1/2 - a_h)·b·L3 + Ma + ½ρU²c²·c_m(α_eff)
 //! ```
