@@ -18,7 +18,7 @@
 //!
 //! Everything below [`service`] is synchronous and deterministic.
 //!
-//! Conventions (shared design note MODEL.md §1): b semichord, the elastic axis (EA) a_h·b aft of
+//! Conventions (docs/MODEL.md §1): b semichord, the elastic axis (EA) a_h·b aft of
 //! mid-chord, plunge h positive down, pitch α positive nose-up, lift positive up, moment about the
 //! EA positive nose-up. SI units inside; every field names its unit.
 

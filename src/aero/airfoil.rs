@@ -1,7 +1,7 @@
 //! Steady two-dimensional airfoil data (paper §2.1, Table 2: L0 and M0).
 //!
 //! The steady loads set the trim, the rotor thrust and the local lift slope c_lα that scales the
-//! circulatory lift L1 (MODEL.md §2). Either a linear airfoil (lift slope, zero-lift angle,
+//! circulatory lift L1 (docs/MODEL.md §2). Either a linear airfoil (lift slope, zero-lift angle,
 //! c_m0 about the quarter chord) or a tabulated polar (c_l, c_m against angle of attack,
 //! interpolated linearly, slope by central difference of the interpolant).
 

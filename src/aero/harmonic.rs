@@ -3,7 +3,7 @@
 //!
 //! For a harmonic motion u = û·e^(iωt) the steady periodic loads are ŷ = G(iω)·û with
 //! G(s) = C(sI - A)⁻¹B + D of [`super::strip::StripStateSpace`]. For Wagner++ the strip is
-//! built with P = cos(2πω/(N_bΩ)) at the forcing frequency (Eq. 11, MODEL.md §3).
+//! built with P = cos(2πω/(N_bΩ)) at the forcing frequency (Eq. 11, docs/MODEL.md §3).
 //!
 //! The references replace the lag of the circulation by an exact function:
 //!

@@ -1,4 +1,5 @@
-//! Carpenter-Fridovich axial dynamic inflow per blade strip (paper Eqs. 10, 12-21; docs/MODEL.md §3).
+//! Carpenter-Fridovich axial dynamic inflow per blade strip (paper Eqs. 10, 12-21;
+//! docs/MODEL.md §3).
 //!
 //! Eq. 10 with climb: (0.849/Ω)·λ̇ + 2·λ·(λ + λ_c) = C_T, λ = v_i/(ΩR), λ_c = V_c/(ΩR) ≥ 0 (hover
 //! λ_c = 0; descent is refused by the document's validation). 0.849 = 8/(3π) is the apparent mass
@@ -47,7 +48,8 @@
 //! With the blade held still and quasi-steady lift (crate::aero::strip writes the loop out),
 //!
 //! ```text
-//!     s_λ = -(Ω/0.849)·(4|λ0| + 2λ_c + P·g),   g = ΩR·∂C_T/∂L'·½ρUc·c_lα = σ·c_lα/4,  σ = N_b·c/(πR)
+//!     s_λ = -(Ω/0.849)·(4|λ0| + 2λ_c + P·g)
+//!     g   = ΩR·∂C_T/∂L'·½ρUc·c_lα = σ·c_lα/4,   σ = N_b·c/(πR)
 //! ```
 //!
 //! (U = Ωr cancels: g is the same on every strip of a constant-chord blade; 0.2 for Table 3's

@@ -1,5 +1,5 @@
 //! Loewy's lift deficiency function for a hovering rotor with a returning wake, and Miller's
-//! low-frequency limit (paper Eq. 22, corrected as in MODEL.md §3).
+//! low-frequency limit (paper Eq. 22, corrected as in docs/MODEL.md §3).
 //!
 //! Loewy (1957): C'(k, h, m) = [H1 + 2·J1·W] / [H1 + i·H0 + 2·(J1 + i·J0)·W],
 //! W = 1 / (e^(k·h)·e^(i·2π·m) - 1), Bessel and Hankel functions (second kind) at k.
@@ -71,7 +71,7 @@ mod tests {
         }
     }
 
-    /// Miller (1964) is the low-frequency limit of Loewy at integer m (MODEL.md §3).
+    /// Miller (1964) is the low-frequency limit of Loewy at integer m (docs/MODEL.md §3).
     #[test]
     fn loewy_at_low_frequency_equals_miller() {
         let (nb, b, r, ct): (u32, f64, f64, f64) = (4, 0.05, 1.0, 0.008263);

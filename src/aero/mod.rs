@@ -3,7 +3,7 @@
 //! Fridovich dynamic inflow with wake periodicity, and their assembly into the linear
 //! state-space block of one blade strip ([`strip::StripModel`]).
 //!
-//! Sign convention (MODEL.md §1, Theodorsen's): plunge h positive down, pitch α positive
+//! Sign convention (docs/MODEL.md §1, Theodorsen's): plunge h positive down, pitch α positive
 //! nose-up, lift positive up, moment about the elastic axis positive nose-up; the elastic axis
 //! lies a_h·b aft of mid-chord.
 

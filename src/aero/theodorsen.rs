@@ -1,4 +1,4 @@
-//! Theodorsen's lift deficiency function C(k), exact (MODEL.md §2; the reference of Figure 5).
+//! Theodorsen's lift deficiency function C(k), exact (docs/MODEL.md §2; the reference of Figure 5).
 //!
 //! C(k) = H1(k) / (H1(k) + i·H0(k)), H_n = J_n - i·Y_n the Hankel functions of the second kind,
 //! k = ωb/U. The Bessel functions come from `libm` (a port of FreeBSD's msun: J0, J1, Y0, Y1 to
@@ -30,7 +30,7 @@ pub fn theodorsen(k: f64) -> Complex64 {
 mod tests {
     use super::*;
 
-    /// MODEL.md §6 (and the tables in Bisplinghoff, Ashley & Halfman, Aeroelasticity, 1955).
+    /// docs/MODEL.md §6 (and the tables in Bisplinghoff, Ashley & Halfman, Aeroelasticity, 1955).
     #[test]
     fn theodorsen_matches_tabulated_values_model_md_section_6() {
         for (k, f, g) in [

@@ -3,7 +3,7 @@
 //! Eq. 2: Φ(τ) = 1 - A1·e^(-b1·τ) - A2·e^(-b2·τ), τ = U·t/b, with A1 = 0.165, b1 = 0.0455,
 //! A2 = 0.335, b2 = 0.300.
 //!
-//! As a state space (the paper's "2 airfoil states (ABCD)", MODEL.md §2), with ν = U/b and the
+//! As a state space (the paper's "2 airfoil states (ABCD)", docs/MODEL.md §2), with ν = U/b and the
 //! 3/4-chord downwash w as input and the effective downwash w_eff as output:
 //!
 //! ```text

@@ -9,8 +9,9 @@
 //!   with the thrust's sign (crate::aero::inflow, "Any sign of thrust"), and its inflow state
 //!   stays strictly stable (the lift feedback damps it where the momentum term does not), so no
 //!   strip's inflow is switched off and the trim raises no warning. The strip's c_lα is the
-//!   airfoil's slope at the trim α_eff, and λ is the trim of its linearised inflow state. Elastic deflection under the steady loads is not
-//!   included in the trim: the linearisation is about the undeformed blade.
+//!   airfoil's slope at the trim α_eff, and λ is the trim of its linearised inflow state.
+//!   Elastic deflection under the steady loads is not included in the trim: the linearisation
+//!   is about the undeformed blade.
 //! - A typical section or wing in an airstream sees U = the sweep value everywhere; its pitch is
 //!   the collective plus twist and it has no inflow.
 //! - The rotor thrust coefficient is C_T = Σ N_b·L'·Δr / (ρπR²(ΩR)²).
