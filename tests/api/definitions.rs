@@ -158,17 +158,19 @@ async fn an_unknown_reference_is_a_422_at_its_pointer() {
 #[tokio::test]
 async fn a_numerical_failure_of_the_core_fails_the_analysis_with_its_reason() {
     let app = spawn_app();
-    // zero collective trims the articulated blade's strips to negative thrust
-    let mut r = rotor(blade());
-    r["collective_deg"] = json!(0.0);
-    let submitted = app.submit(&sweep(r)).await;
+    // a valid but absurd mass per length (1e306 kg/m) overflows the beam's matrices
+    let mut heavy = blade();
+    for station in heavy["stations"].as_array_mut().unwrap() {
+        station["mass_per_length_kg_m"] = json!(1e306);
+    }
+    let submitted = app.submit(&sweep(rotor(heavy))).await;
     let done = app
         .wait_terminal(submitted["id"].as_str().unwrap(), Duration::from_secs(60))
         .await;
     assert_eq!(done["status"], "failed");
     let error = done["error"].as_str().unwrap();
     assert!(
-        error.starts_with("numerical failure: ") && error.contains("negative thrust"),
+        error.starts_with("numerical failure: ") && error.contains("non-finite"),
         "{error}"
     );
     // and the service carries on
