@@ -267,3 +267,41 @@ fn seven_ad_like_runs_every_point_at_collective_minus_2_0_and_2() {
         }
     }
 }
+
+/// Paper Table 3's strip (N_b = 4, r = R = 1 m, b = 0.05 m, Ω = 62.83 rad/s) stepped by -6°
+/// from zero lift instead of +6°: in hover the momentum balance of either sign makes the
+/// response the exact mirror image, with the same secant and incremental lift deficiencies and
+/// Miller's C at |C_T,0|, and the thrust and inflow negated.
+#[test]
+fn pitch_step_to_negative_thrust_is_the_mirror_image_of_paper_table3() {
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/seed-table3-nb4.json"),
+    )
+    .unwrap();
+    let up: Value = serde_json::from_str(&text).unwrap();
+    let mut down = up.clone();
+    down["pitch_step_deg"] = (-6.0).into();
+    let steady = |doc: Value| {
+        let doc = AnalysisDocument::from_value(doc).unwrap_or_else(|e| panic!("{e}"));
+        let out = with_silent_control(|c| doc.run(c)).unwrap();
+        serde_json::to_value(&out).unwrap()["steady"].clone()
+    };
+    let (up, down) = (steady(up), steady(down));
+    for (field, sign) in [
+        ("lift_deficiency", 1.0),
+        ("incremental_lift_deficiency", 1.0),
+        ("miller_lift_deficiency", 1.0),
+        ("thrust_coefficient_mean", -1.0),
+        ("inflow_ratio", -1.0),
+        ("effective_angle_of_attack_deg", -1.0),
+    ] {
+        let (a, b) = (up[field].as_f64().unwrap(), down[field].as_f64().unwrap());
+        assert!(
+            (b - sign * a).abs() < 1e-12 * a.abs(),
+            "{field}: {b} against {a}"
+        );
+    }
+    // Table 3, N_b = 4: Miller 0.391 at C_T,0 = 0.008263 (the 6° step lands at 0.008165).
+    let c = down["miller_lift_deficiency"].as_f64().unwrap();
+    assert!((c - 0.391).abs() < 2e-3, "{c}");
+}

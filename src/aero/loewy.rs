@@ -19,14 +19,16 @@ use num_complex::Complex64;
 
 use super::theodorsen::{bessel_j0_j1_y0_y1, hankel2_0_1};
 
-/// Wake layer spacing h in semichords, h = 2πλR/(N_b·b).
+/// Wake layer spacing h in semichords, h = 2π|λ|R/(N_b·b), λ the ratio at which the wake
+/// convects (λ + λ_c in climb). A strip trimmed to negative thrust (docs/MODEL.md §3.2) sheds
+/// its wake upward: the mirror image of the positive case, with the same spacing, so h ≥ 0.
 pub fn wake_spacing(
     inflow_ratio: f64,
     rotor_radius_m: f64,
     blade_count: u32,
     semichord_m: f64,
 ) -> f64 {
-    2.0 * PI * inflow_ratio * rotor_radius_m / (blade_count as f64 * semichord_m)
+    2.0 * PI * inflow_ratio.abs() * rotor_radius_m / (blade_count as f64 * semichord_m)
 }
 
 /// Loewy's C'(k, h, m); `k` > 0.
@@ -44,15 +46,20 @@ pub fn loewy(k: f64, wake_spacing_semichords: f64, frequency_ratio_m: f64) -> Co
     (h1 + 2.0 * j1 * w) / (h1 + i * h0 + 2.0 * (j1 + i * j0) * w)
 }
 
-/// Miller's lift deficiency C = 1/(1 + N_b·b/(R·√(2·C_T,0))) (paper Eq. 22, fraction restored).
+/// Miller's lift deficiency C = 1/(1 + N_b·b/(R·√(2·|C_T,0|))) (paper Eq. 22, fraction
+/// restored). A negative mean thrust is the mirror image of the positive one (hover momentum of
+/// either sign, docs/MODEL.md §3.2), with the same deficiency; at zero thrust C = 0.
 pub fn miller(
     blade_count: u32,
     semichord_m: f64,
     rotor_radius_m: f64,
     thrust_coefficient: f64,
 ) -> f64 {
-    1.0 / (1.0
-        + blade_count as f64 * semichord_m / (rotor_radius_m * (2.0 * thrust_coefficient).sqrt()))
+    let root = (2.0 * thrust_coefficient.abs()).sqrt();
+    if root == 0.0 {
+        return 0.0;
+    }
+    1.0 / (1.0 + blade_count as f64 * semichord_m / (rotor_radius_m * root))
 }
 
 #[cfg(test)]
@@ -101,5 +108,13 @@ mod tests {
             let got = miller(nb, 0.05, 1.0, ct);
             assert!((got - c).abs() < 6e-4, "N_b = {nb}: {got} vs {c}");
         }
+    }
+
+    /// A negative-thrust trim has the wake spacing of its mirror image: Loewy's C' at ±λ agree.
+    #[test]
+    fn wake_spacing_of_negative_inflow_is_that_of_its_mirror_image() {
+        let up = wake_spacing(0.0643, 1.0, 4, 0.05);
+        assert!((up - 2.0 * PI * 0.0643 / 0.2).abs() < 1e-12);
+        assert_eq!(wake_spacing(-0.0643, 1.0, 4, 0.05), up);
     }
 }

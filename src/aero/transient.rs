@@ -109,7 +109,11 @@ impl PitchStepCase {
             .rotor
             .map(|r| {
                 inflow::linearised_pole(
-                    final_steady.inflow_ratio.max(initial.inflow_ratio),
+                    // The faster end of the step: the pole grows with |λ| (either sign of thrust).
+                    final_steady
+                        .inflow_ratio
+                        .abs()
+                        .max(initial.inflow_ratio.abs()),
                     r.climb_ratio,
                     r.rotor_speed_rad_s,
                 )
