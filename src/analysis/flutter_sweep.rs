@@ -197,7 +197,8 @@ impl FlutterSweep {
             .unwrap_or_else(|| AeroModel::defaults(self.rotor.is_some()))
     }
 
-    fn strip_count(&self) -> usize {
+    /// Aerodynamic strips along the span (the default when the document names none).
+    pub fn strip_count(&self) -> usize {
         self.strip_count
             .unwrap_or(if self.is_typical_section() { 1 } else { 20 })
     }

@@ -16,6 +16,7 @@ use serde_json::Value;
 use crate::error::AnalysisError;
 use crate::validation::{ValidationErrors, Validator};
 
+pub mod cost;
 pub mod csv;
 pub mod definitions;
 pub mod flutter_sweep;

@@ -61,7 +61,8 @@ impl RotorSpeeds {
     }
 
     /// The sweep in the given unit.
-    fn raw(&self) -> Vec<f64> {
+    /// The rotor speeds as given, in `unit`.
+    pub fn raw(&self) -> Vec<f64> {
         if let Some(values) = &self.values {
             return values.clone();
         }

@@ -6,6 +6,8 @@ use std::time::Duration;
 
 use clap::Args;
 
+use crate::analysis::cost::CostLimits;
+
 /// The flags of `rotorflutter serve`.
 #[derive(Debug, Clone, Args)]
 pub struct ServeArgs {
@@ -56,6 +58,65 @@ pub struct ServeArgs {
     /// ignored.
     #[arg(long, env = "ROTORFLUTTER_AUTH_TOKEN_FILE")]
     pub auth_token_file: Option<PathBuf>,
+
+    // --- admission, scheduling, cancellation and leases (issue 12) ---
+    /// Refuse (422) an analysis whose estimated computing time exceeds this, in seconds.
+    #[arg(long, env = "ROTORFLUTTER_MAX_ESTIMATED_S", default_value_t = 600.0,
+          value_parser = positive_f64)]
+    pub max_estimated_s: f64,
+
+    /// Refuse (422) an analysis one of whose dense eigen-solves is estimated above this, in
+    /// seconds: a run cannot be cancelled inside one solve.
+    #[arg(long, env = "ROTORFLUTTER_MAX_SOLVE_S", default_value_t = 1.0,
+          value_parser = positive_f64)]
+    pub max_solve_s: f64,
+
+    /// Refuse (422) an analysis whose stored result is estimated above this, in MiB.
+    #[arg(long, env = "ROTORFLUTTER_MAX_RESULT_MIB", default_value_t = 64.0,
+          value_parser = positive_f64)]
+    pub max_result_mib: f64,
+
+    /// An analysis still running after this many seconds fails with a time-limit error.
+    #[arg(long, env = "ROTORFLUTTER_TIME_LIMIT", default_value_t = 1800,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub time_limit_s: u64,
+
+    /// Analyses estimated at most this many seconds are small: with two workers, one of them
+    /// runs only small analyses, so that they never wait behind big ones.
+    #[arg(long, env = "ROTORFLUTTER_SMALL_ESTIMATE_S", default_value_t = 10.0,
+          value_parser = positive_f64)]
+    pub small_estimate_s: f64,
+
+    /// On SIGTERM, how long running analyses and open requests get to stop, in seconds;
+    /// whatever is still running then goes back to the queue and the process exits.
+    #[arg(long, env = "ROTORFLUTTER_SHUTDOWN_GRACE", default_value_t = 10.0,
+          value_parser = non_negative_f64)]
+    pub shutdown_grace_s: f64,
+
+    /// How long a worker's claim on an analysis holds without a heartbeat, in seconds (the
+    /// heartbeat renews it every third of that).
+    #[arg(long, env = "ROTORFLUTTER_LEASE_TTL", default_value_t = 30.0,
+          value_parser = positive_f64)]
+    pub lease_ttl_s: f64,
+}
+
+/// A validated (finite, non-negative) number of seconds; an absurdly large one is "for ever".
+fn seconds(x: f64) -> Duration {
+    Duration::try_from_secs_f64(x).unwrap_or(Duration::MAX)
+}
+
+fn positive_f64(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+        _ => Err(format!("'{text}' is not a positive number")),
+    }
+}
+
+fn non_negative_f64(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
+        _ => Err(format!("'{text}' is not a non-negative number")),
+    }
 }
 
 /// A bearer token; its `Debug` does not show it.
@@ -113,7 +174,19 @@ pub struct Config {
     pub progress_interval: Duration,
     /// When set, every route but `/healthz` and `/readyz` requires this bearer token.
     pub auth_token: Option<AuthToken>,
+    /// Admission limits on an analysis's estimated cost (crate::analysis::cost).
+    pub limits: CostLimits,
+    /// Longest run of one analysis before it fails.
+    pub time_limit: Duration,
+    /// Estimates up to this are small (the reserved worker's threshold).
+    pub small_estimate: Duration,
+    /// Time given to runs and requests to stop at shutdown.
+    pub shutdown_grace: Duration,
+    /// A lease's validity without renewal; the heartbeat renews at a third of it.
+    pub lease_ttl: Duration,
 }
+
+const MIB: f64 = 1024.0 * 1024.0;
 
 /// The most worker threads the service ever runs.
 pub const MAX_WORKERS: usize = 2;
@@ -132,6 +205,15 @@ impl Config {
             poll_interval: Duration::from_secs(1),
             progress_interval: Duration::from_millis(500),
             auth_token: None,
+            limits: CostLimits {
+                max_work_s: 600.0,
+                max_solve_s: 1.0,
+                max_output_bytes: 64.0 * MIB,
+            },
+            time_limit: Duration::from_secs(1800),
+            small_estimate: Duration::from_secs(10),
+            shutdown_grace: Duration::from_secs(10),
+            lease_ttl: Duration::from_secs(30),
         }
     }
 }
@@ -159,6 +241,15 @@ impl TryFrom<ServeArgs> for Config {
             max_wait: Duration::from_secs(args.max_wait_s),
             request_timeout: Duration::from_secs(args.request_timeout_s),
             auth_token,
+            limits: CostLimits {
+                max_work_s: args.max_estimated_s,
+                max_solve_s: args.max_solve_s,
+                max_output_bytes: args.max_result_mib * MIB,
+            },
+            time_limit: Duration::from_secs(args.time_limit_s),
+            small_estimate: seconds(args.small_estimate_s),
+            shutdown_grace: seconds(args.shutdown_grace_s),
+            lease_ttl: seconds(args.lease_ttl_s),
             ..Self::new(args.bind, args.database)
         })
     }

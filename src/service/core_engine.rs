@@ -5,6 +5,7 @@ use std::sync::atomic::AtomicBool;
 use serde_json::Value;
 
 use super::engine::{Accepted, Definition, Engine, Finished, Progress};
+use crate::analysis::cost::{self, CostEstimate};
 use crate::analysis::{AnalysisDocument, ReferenceKind, RunControl, resolve_references};
 use crate::error::AnalysisError;
 use crate::validation::ValidationErrors;
@@ -36,6 +37,12 @@ impl Engine for CoreEngine {
             kind: parsed.kind().to_string(),
             point_count: parsed.point_count(),
         })
+    }
+
+    fn estimate(&self, document: &Value) -> Option<CostEstimate> {
+        AnalysisDocument::from_value(document.clone())
+            .ok()
+            .map(|parsed| cost::estimate(&parsed))
     }
 
     fn validate_definition(

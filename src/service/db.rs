@@ -1,6 +1,12 @@
 //! The SQLite database: opened (and created) in WAL mode, migrated from `migrations/` at start-up.
+//!
+//! One process owns a database file: [`lock`] takes an exclusive advisory lock (`flock`) on the
+//! sidecar file `<database>.lock` for the life of the process, and a second `rotorflutter serve`
+//! on the same file refuses to start. The lock is released by the kernel however the process
+//! ends (also `kill -9`), so a crash never leaves a stale lock behind.
 
-use std::path::Path;
+use std::fs::{File, OpenOptions, TryLockError};
+use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use sqlx::SqlitePool;
@@ -16,11 +22,84 @@ pub enum DbError {
     },
     #[error("cannot open the database {path}: {source}")]
     Open { path: String, source: sqlx::Error },
+    #[error(
+        "the database {path} is in use by another rotorflutter process (it holds {lock}); \
+         stop it or choose another --database"
+    )]
+    Locked { path: String, lock: String },
+    #[error("cannot lock the database {path} ({lock}): {source}")]
+    Lock {
+        path: String,
+        lock: String,
+        source: std::io::Error,
+    },
     #[error("cannot migrate the database {path}: {source}")]
     Migrate {
         path: String,
         source: sqlx::migrate::MigrateError,
     },
+}
+
+/// The exclusive lock on a database file; held until dropped (or the process ends).
+#[derive(Debug)]
+pub struct DatabaseLock {
+    _file: File,
+    path: PathBuf,
+}
+
+impl DatabaseLock {
+    /// The lock file.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+/// The lock file of the database at `database`.
+pub fn lock_path(database: &Path) -> PathBuf {
+    let mut name = database.as_os_str().to_owned();
+    name.push(".lock");
+    PathBuf::from(name)
+}
+
+/// Takes the exclusive lock on the database at `path` (creating its directory and the lock
+/// file), or fails at once with [`DbError::Locked`] when another process holds it.
+pub fn lock(path: &Path) -> Result<DatabaseLock, DbError> {
+    create_parent(path)?;
+    let lock = lock_path(path);
+    let shown = || (path.display().to_string(), lock.display().to_string());
+    let file = OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&lock)
+        .map_err(|source| {
+            let (path, lock) = shown();
+            DbError::Lock { path, lock, source }
+        })?;
+    match file.try_lock() {
+        Ok(()) => Ok(DatabaseLock {
+            _file: file,
+            path: lock,
+        }),
+        Err(TryLockError::WouldBlock) => {
+            let (path, lock) = shown();
+            Err(DbError::Locked { path, lock })
+        }
+        Err(TryLockError::Error(source)) => {
+            let (path, lock) = shown();
+            Err(DbError::Lock { path, lock, source })
+        }
+    }
+}
+
+fn create_parent(path: &Path) -> Result<(), DbError> {
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).map_err(|source| DbError::Directory {
+            path: parent.display().to_string(),
+            source,
+        })?;
+    }
+    Ok(())
 }
 
 /// Opens the database at `path` (creating the file and its parent directory), applies the
@@ -30,12 +109,7 @@ pub enum DbError {
 /// `202 Accepted` is only sent after the commit.
 pub async fn open(path: &Path) -> Result<SqlitePool, DbError> {
     let shown = path.display().to_string();
-    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(parent).map_err(|source| DbError::Directory {
-            path: parent.display().to_string(),
-            source,
-        })?;
-    }
+    create_parent(path)?;
     let options = SqliteConnectOptions::new()
         .filename(path)
         .create_if_missing(true)

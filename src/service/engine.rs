@@ -6,6 +6,7 @@ use std::sync::atomic::AtomicBool;
 
 use serde_json::Value;
 
+use crate::analysis::cost::CostEstimate;
 use crate::error::AnalysisError;
 use crate::validation::ValidationErrors;
 
@@ -58,6 +59,14 @@ pub trait Engine: Send + Sync + 'static {
 
     /// Parses and validates an analysis document (references already resolved).
     fn accept(&self, document: &Value) -> Result<Accepted, ValidationErrors>;
+
+    /// What an accepted document will cost (crate::analysis::cost), for admission limits and
+    /// scheduling; `None` when the engine cannot tell (no cost limit applies, and it is
+    /// scheduled as small).
+    fn estimate(&self, document: &Value) -> Option<CostEstimate> {
+        let _ = document;
+        None
+    }
 
     /// Validates a blade or rotor definition before it is stored.
     fn validate_definition(

@@ -28,7 +28,7 @@ pub mod store;
 pub mod time;
 pub mod worker;
 
-use std::future::Future;
+use std::future::{Future, IntoFuture};
 use std::net::SocketAddr;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize};
@@ -61,21 +61,29 @@ pub enum ServiceError {
     Runtime(std::io::Error),
 }
 
-/// A started service: database open and recovered, listener bound, workers running.
+/// A started service: database locked, open and recovered, listener bound, workers running.
 pub struct Server {
     shared: Arc<Shared>,
     listener: TcpListener,
     workers: Workers,
+    /// Held for the life of the server: no other process serves this database meanwhile.
+    lock: db::DatabaseLock,
 }
 
 impl Server {
-    /// Opens the database, puts analyses left running back in the queue, binds the listener and
-    /// starts the workers. Must run inside a multi-threaded tokio runtime.
+    /// Locks and opens the database, expires the leases of analyses left running by a dead
+    /// process (the lock proves it dead; the ordinary claim then takes them), binds the
+    /// listener and starts the workers and their heartbeat. Must run inside a multi-threaded
+    /// tokio runtime.
     pub async fn start(config: Config, engine: Arc<dyn Engine>) -> Result<Self, ServiceError> {
+        let lock = db::lock(&config.database)?;
         let pool = db::open(&config.database).await?;
-        let (requeued, abandoned) = queue::recover(&pool, time::now_ms()).await?;
-        if requeued + abandoned > 0 {
-            tracing::warn!(requeued, abandoned, "recovered analyses left running");
+        let orphaned = queue::expire_orphaned_leases(&pool).await?;
+        if orphaned > 0 {
+            tracing::warn!(
+                orphaned,
+                "analyses left running by a stopped process are claimable again"
+            );
         }
         let listener =
             TcpListener::bind(config.bind)
@@ -95,12 +103,14 @@ impl Server {
             stopping: AtomicBool::new(false),
             instance: uuid::Uuid::new_v4().simple().to_string()[..12].to_string(),
             live_workers: AtomicUsize::new(0),
+            storage_degraded: AtomicBool::new(false),
         });
         let workers = Workers::start(Arc::clone(&shared), workers)?;
         Ok(Self {
             shared,
             listener,
             workers,
+            lock,
         })
     }
 
@@ -110,7 +120,9 @@ impl Server {
     }
 
     /// Serves until `stop` resolves; then stops taking work, interrupts running analyses (they
-    /// go back to the queue), waits for the workers and closes the database.
+    /// go back to the queue) and gives them and the open requests the shutdown grace period to
+    /// end. Whatever still runs after it is put back in the queue here, and the server returns
+    /// without waiting for it (the process then exits; a run cannot be killed, only abandoned).
     pub async fn run_until(
         self,
         stop: impl Future<Output = ()> + Send + 'static,
@@ -119,23 +131,62 @@ impl Server {
             shared,
             listener,
             workers,
+            lock,
         } = self;
         let addr = listener.local_addr()?;
         tracing::info!(%addr, workers = workers.len(), database = %shared.config.database.display(), "serving");
+        let heartbeat = tokio::spawn(worker::watchdog(Arc::clone(&shared)));
         let app = app::router(Arc::clone(&shared));
         let on_stop = Arc::clone(&shared);
-        let served = axum::serve(listener, app)
-            .with_graceful_shutdown(async move {
-                stop.await;
-                on_stop.begin_stop();
-            })
-            .await;
+        let stopped = Arc::new(tokio::sync::Notify::new());
+        let stopped_at = Arc::new(std::sync::OnceLock::new());
+        let (signalled, signalled_at) = (Arc::clone(&stopped), Arc::clone(&stopped_at));
+        let served = axum::serve(listener, app).with_graceful_shutdown(async move {
+            stop.await;
+            let _ = signalled_at.set(tokio::time::Instant::now());
+            on_stop.begin_stop();
+            signalled.notify_one();
+        });
+        let grace = shared.config.shutdown_grace;
+        let served = tokio::select! {
+            served = served.into_future() => served,
+            () = async {
+                stopped.notified().await;
+                tokio::time::sleep(grace).await;
+            } => {
+                tracing::warn!(grace_s = grace.as_secs_f64(), "open connections outlived the shutdown grace period: closing them");
+                Ok(())
+            }
+        };
         // also when serving failed: the workers must stop and give their work back
         shared.begin_stop();
-        tokio::task::spawn_blocking(move || workers.join())
+        // one grace period from the signal for everything: requests and runs stop together
+        let deadline = *stopped_at.get_or_init(tokio::time::Instant::now) + grace;
+        let joined = tokio::time::timeout_at(
+            deadline,
+            tokio::task::spawn_blocking(move || workers.join()),
+        )
+        .await;
+        match joined {
+            Ok(joined) => joined.map_err(|e| std::io::Error::other(e.to_string()))?,
+            Err(_) => {
+                let requeued = queue::requeue_all(&shared.pool, &shared.instance).await?;
+                tracing::warn!(
+                    requeued,
+                    grace_s = grace.as_secs_f64(),
+                    "analyses still running after the shutdown grace period went back to the queue"
+                );
+            }
+        }
+        heartbeat.abort();
+        // a worker abandoned above may hold a connection: do not wait for it
+        if tokio::time::timeout(std::time::Duration::from_secs(1), shared.pool.close())
             .await
-            .map_err(|e| std::io::Error::other(e.to_string()))?;
-        shared.pool.close().await;
+            .is_err()
+        {
+            tracing::warn!("closed the database with a connection still in use");
+        }
+        drop(lock);
         tracing::info!("stopped");
         served.map_err(ServiceError::Io)
     }
@@ -154,10 +205,13 @@ pub fn serve_with(args: config::ServeArgs, engine: Arc<dyn Engine>) -> Result<()
         .enable_all()
         .build()
         .map_err(ServiceError::Runtime)?;
-    runtime.block_on(async {
+    let result = runtime.block_on(async {
         let server = Server::start(config, engine).await?;
         server.run_until(shutdown::signal()).await
-    })
+    });
+    // a worker still inside a computation after the grace period is not waited for
+    runtime.shutdown_timeout(std::time::Duration::from_millis(200));
+    result
 }
 
 /// Structured logs on stderr; `RUST_LOG` filters (default `info`), `ROTORFLUTTER_LOG=json`

@@ -1,8 +1,21 @@
-//! The analyses table is the durable queue: a submission is committed before `202` is sent,
-//! workers claim the oldest `queued` row, and a restart puts rows left `running` back.
+//! The analyses table is the durable queue: a submission is committed before `202` is sent, and
+//! workers claim rows with a lease.
 //!
-//! Every statement is plain SQL with `$n` parameters that PostgreSQL runs as well (there the
-//! claim's select would add `FOR UPDATE SKIP LOCKED`).
+//! **Leases.** A claim sets `status = 'running'`, `lease_owner` (the process's instance id) and
+//! `lease_expires_at` (epoch ms); the owner's heartbeat ([`renew`]) pushes the expiry forward.
+//! A claimable row is `queued`, or `running` with an expired lease (its owner died). Every
+//! write that ends a run is guarded by `lease_owner`, so a process that lost its lease cannot
+//! overwrite the work of the one that took it over. A row whose run was interrupted
+//! [`MAX_ATTEMPTS`] times by a dead owner is given up (an input that takes the process down must
+//! not crash it forever).
+//!
+//! **Order.** Candidates are taken by `created_at + estimated_ms`: shortest estimate first,
+//! aged by waiting time (a row waits at most its estimate longer than one submitted at the same
+//! time; FIFO among equal estimates). A worker may be restricted to estimates up to a threshold
+//! (the service reserves one for small analyses).
+//!
+//! Every statement is plain SQL with `$n` parameters that PostgreSQL runs as well; there the
+//! claim's candidate select adds `FOR UPDATE SKIP LOCKED` and the guarded UPDATE stays as is.
 
 use sqlx::sqlite::SqliteRow;
 use sqlx::{Row, SqliteConnection, SqlitePool};
@@ -104,6 +117,8 @@ pub struct NewAnalysis {
     pub input_hash: String,
     pub points_total: i64,
     pub created_at: i64,
+    /// The admission estimate of its computing time [ms] (0 when the engine gives none).
+    pub estimated_ms: i64,
 }
 
 /// An `Idempotency-Key` and the hash of the request it came with.
@@ -209,8 +224,8 @@ pub async fn submit(
     };
     sqlx::query(
         "INSERT INTO analyses (id, kind, status, document, input_hash, points_total, points_done, \
-         reused_result, created_at, started_at, finished_at) \
-         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11)",
+         reused_result, created_at, started_at, finished_at, estimated_ms) \
+         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12)",
     )
     .bind(&new.id)
     .bind(&new.kind)
@@ -223,6 +238,7 @@ pub async fn submit(
     .bind(new.created_at)
     .bind(at)
     .bind(at)
+    .bind(new.estimated_ms.max(0))
     .execute(&mut *tx)
     .await?;
     if let Some(key) = key {
@@ -284,35 +300,66 @@ pub struct Claimed {
     pub input_hash: String,
     pub kind: String,
     pub points_total: i64,
+    pub estimated_ms: i64,
 }
 
-/// Claims the oldest queued analysis for `worker`.
+/// Who claims, for how long, and what it may take.
+#[derive(Debug, Clone, Copy)]
+pub struct Lease<'a> {
+    /// The claiming process (`lease_owner`).
+    pub instance: &'a str,
+    /// The worker within it (the `worker` column, for operators).
+    pub worker: &'a str,
+    /// How long a claim or renewal holds without a heartbeat [ms].
+    pub ttl_ms: i64,
+}
+
+/// The condition of a claimable row, with `$1` = now [ms].
+const CLAIMABLE: &str =
+    "(status = 'queued' OR (status = 'running' AND COALESCE(lease_expires_at, 0) < $1))";
+
+/// Claims the claimable analysis first in order (see the module documentation) whose estimate
+/// is at most `max_estimated_ms` (`None`: any), for `lease`.
 ///
-/// The start time is read after the row was seen committed, so it never precedes the row's
-/// `created_at` (nor, on the same worker, the end of its previous run). Two workers that pick the
-/// same row race on the guarded UPDATE; the loser looks again.
-pub async fn claim(pool: &SqlitePool, worker: &str) -> Result<Option<Claimed>, sqlx::Error> {
+/// Rows of dead owners that have used up their attempts fail first. The start time is read
+/// after the row was seen committed, so it never precedes the row's `created_at` (nor, on the
+/// same worker, the end of its previous run). Two workers that pick the same row race on the
+/// guarded UPDATE; the loser looks again.
+pub async fn claim(
+    pool: &SqlitePool,
+    lease: Lease<'_>,
+    max_estimated_ms: Option<i64>,
+) -> Result<Option<Claimed>, sqlx::Error> {
+    abandon_exhausted(pool, super::time::now_ms()).await?;
     loop {
-        let candidate = sqlx::query(
-            "SELECT id FROM analyses WHERE status = 'queued' ORDER BY created_at, id LIMIT 1",
-        )
-        .fetch_optional(pool)
-        .await?;
+        let select = sqlx::AssertSqlSafe(format!(
+            "SELECT id FROM analyses WHERE {CLAIMABLE} AND estimated_ms <= $2 \
+             ORDER BY created_at + estimated_ms, id LIMIT 1"
+        ));
+        let candidate = sqlx::query(select)
+            .bind(super::time::now_ms())
+            .bind(max_estimated_ms.unwrap_or(i64::MAX))
+            .fetch_optional(pool)
+            .await?;
         let Some(candidate) = candidate else {
             return Ok(None);
         };
         let id: String = candidate.try_get("id")?;
-        let row = sqlx::query(
-            "UPDATE analyses SET status = 'running', started_at = $2, worker = $3, \
-             points_done = 0, attempts = attempts + 1 \
-             WHERE id = $1 AND status = 'queued' \
-             RETURNING id, document, input_hash, kind, points_total",
-        )
-        .bind(&id)
-        .bind(super::time::now_ms())
-        .bind(worker)
-        .fetch_optional(pool)
-        .await?;
+        let now = super::time::now_ms();
+        let update = sqlx::AssertSqlSafe(format!(
+            "UPDATE analyses SET status = 'running', started_at = $1, worker = $3, \
+             lease_owner = $4, lease_expires_at = $5, points_done = 0, attempts = attempts + 1 \
+             WHERE id = $2 AND {CLAIMABLE} \
+             RETURNING id, document, input_hash, kind, points_total, estimated_ms"
+        ));
+        let row = sqlx::query(update)
+            .bind(now)
+            .bind(&id)
+            .bind(lease.worker)
+            .bind(lease.instance)
+            .bind(now.saturating_add(lease.ttl_ms))
+            .fetch_optional(pool)
+            .await?;
         if let Some(r) = row {
             return Ok(Some(Claimed {
                 id: r.try_get("id")?,
@@ -320,9 +367,79 @@ pub async fn claim(pool: &SqlitePool, worker: &str) -> Result<Option<Claimed>, s
                 input_hash: r.try_get("input_hash")?,
                 kind: r.try_get("kind")?,
                 points_total: r.try_get("points_total")?,
+                estimated_ms: r.try_get("estimated_ms")?,
             }));
         }
     }
+}
+
+/// Fails the rows whose lease expired after [`MAX_ATTEMPTS`] claims: each claim's owner died
+/// while running it. Answers how many.
+async fn abandon_exhausted(pool: &SqlitePool, now: i64) -> Result<u64, sqlx::Error> {
+    let abandoned = sqlx::query(
+        "UPDATE analyses SET status = 'failed', finished_at = $1, error = $2, lease_owner = NULL, \
+         lease_expires_at = NULL \
+         WHERE status = 'running' AND COALESCE(lease_expires_at, 0) < $1 AND attempts >= $3",
+    )
+    .bind(now)
+    .bind(format!(
+        "abandoned: the service stopped {MAX_ATTEMPTS} times while running this analysis"
+    ))
+    .bind(MAX_ATTEMPTS)
+    .execute(pool)
+    .await?
+    .rows_affected();
+    if abandoned > 0 {
+        tracing::warn!(abandoned, "gave up analyses whose runs kept dying");
+    }
+    Ok(abandoned)
+}
+
+/// One of this instance's running analyses as the heartbeat sees it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Held {
+    pub id: String,
+    /// A client asked (perhaps through another instance) to cancel it.
+    pub cancel_requested: bool,
+}
+
+/// The heartbeat: extends every lease `instance` holds to `now + ttl_ms` and answers the rows it
+/// still holds (a row missing from the answer was lost, or finished).
+pub async fn renew(
+    pool: &SqlitePool,
+    instance: &str,
+    now: i64,
+    ttl_ms: i64,
+) -> Result<Vec<Held>, sqlx::Error> {
+    let rows = sqlx::query(
+        "UPDATE analyses SET lease_expires_at = $2 \
+         WHERE lease_owner = $1 AND status = 'running' RETURNING id, cancel_requested",
+    )
+    .bind(instance)
+    .bind(now.saturating_add(ttl_ms))
+    .fetch_all(pool)
+    .await?;
+    rows.iter()
+        .map(|r| {
+            Ok(Held {
+                id: r.try_get("id")?,
+                cancel_requested: r.try_get::<i64, _>("cancel_requested")? != 0,
+            })
+        })
+        .collect()
+}
+
+/// At start-up of the process that holds the database's file lock ([`super::db::open`]): no
+/// other process can be alive, so every `running` row's owner is dead and its lease is expired
+/// now instead of at its expiry (the ordinary claim then takes it, counting the attempt).
+/// Answers how many. Not for a shared database server, where only expiry frees a lease.
+pub async fn expire_orphaned_leases(pool: &SqlitePool) -> Result<u64, sqlx::Error> {
+    Ok(sqlx::query(
+        "UPDATE analyses SET lease_expires_at = 0, lease_owner = NULL WHERE status = 'running'",
+    )
+    .execute(pool)
+    .await?
+    .rows_affected())
 }
 
 /// Writes the progress of a running analysis; answers whether a cancel was requested (by this
@@ -363,6 +480,7 @@ pub struct StoredResult<'a> {
 pub async fn succeed(
     pool: &SqlitePool,
     id: &str,
+    instance: &str,
     input_hash: &str,
     result: StoredResult<'_>,
     now: i64,
@@ -382,11 +500,13 @@ pub async fn succeed(
     .execute(&mut *tx)
     .await?;
     sqlx::query(
-        "UPDATE analyses SET status = 'succeeded', finished_at = $2, points_done = points_total \
-         WHERE id = $1 AND status = 'running'",
+        "UPDATE analyses SET status = 'succeeded', finished_at = $2, points_done = points_total, \
+         lease_owner = NULL, lease_expires_at = NULL \
+         WHERE id = $1 AND status = 'running' AND lease_owner = $3",
     )
     .bind(id)
     .bind(now)
+    .bind(instance)
     .execute(&mut *tx)
     .await?;
     tx.commit().await
@@ -396,66 +516,56 @@ pub async fn succeed(
 pub async fn finish_unsuccessfully(
     pool: &SqlitePool,
     id: &str,
+    instance: &str,
     status: Status,
     error: Option<&str>,
     now: i64,
 ) -> Result<(), sqlx::Error> {
     sqlx::query(
-        "UPDATE analyses SET status = $2, error = $3, finished_at = $4 \
-         WHERE id = $1 AND status = 'running'",
+        "UPDATE analyses SET status = $2, error = $3, finished_at = $4, lease_owner = NULL, \
+         lease_expires_at = NULL WHERE id = $1 AND status = 'running' AND lease_owner = $5",
     )
     .bind(id)
     .bind(status.as_str())
     .bind(error)
     .bind(now)
+    .bind(instance)
     .execute(pool)
     .await?;
     Ok(())
 }
 
-/// Puts a running analysis interrupted by shutdown back in the queue (the attempt does not
-/// count: it was not the analysis's fault).
-pub async fn requeue(pool: &SqlitePool, id: &str) -> Result<(), sqlx::Error> {
+/// Puts a running analysis interrupted by shutdown back in the queue and releases its lease
+/// (the attempt does not count: it was not the analysis's fault).
+pub async fn requeue(pool: &SqlitePool, id: &str, instance: &str) -> Result<(), sqlx::Error> {
     sqlx::query(
         "UPDATE analyses SET status = 'queued', started_at = NULL, points_done = 0, worker = NULL, \
-         attempts = attempts - 1 WHERE id = $1 AND status = 'running'",
+         lease_owner = NULL, lease_expires_at = NULL, attempts = attempts - 1 \
+         WHERE id = $1 AND status = 'running' AND lease_owner = $2",
     )
     .bind(id)
+    .bind(instance)
     .execute(pool)
     .await?;
     Ok(())
 }
 
-/// How many attempts a crash may interrupt before the analysis is given up (an input that
-/// takes the process down must not crash it forever).
-pub const MAX_ATTEMPTS: i64 = 3;
-
-/// At start-up: analyses left `running` by a crash go back to the queue; those that have been
-/// interrupted `MAX_ATTEMPTS` times fail. Answers (requeued, abandoned).
-pub async fn recover(pool: &SqlitePool, now: i64) -> Result<(u64, u64), sqlx::Error> {
-    let mut tx = pool.begin_with("BEGIN IMMEDIATE").await?;
-    let abandoned = sqlx::query(
-        "UPDATE analyses SET status = 'failed', finished_at = $1, error = $2 \
-         WHERE status = 'running' AND attempts >= $3",
+/// Shutdown after the grace period: every run `instance` still holds goes back to the queue
+/// (as [`requeue`] does for one). Answers how many.
+pub async fn requeue_all(pool: &SqlitePool, instance: &str) -> Result<u64, sqlx::Error> {
+    Ok(sqlx::query(
+        "UPDATE analyses SET status = 'queued', started_at = NULL, points_done = 0, worker = NULL, \
+         lease_owner = NULL, lease_expires_at = NULL, attempts = attempts - 1 \
+         WHERE status = 'running' AND lease_owner = $1",
     )
-    .bind(now)
-    .bind(format!(
-        "abandoned: the service stopped {MAX_ATTEMPTS} times while running this analysis"
-    ))
-    .bind(MAX_ATTEMPTS)
-    .execute(&mut *tx)
+    .bind(instance)
+    .execute(pool)
     .await?
-    .rows_affected();
-    let requeued = sqlx::query(
-        "UPDATE analyses SET status = 'queued', started_at = NULL, points_done = 0, worker = NULL \
-         WHERE status = 'running'",
-    )
-    .execute(&mut *tx)
-    .await?
-    .rows_affected();
-    tx.commit().await?;
-    Ok((requeued, abandoned))
+    .rows_affected())
 }
+
+/// How many claims may end in the death of their owner before the analysis is given up.
+pub const MAX_ATTEMPTS: i64 = 3;
 
 #[derive(Debug)]
 pub enum CancelOutcome {

@@ -28,6 +28,10 @@ pub struct Shared {
     pub instance: String,
     /// Worker threads currently in their loop.
     pub live_workers: AtomicUsize,
+    /// Set while a finished result cannot be stored (full disk, read-only file) and its worker
+    /// retries; cleared by the next successful store. For readiness and for answering writes
+    /// with 503 + Retry-After (the HTTP side reads it; the worker sets it).
+    pub storage_degraded: AtomicBool,
 }
 
 impl Shared {
@@ -97,6 +101,12 @@ pub struct RunHandle {
     pub cancelled_by_client: AtomicBool,
     pub done: AtomicU64,
     pub total: AtomicU64,
+    /// The run passed the per-analysis time limit (set by the heartbeat, with `cancel`).
+    pub timed_out: AtomicBool,
+    /// Another process took the lease over: stop, and record nothing (set with `cancel`).
+    pub lease_lost: AtomicBool,
+    /// When the run started [epoch ms].
+    pub started_ms: AtomicU64,
 }
 
 #[derive(Default)]
@@ -135,6 +145,14 @@ impl Runs {
             }
             None => false,
         }
+    }
+
+    /// Every run in this process.
+    pub fn snapshot(&self) -> Vec<(String, Arc<RunHandle>)> {
+        self.map()
+            .iter()
+            .map(|(id, h)| (id.clone(), Arc::clone(h)))
+            .collect()
     }
 
     /// Shutdown interrupts every run.

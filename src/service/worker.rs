@@ -2,6 +2,23 @@
 //! (`std::thread`, never tokio tasks) claim analyses from the queue table and run them. Database
 //! calls from a worker go through the runtime's `Handle::block_on`; the computation itself runs
 //! on the worker thread only.
+//!
+//! **Scheduling.** Claims take the shortest estimate first, aged by waiting time
+//! ([`queue::claim`]). With two workers the second is reserved for small analyses (estimate at
+//! most `small_estimate`), so a small analysis never waits behind big ones for longer than the
+//! small one ahead of it.
+//!
+//! **Leases and limits.** [`watchdog`] is the heartbeat: it renews this process's leases every
+//! third of their lifetime, stops a run whose lease another process took over (recording
+//! nothing), forwards a cancel recorded by another instance, and stops a run past the
+//! per-analysis time limit (which then fails with that reason).
+//!
+//! **Storing a result.** A result that cannot be stored is never left behind a `running` row:
+//! a result too big for the database fails the analysis with that reason; any other failure
+//! (full disk, read-only file, a lock held too long) is retried with backoff (doubling from
+//! 50 ms to 5 s) while the lease is kept alive, with [`Shared::storage_degraded`] set, until it
+//! is stored. At shutdown the retries stop; the lease then expires and the next start runs the
+//! analysis again (nothing acknowledged is lost).
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::atomic::Ordering;
@@ -14,7 +31,7 @@ use tokio::runtime::Handle;
 
 use super::config::MAX_WORKERS;
 use super::engine::Finished;
-use super::queue::{self, Claimed, Status, StoredResult};
+use super::queue::{self, Claimed, Lease, Status, StoredResult};
 use super::state::{RunHandle, Shared};
 use super::time::now_ms;
 use crate::error::AnalysisError;
@@ -69,13 +86,26 @@ impl Workers {
     }
 }
 
+/// Milliseconds of a duration, saturating.
+fn millis(d: Duration) -> i64 {
+    i64::try_from(d.as_millis()).unwrap_or(i64::MAX)
+}
+
 fn worker_loop(shared: &Shared, rt: &Handle, index: usize) {
     let name = format!("{}/{index}", shared.instance);
     let _alive = LiveGuard(shared);
-    tracing::info!(worker = %name, "worker started");
+    // the second of two workers keeps small analyses moving while the first runs big ones
+    let max_estimated_ms =
+        (index == 1 && shared.config.workers > 1).then(|| millis(shared.config.small_estimate));
+    tracing::info!(worker = %name, reserved_for_estimates_up_to_ms = ?max_estimated_ms, "worker started");
+    let lease = Lease {
+        instance: &shared.instance,
+        worker: &name,
+        ttl_ms: millis(shared.config.lease_ttl),
+    };
     while !shared.is_stopping() {
         let seen = shared.work.generation();
-        match rt.block_on(queue::claim(&shared.pool, &name)) {
+        match rt.block_on(queue::claim(&shared.pool, lease, max_estimated_ms)) {
             Ok(Some(job)) => {
                 shared.announce();
                 run_one(shared, rt, job);
@@ -104,7 +134,25 @@ enum Ending {
     Succeeded(Finished),
     Failed(String),
     Cancelled,
+    /// Shutdown: back to the queue.
     Interrupted,
+    /// Another process holds the lease now: nothing to record.
+    LeaseLost,
+}
+
+/// Whether a failed write can never succeed as it is (the value exceeds SQLite's length limit):
+/// retrying would wedge the worker, so the analysis fails instead.
+fn is_too_big(error: &sqlx::Error) -> bool {
+    const SQLITE_TOOBIG: i64 = 18;
+    match error {
+        sqlx::Error::Database(e) => {
+            e.code()
+                .and_then(|c| c.parse::<i64>().ok())
+                .is_some_and(|c| c & 0xff == SQLITE_TOOBIG)
+                || e.message().contains("too big")
+        }
+        _ => false,
+    }
 }
 
 fn run_one(shared: &Shared, rt: &Handle, job: Claimed) {
@@ -116,6 +164,9 @@ fn run_one(shared: &Shared, rt: &Handle, job: Claimed) {
         u64::try_from(job.points_total).unwrap_or(0),
         Ordering::Relaxed,
     );
+    handle
+        .started_ms
+        .store(u64::try_from(now_ms()).unwrap_or(0), Ordering::Relaxed);
     shared.runs.insert(&job.id, Arc::clone(&handle));
     // a shutdown that began between the claim and the insert above must still interrupt
     if shared.is_stopping() {
@@ -128,9 +179,12 @@ fn run_one(shared: &Shared, rt: &Handle, job: Claimed) {
     };
     shared.runs.remove(&job.id);
 
-    let now = now_ms();
-    let record = || async {
-        match &ending {
+    let instance = shared.instance.as_str();
+    let mut ending = ending;
+    let mut pause = Duration::from_millis(50);
+    let stored = loop {
+        let now = now_ms();
+        let attempt = match &ending {
             Ending::Succeeded(out) => {
                 let result = StoredResult {
                     kind: &job.kind,
@@ -139,45 +193,68 @@ fn run_one(shared: &Shared, rt: &Handle, job: Claimed) {
                     onsets: out.onsets.as_deref(),
                     svg: &out.svg,
                 };
-                queue::succeed(&shared.pool, &job.id, &job.input_hash, result, now).await
-            }
-            Ending::Failed(reason) => {
-                queue::finish_unsuccessfully(
+                rt.block_on(queue::succeed(
                     &shared.pool,
                     &job.id,
-                    Status::Failed,
-                    Some(reason),
+                    instance,
+                    &job.input_hash,
+                    result,
                     now,
-                )
-                .await
+                ))
             }
-            Ending::Cancelled => {
-                queue::finish_unsuccessfully(
-                    &shared.pool,
-                    &job.id,
-                    Status::Cancelled,
-                    Some("cancelled by a client"),
-                    now,
-                )
-                .await
+            Ending::Failed(reason) => rt.block_on(queue::finish_unsuccessfully(
+                &shared.pool,
+                &job.id,
+                instance,
+                Status::Failed,
+                Some(reason),
+                now,
+            )),
+            Ending::Cancelled => rt.block_on(queue::finish_unsuccessfully(
+                &shared.pool,
+                &job.id,
+                instance,
+                Status::Cancelled,
+                Some("cancelled by a client"),
+                now,
+            )),
+            Ending::Interrupted => rt.block_on(queue::requeue(&shared.pool, &job.id, instance)),
+            Ending::LeaseLost => Ok(()),
+        };
+        match attempt {
+            Ok(()) => {
+                if shared.storage_degraded.swap(false, Ordering::SeqCst) {
+                    tracing::info!("storage works again");
+                }
+                break Ok(());
             }
-            Ending::Interrupted => queue::requeue(&shared.pool, &job.id).await,
+            Err(error) if is_too_big(&error) => {
+                let bytes = match &ending {
+                    Ending::Succeeded(out) => out.json.len() + out.csv.len() + out.svg.len(),
+                    _ => 0,
+                };
+                tracing::error!(%error, bytes, "the result is too big to store");
+                ending = Ending::Failed(format!(
+                    "the result ({bytes} bytes) is too big to store; ask for fewer points, \
+                     modes or mode shapes"
+                ));
+            }
+            Err(error) if shared.is_stopping() => break Err(error),
+            Err(error) => {
+                if !shared.storage_degraded.swap(true, Ordering::SeqCst) {
+                    tracing::error!(%error, "cannot store; retrying until storage works again");
+                }
+                std::thread::sleep(pause);
+                pause = (pause * 2).min(Duration::from_secs(5));
+            }
         }
     };
-    // a transient database error (a lock held too long) must not lose a finished result
-    let mut stored = rt.block_on(record());
-    for pause_ms in [50, 200, 1000] {
-        if stored.is_ok() {
-            break;
-        }
-        std::thread::sleep(Duration::from_millis(pause_ms));
-        stored = rt.block_on(record());
-    }
     let outcome = match &ending {
         Ending::Succeeded(_) => "succeeded",
         Ending::Failed(_) => "failed",
         Ending::Cancelled => "cancelled",
         Ending::Interrupted => "requeued",
+        Ending::LeaseLost => "lease lost",
     };
     match stored {
         Ok(()) => tracing::info!(
@@ -185,7 +262,7 @@ fn run_one(shared: &Shared, rt: &Handle, job: Claimed) {
             elapsed_ms = started.elapsed().as_millis() as u64,
             "analysis ended"
         ),
-        // the row stays `running`; the next start puts it back in the queue
+        // shutdown during the retries: the lease expires and the next start runs it again
         Err(error) => tracing::error!(outcome, %error, "cannot record the end of an analysis"),
     }
     shared.announce();
@@ -230,8 +307,16 @@ fn execute(
     match result {
         Ok(Ok(finished)) => Ending::Succeeded(finished),
         Ok(Err(AnalysisError::Cancelled)) => {
-            if handle.cancelled_by_client.load(Ordering::SeqCst) {
+            if handle.lease_lost.load(Ordering::SeqCst) {
+                Ending::LeaseLost
+            } else if handle.cancelled_by_client.load(Ordering::SeqCst) {
                 Ending::Cancelled
+            } else if handle.timed_out.load(Ordering::SeqCst) {
+                Ending::Failed(format!(
+                    "time limit: the analysis ran longer than {} s (the service's \
+                     per-analysis time limit); ask for fewer points, modes or iterations",
+                    shared.config.time_limit.as_secs()
+                ))
             } else {
                 Ending::Interrupted
             }
@@ -252,6 +337,55 @@ fn execute(
             Ending::Failed(format!(
                 "internal error: the analysis stopped unexpectedly ({message}); this is a bug"
             ))
+        }
+    }
+}
+
+/// The heartbeat of this process (see the module documentation); runs until the process ends.
+pub async fn watchdog(shared: Arc<Shared>) {
+    let tick = Duration::from_millis(100);
+    let renew_every = (shared.config.lease_ttl / 3).max(tick);
+    let ttl_ms = millis(shared.config.lease_ttl);
+    let limit_ms = u64::try_from(shared.config.time_limit.as_millis()).unwrap_or(u64::MAX);
+    let mut last_renewal = tokio::time::Instant::now();
+    let mut interval = tokio::time::interval(tick);
+    interval.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Delay);
+    loop {
+        interval.tick().await;
+        let now = now_ms();
+        for (id, run) in shared.runs.snapshot() {
+            let started = run.started_ms.load(Ordering::Relaxed);
+            let elapsed = u64::try_from(now).unwrap_or(0).saturating_sub(started);
+            if elapsed > limit_ms && !run.timed_out.swap(true, Ordering::SeqCst) {
+                tracing::warn!(%id, elapsed_ms = elapsed, "time limit: stopping the analysis");
+                run.cancel.store(true, Ordering::SeqCst);
+            }
+        }
+        if last_renewal.elapsed() < renew_every {
+            continue;
+        }
+        last_renewal = tokio::time::Instant::now();
+        // the runs are read before the renewal: one that starts in between is not yet in the
+        // snapshot, and so is never taken for lost
+        let runs = shared.runs.snapshot();
+        match queue::renew(&shared.pool, &shared.instance, now_ms(), ttl_ms).await {
+            Ok(held) => {
+                for (id, run) in runs {
+                    match held.iter().find(|h| h.id == id) {
+                        None => {
+                            tracing::error!(%id, "lease lost to another process: stopping");
+                            run.lease_lost.store(true, Ordering::SeqCst);
+                            run.cancel.store(true, Ordering::SeqCst);
+                        }
+                        Some(h) if h.cancel_requested => {
+                            run.cancelled_by_client.store(true, Ordering::SeqCst);
+                            run.cancel.store(true, Ordering::SeqCst);
+                        }
+                        Some(_) => {}
+                    }
+                }
+            }
+            Err(error) => tracing::warn!(%error, "cannot renew the leases"),
         }
     }
 }

@@ -165,11 +165,21 @@ async fn prepare(shared: &Arc<Shared>, document: Value) -> Result<(Value, NewAna
             .engine
             .accept(&document)
             .map_err(Problem::validation)?;
-        Ok((document, accepted))
+        // cost-bounded admission (issue 12): the estimate, refused above the limits
+        let estimate = shared.engine.estimate(&document);
+        if let Some(estimate) = &estimate {
+            shared
+                .config
+                .limits
+                .check(estimate)
+                .map_err(Problem::validation)?;
+        }
+        let estimated_ms = estimate.map_or(0.0, |e| (e.work_s * 1e3).ceil()) as i64;
+        Ok((document, accepted, estimated_ms))
     })
     .await
     .map_err(Problem::internal)??;
-    let (document, accepted) = prepared;
+    let (document, accepted, estimated_ms) = prepared;
     let text = canonical(&document);
     let new = NewAnalysis {
         id: uuid::Uuid::now_v7().to_string(),
@@ -178,6 +188,7 @@ async fn prepare(shared: &Arc<Shared>, document: Value) -> Result<(Value, NewAna
         document: text,
         points_total: i64::try_from(accepted.point_count).unwrap_or(i64::MAX),
         created_at: now_ms(),
+        estimated_ms,
     };
     Ok((document, new))
 }

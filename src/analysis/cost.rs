@@ -1,0 +1,388 @@
+//! The cost of an analysis document before it runs: estimated computing time, the longest single
+//! dense solve (which cannot be interrupted), and the size of the stored result. The service
+//! refuses a document above its limits ([`CostLimits::check`]) with the fields that drive the
+//! cost, and schedules small estimates ahead of big ones.
+//!
+//! # The model
+//!
+//! Dense eigen-solves dominate every long analysis, and a dense solve of size n costs c·n³:
+//!
+//! - the rotating beam (`structure::solve`): a symmetric generalised problem of
+//!   n_beam = 5·element_count degrees of freedom, [`BEAM_SOLVE_S_PER_N3`]·n_beam³, once per
+//!   sweep point (and per rotor speed of a `modes` analysis, per bisection of an onset);
+//! - the aeroelastic system (`aeroelastic::eigen`): a real non-symmetric problem with
+//!   eigenvectors of size N = 2·modes + strips·(aerodynamic states per strip: 0 quasi-steady,
+//!   2 Wagner, 3 with rotor inflow), [`SYSTEM_SOLVE_S_PER_N3`]·N³, once per point and model,
+//!   but modes·max_iterations + 1 times for Wagner++ (each mode's periodicity factor iterated
+//!   to convergence, at most `max_iterations`: the estimate takes the most the document allows),
+//!   and 1 + 8 more at the first point (the mode identification's continuation steps).
+//!   Inter-blade phases: 1 (the model has no multi-blade coordinates yet).
+//! - onset refinement: [`ASSUMED_CROSSINGS_PER_MODEL`] crossings per model, each
+//!   log₂(10⁴/(points − 1)) bisections (the bracket shrinks from one point spacing to 10⁻⁴ of
+//!   the range), a point's cost each. A sweep with more crossings runs longer than estimated:
+//!   the service's per-analysis time limit is the hard bound.
+//!
+//! Cheap kinds: a frequency response costs [`RESPONSE_S_PER_EVALUATION`] per frequency and
+//! model (a strip's closed-form harmonic response), a pitch step a time-marching of at most
+//! [`PITCH_STEP_MAX_S`].
+//!
+//! Output: the stored JSON, CSV and SVG, from per-record sizes measured on the examples (a mode
+//! record with its CSV row and plot segments, a root, a mode shape's station point).
+//!
+//! The constants are seconds on the reference machine (the service's 2-core host, one thread
+//! per solve); `README.md` lists estimate against measured time on the examples.
+
+use crate::aero::AeroModel;
+use crate::analysis::AnalysisDocument;
+use crate::analysis::flutter_sweep::FlutterSweep;
+use crate::analysis::modes::Modes;
+use crate::structure::BladeDefinition;
+use crate::validation::{FieldError, ValidationErrors};
+
+/// Seconds per n³ of the beam's symmetric generalised eigen-solve (Cholesky, reduction, full
+/// self-adjoint EVD with vectors); measured 0.12 s at n = 500, 0.85 s at n = 1000, 6.0 s at
+/// n = 2000.
+pub const BEAM_SOLVE_S_PER_N3: f64 = 9.0e-10;
+/// Seconds per N³ of the aeroelastic system's non-symmetric eigen-solve with eigenvectors;
+/// measured 0.25 s at N = 300.
+pub const SYSTEM_SOLVE_S_PER_N3: f64 = 9.0e-9;
+/// Seconds per frequency and model of a frequency response (measured: 10 000 frequencies of
+/// the Wagner++ rotor strip in 60 ms).
+pub const RESPONSE_S_PER_EVALUATION: f64 = 6.0e-6;
+/// A pitch step's time-marching, at most (600 s of response at its finest step).
+pub const PITCH_STEP_MAX_S: f64 = 0.5;
+/// Onset (or offset) crossings assumed per aerodynamic model for the refinement's cost.
+pub const ASSUMED_CROSSINGS_PER_MODEL: f64 = 2.0;
+/// Degrees of freedom per beam element (6 per node, less the inextensible axial one).
+const BEAM_DOF_PER_ELEMENT: f64 = 5.0;
+/// Continuation steps of the first point's mode identification, plus its in-vacuo solve.
+const IDENTIFICATION_SOLVES: f64 = 9.0;
+
+/// Stored bytes of one sweep mode record: compact JSON (≈ 330), its CSV row (≈ 150), its share
+/// of the plot's lines (≈ 40).
+const SWEEP_MODE_BYTES: f64 = 520.0;
+/// One aerodynamic root in the sweep's JSON.
+const SWEEP_ROOT_BYTES: f64 = 70.0;
+/// One mode at one rotor speed of a `modes` result (JSON, CSV row, plot).
+const MODES_MODE_BYTES: f64 = 450.0;
+/// One station point of a reported mode shape (measured: 342 MB for 60 speeds × 500 modes ×
+/// 101 stations).
+const SHAPE_POINT_BYTES: f64 = 113.0;
+/// One frequency of one response curve (JSON, CSV, plot).
+const RESPONSE_POINT_BYTES: f64 = 260.0;
+/// One output sample of a pitch step (eight series, JSON and CSV).
+const PITCH_STEP_SAMPLE_BYTES: f64 = 400.0;
+
+/// A field that drives an estimate: its pointer in the document and the value it has there
+/// (or would have by default).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Driver {
+    pub pointer: String,
+    pub value: f64,
+}
+
+impl Driver {
+    fn new(pointer: impl Into<String>, value: f64) -> Self {
+        Self {
+            pointer: pointer.into(),
+            value,
+        }
+    }
+}
+
+/// What an accepted document will cost.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct CostEstimate {
+    /// Estimated computing time [s] on the reference machine.
+    pub work_s: f64,
+    pub work_drivers: Vec<Driver>,
+    /// The longest single dense solve [s]: a run cannot be cancelled inside it.
+    pub largest_solve_s: f64,
+    pub solve_drivers: Vec<Driver>,
+    /// Stored result, JSON + CSV + SVG [bytes].
+    pub output_bytes: f64,
+    pub output_drivers: Vec<Driver>,
+}
+
+/// The limits a service admits documents under.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CostLimits {
+    pub max_work_s: f64,
+    pub max_solve_s: f64,
+    pub max_output_bytes: f64,
+}
+
+impl CostLimits {
+    /// Every exceeded limit as field errors at the fields that drive it, each stating the
+    /// estimate and the limit.
+    pub fn check(&self, estimate: &CostEstimate) -> Result<(), ValidationErrors> {
+        let mut errors = Vec::new();
+        let mut exceed = |drivers: &[Driver], what: String| {
+            let fields: Vec<&str> = drivers.iter().map(|d| d.pointer.as_str()).collect();
+            for d in drivers {
+                errors.push(FieldError {
+                    pointer: d.pointer.clone(),
+                    message: format!(
+                        "{what}; this field ({}) drives it together with {}",
+                        shown(d.value),
+                        others(&fields, &d.pointer)
+                    ),
+                });
+            }
+        };
+        if estimate.work_s > self.max_work_s {
+            exceed(
+                &estimate.work_drivers,
+                format!(
+                    "estimated computing time {} s exceeds the limit of {} s",
+                    shown(estimate.work_s),
+                    shown(self.max_work_s)
+                ),
+            );
+        }
+        if estimate.largest_solve_s > self.max_solve_s {
+            exceed(
+                &estimate.solve_drivers,
+                format!(
+                    "one dense eigen-solve of this model is estimated at {} s, above the limit \
+                     of {} s (a run cannot be cancelled inside one solve)",
+                    shown(estimate.largest_solve_s),
+                    shown(self.max_solve_s)
+                ),
+            );
+        }
+        if estimate.output_bytes > self.max_output_bytes {
+            exceed(
+                &estimate.output_drivers,
+                format!(
+                    "the estimated result of {} bytes exceeds the limit of {} bytes",
+                    shown(estimate.output_bytes),
+                    shown(self.max_output_bytes)
+                ),
+            );
+        }
+        if errors.is_empty() {
+            Ok(())
+        } else {
+            Err(ValidationErrors(errors))
+        }
+    }
+}
+
+/// A number as people read it: integers plainly, others to three significant digits.
+fn shown(x: f64) -> String {
+    if x.fract() == 0.0 && x.abs() < 1e15 {
+        format!("{x:.0}")
+    } else if x.abs() >= 1e5 || x.abs() < 1e-2 {
+        format!("{x:.2e}")
+    } else {
+        format!("{x:.3}")
+    }
+}
+
+fn others(fields: &[&str], this: &str) -> String {
+    let rest: Vec<&str> = fields.iter().copied().filter(|f| *f != this).collect();
+    if rest.is_empty() {
+        "nothing else".to_string()
+    } else {
+        rest.join(", ")
+    }
+}
+
+/// The structural side of a blade: its beam size (0 when no beam is solved), retained modes and
+/// the stations a mode shape is reported at, with the pointers of the fields that set them.
+struct BladeSize {
+    beam_dof: f64,
+    modes: f64,
+    shape_stations: f64,
+    beam_drivers: Vec<Driver>,
+    mode_driver: Driver,
+}
+
+fn blade_size(blade: &BladeDefinition, at: &str) -> BladeSize {
+    match blade {
+        BladeDefinition::Distributed(b) => BladeSize {
+            beam_dof: BEAM_DOF_PER_ELEMENT * b.element_count as f64,
+            modes: b.mode_count as f64,
+            shape_stations: b.element_count as f64 + 1.0,
+            beam_drivers: vec![Driver::new(
+                format!("{at}/element_count"),
+                b.element_count as f64,
+            )],
+            mode_driver: Driver::new(format!("{at}/mode_count"), b.mode_count as f64),
+        },
+        BladeDefinition::Modal(b) => BladeSize {
+            beam_dof: 0.0,
+            modes: b.modes.len() as f64,
+            shape_stations: b.stations.len() as f64,
+            beam_drivers: Vec::new(),
+            mode_driver: Driver::new(format!("{at}/modes"), b.modes.len() as f64),
+        },
+        BladeDefinition::TypicalSection(_) => BladeSize {
+            beam_dof: 0.0,
+            modes: 2.0,
+            shape_stations: 1.0,
+            beam_drivers: Vec::new(),
+            mode_driver: Driver::new(at.to_string(), 2.0),
+        },
+    }
+}
+
+fn beam_solve_s(dof: f64) -> f64 {
+    BEAM_SOLVE_S_PER_N3 * dof.powi(3)
+}
+
+fn system_solve_s(dimension: f64) -> f64 {
+    SYSTEM_SOLVE_S_PER_N3 * dimension.powi(3)
+}
+
+/// Aerodynamic states of one strip under `model`.
+fn strip_states(model: AeroModel, on_rotor: bool) -> f64 {
+    let wagner = match model {
+        AeroModel::QuasiSteady => 0.0,
+        _ => 2.0,
+    };
+    wagner
+        + if on_rotor && model.has_inflow() {
+            1.0
+        } else {
+            0.0
+        }
+}
+
+fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
+    let on_rotor = a.rotor.is_some();
+    let (blade, at) = match (&a.rotor, &a.blade) {
+        (Some(r), _) => (&r.blade, "/rotor/blade"),
+        (None, Some(b)) => (b, "/blade"),
+        (None, None) => return CostEstimate::default(),
+    };
+    let size = blade_size(blade, at);
+    let points = a.sweep.count as f64;
+    let strips = a.strip_count() as f64;
+    let models = a.models();
+    let iterations = a.periodicity.max_iterations as f64;
+    let bisections = (1e4 / (points - 1.0).max(1.0)).log2().max(1.0);
+    let beam = beam_solve_s(size.beam_dof);
+
+    let mut work_s = 0.0;
+    let mut largest_system = 0.0f64;
+    let mut roots = 0.0;
+    for &model in &models {
+        let dimension = 2.0 * size.modes + strips * strip_states(model, on_rotor);
+        let solve = system_solve_s(dimension);
+        largest_system = largest_system.max(solve);
+        let per_point = if on_rotor && model.has_periodicity() {
+            size.modes * iterations + 1.0
+        } else {
+            1.0
+        };
+        let point_s = per_point * solve;
+        let refinement = ASSUMED_CROSSINGS_PER_MODEL * bisections * (beam + point_s);
+        // the track naming re-evaluates the reference point's structure once per model
+        work_s += points * point_s + IDENTIFICATION_SOLVES * solve + refinement + beam;
+        roots += strips * strip_states(model, on_rotor);
+    }
+    work_s += points * beam;
+
+    let model_count = models.len() as f64;
+    let models_driver = Driver::new("/aero_models", model_count);
+    let points_driver = Driver::new("/sweep/count", points);
+    let strips_driver = Driver::new("/strip_count", strips);
+    let iterations_driver = Driver::new("/periodicity/max_iterations", iterations);
+    let periodic = on_rotor && models.iter().any(|m| m.has_periodicity());
+
+    let mut work_drivers = vec![points_driver.clone(), models_driver.clone()];
+    work_drivers.push(size.mode_driver.clone());
+    work_drivers.push(strips_driver.clone());
+    work_drivers.extend(size.beam_drivers.iter().cloned());
+    if periodic {
+        work_drivers.push(iterations_driver);
+    }
+    let (largest_solve_s, solve_drivers) = if beam >= largest_system {
+        (beam, size.beam_drivers.clone())
+    } else {
+        (
+            largest_system,
+            vec![size.mode_driver.clone(), strips_driver],
+        )
+    };
+    let output_bytes =
+        points * (model_count * size.modes * SWEEP_MODE_BYTES + roots * SWEEP_ROOT_BYTES);
+    CostEstimate {
+        work_s,
+        work_drivers,
+        largest_solve_s,
+        solve_drivers,
+        output_bytes,
+        output_drivers: vec![points_driver, models_driver, size.mode_driver],
+    }
+}
+
+fn modes_cost(a: &Modes) -> CostEstimate {
+    let size = blade_size(&a.blade, "/blade");
+    let speeds = a.rotor_speeds.raw().len() as f64;
+    let speeds_driver = Driver::new(
+        if a.rotor_speeds.values.is_some() {
+            "/rotor_speeds/values"
+        } else {
+            "/rotor_speeds/count"
+        },
+        speeds,
+    );
+    let beam = beam_solve_s(size.beam_dof);
+    // a modal blade's or a section's model is assembled, not solved: microseconds per mode²
+    let assembly = 1e-7 * size.modes * size.modes;
+    let shape = if a.mode_shapes {
+        size.shape_stations * SHAPE_POINT_BYTES
+    } else {
+        0.0
+    };
+    let mut output_drivers = vec![speeds_driver.clone(), size.mode_driver.clone()];
+    if a.mode_shapes {
+        output_drivers.push(Driver::new("/mode_shapes", 1.0));
+        output_drivers.extend(size.beam_drivers.iter().cloned());
+    }
+    let mut work_drivers = vec![speeds_driver];
+    work_drivers.extend(size.beam_drivers.iter().cloned());
+    CostEstimate {
+        work_s: speeds * (beam + assembly),
+        work_drivers,
+        largest_solve_s: beam,
+        solve_drivers: size.beam_drivers.clone(),
+        output_bytes: speeds * size.modes * (MODES_MODE_BYTES + shape),
+        output_drivers,
+    }
+}
+
+/// The cost of a parsed, valid document.
+pub fn estimate(document: &AnalysisDocument) -> CostEstimate {
+    match document {
+        AnalysisDocument::FlutterSweep(a) => sweep_cost(a),
+        AnalysisDocument::Modes(a) => modes_cost(a),
+        AnalysisDocument::FrequencyResponse(a) => {
+            let points = document.point_count() as f64;
+            let models = a.models().len() as f64;
+            let drivers = vec![
+                Driver::new("/frequencies", points),
+                Driver::new("/aero_models", models),
+            ];
+            CostEstimate {
+                work_s: points * models * RESPONSE_S_PER_EVALUATION,
+                work_drivers: drivers.clone(),
+                largest_solve_s: 0.0,
+                solve_drivers: Vec::new(),
+                output_bytes: points * (models + 2.0) * RESPONSE_POINT_BYTES,
+                output_drivers: drivers,
+            }
+        }
+        AnalysisDocument::PitchStep(a) => CostEstimate {
+            work_s: PITCH_STEP_MAX_S,
+            work_drivers: vec![Driver::new("/duration_s", a.duration_s.unwrap_or(0.0))],
+            largest_solve_s: 0.0,
+            solve_drivers: Vec::new(),
+            output_bytes: a.output_samples as f64 * PITCH_STEP_SAMPLE_BYTES,
+            output_drivers: vec![Driver::new("/output_samples", a.output_samples as f64)],
+        },
+    }
+}
