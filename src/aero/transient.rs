@@ -28,6 +28,8 @@ use super::steady::{SteadyStrip, StripRotor, solve_steady_strip};
 use super::strip::LoadComponents;
 use super::wagner::{A1, A2, B1, B2};
 
+/// Time steps between two questions to the caller's stop condition (about 10 ms of marching).
+pub const STOP_CHECK_STEPS: usize = 1 << 16;
 /// A strip and its pitch history.
 #[derive(Debug, Clone)]
 pub struct PitchStepCase {
@@ -98,6 +100,12 @@ impl PitchStepCase {
 
     /// Runs the simulation.
     pub fn simulate(&self) -> Result<PitchStepResponse, String> {
+        self.simulate_until(&|| false)
+    }
+
+    /// [`Self::simulate`], abandoned with an error as soon as `stop` answers true (asked every
+    /// [`STOP_CHECK_STEPS`] time steps: a long march, up to 2·10⁷ steps, stays cancellable).
+    pub fn simulate_until(&self, stop: &dyn Fn() -> bool) -> Result<PitchStepResponse, String> {
         let initial = self.steady(self.initial_pitch_rad)?;
         let final_steady = self.steady(self.initial_pitch_rad + self.pitch_step_rad)?;
         let (b, u) = (self.semichord_m, self.onset_speed_m_s);
@@ -218,6 +226,9 @@ impl PitchStepCase {
         let mut samples = Vec::with_capacity(samples_wanted);
         let mut next_sample = 0usize;
         for step in 0..=steps {
+            if step % STOP_CHECK_STEPS == 0 && stop() {
+                return Err(format!("stopped at time step {step} of {steps}"));
+            }
             let t = step as f64 * dt;
             while next_sample < samples_wanted
                 && (next_sample as f64) * duration / ((samples_wanted - 1) as f64) <= t + 0.5 * dt

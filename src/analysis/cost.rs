@@ -12,7 +12,8 @@
 //!   sweep point (and per rotor speed of a `modes` analysis, per bisection of an onset);
 //! - the aeroelastic system (`aeroelastic::eigen`): a real non-symmetric problem with
 //!   eigenvectors of size N = 2·modes + strips·(aerodynamic states per strip: 0 quasi-steady,
-//!   2 Wagner, 3 with rotor inflow), [`SYSTEM_SOLVE_S_PER_N3`]·N³, once per point and model,
+//!   2 Wagner, 3 with rotor inflow), [`SYSTEM_SOLVE_OVERHEAD_S`] +
+//!   [`SYSTEM_SOLVE_S_PER_N3`]·N³, once per point and model,
 //!   but modes·max_iterations + 1 times for Wagner++ (each mode's periodicity factor iterated
 //!   to convergence, at most `max_iterations`: the estimate takes the most the document allows),
 //!   and 1 + 8 more at the first point (the mode identification's continuation steps).
@@ -24,7 +25,7 @@
 //!
 //! Cheap kinds: a frequency response costs [`RESPONSE_S_PER_EVALUATION`] per frequency and
 //! model (a strip's closed-form harmonic response), a pitch step a time-marching of at most
-//! [`PITCH_STEP_MAX_S`].
+//! [`PITCH_STEP_MAX_S`] (the most its step count allows; the estimate does not refine it).
 //!
 //! Output: the stored JSON, CSV and SVG, from per-record sizes measured on the examples (a mode
 //! record with its CSV row and plot segments, a root, a mode shape's station point).
@@ -43,14 +44,18 @@ use crate::validation::{FieldError, ValidationErrors};
 /// self-adjoint EVD with vectors); measured 0.12 s at n = 500, 0.85 s at n = 1000, 6.0 s at
 /// n = 2000.
 pub const BEAM_SOLVE_S_PER_N3: f64 = 9.0e-10;
-/// Seconds per N³ of the aeroelastic system's non-symmetric eigen-solve with eigenvectors;
-/// measured 0.25 s at N = 300.
-pub const SYSTEM_SOLVE_S_PER_N3: f64 = 9.0e-9;
+/// Seconds per N³ of the aeroelastic system's non-symmetric eigen-solve with eigenvectors
+/// (fitted: 0.12 s per solve at N = 300, 1.36 s at N = 600).
+pub const SYSTEM_SOLVE_S_PER_N3: f64 = 6.0e-9;
+/// Seconds of each aeroelastic solve besides the dense part: assembling the strips, the
+/// eigenvector shapes and the joins (fitted: 8 ms per solve at N = 52 with 20 strips).
+pub const SYSTEM_SOLVE_OVERHEAD_S: f64 = 5.0e-3;
 /// Seconds per frequency and model of a frequency response (measured: 10 000 frequencies of
 /// the Wagner++ rotor strip in 60 ms).
 pub const RESPONSE_S_PER_EVALUATION: f64 = 6.0e-6;
-/// A pitch step's time-marching, at most (600 s of response at its finest step).
-pub const PITCH_STEP_MAX_S: f64 = 0.5;
+/// A pitch step's time-marching, at most: the core refuses more than 2·10⁷ RK4 steps, measured
+/// at 3.8 s (the march asks for cancellation every 65 536 steps, so it is no single solve).
+pub const PITCH_STEP_MAX_S: f64 = 4.0;
 /// Onset (or offset) crossings assumed per aerodynamic model for the refinement's cost.
 pub const ASSUMED_CROSSINGS_PER_MODEL: f64 = 2.0;
 /// Degrees of freedom per beam element (6 per node, less the inextensible axial one).
@@ -68,10 +73,11 @@ const MODES_MODE_BYTES: f64 = 450.0;
 /// One station point of a reported mode shape (measured: 342 MB for 60 speeds × 500 modes ×
 /// 101 stations).
 const SHAPE_POINT_BYTES: f64 = 113.0;
-/// One frequency of one response curve (JSON, CSV, plot).
-const RESPONSE_POINT_BYTES: f64 = 260.0;
-/// One output sample of a pitch step (eight series, JSON and CSV).
-const PITCH_STEP_SAMPLE_BYTES: f64 = 400.0;
+/// One frequency of one response curve (JSON, CSV, plot; measured 557 B on the Figure 5
+/// example).
+const RESPONSE_POINT_BYTES: f64 = 550.0;
+/// One output sample of a pitch step (eight series: JSON, CSV and plot).
+const PITCH_STEP_SAMPLE_BYTES: f64 = 300.0;
 
 /// A field that drives an estimate: its pointer in the document and the value it has there
 /// (or would have by default).
@@ -233,7 +239,7 @@ fn beam_solve_s(dof: f64) -> f64 {
 }
 
 fn system_solve_s(dimension: f64) -> f64 {
-    SYSTEM_SOLVE_S_PER_N3 * dimension.powi(3)
+    SYSTEM_SOLVE_OVERHEAD_S + SYSTEM_SOLVE_S_PER_N3 * dimension.powi(3)
 }
 
 /// Aerodynamic states of one strip under `model`.
@@ -248,6 +254,23 @@ fn strip_states(model: AeroModel, on_rotor: bool) -> f64 {
         } else {
             0.0
         }
+}
+
+/// The size of the first-order aeroelastic system of each of a sweep's models, as the estimate
+/// counts it: 2·modes + strips·(states per strip).
+pub fn sweep_system_dimensions(a: &FlutterSweep) -> Vec<(AeroModel, usize)> {
+    let on_rotor = a.rotor.is_some();
+    let Some(blade) = a.rotor.as_ref().map(|r| &r.blade).or(a.blade.as_ref()) else {
+        return Vec::new();
+    };
+    let size = blade_size(blade, "");
+    a.models()
+        .into_iter()
+        .map(|m| {
+            let n = 2.0 * size.modes + a.strip_count() as f64 * strip_states(m, on_rotor);
+            (m, n as usize)
+        })
+        .collect()
 }
 
 fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
@@ -363,6 +386,8 @@ pub fn estimate(document: &AnalysisDocument) -> CostEstimate {
         AnalysisDocument::FrequencyResponse(a) => {
             let points = document.point_count() as f64;
             let models = a.models().len() as f64;
+            // the curves: one per model, Theodorsen's, and Loewy's on a rotor strip
+            let curves = models + 1.0 + if a.rotor_strip.is_some() { 1.0 } else { 0.0 };
             let drivers = vec![
                 Driver::new("/frequencies", points),
                 Driver::new("/aero_models", models),
@@ -372,7 +397,7 @@ pub fn estimate(document: &AnalysisDocument) -> CostEstimate {
                 work_drivers: drivers.clone(),
                 largest_solve_s: 0.0,
                 solve_drivers: Vec::new(),
-                output_bytes: points * (models + 2.0) * RESPONSE_POINT_BYTES,
+                output_bytes: points * curves * RESPONSE_POINT_BYTES,
                 output_drivers: drivers,
             }
         }

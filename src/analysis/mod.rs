@@ -51,6 +51,12 @@ impl<'a> RunControl<'a> {
         (self.progress)(done, total);
     }
 
+    /// Whether cancellation has been requested: for a loop that cannot return
+    /// [`AnalysisError`] itself (it asks, its caller answers `Cancelled`).
+    pub fn is_cancelled(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
+    }
+
     /// Returns `Err(Cancelled)` once cancellation has been requested; call between points.
     pub fn checkpoint(&self) -> Result<(), AnalysisError> {
         if self.cancel.load(Ordering::Relaxed) {

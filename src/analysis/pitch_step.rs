@@ -182,7 +182,15 @@ impl Analysis for PitchStep {
     fn run(&self, control: &RunControl) -> Result<PitchStepOutput, AnalysisError> {
         control.checkpoint()?;
         let case = self.case();
-        let response = case.simulate().map_err(AnalysisError::Numerical)?;
+        let response = case
+            .simulate_until(&|| control.is_cancelled())
+            .map_err(|e| {
+                if control.is_cancelled() {
+                    AnalysisError::Cancelled
+                } else {
+                    AnalysisError::Numerical(e)
+                }
+            })?;
         let (initial, fin) = (&response.initial, &response.final_steady);
         let rotor = case.rotor.filter(|_| case.model.has_inflow());
         let lift_deficiency =

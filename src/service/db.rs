@@ -27,7 +27,7 @@ pub enum DbError {
          stop it or choose another --database"
     )]
     Locked { path: String, lock: String },
-    #[error("cannot lock the database {path} ({lock}): {source}")]
+    #[error("cannot open the database {path}: cannot lock it through {lock}: {source}")]
     Lock {
         path: String,
         lock: String,

@@ -11,8 +11,8 @@ use crate::helpers::{expect_problem, spawn_app_configured};
 #[tokio::test]
 async fn cancel_queued_and_running_analyses() {
     let app = spawn_app_configured(|c| c.workers = 1);
-    let running = app.submit(&docs::long(16, 20)).await;
-    let queued = app.submit(&docs::long(16, 21)).await;
+    let running = app.submit(&docs::slow(20)).await;
+    let queued = app.submit(&docs::slow(21)).await;
     let (running_id, queued_id) = (
         running["id"].as_str().unwrap(),
         queued["id"].as_str().unwrap(),

@@ -38,3 +38,21 @@ pub fn long(models: usize, tag: u32) -> Value {
         }
     })
 }
+
+/// A slow analysis with a small result: the example hingeless rotor (Wagner, Wagner+, Wagner++)
+/// over 300 points, minutes of computing, about 3 MB of result, each point well under a second
+/// (so a cancel or a shutdown stops it at once). `tag` makes the input distinct.
+pub fn slow(tag: u32) -> Value {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples")
+        .join("hingeless-rotor-flutter.json");
+    let mut d: Value =
+        serde_json::from_str(&std::fs::read_to_string(path).expect("example")).expect("json");
+    d["sweep"] = json!({
+        "unit": "percent_nominal",
+        "from": 40.0,
+        "to": 200.0 + f64::from(tag) * 1e-6,
+        "count": 300
+    });
+    d
+}

@@ -2,6 +2,7 @@
 //! temporary database; `process` runs the compiled binary (SIGKILL recovery, SIGTERM).
 
 mod auth;
+mod bounded;
 mod cancel;
 mod csv;
 mod definitions;

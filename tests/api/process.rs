@@ -168,8 +168,8 @@ async fn sigterm_puts_running_analyses_back_in_the_queue_and_exits() {
     let dir = tempfile::tempdir().unwrap();
     let database = dir.path().join("service.db");
     let mut process = start(&database, 1);
-    let running = process.submit(&docs::long(32, 200)).await;
-    let queued = process.submit(&docs::long(32, 201)).await;
+    let running = process.submit(&docs::slow(200)).await;
+    let queued = process.submit(&docs::slow(201)).await;
     let deadline = Instant::now() + Duration::from_secs(20);
     while process.analysis(&running, 0).await["status"] != "running" {
         assert!(Instant::now() < deadline, "never ran");

@@ -15,9 +15,9 @@ async fn a_full_queue_answers_503_with_retry_after() {
     let quick = app.submit(&docs::quick()).await;
     let quick_id = quick["id"].as_str().unwrap();
     app.wait_terminal(quick_id, Duration::from_secs(20)).await;
-    let a = app.submit(&docs::long(16, 30)).await;
-    let b = app.submit(&docs::long(16, 31)).await;
-    let response = app.post_json("/v1/analyses", &docs::long(16, 32)).await;
+    let a = app.submit(&docs::slow(30)).await;
+    let b = app.submit(&docs::slow(31)).await;
+    let response = app.post_json("/v1/analyses", &docs::slow(32)).await;
     let retry_after = response
         .headers()
         .get("retry-after")
@@ -44,7 +44,7 @@ async fn a_full_queue_answers_503_with_retry_after() {
         .await
         .unwrap();
     assert!(response.status().is_success());
-    let c = app.submit(&docs::long(16, 32)).await;
+    let c = app.submit(&docs::slow(32)).await;
     for x in [&a, &c] {
         let id = x["id"].as_str().unwrap();
         app.client
