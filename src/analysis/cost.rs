@@ -8,11 +8,12 @@
 //! Dense eigen-solves dominate every long analysis, and a dense solve of size n costs c·n³:
 //!
 //! - the rotating beam (`structure::solve`): a symmetric generalised problem of
-//!   n_beam = 5·element_count degrees of freedom, [`BEAM_SOLVE_S_PER_N3`]·n_beam³, once per
-//!   sweep point (and per rotor speed of a `modes` analysis, per bisection of an onset);
+//!   n_beam = 5·element_count degrees of freedom, [`BEAM_SOLVE_S_PER_N3`]·n_beam³ (plus
+//!   [`BEAM_MODEL_S_PER_ELEMENT`] per element for the rest of the model), once per sweep point
+//!   (and per rotor speed of a `modes` analysis, per bisection of an onset);
 //! - the aeroelastic system (`aeroelastic::eigen`): a real non-symmetric problem with
 //!   eigenvectors of size N = 2·modes + strips·(aerodynamic states per strip: 0 quasi-steady,
-//!   2 Wagner, 3 with rotor inflow), [`SYSTEM_SOLVE_OVERHEAD_S`] +
+//!   2 Wagner, 3 with rotor inflow), [`SYSTEM_SOLVE_S_PER_STRIP`]·strips +
 //!   [`SYSTEM_SOLVE_S_PER_N3`]·N³, once per point and model,
 //!   but modes·max_iterations + 1 times for Wagner++ (each mode's periodicity factor iterated
 //!   to convergence, at most `max_iterations`: the estimate takes the most the document allows),
@@ -47,9 +48,13 @@ pub const BEAM_SOLVE_S_PER_N3: f64 = 9.0e-10;
 /// Seconds per N³ of the aeroelastic system's non-symmetric eigen-solve with eigenvectors
 /// (fitted: 0.12 s per solve at N = 300, 1.36 s at N = 600).
 pub const SYSTEM_SOLVE_S_PER_N3: f64 = 6.0e-9;
-/// Seconds of each aeroelastic solve besides the dense part: assembling the strips, the
-/// eigenvector shapes and the joins (fitted: 8 ms per solve at N = 52 with 20 strips).
-pub const SYSTEM_SOLVE_OVERHEAD_S: f64 = 5.0e-3;
+/// Seconds per aerodynamic strip of each aeroelastic solve besides the dense part: assembling
+/// the strips, the eigenvector shapes and the joins (fitted: 8 ms per solve at N = 52 with 20
+/// strips).
+pub const SYSTEM_SOLVE_S_PER_STRIP: f64 = 2.5e-4;
+/// Seconds per beam element of each structural model besides its solve: assembly, the shapes
+/// and the mode naming (fitted: 7 ms per rotor speed with 24 elements).
+pub const BEAM_MODEL_S_PER_ELEMENT: f64 = 2.5e-4;
 /// Seconds per frequency and model of a frequency response (measured: 10 000 frequencies of
 /// the Wagner++ rotor strip in 60 ms).
 pub const RESPONSE_S_PER_EVALUATION: f64 = 6.0e-6;
@@ -199,6 +204,7 @@ fn others(fields: &[&str], this: &str) -> String {
 /// the stations a mode shape is reported at, with the pointers of the fields that set them.
 struct BladeSize {
     beam_dof: f64,
+    elements: f64,
     modes: f64,
     shape_stations: f64,
     beam_drivers: Vec<Driver>,
@@ -209,6 +215,7 @@ fn blade_size(blade: &BladeDefinition, at: &str) -> BladeSize {
     match blade {
         BladeDefinition::Distributed(b) => BladeSize {
             beam_dof: BEAM_DOF_PER_ELEMENT * b.element_count as f64,
+            elements: b.element_count as f64,
             modes: b.mode_count as f64,
             shape_stations: b.element_count as f64 + 1.0,
             beam_drivers: vec![Driver::new(
@@ -219,6 +226,7 @@ fn blade_size(blade: &BladeDefinition, at: &str) -> BladeSize {
         },
         BladeDefinition::Modal(b) => BladeSize {
             beam_dof: 0.0,
+            elements: 0.0,
             modes: b.modes.len() as f64,
             shape_stations: b.stations.len() as f64,
             beam_drivers: Vec::new(),
@@ -226,6 +234,7 @@ fn blade_size(blade: &BladeDefinition, at: &str) -> BladeSize {
         },
         BladeDefinition::TypicalSection(_) => BladeSize {
             beam_dof: 0.0,
+            elements: 0.0,
             modes: 2.0,
             shape_stations: 1.0,
             beam_drivers: Vec::new(),
@@ -238,8 +247,8 @@ fn beam_solve_s(dof: f64) -> f64 {
     BEAM_SOLVE_S_PER_N3 * dof.powi(3)
 }
 
-fn system_solve_s(dimension: f64) -> f64 {
-    SYSTEM_SOLVE_OVERHEAD_S + SYSTEM_SOLVE_S_PER_N3 * dimension.powi(3)
+fn system_solve_s(dimension: f64, strips: f64) -> f64 {
+    SYSTEM_SOLVE_S_PER_STRIP * strips + SYSTEM_SOLVE_S_PER_N3 * dimension.powi(3)
 }
 
 /// Aerodynamic states of one strip under `model`.
@@ -286,14 +295,15 @@ fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
     let models = a.models();
     let iterations = a.periodicity.max_iterations as f64;
     let bisections = (1e4 / (points - 1.0).max(1.0)).log2().max(1.0);
-    let beam = beam_solve_s(size.beam_dof);
+    let beam_solve = beam_solve_s(size.beam_dof);
+    let beam = beam_solve + BEAM_MODEL_S_PER_ELEMENT * size.elements;
 
     let mut work_s = 0.0;
     let mut largest_system = 0.0f64;
     let mut roots = 0.0;
     for &model in &models {
         let dimension = 2.0 * size.modes + strips * strip_states(model, on_rotor);
-        let solve = system_solve_s(dimension);
+        let solve = system_solve_s(dimension, strips);
         largest_system = largest_system.max(solve);
         let per_point = if on_rotor && model.has_periodicity() {
             size.modes * iterations + 1.0
@@ -322,8 +332,8 @@ fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
     if periodic {
         work_drivers.push(iterations_driver);
     }
-    let (largest_solve_s, solve_drivers) = if beam >= largest_system {
-        (beam, size.beam_drivers.clone())
+    let (largest_solve_s, solve_drivers) = if beam_solve >= largest_system {
+        (beam_solve, size.beam_drivers.clone())
     } else {
         (
             largest_system,
@@ -353,7 +363,8 @@ fn modes_cost(a: &Modes) -> CostEstimate {
         },
         speeds,
     );
-    let beam = beam_solve_s(size.beam_dof);
+    let beam_solve = beam_solve_s(size.beam_dof);
+    let beam = beam_solve + BEAM_MODEL_S_PER_ELEMENT * size.elements;
     // a modal blade's or a section's model is assembled, not solved: microseconds per mode²
     let assembly = 1e-7 * size.modes * size.modes;
     let shape = if a.mode_shapes {
@@ -371,7 +382,7 @@ fn modes_cost(a: &Modes) -> CostEstimate {
     CostEstimate {
         work_s: speeds * (beam + assembly),
         work_drivers,
-        largest_solve_s: beam,
+        largest_solve_s: beam_solve,
         solve_drivers: size.beam_drivers.clone(),
         output_bytes: speeds * size.modes * (MODES_MODE_BYTES + shape),
         output_drivers,

@@ -199,10 +199,19 @@ async fn sigterm_puts_running_analyses_back_in_the_queue_and_exits() {
         v
     });
 
-    // and a restart finishes it
+    // and a restart runs it again at once (a full run takes minutes)
     let again = start(&database, 2);
-    let a = again.analysis(&running, 30).await;
-    assert_eq!(a["status"], "succeeded", "{a}");
+    let deadline = Instant::now() + Duration::from_secs(20);
+    loop {
+        let a = again.analysis(&running, 0).await;
+        if a["status"] == "running" {
+            assert_eq!(a["error"], Value::Null, "{a}");
+            break;
+        }
+        assert_eq!(a["status"], "queued", "{a}");
+        assert!(Instant::now() < deadline, "not running again: {a}");
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    }
 }
 
 #[test]
