@@ -162,13 +162,18 @@ impl Server {
         shared.begin_stop();
         // one grace period from the signal for everything: requests and runs stop together
         let deadline = *stopped_at.get_or_init(tokio::time::Instant::now) + grace;
-        let joined = tokio::time::timeout_at(
-            deadline,
-            tokio::task::spawn_blocking(move || workers.join()),
-        )
-        .await;
-        match joined {
-            Ok(joined) => joined.map_err(|e| std::io::Error::other(e.to_string()))?,
+        // joined on a thread of its own, not the runtime's blocking pool: a runtime being dropped
+        // waits for its blocking tasks, and a run that outlives the grace period must not hold
+        // the process
+        let (joined_tx, joined_rx) = tokio::sync::oneshot::channel();
+        std::thread::Builder::new()
+            .name("worker-join".into())
+            .spawn(move || {
+                workers.join();
+                let _ = joined_tx.send(());
+            })?;
+        match tokio::time::timeout_at(deadline, joined_rx).await {
+            Ok(_) => {}
             Err(_) => {
                 let requeued = queue::requeue_all(&shared.pool, &shared.instance).await?;
                 tracing::warn!(

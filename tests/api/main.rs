@@ -12,6 +12,7 @@ mod fake;
 mod helpers;
 mod idempotency;
 mod layers;
+mod leases;
 mod lifecycle;
 mod long_poll;
 mod onsets;
