@@ -225,8 +225,15 @@ async fn an_804_byte_modes_document_is_refused_by_its_output_estimate() {
     let server = serve(&dir.path().join("s.db"), &[]);
     // 100 elements, 500 modes, 200 speeds with mode shapes: about 1.2 GB of result
     let document = beam_modes(100, 500, 200, true);
+    let sent = Instant::now();
     let (status, problem) = server.post(&document).await;
+    let took = sent.elapsed();
     assert_eq!(status, 422, "{problem}");
+    eprintln!(
+        "modes document of {} bytes refused in {took:?}: {}",
+        document.to_string().len(),
+        problem["errors"][0]["message"]
+    );
     let fields = pointers(&problem);
     for field in [
         "/rotor_speeds/count",
@@ -289,8 +296,9 @@ async fn delete_stops_a_running_analysis_within_a_second_and_one_solve_is_bounde
             .any(|p| p == "/blade/element_count"),
         "{problem}"
     );
-    // a run of a 150-element beam (one solve ≈ 0.4 s) stops within about one solve
-    let id = server.submit(&beam_modes(150, 8, 400, false)).await;
+    // a run of a 100-element beam (one solve ≈ 0.12 s on the idle machine) stops within
+    // about one solve, also on a loaded machine
+    let id = server.submit(&beam_modes(100, 8, 400, false)).await;
     server
         .wait_status(&id, "running", Duration::from_secs(20))
         .await;
@@ -306,8 +314,8 @@ async fn delete_stops_a_running_analysis_within_a_second_and_one_solve_is_bounde
     let done = server.wait_terminal(&id, Duration::from_secs(10)).await;
     let took = asked.elapsed();
     assert_eq!(done["status"], "cancelled", "{done}");
-    eprintln!("DELETE of a 150-element modes run: cancelled in {took:?}");
-    assert!(took < Duration::from_millis(1500), "cancelled in {took:?}");
+    eprintln!("DELETE of a 100-element modes run: cancelled in {took:?}");
+    assert!(took < Duration::from_secs(1), "cancelled in {took:?}");
 }
 
 #[tokio::test]
