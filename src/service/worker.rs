@@ -239,7 +239,10 @@ fn run_one(shared: &Shared, rt: &Handle, job: Claimed) {
                      modes or mode shapes"
                 ));
             }
-            Err(error) if shared.is_stopping() => break Err(error),
+            // at shutdown a few quick retries (a lock held a moment), then the lease expires
+            Err(error) if shared.is_stopping() && pause >= Duration::from_millis(800) => {
+                break Err(error);
+            }
             Err(error) => {
                 if !shared.storage_degraded.swap(true, Ordering::SeqCst) {
                     tracing::error!(%error, "cannot store; retrying until storage works again");
@@ -387,5 +390,27 @@ pub async fn watchdog(shared: Arc<Shared>) {
             }
             Err(error) => tracing::warn!(%error, "cannot renew the leases"),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::is_too_big;
+
+    #[tokio::test]
+    async fn sqlite_s_too_big_is_told_from_a_write_that_may_succeed_later() {
+        let pool = sqlx::SqlitePool::connect("sqlite::memory:").await.unwrap();
+        // above SQLITE_MAX_LENGTH (10⁹ bytes by default): SQLITE_TOOBIG, as a huge result gets
+        let too_big = sqlx::query("SELECT zeroblob(2000000000)")
+            .fetch_one(&pool)
+            .await
+            .unwrap_err();
+        assert!(is_too_big(&too_big), "{too_big}");
+        // a failure that goes away (here a trigger's abort, as a full disk's) is retried
+        let aborted = sqlx::query("SELECT RAISE(ABORT, 'database or disk is full')")
+            .fetch_one(&pool)
+            .await
+            .unwrap_err();
+        assert!(!is_too_big(&aborted), "{aborted}");
     }
 }
