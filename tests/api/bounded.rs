@@ -352,16 +352,29 @@ async fn a_second_server_on_the_same_database_refuses_to_start() {
         .wait_status(&id, "running", Duration::from_secs(20))
         .await;
     let started = Instant::now();
-    let second = Command::new(BIN)
+    let mut second = Command::new(BIN)
         .args(["serve", "--bind", "127.0.0.1:0"])
         .arg("--database")
         .arg(&database)
         .stdin(Stdio::null())
-        .output()
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
         .unwrap();
-    assert!(!second.status.success());
-    assert!(started.elapsed() < Duration::from_secs(10));
-    let stderr = String::from_utf8_lossy(&second.stderr);
+    let status = loop {
+        if let Some(status) = second.try_wait().unwrap() {
+            break status;
+        }
+        if started.elapsed() > Duration::from_secs(10) {
+            let _ = second.kill();
+            let _ = second.wait();
+            panic!("a second server on the same database is still running after 10 s");
+        }
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    };
+    assert!(!status.success());
+    let mut stderr = String::new();
+    std::io::Read::read_to_string(&mut second.stderr.take().unwrap(), &mut stderr).unwrap();
     assert!(
         stderr.contains("in use by another rotorflutter process"),
         "{stderr}"
