@@ -16,6 +16,7 @@ use serde_json::Value;
 use crate::error::AnalysisError;
 use crate::validation::{ValidationErrors, Validator};
 
+pub mod cost;
 pub mod csv;
 pub mod definitions;
 pub mod flutter_sweep;
@@ -48,6 +49,12 @@ impl<'a> RunControl<'a> {
     /// Reports `done` of `total` progress units.
     pub fn progress(&self, done: u64, total: u64) {
         (self.progress)(done, total);
+    }
+
+    /// Whether cancellation has been requested: for a loop that cannot return
+    /// [`AnalysisError`] itself (it asks, its caller answers `Cancelled`).
+    pub fn is_cancelled(&self) -> bool {
+        self.cancel.load(Ordering::Relaxed)
     }
 
     /// Returns `Err(Cancelled)` once cancellation has been requested; call between points.

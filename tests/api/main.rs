@@ -2,6 +2,7 @@
 //! temporary database; `process` runs the compiled binary (SIGKILL recovery, SIGTERM).
 
 mod auth;
+mod bounded;
 mod cancel;
 mod csv;
 mod definitions;
@@ -11,6 +12,7 @@ mod fake;
 mod helpers;
 mod idempotency;
 mod layers;
+mod leases;
 mod lifecycle;
 mod long_poll;
 mod onsets;
