@@ -1,21 +1,42 @@
-//! The eigen-sweep and flutter onset (MODEL.md §5): at each value of the sweep parameter the
-//! point is set up once (structure, trim) and solved for every aerodynamic model; modes are
-//! tracked from point to point; where a tracked structural mode's damping ratio crosses the
-//! threshold (0 by default) the crossing is refined by bisection on the parameter, tracking
-//! from the bracket's stable end, until the bracket is narrower than the tolerance.
+//! The eigen-sweep and its instabilities (MODEL.md §5, issue 9): at each value of the sweep
+//! parameter the point is set up once (structure, trim) and solved for every aerodynamic
+//! model; modes are tracked from point to point, and every root of every point is classified
+//! ([`super::classification`]). Three kinds of event are found between neighbouring points
+//! and refined by bisection on the parameter until the bracket is narrower than the tolerance:
+//!
+//! - a tracked structural mode's damping ratio crosses the threshold (0 by default) at a
+//!   non-zero frequency: **flutter** (bisection on the mode's damping margin, tracking from
+//!   the bracket's stable end);
+//! - the number of real roots with Re s > σ_0 changes (tracked or not): **divergence** when
+//!   the crossing root has structural participation, otherwise **aerodynamic**;
+//! - the number of unstable oscillatory roots that no structural mode is joined to changes:
+//!   **aerodynamic**.
+//!
+//! A tracked mode's crossing that ends on a real root is the same event as the real-root
+//! count's and is reported once, by the count. A point that is already unstable at the start
+//! of the sweep gives an onset there, flagged `from_sweep_start`. Each onset is described by
+//! its eigenvector ([`super::work`]): the work table that names `coupled_with`, the modal
+//! participation and the physical content. Cancellation is checked before every eigen-solve.
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
+use super::classification::{
+    CountedRoots, InstabilityKind, Root, UnstableCounts, is_real, kind_of, neutral_bound,
+};
 use super::setup::{PointSetup, SweepParameter, SweepProblem};
 use super::tracking::{self, TrackedMode, identify, track};
+use super::work::{self, PairWork};
 use crate::aero::AeroModel;
 use crate::analysis::RunControl;
 use crate::error::AnalysisError;
-use crate::structure::ModeFamily;
+use crate::structure::{ModalModel, ModeContent};
 
 /// Damping-ratio margins smaller than this are neutral, neither stable nor unstable.
 const NEUTRAL_MARGIN: f64 = 1e-9;
+
+/// Bisection steps after which a bracket is accepted whatever its width.
+const MAX_BISECTIONS: usize = 60;
 
 /// How a sweep is run.
 #[derive(Debug, Clone)]
@@ -34,13 +55,27 @@ pub struct SweepSettings {
     pub identification_steps: usize,
 }
 
-/// All tracked modes at one sweep point, for one aerodynamic model.
+/// All tracked modes and every root at one sweep point, for one aerodynamic model.
 #[derive(Debug, Clone)]
 pub struct PointResult {
     pub value: f64,
     pub rotor_speed_rad_s: Option<f64>,
     pub modes: Vec<TrackedMode>,
-    pub aero_roots: Vec<Complex64>,
+    /// Every root of the system (for Wagner++ at P = 1), marked whether it is tracked.
+    pub roots: Vec<Root>,
+    /// The neutral bound σ_0 of this point [1/s].
+    pub neutral_bound: f64,
+}
+
+impl PointResult {
+    /// The roots no structural mode is joined to: the aerodynamic lag roots.
+    pub fn aero_roots(&self) -> impl Iterator<Item = &Root> {
+        self.roots.iter().filter(|r| !r.tracked)
+    }
+
+    pub fn counts(&self) -> UnstableCounts {
+        UnstableCounts::of(&self.roots, self.neutral_bound)
+    }
 }
 
 /// One aerodynamic model across the sweep.
@@ -61,25 +96,63 @@ pub enum CrossingKind {
     Offset,
 }
 
-/// A refined damping crossing.
+/// What a crossing follows, so that it can be found again in another discretisation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Event {
+    /// Tracked mode k's damping margin.
+    Tracked(usize),
+    /// The count of unstable roots of this group.
+    Counted(CountedRoots),
+}
+
+/// A refined crossing.
 #[derive(Debug, Clone)]
 pub struct Crossing {
     pub model: AeroModel,
     pub kind: CrossingKind,
+    pub instability: InstabilityKind,
+    pub event: Event,
+    /// The tracked mode, or for a counted root the in-vacuo mode with the largest modal
+    /// amplitude in it.
     pub mode: String,
     /// Modes by their share of the unstable eigenvector's modal energy, largest first.
     pub participation: Vec<(String, f64)>,
-    /// "F2-F3": the (at most two) modes with the largest shares, each at least 5 %, in the
-    /// paper's order (flap, lag, torsion, then by number).
+    /// Modes by their share of mass-normalised modal amplitude, largest first.
+    pub amplitude_participation: Vec<(String, f64)>,
+    /// The aerodynamic work per cycle by pairs of modes, largest destabilising first.
+    pub work_pairs: Vec<NamedPairWork>,
+    /// The pair doing most destabilising work (see [`work::coupling_name`]).
     pub coupled_with: String,
+    pub content: ModeContent,
+    pub tip_pitch_deg_per_tip_flap_percent_r: Option<f64>,
+    /// Structural participation of the crossing root.
+    pub structural_participation: f64,
     pub value: f64,
     pub rotor_speed_rad_s: Option<f64>,
     pub eigenvalue: Complex64,
+    /// The bracket's end on the side where the event has not happened, with the tracked modes
+    /// there; its other end.
+    pub before_value: f64,
+    pub before_modes: Vec<TrackedMode>,
+    pub after_value: f64,
+    /// A counted event's count of unstable roots on the `before_value` side (0 for a tracked
+    /// mode's crossing).
+    pub before_count: usize,
     /// Final bracket width and bisection steps taken.
     pub bracket_width: f64,
     pub bisections: usize,
+    /// The first sweep point is already unstable: the onset lies at or before it.
+    pub from_sweep_start: bool,
     /// Whether Wagner++'s periodicity iteration converged at the refined point.
     pub periodicity_converged: Option<bool>,
+}
+
+/// A row of the work table with the modes named.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NamedPairWork {
+    pub modes: (String, String),
+    pub work: f64,
+    pub share: f64,
 }
 
 /// The sweep's result.
@@ -90,15 +163,64 @@ pub struct SweepResult {
     pub crossings: Vec<Crossing>,
 }
 
-struct Evaluated {
-    setup: PointSetup,
-    basis: DMatrix<f64>,
+pub(crate) struct Evaluated {
+    pub(crate) setup: PointSetup,
+    pub(crate) basis: DMatrix<f64>,
 }
 
-fn evaluate(problem: &dyn SweepProblem, value: f64) -> Result<Evaluated, AnalysisError> {
+pub(crate) fn evaluate(problem: &dyn SweepProblem, value: f64) -> Result<Evaluated, AnalysisError> {
     let setup = problem.setup_at(value)?;
     let basis = setup.shape_basis();
     Ok(Evaluated { setup, basis })
+}
+
+/// The neutral bound of a point setup.
+pub(crate) fn bound_of(setup: &PointSetup) -> f64 {
+    neutral_bound(
+        &setup.structure,
+        setup.rotor.map_or(0.0, |r| r.rotor_speed_rad_s),
+    )
+}
+
+/// Tracks `previous` into `point` (identifying first when there is no previous).
+pub(crate) fn solve_point(
+    point: &Evaluated,
+    model: AeroModel,
+    previous: Option<&[TrackedMode]>,
+    settings: &SweepSettings,
+    control: &RunControl,
+) -> Result<PointResult, AnalysisError> {
+    let identified;
+    let previous = match previous {
+        Some(p) => p,
+        None => {
+            identified = identify(
+                &point.setup,
+                &point.basis,
+                model,
+                settings.identification_steps,
+                control,
+            )?
+            .0;
+            &identified
+        }
+    };
+    let (modes, roots) = track(
+        &point.setup,
+        &point.basis,
+        model,
+        previous,
+        settings.periodicity_tolerance,
+        settings.max_periodicity_iterations,
+        control,
+    )?;
+    Ok(PointResult {
+        value: point.setup.value,
+        rotor_speed_rad_s: point.setup.rotor.map(|r| r.rotor_speed_rad_s),
+        modes,
+        roots,
+        neutral_bound: bound_of(&point.setup),
+    })
 }
 
 /// Runs the sweep; progress counts points × models.
@@ -132,38 +254,9 @@ pub fn run_sweep(
                     .iter()
                     .map(|s| s.model.state_space().n_states)
                     .sum::<usize>();
-            let (modes, aero_roots) = match sweep.points.last() {
-                None => {
-                    let (modes, _) = identify(
-                        &point.setup,
-                        &point.basis,
-                        sweep.model,
-                        settings.identification_steps,
-                    )?;
-                    track(
-                        &point.setup,
-                        &point.basis,
-                        sweep.model,
-                        &modes,
-                        settings.periodicity_tolerance,
-                        settings.max_periodicity_iterations,
-                    )?
-                }
-                Some(prev) => track(
-                    &point.setup,
-                    &point.basis,
-                    sweep.model,
-                    &prev.modes,
-                    settings.periodicity_tolerance,
-                    settings.max_periodicity_iterations,
-                )?,
-            };
-            sweep.points.push(PointResult {
-                value,
-                rotor_speed_rad_s: point.setup.rotor.map(|r| r.rotor_speed_rad_s),
-                modes,
-                aero_roots,
-            });
+            let previous = sweep.points.last().map(|p| p.modes.as_slice());
+            let result = solve_point(&point, sweep.model, previous, settings, control)?;
+            sweep.points.push(result);
             sweep.eigen_solves += tracking::eigen_solve_count() - solves_before;
             done += 1;
             control.progress(done, total);
@@ -176,23 +269,7 @@ pub fn run_sweep(
     let mut crossings = Vec::new();
     for sweep in &mut sweeps {
         let solves_before = tracking::eigen_solve_count();
-        for k in 0..sweep.points.first().map_or(0, |p| p.modes.len()) {
-            for i in 1..sweep.points.len() {
-                let (a, b) = (&sweep.points[i - 1], &sweep.points[i]);
-                let za = a.modes[k].damping_ratio() - settings.damping_threshold;
-                let zb = b.modes[k].damping_ratio() - settings.damping_threshold;
-                // A neutral mode (a rigid lag mode on a hinge at the axis) sits at ζ = ±0:
-                // only a sign change between clearly non-zero margins is a crossing.
-                if za.signum() == zb.signum()
-                    || za.abs() < NEUTRAL_MARGIN
-                    || zb.abs() < NEUTRAL_MARGIN
-                {
-                    continue;
-                }
-                control.checkpoint()?;
-                crossings.push(refine(problem, settings, sweep.model, a, b, k)?);
-            }
-        }
+        crossings.extend(find_crossings(problem, settings, sweep, control)?);
         sweep.eigen_solves += tracking::eigen_solve_count() - solves_before;
     }
     crossings.sort_by(|x, y| x.value.total_cmp(&y.value));
@@ -201,6 +278,65 @@ pub fn run_sweep(
         models: sweeps,
         crossings,
     })
+}
+
+/// Every crossing of one model's sweep, refined.
+fn find_crossings(
+    problem: &dyn SweepProblem,
+    settings: &SweepSettings,
+    sweep: &ModelSweep,
+    control: &RunControl,
+) -> Result<Vec<Crossing>, AnalysisError> {
+    let mut crossings = Vec::new();
+    let model = sweep.model;
+    let Some(first) = sweep.points.first() else {
+        return Ok(crossings);
+    };
+    let margin = |m: &TrackedMode| m.damping_ratio() - settings.damping_threshold;
+    // Unstable from the start: the onset lies at or before the first point.
+    for (k, m) in first.modes.iter().enumerate() {
+        if margin(m) < -NEUTRAL_MARGIN && !is_real(m.eigenvalue, first.neutral_bound) {
+            crossings.push(at_sweep_start_tracked(problem, model, first, k)?);
+        }
+    }
+    for which in [CountedRoots::Real, CountedRoots::UntrackedOscillatory] {
+        if first.counts().get(which) > 0 {
+            crossings.push(at_sweep_start_counted(
+                problem, model, first, which, control,
+            )?);
+        }
+    }
+    for k in 0..first.modes.len() {
+        for i in 1..sweep.points.len() {
+            let (a, b) = (&sweep.points[i - 1], &sweep.points[i]);
+            let za = margin(&a.modes[k]);
+            let zb = margin(&b.modes[k]);
+            // A neutral mode (a rigid lag mode on a hinge at the axis) sits at ζ = ±0:
+            // only a sign change between clearly non-zero margins is a crossing.
+            if za.signum() == zb.signum() || za.abs() < NEUTRAL_MARGIN || zb.abs() < NEUTRAL_MARGIN
+            {
+                continue;
+            }
+            control.checkpoint()?;
+            let crossing = refine_tracked(problem, settings, model, a, b, k, control)?;
+            // Ending on a real root, it is the real-root count's event (reported there).
+            if !is_real(crossing.eigenvalue, b.neutral_bound.max(a.neutral_bound)) {
+                crossings.push(crossing);
+            }
+        }
+    }
+    for which in [CountedRoots::Real, CountedRoots::UntrackedOscillatory] {
+        for i in 1..sweep.points.len() {
+            let (a, b) = (&sweep.points[i - 1], &sweep.points[i]);
+            if a.counts().get(which) != b.counts().get(which) {
+                control.checkpoint()?;
+                crossings.push(refine_counted(
+                    problem, settings, model, a, b, which, control,
+                )?);
+            }
+        }
+    }
+    Ok(crossings)
 }
 
 /// Index of the sweep point at which tracks are named: the one nearest the nominal rotor
@@ -234,7 +370,7 @@ fn name_by_content(
         .modes
         .iter()
         .map(|m| {
-            let shares = modal_energy_shares(m, &structure);
+            let shares = modal_energy_shares(m.eigenvalue, &m.modal, &structure);
             shares.iter().map(|s| 1.0 - s).collect()
         })
         .collect();
@@ -256,28 +392,171 @@ fn name_by_content(
 /// Modal energy of each in-vacuo mode in an eigenvector, as shares: kinetic plus strain,
 /// ½(|s|² + ω_i²)·|q_i|²·M_ii. The diagonal is exact for mass-normalised modes (every beam and
 /// modal blade); for the typical section's physical coordinates (h, α), whose mass matrix
-/// couples them, the cross terms are not attributed to either. Kinetic energy alone would hide a stiff torsion mode, whose small
-/// modal amplitude still carries much of the section's pitch.
-fn modal_energy_shares(m: &TrackedMode, structure: &crate::structure::ModalModel) -> Vec<f64> {
-    let s2 = m.eigenvalue.norm_sqr();
+/// couples them, the cross terms are not attributed to either. Kinetic energy alone would hide
+/// a stiff torsion mode, whose small modal amplitude still carries much of the section's pitch.
+fn modal_energy_shares(s: Complex64, modal: &[Complex64], structure: &ModalModel) -> Vec<f64> {
+    let s2 = s.norm_sqr();
     let energy: Vec<f64> = (0..structure.mode_count())
         .map(|i| {
             let w2 = structure.modes[i].frequency_rad_s.powi(2);
-            0.5 * (s2 + w2) * m.modal[i].norm_sqr() * structure.mass[(i, i)].abs()
+            0.5 * (s2 + w2) * modal[i].norm_sqr() * structure.mass[(i, i)].abs()
         })
         .collect();
     let sum: f64 = energy.iter().sum::<f64>().max(f64::MIN_POSITIVE);
     energy.into_iter().map(|e| e / sum).collect()
 }
 
+/// Named, sorted shares.
+fn named(structure: &ModalModel, shares: &[f64]) -> Vec<(String, f64)> {
+    let mut v: Vec<(String, f64)> = structure
+        .modes
+        .iter()
+        .zip(shares)
+        .map(|(info, e)| (info.name.clone(), *e))
+        .collect();
+    v.sort_by(|x, y| y.1.total_cmp(&x.1));
+    v
+}
+
+/// The parts of a crossing that its eigenvector gives.
+struct Described {
+    mode_by_amplitude: String,
+    participation: Vec<(String, f64)>,
+    amplitude_participation: Vec<(String, f64)>,
+    work_pairs: Vec<NamedPairWork>,
+    coupled_with: String,
+    content: ModeContent,
+    tip_pitch: Option<f64>,
+}
+
+fn described(
+    setup: &PointSetup,
+    model: AeroModel,
+    periodicity: f64,
+    s: Complex64,
+    modal: &[Complex64],
+) -> Result<Described, AnalysisError> {
+    let structure = &setup.structure;
+    let d = work::describe(
+        structure,
+        &setup.strips_for(model, periodicity),
+        s,
+        modal,
+        setup.rotor.is_some(),
+    )?;
+    let name = |i: usize| structure.modes[i].name.clone();
+    let work_pairs = d
+        .work_pairs
+        .iter()
+        .map(|p: &PairWork| NamedPairWork {
+            modes: (name(p.modes.0), name(p.modes.1)),
+            work: p.work,
+            share: p.share,
+        })
+        .collect();
+    let amplitude_participation = named(structure, &d.amplitude_shares);
+    Ok(Described {
+        mode_by_amplitude: amplitude_participation
+            .first()
+            .map(|(n, _)| n.clone())
+            .unwrap_or_default(),
+        participation: named(structure, &modal_energy_shares(s, modal, structure)),
+        amplitude_participation,
+        coupled_with: work::coupling_name(structure, &d.work_pairs),
+        work_pairs,
+        content: d.content,
+        tip_pitch: d.tip_pitch_deg_per_tip_flap_percent_r,
+    })
+}
+
+/// The crossing of tracked mode `m` at the point `setup`.
+#[allow(clippy::too_many_arguments)]
+fn tracked_crossing(
+    setup: &PointSetup,
+    model: AeroModel,
+    kind: CrossingKind,
+    k: usize,
+    m: &TrackedMode,
+    structural_participation: f64,
+    before: (f64, &[TrackedMode]),
+    after_value: f64,
+    bisections: usize,
+) -> Result<Crossing, AnalysisError> {
+    let periodicity = m.periodicity.map_or(1.0, |p| p.factor);
+    let d = described(setup, model, periodicity, m.eigenvalue, &m.modal)?;
+    Ok(Crossing {
+        model,
+        kind,
+        instability: InstabilityKind::Flutter,
+        event: Event::Tracked(k),
+        mode: m.name.clone(),
+        participation: d.participation,
+        amplitude_participation: d.amplitude_participation,
+        work_pairs: d.work_pairs,
+        coupled_with: d.coupled_with,
+        content: d.content,
+        tip_pitch_deg_per_tip_flap_percent_r: d.tip_pitch,
+        structural_participation,
+        value: setup.value,
+        rotor_speed_rad_s: setup.rotor.map(|r| r.rotor_speed_rad_s),
+        eigenvalue: m.eigenvalue,
+        before_value: before.0,
+        before_modes: before.1.to_vec(),
+        after_value,
+        before_count: 0,
+        bracket_width: (after_value - before.0).abs(),
+        bisections,
+        from_sweep_start: false,
+        periodicity_converged: m.periodicity.map(|p| p.converged),
+    })
+}
+
+/// The structural participation of the root a tracked mode sits on, read from the roots of
+/// its point (the P = 1 system for Wagner++, where it is the nearest root).
+fn participation_of(m: &TrackedMode, roots: &[Root]) -> f64 {
+    roots
+        .iter()
+        .filter(|r| r.tracked)
+        .min_by(|a, b| {
+            (a.value - m.eigenvalue)
+                .norm()
+                .total_cmp(&(b.value - m.eigenvalue).norm())
+        })
+        .map_or(1.0, |r| r.structural_participation)
+}
+
+fn at_sweep_start_tracked(
+    problem: &dyn SweepProblem,
+    model: AeroModel,
+    first: &PointResult,
+    k: usize,
+) -> Result<Crossing, AnalysisError> {
+    let point = evaluate(problem, first.value)?;
+    let m = &first.modes[k];
+    let mut c = tracked_crossing(
+        &point.setup,
+        model,
+        CrossingKind::Onset,
+        k,
+        m,
+        participation_of(m, &first.roots),
+        (first.value, &first.modes),
+        first.value,
+        0,
+    )?;
+    c.from_sweep_start = true;
+    Ok(c)
+}
+
 /// Bisection of the damping crossing of mode `k` between points `a` and `b`.
-fn refine(
+fn refine_tracked(
     problem: &dyn SweepProblem,
     settings: &SweepSettings,
     model: AeroModel,
     a: &PointResult,
     b: &PointResult,
     k: usize,
+    control: &RunControl,
 ) -> Result<Crossing, AnalysisError> {
     let margin = |m: &TrackedMode| m.damping_ratio() - settings.damping_threshold;
     let kind = if margin(&a.modes[k]) > 0.0 {
@@ -288,74 +567,189 @@ fn refine(
     let (mut lo, mut hi) = (a.value, b.value);
     let mut lo_modes = a.modes.clone();
     let lo_sign = margin(&a.modes[k]).signum();
-    let mut best: Option<(Vec<TrackedMode>, Evaluated, f64)> = None;
+    let mut best: Option<(PointResult, Evaluated)> = None;
     let mut bisections = 0;
-    while hi - lo > settings.refine_tolerance && bisections < 60 {
+    while hi - lo > settings.refine_tolerance && bisections < MAX_BISECTIONS {
         let mid = 0.5 * (lo + hi);
         let point = evaluate(problem, mid)?;
-        let (modes, _) = track(
-            &point.setup,
-            &point.basis,
-            model,
-            &lo_modes,
-            settings.periodicity_tolerance,
-            settings.max_periodicity_iterations,
-        )?;
+        let result = solve_point(&point, model, Some(&lo_modes), settings, control)?;
         bisections += 1;
-        if margin(&modes[k]).signum() == lo_sign {
+        if margin(&result.modes[k]).signum() == lo_sign {
             lo = mid;
-            lo_modes = modes.clone();
+            lo_modes = result.modes.clone();
         } else {
             hi = mid;
         }
-        best = Some((modes, point, mid));
+        best = Some((result, point));
     }
-    let (modes, setup, value) = match best {
-        Some((modes, point, value)) => (modes, point.setup, value),
-        None => (b.modes.clone(), evaluate(problem, b.value)?.setup, b.value),
+    let (result, point) = match best {
+        Some(found) => found,
+        None => (b.clone(), evaluate(problem, b.value)?),
     };
-    let m = &modes[k];
-    let structure = &setup.structure;
-    let energy = modal_energy_shares(m, structure);
-    let mut participation: Vec<(String, f64)> = structure
-        .modes
+    let m = &result.modes[k];
+    tracked_crossing(
+        &point.setup,
+        model,
+        kind,
+        k,
+        m,
+        participation_of(m, &result.roots),
+        (lo, &lo_modes),
+        hi,
+        bisections,
+    )
+}
+
+/// The roots of the system at `point` (P = 1) joined to `previous`; cheaper than
+/// [`solve_point`] for Wagner++, which is all a count needs.
+pub(crate) fn roots_at(
+    point: &Evaluated,
+    model: AeroModel,
+    previous: &[TrackedMode],
+    control: &RunControl,
+) -> Result<(Vec<Root>, tracking::Solution), AnalysisError> {
+    control.checkpoint()?;
+    let solution = tracking::solve(&point.setup, &point.basis, model, 1.0, 1.0)?;
+    let joins = tracking::join(previous, &solution, tracking::reference_scale(&point.setup));
+    Ok((tracking::all_roots(&solution, &joins), solution))
+}
+
+/// The crossing of the counted root group `which` at `point`: the unstable member nearest
+/// the imaginary axis (the one that has just crossed).
+#[allow(clippy::too_many_arguments)]
+fn counted_crossing(
+    point: &Evaluated,
+    model: AeroModel,
+    kind: CrossingKind,
+    which: CountedRoots,
+    roots: &[Root],
+    solution: &tracking::Solution,
+    value: f64,
+    before: (f64, &[TrackedMode], usize),
+    after_value: f64,
+    bisections: usize,
+) -> Result<Crossing, AnalysisError> {
+    let bound = bound_of(&point.setup);
+    let candidates = UnstableCounts::members(roots, bound, which);
+    let root = candidates
         .iter()
-        .zip(&energy)
-        .map(|(info, e)| (info.name.clone(), *e))
-        .collect();
-    let mut order: Vec<usize> = (0..energy.len()).collect();
-    order.sort_by(|&x, &y| energy[y].total_cmp(&energy[x]));
-    let mut partners: Vec<usize> = order
-        .into_iter()
-        .take(2)
-        .filter(|&i| energy[i] >= 0.05)
-        .collect();
-    let family_rank = |i: usize| match structure.modes[i].family {
-        ModeFamily::Flap => 0,
-        ModeFamily::Lag => 1,
-        ModeFamily::Torsion => 2,
-        ModeFamily::Other => 3,
-    };
-    partners.sort_by_key(|&i| (family_rank(i), i));
-    let coupled_with = partners
-        .iter()
-        .map(|&i| structure.modes[i].name.as_str())
-        .collect::<Vec<_>>()
-        .join("-");
-    participation.sort_by(|x, y| y.1.total_cmp(&x.1));
+        .min_by(|x, y| x.value.re.total_cmp(&y.value.re))
+        .copied()
+        .ok_or_else(|| AnalysisError::numerical("no unstable root at a refined count change"))?;
+    let index = (0..solution.pairs.len())
+        .find(|&j| solution.pairs[j].value == root.value)
+        .ok_or_else(|| AnalysisError::numerical("the crossing root is not in its solution"))?;
+    let modal = &solution.modal[index];
+    let d = described(&point.setup, model, 1.0, root.value, modal)?;
+    let instability = kind_of(&root, which);
     Ok(Crossing {
         model,
         kind,
-        mode: m.name.clone(),
-        participation,
-        coupled_with,
+        instability,
+        event: Event::Counted(which),
+        mode: d.mode_by_amplitude,
+        participation: d.participation,
+        amplitude_participation: d.amplitude_participation,
+        work_pairs: d.work_pairs,
+        coupled_with: d.coupled_with,
+        content: d.content,
+        tip_pitch_deg_per_tip_flap_percent_r: d.tip_pitch,
+        structural_participation: root.structural_participation,
         value,
-        rotor_speed_rad_s: setup.rotor.map(|r| r.rotor_speed_rad_s),
-        eigenvalue: m.eigenvalue,
-        bracket_width: hi - lo,
+        rotor_speed_rad_s: point.setup.rotor.map(|r| r.rotor_speed_rad_s),
+        // A real root's frequency is zero by definition (within the bound).
+        eigenvalue: if is_real(root.value, bound) {
+            Complex64::new(root.value.re, 0.0)
+        } else {
+            root.value
+        },
+        before_value: before.0,
+        before_modes: before.1.to_vec(),
+        after_value,
+        before_count: before.2,
+        bracket_width: (after_value - before.0).abs(),
         bisections,
-        periodicity_converged: m.periodicity.map(|p| p.converged),
+        from_sweep_start: false,
+        periodicity_converged: None,
     })
+}
+
+fn at_sweep_start_counted(
+    problem: &dyn SweepProblem,
+    model: AeroModel,
+    first: &PointResult,
+    which: CountedRoots,
+    control: &RunControl,
+) -> Result<Crossing, AnalysisError> {
+    let point = evaluate(problem, first.value)?;
+    let (roots, solution) = roots_at(&point, model, &first.modes, control)?;
+    let mut c = counted_crossing(
+        &point,
+        model,
+        CrossingKind::Onset,
+        which,
+        &roots,
+        &solution,
+        first.value,
+        (first.value, &first.modes, 0),
+        first.value,
+        0,
+    )?;
+    c.from_sweep_start = true;
+    Ok(c)
+}
+
+/// Bisection of a change of the count `which` between points `a` and `b`.
+fn refine_counted(
+    problem: &dyn SweepProblem,
+    settings: &SweepSettings,
+    model: AeroModel,
+    a: &PointResult,
+    b: &PointResult,
+    which: CountedRoots,
+    control: &RunControl,
+) -> Result<Crossing, AnalysisError> {
+    let before = a.counts().get(which);
+    let kind = if b.counts().get(which) > before {
+        CrossingKind::Onset
+    } else {
+        CrossingKind::Offset
+    };
+    let (mut lo, mut hi) = (a.value, b.value);
+    let (mut lo_modes, mut hi_modes) = (a.modes.clone(), b.modes.clone());
+    let mut bisections = 0;
+    while hi - lo > settings.refine_tolerance && bisections < MAX_BISECTIONS {
+        let mid = 0.5 * (lo + hi);
+        let point = evaluate(problem, mid)?;
+        let result = solve_point(&point, model, Some(&lo_modes), settings, control)?;
+        bisections += 1;
+        if result.counts().get(which) == before {
+            lo = mid;
+            lo_modes = result.modes;
+        } else {
+            hi = mid;
+            hi_modes = result.modes;
+        }
+    }
+    // The unstable side: after an onset, before an offset.
+    let (value, modes) = match kind {
+        CrossingKind::Onset => (hi, &hi_modes),
+        CrossingKind::Offset => (lo, &lo_modes),
+    };
+    let point = evaluate(problem, value)?;
+    let (roots, solution) = roots_at(&point, model, modes, control)?;
+    counted_crossing(
+        &point,
+        model,
+        kind,
+        which,
+        &roots,
+        &solution,
+        value,
+        (lo, &lo_modes, before),
+        hi,
+        bisections,
+    )
 }
 
 #[cfg(test)]
@@ -378,7 +772,9 @@ mod tests {
     }
 
     /// Hodges & Pierce problem 5.5 (MODEL.md §6) with the Jones/Wagner state space: flutter at
-    /// U/(bω_α) = 2.1704 and ω/ω_α = 0.6443, within 0.3 %.
+    /// U/(bω_α) = 2.1704 and ω/ω_α = 0.6443, within 0.3 %, and the static divergence at the
+    /// closed form U_D/(bω_α) = √(μ r_α² / (1 + 2a_h)) = √8 within 0.1 %, a real root that
+    /// Wagner's lift-deficiency states share with the structure.
     #[test]
     fn hodges_pierce_problem_5_5_wagner_flutter_onset() {
         let result = with_silent_control(|c| {
@@ -394,12 +790,9 @@ mod tests {
             .iter()
             .filter(|c| c.kind == CrossingKind::Onset)
             .collect();
-        assert_eq!(onsets.len(), 1, "{:?}", result.crossings);
+        assert_eq!(onsets.len(), 2, "{:?}", result.crossings);
         let o = onsets[0];
-        eprintln!(
-            "onset {} at U = {} ω = {} mode {} coupled {}",
-            o.kind as u8, o.value, o.eigenvalue.im, o.mode, o.coupled_with
-        );
+        assert_eq!(o.instability, InstabilityKind::Flutter);
         assert!((o.value / 2.1704 - 1.0).abs() < 0.003, "U_F = {}", o.value);
         assert!(
             (o.eigenvalue.im / 0.6443 - 1.0).abs() < 0.003,
@@ -408,6 +801,15 @@ mod tests {
         );
         assert_eq!(o.mode, "alpha");
         assert_eq!(o.coupled_with, "h-alpha");
+        assert_eq!(o.work_pairs[0].modes, ("h".into(), "alpha".into()));
+        let d = onsets[1];
+        assert_eq!(d.instability, InstabilityKind::Divergence);
+        assert!(
+            (d.value / 8f64.sqrt() - 1.0).abs() < 1e-3,
+            "U_D = {}",
+            d.value
+        );
+        assert_eq!(d.eigenvalue.im, 0.0);
     }
 }
 

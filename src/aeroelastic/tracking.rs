@@ -23,11 +23,13 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use super::assignment::assign;
+use super::classification::Root;
 use super::eigen::{EigenPair, eigen_upper_half};
 use super::setup::PointSetup;
 use super::system::assemble;
 use crate::aero::AeroModel;
 use crate::aero::inflow::periodicity_factor;
+use crate::analysis::RunControl;
 use crate::error::AnalysisError;
 
 /// Joins with a confidence below this are flagged.
@@ -198,6 +200,7 @@ pub fn identify(
     basis: &DMatrix<f64>,
     model: AeroModel,
     steps: usize,
+    control: &RunControl,
 ) -> Result<(Vec<TrackedMode>, Solution), AnalysisError> {
     let n = setup.structure.mode_count();
     let s_ref = reference_scale(setup);
@@ -205,6 +208,7 @@ pub fn identify(
         Some(r) => periodicity_factor(w, r.blade_count, r.rotor_speed_rad_s),
         None => 1.0,
     };
+    control.checkpoint()?;
     let vacuo = solve(setup, basis, model, 1.0, 0.0)?;
     // Cost of naming candidate j after in-vacuo mode i: its share of q outside mode i plus its
     // frequency distance; candidates without structural part cost more than any structural one.
@@ -242,6 +246,7 @@ pub fn identify(
     let mut last = vacuo;
     for step in 1..=steps.max(1) {
         let coupling = step as f64 / steps.max(1) as f64;
+        control.checkpoint()?;
         if model.has_periodicity() {
             // Continuation with the periodicity factor at each mode's current frequency is done
             // by the caller's self-consistent solve at full coupling; here one common factor
@@ -264,8 +269,8 @@ pub fn identify(
 /// Tracks `previous` modes into the system of `setup` for `model`. For Wagner++ each mode's
 /// periodicity factor P = cos(2πω/(N_bΩ)) is iterated with the mode's own damped frequency until
 /// the frequency changes by less than `tolerance` (relative), at most `max_iterations` times.
-/// Returns the modes and the aerodynamic roots (for Wagner++ read at P(0) = 1, their own
-/// frequency).
+/// Returns the modes and every root of the system (for Wagner++ the system at P(0) = 1, the
+/// real roots' own frequency), each marked whether it was joined to a structural mode there.
 pub fn track(
     setup: &PointSetup,
     basis: &DMatrix<f64>,
@@ -273,12 +278,14 @@ pub fn track(
     previous: &[TrackedMode],
     tolerance: f64,
     max_iterations: usize,
-) -> Result<(Vec<TrackedMode>, Vec<Complex64>), AnalysisError> {
+    control: &RunControl,
+) -> Result<(Vec<TrackedMode>, Vec<Root>), AnalysisError> {
     let s_ref = reference_scale(setup);
     let Some(rotor) = setup.rotor.filter(|_| model.has_periodicity()) else {
+        control.checkpoint()?;
         let solution = solve(setup, basis, model, 1.0, 1.0)?;
         let joins = join(previous, &solution, s_ref);
-        let roots = aerodynamic_roots(&solution, &joins);
+        let roots = all_roots(&solution, &joins);
         let modes = previous
             .iter()
             .zip(joins)
@@ -293,6 +300,7 @@ pub fn track(
         let mut result = None;
         for iteration in 1..=max_iterations.max(1) {
             let p = factor(omega);
+            control.checkpoint()?;
             let solution = solve(setup, basis, model, p, 1.0)?;
             let (j, c) = join(previous, &solution, s_ref)[k];
             let new_omega = solution.pairs[j].value.im;
@@ -319,15 +327,23 @@ pub fn track(
     // them in that system, not in a mode's, where a negative P can turn the inflow state's
     // own feedback positive and show a spurious unstable real root (P scales the inflow's
     // contribution to the downwash, which closes the inflow loop too).
+    control.checkpoint()?;
     let solution = solve(setup, basis, model, 1.0, 1.0)?;
-    let roots = aerodynamic_roots(&solution, &join(previous, &solution, s_ref));
+    let roots = all_roots(&solution, &join(previous, &solution, s_ref));
     Ok((modes, roots))
 }
 
-/// Eigenvalues of `solution` not joined to a structural mode: the aerodynamic lag roots.
-pub fn aerodynamic_roots(solution: &Solution, joins: &[(usize, f64)]) -> Vec<Complex64> {
-    (0..solution.pairs.len())
-        .filter(|j| !joins.iter().any(|(k, _)| k == j))
-        .map(|j| solution.pairs[j].value)
+/// Every eigenvalue of `solution` with its structural participation, marked `tracked` when it
+/// is joined to a structural mode; the others are the aerodynamic lag roots.
+pub fn all_roots(solution: &Solution, joins: &[(usize, f64)]) -> Vec<Root> {
+    solution
+        .pairs
+        .iter()
+        .enumerate()
+        .map(|(j, p)| Root {
+            value: p.value,
+            structural_participation: p.leading_participation,
+            tracked: joins.iter().any(|(k, _)| *k == j),
+        })
         .collect()
 }

@@ -12,12 +12,16 @@ use super::definitions::Rotor;
 use super::section_input::SEA_LEVEL_DENSITY_KG_M3;
 use super::{Analysis, RunControl};
 use crate::aero::{AeroModel, LoadComponents};
+use crate::aeroelastic::classification::{InstabilityKind, STRUCTURAL_ROOT, is_unstable};
+use crate::aeroelastic::convergence::relocate;
 use crate::aeroelastic::setup::SweepParameter;
-use crate::aeroelastic::sweep::{Crossing, CrossingKind, SweepResult, SweepSettings, run_sweep};
+use crate::aeroelastic::sweep::{
+    Crossing, CrossingKind, PointResult, SweepResult, SweepSettings, run_sweep,
+};
 use crate::aeroelastic::tracking::LOW_CONFIDENCE;
 use crate::aeroelastic::trim::{BladeProblem, Operation};
 use crate::error::AnalysisError;
-use crate::structure::BladeDefinition;
+use crate::structure::{BladeDefinition, ModeContent};
 use crate::validation::Validator;
 
 /// Unit of the sweep range.
@@ -64,6 +68,22 @@ fn default_threshold() -> f64 {
     0.0
 }
 
+fn default_true() -> bool {
+    true
+}
+
+/// Default number of aerodynamic strips of a blade (a typical section has 1): the count at
+/// which the shipped rotor examples' onsets stay within 0.5 points of nominal of the onset
+/// with twice the strips (issue 9's convergence table).
+pub const DEFAULT_STRIP_COUNT: usize = 20;
+
+/// Onsets that move by more than this with twice the strips or 4 more modes carry a warning
+/// [points of nominal speed, or m/s].
+pub const DISCRETISATION_WARNING: f64 = 0.5;
+
+/// Modes added by the mode-count check.
+pub const EXTRA_MODES: usize = 4;
+
 /// The `flutter_sweep` document: a `rotor` (rotor-speed sweep) or a `blade` in an airstream
 /// (a typical section or a clamped wing: airspeed sweep).
 #[derive(Debug, Clone, Deserialize)]
@@ -78,8 +98,13 @@ pub struct FlutterSweep {
     pub sweep: SweepRange,
     /// Default: wagner, wagner_inflow and wagner_inflow_periodic for a rotor; wagner otherwise.
     pub aero_models: Option<Vec<AeroModel>>,
-    /// Number of aerodynamic strips along the span; default 20 (1 for a typical section).
+    /// Number of aerodynamic strips along the span; default [`DEFAULT_STRIP_COUNT`] (1 for a
+    /// typical section).
     pub strip_count: Option<usize>,
+    /// Solve every onset's bracket again with twice the strips and with 4 more modes
+    /// (default on).
+    #[serde(default = "default_true")]
+    pub discretisation_check: bool,
     /// Flutter is where a mode's damping ratio falls below this (default 0).
     #[serde(default = "default_threshold")]
     pub damping_threshold: f64,
@@ -116,6 +141,29 @@ pub struct ModeRecord {
 pub struct RootRecord {
     pub eigenvalue_real: f64,
     pub eigenvalue_imag: f64,
+    /// Share of the root's participation factors in the structural states, in [0, 1].
+    pub structural_participation: f64,
+    /// Re s above the neutral bound (crate::aeroelastic::classification).
+    pub unstable: bool,
+}
+
+/// Whether a root is a structural mode or an aerodynamic lag root.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RootKind {
+    Structural,
+    Aerodynamic,
+}
+
+/// The root with the lowest damping ratio at a point (ties: the larger real part).
+#[derive(Debug, Clone, Serialize)]
+pub struct LeastDampedRoot {
+    pub eigenvalue_real: f64,
+    pub eigenvalue_imag: f64,
+    pub damping_ratio: f64,
+    pub kind: RootKind,
+    /// The tracked mode, for a structural root.
+    pub mode: Option<String>,
 }
 
 /// One sweep point for one aerodynamic model.
@@ -127,6 +175,10 @@ pub struct PointRecord {
     pub rotor_speed_rpm: Option<f64>,
     pub modes: Vec<ModeRecord>,
     pub aerodynamic_roots: Vec<RootRecord>,
+    /// No tracked mode below the damping threshold and no root with Re s above the neutral
+    /// bound.
+    pub all_stable: bool,
+    pub least_damped_root: Option<LeastDampedRoot>,
 }
 
 /// All points of one aerodynamic model.
@@ -147,10 +199,52 @@ pub struct Participation {
     pub share: f64,
 }
 
-/// A refined flutter onset (or offset: re-stabilisation).
+/// The aerodynamic work per cycle of one pair of modes in the unstable eigenvector
+/// (crate::aeroelastic::work): destabilising positive; `share` of the sum of the positive
+/// (destabilising) pair works, 0 for a stabilising pair. The same mode twice is that mode's
+/// own aerodynamic damping.
+#[derive(Debug, Clone, Serialize)]
+pub struct WorkPair {
+    pub modes: [String; 2],
+    pub work: f64,
+    pub share: f64,
+}
+
+/// Unit of a discretisation check's differences.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CheckUnit {
+    PercentNominal,
+    MS,
+}
+
+/// The onset solved again with twice the strips and with more modes (differences are
+/// variant minus nominal).
+#[derive(Debug, Clone, Serialize)]
+pub struct DiscretisationCheck {
+    pub strip_count: usize,
+    pub doubled_strip_count: usize,
+    /// The onset with twice the strips, in the onset's `value` unit (rad/s or m/s).
+    pub doubled_strips_value: f64,
+    /// In `unit`: points of nominal speed for a rotor, m/s for an airstream.
+    pub strip_difference: f64,
+    pub mode_count: usize,
+    /// A typical section or a user's modal blade has all its modes: then this equals
+    /// `mode_count`, `more_modes_value` the onset and the difference 0.
+    pub more_modes_count: usize,
+    pub more_modes_value: f64,
+    pub mode_difference: f64,
+    pub unit: CheckUnit,
+    /// Either difference exceeds 0.5 points (or m/s).
+    pub warning: bool,
+}
+
+/// A refined onset (or offset: re-stabilisation) of any kind.
 #[derive(Debug, Clone, Serialize)]
 pub struct OnsetRecord {
     pub aero_model: AeroModel,
+    /// `flutter`, `divergence` or `aerodynamic` (crate::aeroelastic::classification).
+    pub kind: InstabilityKind,
     pub mode: String,
     pub coupled_with: String,
     /// `rotor_speed` or `airspeed`.
@@ -162,10 +256,26 @@ pub struct OnsetRecord {
     pub rotor_speed_rpm: Option<f64>,
     pub percent_nominal: Option<f64>,
     pub damping_threshold: f64,
+    /// By share of modal energy (kinetic plus strain).
     pub participation: Vec<Participation>,
+    /// By mass-normalised modal amplitude |q_i|·√M_ii.
+    pub participation_modal_amplitude: Vec<Participation>,
+    /// The aerodynamic work per cycle by pairs of modes, largest destabilising first; the
+    /// first pair is `coupled_with`.
+    pub work_pairs: Vec<WorkPair>,
+    /// Flap, lag and torsion shares of the eigenvector's kinetic energy (sum 1).
+    pub content: ModeContent,
+    /// Rotor blades: tip pitch [deg] per tip flap displacement [% R]; null for sections.
+    pub tip_pitch_deg_per_tip_flap_percent_r: Option<f64>,
+    /// Structural participation of the crossing root.
+    pub structural_participation: f64,
+    pub eigenvalue_real: f64,
     /// Width of the final bisection bracket and the bisections taken.
     pub bracket_width: f64,
     pub bisections: usize,
+    /// The first sweep point is already unstable: the onset lies at or below it.
+    pub from_sweep_start: bool,
+    pub discretisation_check: Option<DiscretisationCheck>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub periodicity_converged: Option<bool>,
 }
@@ -178,8 +288,12 @@ pub struct FlutterSweepOutput {
     pub parameter_unit: &'static str,
     pub nominal_rotor_speed_rad_s: Option<f64>,
     pub aero_models: Vec<AeroModel>,
-    /// Where a mode's damping falls below the threshold, in increasing parameter order.
+    /// Every onset of every kind and model, in increasing parameter order: a mode's damping
+    /// falls below the threshold, a real root crosses zero, an aerodynamic root goes unstable.
     pub onsets: Vec<OnsetRecord>,
+    /// Each model's first onset of any kind, in the order of `aero_models` (models without
+    /// an onset are left out).
+    pub first_onsets: Vec<OnsetRecord>,
     /// Where it rises above it again.
     pub offsets: Vec<OnsetRecord>,
     pub results: Vec<ModelResult>,
@@ -198,8 +312,11 @@ impl FlutterSweep {
     }
 
     fn strip_count(&self) -> usize {
-        self.strip_count
-            .unwrap_or(if self.is_typical_section() { 1 } else { 20 })
+        self.strip_count.unwrap_or(if self.is_typical_section() {
+            1
+        } else {
+            DEFAULT_STRIP_COUNT
+        })
     }
 
     /// Sweep values in the parameter's SI unit (rad/s or m/s).
@@ -364,18 +481,202 @@ impl Analysis for FlutterSweep {
             identification_steps: 8,
         };
         let result = run_sweep(&problem, &settings, control)?;
-        Ok(output(&result, self.damping_threshold))
+        let mut warnings = Vec::new();
+        let step = match settings.values.as_slice() {
+            [a, b, ..] => b - a,
+            _ => range.abs(),
+        };
+        let mut checks = Vec::with_capacity(result.crossings.len());
+        for c in &result.crossings {
+            checks.push(
+                if self.discretisation_check && c.kind == CrossingKind::Onset {
+                    discretisation_check(
+                        &problem,
+                        &settings,
+                        c,
+                        step,
+                        result.parameter,
+                        control,
+                        &mut warnings,
+                    )?
+                } else {
+                    None
+                },
+            );
+        }
+        Ok(output(&result, self.damping_threshold, checks, warnings))
     }
 }
 
-fn output(result: &SweepResult, damping_threshold: f64) -> FlutterSweepOutput {
+/// The blade of `problem` with `extra` more modes, where the definition has a mode count.
+fn with_more_modes(problem: &BladeProblem, extra: usize) -> Option<BladeProblem> {
+    match &problem.blade {
+        BladeDefinition::Distributed(d) => {
+            let mut d = d.clone();
+            d.mode_count += extra;
+            Some(BladeProblem {
+                blade: BladeDefinition::Distributed(d),
+                ..problem.clone()
+            })
+        }
+        BladeDefinition::Modal(_) | BladeDefinition::TypicalSection(_) => None,
+    }
+}
+
+/// Crossing `c` found again with twice the strips and with [`EXTRA_MODES`] more modes
+/// (crate::aeroelastic::convergence). A variant that fails to build or loses the onset is a
+/// warning, and the onset has no check.
+fn discretisation_check(
+    problem: &BladeProblem,
+    settings: &SweepSettings,
+    c: &Crossing,
+    step: f64,
+    parameter: SweepParameter,
+    control: &RunControl,
+    warnings: &mut Vec<String>,
+) -> Result<Option<DiscretisationCheck>, AnalysisError> {
+    let (unit, difference) = match parameter {
+        SweepParameter::RotorSpeed { nominal_rad_s } => {
+            (CheckUnit::PercentNominal, 100.0 / nominal_rad_s)
+        }
+        SweepParameter::Airspeed => (CheckUnit::MS, 1.0),
+    };
+    let what = format!("{} {} onset at {:.6}", c.model.name(), c.mode, c.value);
+    let mut attempt = |variant: &BladeProblem, label: &str| -> Result<Option<f64>, AnalysisError> {
+        match relocate(variant, settings, c, step, control) {
+            Ok(Some(v)) => Ok(Some(v)),
+            Ok(None) => {
+                warnings.push(format!(
+                    "{what}: not found with {label} within {} sweep steps; no discretisation check",
+                    crate::aeroelastic::convergence::MAX_STEPS
+                ));
+                Ok(None)
+            }
+            Err(AnalysisError::Cancelled) => Err(AnalysisError::Cancelled),
+            Err(e) => {
+                warnings.push(format!(
+                    "{what}: {label} failed ({e}); no discretisation check"
+                ));
+                Ok(None)
+            }
+        }
+    };
+    let doubled = BladeProblem {
+        strip_count: problem.strip_count * 2,
+        ..problem.clone()
+    };
+    let Some(doubled_value) = attempt(&doubled, "twice the strips")? else {
+        return Ok(None);
+    };
+    let mode_count = c.before_modes.len();
+    let (more_modes_count, more_modes_value) = match with_more_modes(problem, EXTRA_MODES) {
+        Some(more) => match attempt(&more, &format!("{EXTRA_MODES} more modes"))? {
+            Some(v) => (mode_count + EXTRA_MODES, v),
+            None => return Ok(None),
+        },
+        None => (mode_count, c.value),
+    };
+    let strip_difference = (doubled_value - c.value) * difference;
+    let mode_difference = (more_modes_value - c.value) * difference;
+    let warning = strip_difference.abs() > DISCRETISATION_WARNING
+        || mode_difference.abs() > DISCRETISATION_WARNING;
+    if warning {
+        let unit_name = match unit {
+            CheckUnit::PercentNominal => "points of nominal",
+            CheckUnit::MS => "m/s",
+        };
+        warnings.push(format!(
+            "{what}: not converged in the discretisation, twice the strips move it by \
+             {strip_difference:+.2} and {EXTRA_MODES} more modes by {mode_difference:+.2} {unit_name}"
+        ));
+    }
+    Ok(Some(DiscretisationCheck {
+        strip_count: problem.strip_count,
+        doubled_strip_count: doubled.strip_count,
+        doubled_strips_value: doubled_value,
+        strip_difference,
+        mode_count,
+        more_modes_count,
+        more_modes_value,
+        mode_difference,
+        unit,
+        warning,
+    }))
+}
+
+/// Whether a point is stable throughout, and its least-damped root.
+fn verdict(p: &PointResult, damping_threshold: f64) -> (bool, Option<LeastDampedRoot>) {
+    let bound = p.neutral_bound;
+    let zeta = |s: num_complex::Complex64| {
+        if s.norm() == 0.0 {
+            0.0
+        } else {
+            -s.re / s.norm()
+        }
+    };
+    let mut stable = true;
+    let mut least: Option<LeastDampedRoot> = None;
+    let mut consider = |candidate: LeastDampedRoot| {
+        let better = least.as_ref().is_none_or(|l| {
+            candidate.damping_ratio < l.damping_ratio
+                || (candidate.damping_ratio == l.damping_ratio
+                    && candidate.eigenvalue_real > l.eigenvalue_real)
+        });
+        if better {
+            least = Some(candidate);
+        }
+    };
+    for m in &p.modes {
+        if m.damping_ratio() - damping_threshold < -1e-9 || is_unstable(m.eigenvalue, bound) {
+            stable = false;
+        }
+        consider(LeastDampedRoot {
+            eigenvalue_real: m.eigenvalue.re,
+            eigenvalue_imag: m.eigenvalue.im,
+            damping_ratio: m.damping_ratio(),
+            kind: RootKind::Structural,
+            mode: Some(m.name.clone()),
+        });
+    }
+    for r in &p.roots {
+        // Real roots count whether tracked or not (for Wagner++ the tracked oscillatory
+        // roots of this P = 1 system are not the modes' own: those are in `modes`).
+        let real = crate::aeroelastic::classification::is_real(r.value, bound);
+        if !real && r.tracked {
+            continue;
+        }
+        if is_unstable(r.value, bound) {
+            stable = false;
+        }
+        if !r.tracked {
+            consider(LeastDampedRoot {
+                eigenvalue_real: r.value.re,
+                eigenvalue_imag: r.value.im,
+                damping_ratio: zeta(r.value),
+                kind: if r.structural_participation >= STRUCTURAL_ROOT {
+                    RootKind::Structural
+                } else {
+                    RootKind::Aerodynamic
+                },
+                mode: None,
+            });
+        }
+    }
+    (stable, least)
+}
+
+fn output(
+    result: &SweepResult,
+    damping_threshold: f64,
+    checks: Vec<Option<DiscretisationCheck>>,
+    mut warnings: Vec<String>,
+) -> FlutterSweepOutput {
     let nominal = match result.parameter {
         SweepParameter::RotorSpeed { nominal_rad_s } => Some(nominal_rad_s),
         SweepParameter::Airspeed => None,
     };
     let rpm = |w: f64| w * 30.0 / PI;
     let percent = |w: f64| nominal.map(|n| 100.0 * w / n);
-    let mut warnings = Vec::new();
     let results: Vec<ModelResult> = result
         .models
         .iter()
@@ -385,7 +686,9 @@ fn output(result: &SweepResult, damping_threshold: f64) -> FlutterSweepOutput {
             let points = sweep
                 .points
                 .iter()
-                .map(|p| PointRecord {
+                .map(|p| {
+                    let (all_stable, least_damped_root) = verdict(p, damping_threshold);
+                    PointRecord {
                     value: p.value,
                     percent_nominal: percent(p.value).filter(|_| p.rotor_speed_rad_s.is_some()),
                     rotor_speed_rpm: p.rotor_speed_rad_s.map(rpm),
@@ -412,14 +715,17 @@ fn output(result: &SweepResult, damping_threshold: f64) -> FlutterSweepOutput {
                         })
                         .collect(),
                     aerodynamic_roots: p
-                        .aero_roots
-                        .iter()
+                        .aero_roots()
                         .map(|r| RootRecord {
-                            eigenvalue_real: r.re,
-                            eigenvalue_imag: r.im,
+                            eigenvalue_real: r.value.re,
+                            eigenvalue_imag: r.value.im,
+                            structural_participation: r.structural_participation,
+                            unstable: is_unstable(r.value, p.neutral_bound),
                         })
                         .collect(),
-                })
+                    all_stable,
+                    least_damped_root,
+                }})
                 .collect();
             if low > 0 {
                 warnings.push(format!(
@@ -442,8 +748,17 @@ fn output(result: &SweepResult, damping_threshold: f64) -> FlutterSweepOutput {
             }
         })
         .collect();
-    let record = |c: &Crossing| OnsetRecord {
+    let shares = |v: &[(String, f64)]| {
+        v.iter()
+            .map(|(mode, share)| Participation {
+                mode: mode.clone(),
+                share: *share,
+            })
+            .collect::<Vec<_>>()
+    };
+    let record = |(c, check): (&Crossing, &Option<DiscretisationCheck>)| OnsetRecord {
         aero_model: c.model,
+        kind: c.instability,
         mode: c.mode.clone(),
         coupled_with: c.coupled_with.clone(),
         parameter: result.parameter.name(),
@@ -453,18 +768,48 @@ fn output(result: &SweepResult, damping_threshold: f64) -> FlutterSweepOutput {
         rotor_speed_rpm: c.rotor_speed_rad_s.map(rpm),
         percent_nominal: c.rotor_speed_rad_s.and_then(percent),
         damping_threshold,
-        participation: c
-            .participation
+        participation: shares(&c.participation),
+        participation_modal_amplitude: shares(&c.amplitude_participation),
+        work_pairs: c
+            .work_pairs
             .iter()
-            .map(|(mode, share)| Participation {
-                mode: mode.clone(),
-                share: *share,
+            .map(|w| WorkPair {
+                modes: [w.modes.0.clone(), w.modes.1.clone()],
+                work: w.work,
+                share: w.share,
             })
             .collect(),
+        content: c.content,
+        tip_pitch_deg_per_tip_flap_percent_r: c.tip_pitch_deg_per_tip_flap_percent_r,
+        structural_participation: c.structural_participation,
+        eigenvalue_real: c.eigenvalue.re,
         bracket_width: c.bracket_width,
         bisections: c.bisections,
+        from_sweep_start: c.from_sweep_start,
+        discretisation_check: check.clone(),
         periodicity_converged: c.periodicity_converged,
     };
+    for c in result.crossings.iter().filter(|c| c.from_sweep_start) {
+        warnings.push(format!(
+            "{}: {} is already unstable ({:?}) at the first sweep point {}; the onset lies at or below it",
+            c.model.name(),
+            c.mode,
+            c.instability,
+            c.value
+        ));
+    }
+    let onsets: Vec<OnsetRecord> = result
+        .crossings
+        .iter()
+        .zip(&checks)
+        .filter(|(c, _)| c.kind == CrossingKind::Onset)
+        .map(record)
+        .collect();
+    let first_onsets = result
+        .models
+        .iter()
+        .filter_map(|m| onsets.iter().find(|o| o.aero_model == m.model).cloned())
+        .collect();
     FlutterSweepOutput {
         analysis: "flutter_sweep",
         parameter: result.parameter.name(),
@@ -474,16 +819,13 @@ fn output(result: &SweepResult, damping_threshold: f64) -> FlutterSweepOutput {
         },
         nominal_rotor_speed_rad_s: nominal,
         aero_models: result.models.iter().map(|m| m.model).collect(),
-        onsets: result
-            .crossings
-            .iter()
-            .filter(|c| c.kind == CrossingKind::Onset)
-            .map(record)
-            .collect(),
+        onsets,
+        first_onsets,
         offsets: result
             .crossings
             .iter()
-            .filter(|c| c.kind == CrossingKind::Offset)
+            .zip(&checks)
+            .filter(|(c, _)| c.kind == CrossingKind::Offset)
             .map(record)
             .collect(),
         results,
