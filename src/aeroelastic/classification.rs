@@ -11,9 +11,17 @@
 //!   the sweep resolves: an onset refined to Re s = σ_0 instead of 0 moves by σ_0 / (dσ/dU),
 //!   a relative 1e-6 for a root that crosses at unit slope.
 //! - **Real or oscillatory.** A root with |Im s| ≤ σ_0 is real (zero frequency).
-//! - **Structural or aerodynamic.** A root's structural participation π (the unit-free share of
-//!   its participation factors in the structural states q, q̇; see [`super::eigen`]) makes it
-//!   structural when π ≥ [`STRUCTURAL_ROOT`].
+//! - **Structural or aerodynamic.** A root's structural participation π is the unit-free share
+//!   of its participation factors in the structural states q, q̇ (see [`super::eigen`]). A real
+//!   root at s = 0 makes A singular; the strips' own state matrices A_s are regular wherever
+//!   the onset flow is (their poles are -b_i·U/b and the inflow's), so at s = 0 the states
+//!   are slaved to the motion, x_s = -A_s⁻¹B_s·u(q), and the root is the static divergence of
+//!   the structure under steady aerodynamics unless q = 0. Under Wagner that root is born from
+//!   a lift-deficiency lag root and shares it: its π at the crossing is 0.54 on the HP-1
+//!   section and 0.30 with the elastic axis behind mid-chord. A real root is therefore
+//!   structural (divergence) when π ≥ [`DIVERGENCE_PARTICIPATION`] = 0.05; a root that
+//!   crosses zero with (almost) no structural part is a strip's own state going unstable
+//!   (reversed flow), aerodynamic.
 //! - **Kinds of instability.** A tracked structural mode whose damping ratio falls below the
 //!   threshold at a non-zero frequency is *flutter*. A real root that crosses into Re s > σ_0
 //!   with structural participation is *divergence* (frequency 0), whichever aerodynamic model:
@@ -31,8 +39,8 @@ use crate::structure::ModalModel;
 /// Relative size of the neutral bound σ_0 (see the module documentation).
 pub const NEUTRAL_RELATIVE: f64 = 1e-6;
 
-/// Structural participation from which a root counts as structural.
-pub const STRUCTURAL_ROOT: f64 = 0.5;
+/// Structural participation from which a real root counts as structural: divergence.
+pub const DIVERGENCE_PARTICIPATION: f64 = 0.05;
 
 /// One eigenvalue of the coupled system (Im s ≥ 0).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -132,7 +140,7 @@ impl UnstableCounts {
 /// The kind of the instability that root `r` (counted among `which`) stands for.
 pub fn kind_of(r: &Root, which: CountedRoots) -> InstabilityKind {
     match which {
-        CountedRoots::Real if r.structural_participation >= STRUCTURAL_ROOT => {
+        CountedRoots::Real if r.structural_participation >= DIVERGENCE_PARTICIPATION => {
             InstabilityKind::Divergence
         }
         _ => InstabilityKind::Aerodynamic,
@@ -172,7 +180,7 @@ mod tests {
             kind_of(&real[0], CountedRoots::Real),
             InstabilityKind::Divergence
         );
-        let lag = root(0.2, 0.0, 0.1, false);
+        let lag = root(0.2, 0.0, 0.01, false);
         assert_eq!(
             kind_of(&lag, CountedRoots::Real),
             InstabilityKind::Aerodynamic

@@ -814,6 +814,78 @@ mod tests {
 }
 
 #[cfg(test)]
+mod every_root_counts {
+    use super::super::setup::{PointSetup, SweepParameter, SweepProblem};
+    use super::super::system::tests::{hp1, point_setup};
+    use super::*;
+    use crate::aero::Circulation;
+    use crate::analysis::with_silent_control;
+
+    /// The airspeed at which the injected strip's onset flow reverses.
+    const REVERSAL: f64 = 1.501;
+
+    /// HP-1 with a second strip of zero width whose onset flow is REVERSAL - U: it loads
+    /// nothing, so its two Wagner states are pure aerodynamic roots at -b_i·(REVERSAL - U)/b,
+    /// which turn unstable when the flow reverses. The real section diverges at √8 and
+    /// flutters at 2.1704 as before.
+    struct Injected;
+
+    impl SweepProblem for Injected {
+        fn parameter(&self) -> SweepParameter {
+            SweepParameter::Airspeed
+        }
+        fn setup_at(&self, value: f64) -> Result<PointSetup, AnalysisError> {
+            let (structure, mut strips) = hp1(value, Circulation::Wagner);
+            let mut reversed = strips[0].clone();
+            reversed.width_m = 0.0;
+            reversed.model.section.airspeed_m_s = REVERSAL - value;
+            strips.push(reversed);
+            Ok(point_setup(structure, strips, value))
+        }
+    }
+
+    /// A sweep with one unstable aerodynamic root and one divergence root reports both, each
+    /// with its kind, besides the flutter onset; and no point with a root beyond the neutral
+    /// bound comes before the first onset. Dropping any root group from the verdict fails it.
+    #[test]
+    fn unstable_aerodynamic_and_divergence_roots_are_both_reported() {
+        let settings = SweepSettings {
+            values: (0..=60).map(|i| 0.5 + 2.5 * i as f64 / 60.0).collect(),
+            models: vec![AeroModel::Wagner],
+            damping_threshold: 0.0,
+            refine_tolerance: 1e-6,
+            periodicity_tolerance: 1e-9,
+            max_periodicity_iterations: 1,
+            identification_steps: 4,
+        };
+        let result = with_silent_control(|c| run_sweep(&Injected, &settings, c)).unwrap();
+        let onsets: Vec<&Crossing> = result
+            .crossings
+            .iter()
+            .filter(|c| c.kind == CrossingKind::Onset)
+            .collect();
+        let kinds: Vec<(InstabilityKind, f64)> =
+            onsets.iter().map(|c| (c.instability, c.value)).collect();
+        assert_eq!(onsets.len(), 3, "{kinds:?}");
+        let aero = onsets[0];
+        assert_eq!(aero.instability, InstabilityKind::Aerodynamic, "{kinds:?}");
+        assert!((aero.value - REVERSAL).abs() < 1e-5, "{kinds:?}");
+        assert!(aero.structural_participation < 1e-9);
+        assert_eq!(onsets[1].instability, InstabilityKind::Flutter);
+        assert!((onsets[1].value / 2.1704 - 1.0).abs() < 0.003);
+        assert_eq!(onsets[2].instability, InstabilityKind::Divergence);
+        assert!((onsets[2].value / 8f64.sqrt() - 1.0).abs() < 1e-3);
+        for p in &result.models[0].points {
+            let unstable = p
+                .roots
+                .iter()
+                .any(|r| super::super::classification::is_unstable(r.value, p.neutral_bound));
+            assert_eq!(unstable, p.value > REVERSAL, "at U = {}", p.value);
+        }
+    }
+}
+
+#[cfg(test)]
 mod pk_cross_checks {
     use num_complex::Complex64;
 

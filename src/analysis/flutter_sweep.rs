@@ -12,7 +12,9 @@ use super::definitions::Rotor;
 use super::section_input::SEA_LEVEL_DENSITY_KG_M3;
 use super::{Analysis, RunControl};
 use crate::aero::{AeroModel, LoadComponents};
-use crate::aeroelastic::classification::{InstabilityKind, STRUCTURAL_ROOT, is_unstable};
+use crate::aeroelastic::classification::{
+    CountedRoots, InstabilityKind, is_real, is_unstable, kind_of,
+};
 use crate::aeroelastic::convergence::relocate;
 use crate::aeroelastic::setup::SweepParameter;
 use crate::aeroelastic::sweep::{
@@ -641,7 +643,7 @@ fn verdict(p: &PointResult, damping_threshold: f64) -> (bool, Option<LeastDamped
     for r in &p.roots {
         // Real roots count whether tracked or not (for Wagner++ the tracked oscillatory
         // roots of this P = 1 system are not the modes' own: those are in `modes`).
-        let real = crate::aeroelastic::classification::is_real(r.value, bound);
+        let real = is_real(r.value, bound);
         if !real && r.tracked {
             continue;
         }
@@ -653,7 +655,9 @@ fn verdict(p: &PointResult, damping_threshold: f64) -> (bool, Option<LeastDamped
                 eigenvalue_real: r.value.re,
                 eigenvalue_imag: r.value.im,
                 damping_ratio: zeta(r.value),
-                kind: if r.structural_participation >= STRUCTURAL_ROOT {
+                // An untracked root is structural only as a real root with the structural
+                // participation of divergence (crate::aeroelastic::classification).
+                kind: if real && kind_of(r, CountedRoots::Real) == InstabilityKind::Divergence {
                     RootKind::Structural
                 } else {
                     RootKind::Aerodynamic

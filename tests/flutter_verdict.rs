@@ -1,0 +1,225 @@
+//! The flutter verdict misses nothing (issue 9): divergence under every aerodynamic model at
+//! its closed form, every onset with its kind and discretisation check, no unstable point
+//! before the first onset, and the discretisation check catching an unconverged strip count.
+
+use std::path::Path;
+
+use rotorflutter::aeroelastic::classification::InstabilityKind;
+use rotorflutter::analysis::flutter_sweep::{CheckUnit, FlutterSweepOutput, OnsetRecord};
+use rotorflutter::analysis::{AnalysisDocument, AnalysisOutput, with_silent_control};
+use serde_json::{Value, json};
+
+fn run_value(value: Value) -> FlutterSweepOutput {
+    let doc = AnalysisDocument::from_value(value).unwrap_or_else(|e| panic!("{e}"));
+    match with_silent_control(|c| doc.run(c)).unwrap() {
+        AnalysisOutput::FlutterSweep(o) => *o,
+        _ => panic!("not a flutter sweep"),
+    }
+}
+
+fn example(name: &str) -> Value {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples")
+        .join(name);
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn onsets_of<'a>(out: &'a FlutterSweepOutput, model: &str) -> Vec<&'a OnsetRecord> {
+    out.onsets
+        .iter()
+        .filter(|o| o.aero_model.name() == model)
+        .collect()
+}
+
+/// Every point that is not stable throughout lies at or above its model's first onset, and
+/// every point below it is stable: a root beyond the neutral bound never goes unreported.
+fn assert_no_unreported_instability(out: &FlutterSweepOutput) {
+    for r in &out.results {
+        let first = out
+            .first_onsets
+            .iter()
+            .find(|o| o.aero_model == r.aero_model)
+            .map(|o| o.value - o.bracket_width);
+        for p in &r.points {
+            if !p.all_stable {
+                let first = first.unwrap_or_else(|| {
+                    panic!("{}: unstable at {} with no onset", r.aero_model.name(), p.value)
+                });
+                assert!(
+                    p.value >= first,
+                    "{}: unstable at {} before the first onset {first}",
+                    r.aero_model.name(),
+                    p.value
+                );
+                let least = p.least_damped_root.as_ref().unwrap();
+                assert!(least.damping_ratio < out.onsets[0].damping_threshold + 1e-9);
+            }
+        }
+    }
+}
+
+/// A typical section with pitch frequency 1 rad/s, semichord 1 m.
+fn section(a_h: f64, x_alpha: f64, r2: f64, to: f64, models: &[&str]) -> Value {
+    json!({
+        "analysis": "flutter_sweep",
+        "blade": {"type": "typical_section", "semichord_m": 1.0, "elastic_axis_a_h": a_h,
+                  "static_unbalance_x_alpha": x_alpha, "radius_of_gyration_squared": r2,
+                  "mass_ratio": 20.0, "plunge_frequency_rad_s": 0.4, "pitch_frequency_rad_s": 1.0},
+        "density_kg_m3": 1.225,
+        "sweep": {"unit": "m_s", "from": 0.5, "to": to, "count": 51},
+        "aero_models": models
+    })
+}
+
+/// Closed form of a typical section's static divergence (Hodges & Pierce §4; Bisplinghoff,
+/// Ashley & Halfman): the lift at the quarter chord, a lever (1/2 + a_h)·b ahead of the
+/// elastic axis, cancels the pitch stiffness at U_D/(bω_α) = √(μ r_α² / (1 + 2a_h)).
+fn divergence_closed_form(a_h: f64, r2: f64) -> f64 {
+    (20.0 * r2 / (1.0 + 2.0 * a_h)).sqrt()
+}
+
+fn assert_divergence_at(out: &FlutterSweepOutput, model: &str, expected: f64) -> f64 {
+    let d = onsets_of(out, model)
+        .into_iter()
+        .find(|o| o.kind == InstabilityKind::Divergence)
+        .unwrap_or_else(|| panic!("{model}: no divergence onset in {:?}", out.onsets));
+    assert_eq!(d.frequency_hz, 0.0);
+    assert!(
+        (d.value / expected - 1.0).abs() < 1e-3,
+        "{model}: U_D = {} vs {expected}",
+        d.value
+    );
+    d.value
+}
+
+/// Hodges & Pierce problem 5.5 (`examples/typical-section-hp1.json`, elastic axis ahead of
+/// mid-chord, a_h = -0.2): every model diverges at √8 = 2.8284 within 0.1 %, after its
+/// flutter onset; every onset carries its kind and a discretisation check.
+#[test]
+fn hodges_pierce_divergence_under_every_model_elastic_axis_ahead_of_mid_chord() {
+    let out = run_value(example("typical-section-hp1.json"));
+    let expected = divergence_closed_form(-0.2, 0.24);
+    assert!((expected - 8f64.sqrt()).abs() < 1e-12);
+    for model in ["quasi_steady", "wagner"] {
+        assert_divergence_at(&out, model, expected);
+        let first = out
+            .first_onsets
+            .iter()
+            .find(|o| o.aero_model.name() == model)
+            .unwrap();
+        assert_eq!(first.kind, InstabilityKind::Flutter, "{model}");
+    }
+    for o in &out.onsets {
+        let check = o.discretisation_check.as_ref().unwrap();
+        assert_eq!(check.unit, CheckUnit::MS);
+        assert_eq!((check.strip_count, check.doubled_strip_count), (1, 2));
+        // A uniform section: twice the strips is the same section, to the bracket tolerance.
+        assert!(check.strip_difference.abs() <= 2.0 * o.bracket_width + 1e-12);
+        assert!(!check.warning);
+    }
+    assert_no_unreported_instability(&out);
+}
+
+/// Elastic axis behind mid-chord and the CG ahead of it (a_h = +0.3, x_α = -0.2,
+/// r_α² = 0.25): every model diverges at √(5/1.6) = 1.7678, and under Wagner this comes
+/// first, before the flutter onset near 2.24 that the sweep used to report as the first
+/// instability. (Quasi-steady aerodynamics are already unstable in pitch at the sweep's start,
+/// which is reported as an onset there.)
+#[test]
+fn divergence_comes_first_with_the_elastic_axis_behind_mid_chord() {
+    let out = run_value(section(0.3, -0.2, 0.25, 3.0, &["quasi_steady", "wagner"]));
+    let expected = divergence_closed_form(0.3, 0.25);
+    assert_divergence_at(&out, "quasi_steady", expected);
+    let u_d = assert_divergence_at(&out, "wagner", expected);
+    let first = out
+        .first_onsets
+        .iter()
+        .find(|o| o.aero_model.name() == "wagner")
+        .unwrap();
+    assert_eq!(first.kind, InstabilityKind::Divergence, "{first:?}");
+    assert_eq!(first.value, u_d);
+    let flutter = onsets_of(&out, "wagner")
+        .into_iter()
+        .find(|o| o.kind == InstabilityKind::Flutter)
+        .unwrap();
+    assert!(flutter.value > u_d + 0.3, "{}", flutter.value);
+    let start = onsets_of(&out, "quasi_steady")[0];
+    assert!(start.from_sweep_start && start.value == 0.5);
+    assert!(out.warnings.iter().any(|w| w.contains("first sweep point")));
+    assert_no_unreported_instability(&out);
+}
+
+/// 7ad-like swept to 200 % under Wagner: the real root that crosses zero near 184 % is a
+/// divergence onset, with its check; the flutter onset comes first.
+#[test]
+fn seven_ad_like_reports_its_real_root_crossing_under_wagner() {
+    let mut doc = example("7ad-like.json");
+    doc["aero_models"] = json!(["wagner"]);
+    doc["sweep"] = json!({"unit": "percent_nominal", "from": 130, "to": 200, "count": 29});
+    let out = run_value(doc);
+    let wagner = onsets_of(&out, "wagner");
+    let divergence = wagner
+        .iter()
+        .find(|o| o.kind == InstabilityKind::Divergence)
+        .unwrap_or_else(|| panic!("{:?}", out.onsets));
+    let percent = divergence.percent_nominal.unwrap();
+    assert!((180.0..188.0).contains(&percent), "{percent}");
+    assert_eq!(divergence.frequency_hz, 0.0);
+    assert_eq!(out.first_onsets[0].kind, InstabilityKind::Flutter);
+    for o in &wagner {
+        let check = o.discretisation_check.as_ref().unwrap();
+        assert_eq!(check.unit, CheckUnit::PercentNominal);
+        assert_eq!(check.doubled_strip_count, 2 * check.strip_count);
+        assert_eq!(check.more_modes_count, check.mode_count + 4);
+        let worst = check.strip_difference.abs().max(check.mode_difference.abs());
+        assert_eq!(check.warning, worst > 0.5);
+        let rotor = o.tip_pitch_deg_per_tip_flap_percent_r.unwrap();
+        assert!(rotor.is_finite() && rotor > 0.0);
+        let c = o.content;
+        assert!((c.flap + c.lag + c.torsion - 1.0).abs() < 1e-9);
+        let share: f64 = o.work_pairs.iter().map(|w| w.share).sum();
+        assert!((share - 1.0).abs() < 1e-9);
+        assert_eq!(
+            o.coupled_with.split('-').count(),
+            if o.work_pairs[0].modes[0] == o.work_pairs[0].modes[1] { 1 } else { 2 }
+        );
+    }
+    assert_no_unreported_instability(&out);
+}
+
+/// The strip check finds what it should: erato-like with 10 strips flutters some 4 points of
+/// nominal below its 20-strip onset (issue 9 measured 107.65 % and 111.99 %), so its check
+/// warns, and the doubled-strips value it reports is the onset an independent 20-strip sweep
+/// finds, within the two bisection tolerances.
+#[test]
+fn erato_like_strip_check_warns_at_ten_strips_and_matches_a_twenty_strip_sweep() {
+    let doc = |strips: usize, check: bool| {
+        let mut doc = example("erato-like.json");
+        doc["aero_models"] = json!(["wagner"]);
+        doc["sweep"] = json!({"unit": "percent_nominal", "from": 100, "to": 120, "count": 9});
+        doc["strip_count"] = json!(strips);
+        doc["discretisation_check"] = json!(check);
+        run_value(doc)
+    };
+    let coarse = doc(10, true);
+    let fine = doc(20, false);
+    let onset = coarse.first_onsets[0].clone();
+    let reference = &fine.first_onsets[0];
+    assert_eq!(onset.kind, InstabilityKind::Flutter);
+    assert!(reference.discretisation_check.is_none());
+    let check = onset.discretisation_check.unwrap();
+    assert_eq!((check.strip_count, check.doubled_strip_count), (10, 20));
+    assert!(
+        (check.doubled_strips_value - reference.value).abs()
+            <= onset.bracket_width + reference.bracket_width + 1e-9,
+        "{} vs {}",
+        check.doubled_strips_value,
+        reference.value
+    );
+    let nominal = coarse.nominal_rotor_speed_rad_s.unwrap();
+    let points = 100.0 * (reference.value - onset.value) / nominal;
+    assert!((check.strip_difference - points).abs() < 0.01);
+    assert!(check.strip_difference > 3.0, "{}", check.strip_difference);
+    assert!(check.warning);
+    assert!(coarse.warnings.iter().any(|w| w.contains("not converged")));
+}
