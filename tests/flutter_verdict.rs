@@ -43,7 +43,11 @@ fn assert_no_unreported_instability(out: &FlutterSweepOutput) {
         for p in &r.points {
             if !p.all_stable {
                 let first = first.unwrap_or_else(|| {
-                    panic!("{}: unstable at {} with no onset", r.aero_model.name(), p.value)
+                    panic!(
+                        "{}: unstable at {} with no onset",
+                        r.aero_model.name(),
+                        p.value
+                    )
                 });
                 assert!(
                     p.value >= first,
@@ -171,7 +175,10 @@ fn seven_ad_like_reports_its_real_root_crossing_under_wagner() {
         assert_eq!(check.unit, CheckUnit::PercentNominal);
         assert_eq!(check.doubled_strip_count, 2 * check.strip_count);
         assert_eq!(check.more_modes_count, check.mode_count + 4);
-        let worst = check.strip_difference.abs().max(check.mode_difference.abs());
+        let worst = check
+            .strip_difference
+            .abs()
+            .max(check.mode_difference.abs());
         assert_eq!(check.warning, worst > 0.5);
         let rotor = o.tip_pitch_deg_per_tip_flap_percent_r.unwrap();
         assert!(rotor.is_finite() && rotor > 0.0);
@@ -181,7 +188,11 @@ fn seven_ad_like_reports_its_real_root_crossing_under_wagner() {
         assert!((share - 1.0).abs() < 1e-9);
         assert_eq!(
             o.coupled_with.split('-').count(),
-            if o.work_pairs[0].modes[0] == o.work_pairs[0].modes[1] { 1 } else { 2 }
+            if o.work_pairs[0].modes[0] == o.work_pairs[0].modes[1] {
+                1
+            } else {
+                2
+            }
         );
     }
     assert_no_unreported_instability(&out);
@@ -222,4 +233,46 @@ fn erato_like_strip_check_warns_at_ten_strips_and_matches_a_twenty_strip_sweep()
     assert!(check.strip_difference > 3.0, "{}", check.strip_difference);
     assert!(check.warning);
     assert!(coarse.warnings.iter().any(|w| w.contains("not converged")));
+}
+
+/// Cancellation takes effect inside a point (issue 12): the first point of a 100-strip
+/// Wagner++ sweep of 7ad-like costs some fifty eigen-solves of a 316-state system (seconds),
+/// and a cancel requested 0.2 s into it ends the run well within a second, because every
+/// eigen-solve of the identification, the periodicity iteration, the refinement and the
+/// discretisation check is preceded by a checkpoint.
+#[test]
+fn cancellation_ends_a_run_within_a_second_inside_one_point() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::time::{Duration, Instant};
+
+    use rotorflutter::analysis::RunControl;
+    use rotorflutter::error::AnalysisError;
+
+    let mut doc = example("7ad-like.json");
+    doc["aero_models"] = json!(["wagner_inflow_periodic"]);
+    doc["strip_count"] = json!(100);
+    doc["sweep"] = json!({"unit": "percent_nominal", "from": 90, "to": 110, "count": 2});
+    let doc = AnalysisDocument::from_value(doc).unwrap();
+    let cancel = AtomicBool::new(false);
+    let quiet = |_: u64, _: u64| {};
+    let control = RunControl::new(&quiet, &cancel);
+    let (result, late) = std::thread::scope(|scope| {
+        let cancelled_at = scope.spawn(|| {
+            std::thread::sleep(Duration::from_millis(200));
+            cancel.store(true, Ordering::Relaxed);
+            Instant::now()
+        });
+        let result = doc.run(&control);
+        let returned = Instant::now();
+        let cancelled_at = cancelled_at.join().unwrap();
+        (result, returned.saturating_duration_since(cancelled_at))
+    });
+    assert!(
+        matches!(result, Err(AnalysisError::Cancelled)),
+        "{result:?}"
+    );
+    assert!(
+        late < Duration::from_secs(1),
+        "returned {late:?} after the cancel"
+    );
 }

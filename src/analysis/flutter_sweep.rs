@@ -1,7 +1,14 @@
 //! `flutter_sweep`: the product's main analysis. The linear aeroelastic system of a rotor blade
 //! (or a typical section or wing) is solved at every point of a rotor-speed (or airspeed)
-//! sweep for each requested aerodynamic model; modes are tracked; flutter onsets and offsets
-//! are refined by bisection (crate::aeroelastic).
+//! sweep for each requested aerodynamic model; modes are tracked; every root is classified and
+//! onsets and offsets of every kind (flutter, divergence, aerodynamic) are refined by
+//! bisection (crate::aeroelastic::sweep, crate::aeroelastic::classification).
+//!
+//! Each onset carries the work table of its eigenvector, which names `coupled_with`
+//! (crate::aeroelastic::work), and, unless `discretisation_check` is off, its discretisation
+//! check: the bracket solved again with twice the strips and with [`EXTRA_MODES`] more modes
+//! (crate::aeroelastic::convergence), differences in points of nominal speed (rotor) or m/s
+//! (airstream), and a warning when either exceeds [`DISCRETISATION_WARNING`].
 
 use std::f64::consts::PI;
 
@@ -157,7 +164,10 @@ pub enum RootKind {
     Aerodynamic,
 }
 
-/// The root with the lowest damping ratio at a point (ties: the larger real part).
+/// The root with the lowest damping ratio ζ = -Re s/|s| at a point (ties: the larger real
+/// part), among the tracked modes and the untracked roots. Tracked modes are structural; an
+/// untracked root is structural only when it is a real root with the structural
+/// participation of divergence, otherwise aerodynamic.
 #[derive(Debug, Clone, Serialize)]
 pub struct LeastDampedRoot {
     pub eigenvalue_real: f64,
