@@ -166,6 +166,28 @@ fn rotor_examples_with_wagner_wagner_plus_and_wagner_plus_plus() {
             assert!(onset.frequency_hz > 0.0 && !onset.coupled_with.is_empty());
             assert!(onset.bracket_width <= 1e-4 * nominal * 1.6 + 1e-12);
         }
+        // Every onset carries its discretisation check, and a warning exactly when it moves
+        // by more than 0.5 points of nominal (issue 9).
+        for onset in &out.onsets {
+            let check = onset
+                .discretisation_check
+                .as_ref()
+                .unwrap_or_else(|| panic!("{name}: no check on {onset:?}: {:?}", out.warnings));
+            let worst = check
+                .strip_difference
+                .abs()
+                .max(check.mode_difference.abs());
+            assert_eq!(check.warning, worst > 0.5, "{name}: {check:?}");
+            if check.warning {
+                assert!(
+                    out.warnings
+                        .iter()
+                        .any(|w| w.contains(onset.aero_model.name()) && w.contains("not converged")),
+                    "{name}: {:?}",
+                    out.warnings
+                );
+            }
+        }
         let plus_plus = out
             .results
             .iter()

@@ -65,6 +65,17 @@ pub enum InstabilityKind {
     Aerodynamic,
 }
 
+impl InstabilityKind {
+    /// The name used in the output.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Flutter => "flutter",
+            Self::Divergence => "divergence",
+            Self::Aerodynamic => "aerodynamic",
+        }
+    }
+}
+
 /// The neutral bound σ_0 [1/s] of a point's system (see the module documentation).
 pub fn neutral_bound(structure: &ModalModel, rotor_speed_rad_s: f64) -> f64 {
     let highest = structure

@@ -553,7 +553,18 @@ fn discretisation_check(
         }
         SweepParameter::Airspeed => (CheckUnit::MS, 1.0),
     };
-    let what = format!("{} {} onset at {:.6}", c.model.name(), c.mode, c.value);
+    let at = match parameter {
+        SweepParameter::RotorSpeed { nominal_rad_s } => {
+            format!("{:.3} % of nominal", 100.0 * c.value / nominal_rad_s)
+        }
+        SweepParameter::Airspeed => format!("{:.4} m/s", c.value),
+    };
+    let what = format!(
+        "{}: {} onset of {} at {at}",
+        c.model.name(),
+        c.instability.name(),
+        c.mode
+    );
     let mut attempt = |variant: &BladeProblem, label: &str| -> Result<Option<f64>, AnalysisError> {
         match relocate(variant, settings, c, step, control) {
             Ok(Some(v)) => Ok(Some(v)),
@@ -805,10 +816,10 @@ fn output(
     };
     for c in result.crossings.iter().filter(|c| c.from_sweep_start) {
         warnings.push(format!(
-            "{}: {} is already unstable ({:?}) at the first sweep point {}; the onset lies at or below it",
+            "{}: {} is already unstable ({}) at the first sweep point {}; the onset lies at or below it",
             c.model.name(),
             c.mode,
-            c.instability,
+            c.instability.name(),
             c.value
         ));
     }
