@@ -81,10 +81,14 @@ fn default_true() -> bool {
     true
 }
 
-/// Default number of aerodynamic strips of a blade (a typical section has 1): the count at
-/// which the shipped rotor examples' onsets stay within 0.5 points of nominal of the onset
-/// with twice the strips (issue 9's convergence table).
-pub const DEFAULT_STRIP_COUNT: usize = 20;
+/// Default number of aerodynamic strips of a blade (a typical section has 1), measured on
+/// the shipped rotor examples (issue 9): erato-like's Wagner onset is 111.98 / 113.33 /
+/// 113.12 / 113.41 % of nominal with 20 / 30 / 40 / 80 strips (the same offsets, within
+/// 0.01, under Wagner+ and Wagner++), so 20 strips leave it 1.4 points short, and the
+/// convergence is not monotonic (a strip centre falling on either side of a change of
+/// section); 40 strips keep every shipped rotor example's onsets within 0.3 points of the
+/// 80-strip onsets, which the discretisation check confirms at every run.
+pub const DEFAULT_STRIP_COUNT: usize = 40;
 
 /// Onsets that move by more than this with twice the strips or 4 more modes carry a warning
 /// [points of nominal speed, or m/s].
