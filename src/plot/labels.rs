@@ -51,52 +51,229 @@ impl Series {
     }
 }
 
+/// Where a line through pixel points leaves or enters the plotting area through its top or
+/// bottom edge: the crossing point and whether it is the top edge.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EdgeCrossing {
+    pub x: f64,
+    pub y: f64,
+    pub top: bool,
+}
+
+/// The part of the segment `a`–`b` inside the rectangle (Liang–Barsky), as parameters
+/// `0 <= t0 <= t1 <= 1` along it; `None` when the segment misses the rectangle.
+fn clip_segment(a: (f64, f64), b: (f64, f64), rect: (f64, f64, f64, f64)) -> Option<(f64, f64)> {
+    let (left, top, right, bottom) = rect;
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+    for (p, q) in [
+        (-dx, a.0 - left),
+        (dx, right - a.0),
+        (-dy, a.1 - top),
+        (dy, bottom - a.1),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let r = q / p;
+            if p < 0.0 {
+                t0 = t0.max(r);
+            } else {
+                t1 = t1.min(r);
+            }
+        }
+    }
+    (t0 <= t1).then_some((t0, t1))
+}
+
+/// `points` (pixels; a non-finite point is a gap) cut to the rectangle `(left, top, right,
+/// bottom)`: the visible pieces as one point list with NaN gaps between pieces, and the points
+/// where a piece ends at the top or bottom edge because the data goes on beyond it. Drawing only
+/// what is inside (rather than relying on a clip path alone) keeps every drawn coordinate in the
+/// panel, and the crossings are where the picture says "the line goes on off the scale".
+pub fn clip_to_rect(
+    points: &[(f64, f64)],
+    rect: (f64, f64, f64, f64),
+) -> (Vec<(f64, f64)>, Vec<EdgeCrossing>) {
+    let (_, top, _, bottom) = rect;
+    // Half a hundredth of a pixel: the SVG writes two decimals.
+    let eps = 5e-3;
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    let mut crossings = Vec::new();
+    let gap = (f64::NAN, f64::NAN);
+    let mut pen_at: Option<(f64, f64)> = None;
+    let mark = |p: (f64, f64), crossings: &mut Vec<EdgeCrossing>| {
+        if (p.1 - top).abs() <= eps {
+            crossings.push(EdgeCrossing {
+                x: p.0,
+                y: top,
+                top: true,
+            });
+        } else if (p.1 - bottom).abs() <= eps {
+            crossings.push(EdgeCrossing {
+                x: p.0,
+                y: bottom,
+                top: false,
+            });
+        }
+    };
+    let finite = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
+    for w in points.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        if !(finite(&a) && finite(&b)) {
+            pen_at = None;
+            continue;
+        }
+        let Some((t0, t1)) = clip_segment(a, b, rect) else {
+            pen_at = None;
+            continue;
+        };
+        let at = |t: f64| (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
+        let (start, end) = (at(t0), at(t1));
+        let continues =
+            pen_at.is_some_and(|p| (p.0 - start.0).abs() < eps && (p.1 - start.1).abs() < eps);
+        if !continues {
+            if !out.is_empty() {
+                out.push(gap);
+            }
+            out.push(start);
+            if t0 > 0.0 {
+                mark(start, &mut crossings);
+            }
+        }
+        out.push(end);
+        if t1 < 1.0 {
+            mark(end, &mut crossings);
+        }
+        pen_at = if t1 < 1.0 { None } else { Some(end) };
+    }
+    // A lone finite point inside (no segment) is still data: keep it as a dot-sized piece.
+    if points.len() == 1 && finite(&points[0]) {
+        let p = points[0];
+        if clip_segment(p, p, rect).is_some() {
+            out.push(p);
+        }
+    }
+    (out, crossings)
+}
+
 /// Positions for labels that want to sit at `wanted` (pixel rows), at least `gap` apart and
-/// inside [`top`, `bottom`]; the order of the labels is kept.
+/// inside [`top`, `bottom`], each moved as little as the others require: the positions minimise
+/// the sum of squared moves under those constraints, and the order of the labels is kept.
+///
+/// With the labels sorted, `z_k = row_k − k·gap` turns "at least `gap` apart" into "`z`
+/// non-decreasing", so the optimum is the isotonic regression of `wanted_k − k·gap` (pool
+/// adjacent violators: a run of labels that would overlap moves as one block centred on its
+/// wishes), clamped to the bounds. Labels that overlap nothing stay exactly where they want to
+/// be. When the rows cannot all fit, the gap shrinks to what fits.
 pub fn spread(wanted: &[f64], gap: f64, top: f64, bottom: f64) -> Vec<f64> {
-    let mut order: Vec<usize> = (0..wanted.len()).collect();
+    let n = wanted.len();
+    if n == 0 {
+        return Vec::new();
+    }
+    let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|&a, &b| wanted[a].total_cmp(&wanted[b]));
-    let mut placed: Vec<f64> = order
-        .iter()
-        .map(|&i| wanted[i].clamp(top, bottom))
-        .collect();
-    // Push down what overlaps, then push back up from the bottom what ran out of room.
-    for k in 1..placed.len() {
-        placed[k] = placed[k].max(placed[k - 1] + gap);
-    }
-    if let Some(last) = placed.last_mut() {
-        *last = last.min(bottom);
-    }
-    for k in (0..placed.len().saturating_sub(1)).rev() {
-        placed[k] = placed[k].min(placed[k + 1] - gap);
-    }
-    let mut out = vec![0.0; wanted.len()];
+    let gap = if n > 1 {
+        gap.min((bottom - top).max(0.0) / (n - 1) as f64)
+    } else {
+        gap
+    };
+    // Blocks of (sum of targets, count), merged while a block wants to sit above its predecessor.
+    let mut blocks: Vec<(f64, usize)> = Vec::new();
     for (k, &i) in order.iter().enumerate() {
-        out[i] = placed[k];
+        blocks.push((wanted[i] - k as f64 * gap, 1));
+        while blocks.len() > 1 {
+            let (s1, c1) = blocks[blocks.len() - 1];
+            let (s0, c0) = blocks[blocks.len() - 2];
+            if s0 / c0 as f64 <= s1 / c1 as f64 {
+                break;
+            }
+            blocks.pop();
+            if let Some(last) = blocks.last_mut() {
+                *last = (s0 + s1, c0 + c1);
+            }
+        }
+    }
+    let z_hi = bottom - (n - 1) as f64 * gap;
+    let mut out = vec![0.0; n];
+    let mut k = 0;
+    for (sum, count) in blocks {
+        let z = (sum / count as f64).min(z_hi).max(top);
+        for _ in 0..count {
+            out[order[k]] = z + k as f64 * gap;
+            k += 1;
+        }
     }
     out
 }
 
-/// Draws `series` clipped to `panel` and labels each at its end in the gutter right of the
-/// panel, with a thin leader line from the end of the line to its label.
+/// A label further than this from its line's end [px] gets a leader line to it.
+pub const LEADER_THRESHOLD_PX: f64 = 1.5;
+
+/// A small filled triangle inside the panel with its point on the edge where a line leaves the
+/// scale: the line goes on beyond the axis there.
+fn clipped_mark(svg: &mut Svg, c: EdgeCrossing, colour: &str, label: &str) {
+    let inward = if c.top { 7.0 } else { -7.0 };
+    svg.polyline(
+        [
+            (c.x - 4.5, c.y + inward),
+            (c.x + 4.5, c.y + inward),
+            (c.x, c.y),
+            (c.x - 4.5, c.y + inward),
+        ],
+        attrs!["class" => "clipped", "data-label" => label, "fill" => colour,
+               "stroke" => "#ffffff", "stroke-width" => 0.8],
+    );
+}
+
+/// Draws `series` inside `panel` and labels each at its end in the gutter right of the panel.
+/// Only what lies inside the panel is drawn; where a line leaves the scale at the top or bottom
+/// a [`clipped_mark`] says so, and a line whose end is off the scale has its label held at the
+/// edge with an arrow. A label sits at the height of its line's end unless neighbours force it
+/// away ([`spread`]); then, or when the line ends short of the panel's right edge, a thin leader
+/// joins them.
 pub fn draw_series(svg: &mut Svg, panel: &Panel, series: &[Series]) {
-    panel.open_clipped(svg);
+    let rect = (panel.left, panel.top, panel.right(), panel.bottom());
     for s in series {
-        let points = s.points.iter().map(|&(x, y)| panel.point(x, y));
+        let pixels: Vec<(f64, f64)> = s.points.iter().map(|&(x, y)| panel.point(x, y)).collect();
+        let (inside, crossings) = clip_to_rect(&pixels, rect);
+        let label = s.label.as_str();
         match s.dash {
             Some(dash) => svg.polyline(
-                points,
-                attrs!["stroke" => s.colour, "stroke-width" => s.width,
-                       "stroke-dasharray" => dash, "stroke-linejoin" => "round"],
-            ),
-            None => svg.polyline(
-                points,
-                attrs!["stroke" => s.colour, "stroke-width" => s.width,
+                inside,
+                attrs!["class" => "track", "data-label" => label, "stroke" => s.colour,
+                       "stroke-width" => s.width, "stroke-dasharray" => dash,
                        "stroke-linejoin" => "round"],
             ),
+            None => svg.polyline(
+                inside,
+                attrs!["class" => "track", "data-label" => label, "stroke" => s.colour,
+                       "stroke-width" => s.width, "stroke-linejoin" => "round"],
+            ),
+        }
+        // Neighbouring crossings on the same edge make one mark.
+        let mut last: Option<EdgeCrossing> = None;
+        for c in crossings {
+            if last.is_some_and(|l| l.top == c.top && (l.x - c.x).abs() < 10.0) {
+                continue;
+            }
+            clipped_mark(svg, c, s.colour, label);
+            last = Some(c);
+        }
+        // A line entirely beyond the scale has no crossing: mark it where it ends.
+        if let Some(((x, y), Some(_))) = s.end(panel)
+            && !s
+                .points
+                .iter()
+                .any(|&(px, py)| px.is_finite() && panel.x.contains(px) && panel.y.contains(py))
+        {
+            let (cx, cy) = panel.point(x, y);
+            let top = y >= panel.y.hi;
+            clipped_mark(svg, EdgeCrossing { x: cx, y: cy, top }, s.colour, label);
         }
     }
-    svg.close();
     let ends: Vec<(usize, (f64, f64), Option<&str>)> = series
         .iter()
         .enumerate()
@@ -111,15 +288,20 @@ pub fn draw_series(svg: &mut Svg, panel: &Panel, series: &[Series]) {
     for ((i, (x, y), arrow), row) in ends.iter().zip(rows) {
         let s = &series[*i];
         let text = format!("{}{}", s.label, arrow.unwrap_or(""));
-        svg.polyline(
-            [(*x, *y), (panel.right() + 1.0, *y), (label_x - 2.0, row)],
-            attrs!["stroke" => s.colour, "stroke-width" => 0.8, "stroke-opacity" => 0.7],
-        );
+        if (row - y).abs() > LEADER_THRESHOLD_PX || panel.right() - x > LEADER_THRESHOLD_PX {
+            svg.polyline(
+                [(*x, *y), (panel.right() + 1.0, *y), (label_x - 2.0, row)],
+                attrs!["class" => "leader", "data-label" => s.label.as_str(),
+                       "stroke" => s.colour, "stroke-width" => 0.8, "stroke-opacity" => 0.7],
+            );
+        }
+        // The baseline 4 px below the row centres 11 px text on it.
         svg.text(
             label_x,
             row + 4.0,
             &text,
-            attrs!["fill" => s.colour, "font-size" => 11.0, "font-weight" => "bold"],
+            attrs!["class" => "end-label", "data-label" => s.label.as_str(), "fill" => s.colour,
+                   "font-size" => 11.0, "font-weight" => "bold"],
         );
     }
 }
@@ -179,12 +361,39 @@ mod tests {
     #[test]
     fn spread_keeps_order_gap_and_bounds() {
         let rows = spread(&[50.0, 51.0, 52.0, 200.0], 10.0, 0.0, 100.0);
-        assert_eq!(rows[0], 50.0);
-        assert_eq!(rows[1], 60.0);
-        assert_eq!(rows[2], 70.0);
-        assert_eq!(rows[3], 100.0);
+        // The three crowded labels move as a block centred on their wishes (the middle one stays
+        // at 51); the fourth is held at the bottom.
+        assert_eq!(rows, vec![41.0, 51.0, 61.0, 100.0]);
+        // Labels that overlap nothing are not moved at all.
+        assert_eq!(
+            spread(&[30.0, 10.0, 70.0], 13.0, 0.0, 100.0),
+            vec![30.0, 10.0, 70.0]
+        );
         let crowded = spread(&[99.0, 99.5, 100.0], 10.0, 0.0, 100.0);
         assert_eq!(crowded, vec![80.0, 90.0, 100.0]);
+        // No room for the full gap: the gap shrinks to what fits.
+        let tight = spread(&[5.0, 5.0, 5.0], 10.0, 0.0, 10.0);
+        assert_eq!(tight, vec![0.0, 5.0, 10.0]);
         assert!(spread(&[], 10.0, 0.0, 1.0).is_empty());
+    }
+
+    #[test]
+    fn clipping_keeps_the_inside_and_finds_the_edge_crossings() {
+        // Up through the top edge (y = 0) and back down: two crossings, both on top.
+        let rect = (0.0, 0.0, 100.0, 100.0);
+        let (inside, crossings) = clip_to_rect(&[(0.0, 50.0), (50.0, -50.0), (100.0, 50.0)], rect);
+        assert_eq!(crossings.len(), 2);
+        assert!(crossings.iter().all(|c| c.top && c.y == 0.0));
+        assert!((crossings[0].x - 25.0).abs() < 1e-9 && (crossings[1].x - 75.0).abs() < 1e-9);
+        let finite: Vec<_> = inside.iter().filter(|p| p.0.is_finite()).collect();
+        assert!(
+            finite.iter().all(|p| p.1 >= 0.0 && p.1 <= 100.0),
+            "{inside:?}"
+        );
+        // Two pieces, separated by a gap.
+        assert_eq!(inside.iter().filter(|p| p.0.is_nan()).count(), 1);
+        // A line wholly inside is unchanged and crosses nothing.
+        let line = [(10.0, 10.0), (20.0, 30.0), (30.0, 20.0)];
+        assert_eq!(clip_to_rect(&line, rect), (line.to_vec(), vec![]));
     }
 }

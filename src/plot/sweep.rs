@@ -22,8 +22,11 @@ const AXIS_ROOM_PX: f64 = 56.0;
 const TOP_PX: f64 = 86.0;
 const PANEL_HEIGHT_PX: f64 = 240.0;
 const PANEL_GAP_PX: f64 = 52.0;
-/// Modes damped less than this somewhere in the sweep set the damping axis.
+/// Damping ratios below this are where flutter is decided: the damping axis always covers them.
 const LIGHT_DAMPING: f64 = 0.2;
+/// How far above the lightly damped core the damping axis may grow to show more of the data,
+/// as a multiple of the core's span (the core keeps at least 1/this of the panel height).
+const DAMPING_EXTENSION: f64 = 1.5;
 
 /// Whether the sweep is over rotor speed (per cent nominal, per rev) or airspeed (m/s, Hz).
 #[derive(Clone, Copy)]
@@ -307,30 +310,45 @@ fn onset_summary(output: &FlutterSweepOutput, units: Units) -> String {
     format!("First flutter onset — {}.", parts.join("; "))
 }
 
-/// The damping-ratio axis: it covers the lightly damped modes (those whose damping ratio falls
-/// below [`LIGHT_DAMPING`] somewhere), where flutter is decided; a heavily damped mode leaves the
-/// panel at the top and its label says so. ζ lies in [−1, 1] (±1: a real root).
-fn damping_axis(output: &FlutterSweepOutput, names: &[String], threshold: f64) -> Axis {
-    let all = || {
-        output
-            .results
-            .iter()
-            .flat_map(|m| m.points.iter().flat_map(|p| p.modes.iter()))
-            .filter(|m| m.damping_ratio.is_finite())
-    };
-    let light: Vec<&String> = names
-        .iter()
-        .filter(|n| all().any(|m| m.name == **n && m.damping_ratio < LIGHT_DAMPING))
-        .collect();
-    let shown = all()
-        .filter(|m| light.is_empty() || light.contains(&&m.name))
-        .map(|m| m.damping_ratio);
-    let axis = Axis::covering(shown, &[0.0, threshold], 6);
+/// The damping-ratio axis, chosen from the data so that what decides flutter is never cut:
+/// it covers every value below [`LIGHT_DAMPING`] (all the negative ones: the instabilities) and
+/// 0 and the threshold, the "core". Values above the core are included while they lie within
+/// [`DAMPING_EXTENSION`] times the core's span of its bottom; a value beyond that is far outside
+/// (a heavily damped mode, ζ up to 1) and is drawn clipped at the top edge with a mark, its label
+/// carrying an arrow, rather than squeezing the core into a sliver of the panel. ζ lies in
+/// [−1, 1] (±1: a real root).
+fn damping_axis(values: &[f64], threshold: f64) -> Axis {
+    let finite = || values.iter().copied().filter(|v| v.is_finite());
+    let core_lo = finite().fold(threshold.min(0.0), f64::min);
+    let core_hi = finite()
+        .filter(|&v| v < LIGHT_DAMPING)
+        .fold(threshold.max(0.0), f64::max);
+    let limit = core_lo + DAMPING_EXTENSION * (core_hi - core_lo).max(LIGHT_DAMPING);
+    let hi = finite().filter(|&v| v <= limit).fold(core_hi, f64::max);
+    // Finer ticks than the other axes: a tenth of the span is too coarse a step for ζ.
+    let axis = Axis::covering([core_lo, hi], &[0.0, threshold], 8);
     Axis {
         lo: axis.lo.max(-1.0),
         hi: axis.hi.min(1.0),
         ..axis
     }
+}
+
+/// The lowest sweep value [% nominal] whose frequencies set the frequency axis of a rotor
+/// sweep: the nominal speed, the first onset, or the middle of the sweep, whichever is lowest
+/// (but not below the sweep's start). Below it, per-rev frequencies grow as 1/Ω towards zero
+/// speed (a sweep from 40 % puts a 6/rev mode at 15/rev) and would squeeze the modes of the
+/// speeds that matter into the bottom of the panel; the lines that rise out of the panel there
+/// are drawn clipped with a mark.
+fn frequency_reference_x(x_lo: f64, x_hi: f64, first_onset: Option<f64>, rotor: bool) -> f64 {
+    if !rotor {
+        return x_lo;
+    }
+    let mut reference = 100.0_f64.min(0.5 * (x_lo + x_hi));
+    if let Some(onset) = first_onset.filter(|x| x.is_finite()) {
+        reference = reference.min(onset);
+    }
+    reference.max(x_lo)
 }
 
 pub fn render(output: &FlutterSweepOutput) -> String {
@@ -355,17 +373,36 @@ pub fn render(output: &FlutterSweepOutput) -> String {
             (lo.min(x), hi.max(x))
         });
     let x_axis = Axis::exact(x_lo, x_hi, 6);
+    let first_onset = output
+        .onsets
+        .iter()
+        .map(|o| units.onset_x(o))
+        .filter(|x| x.is_finite())
+        .reduce(f64::min);
+    let reference_x = frequency_reference_x(x_lo, x_hi, first_onset, units.rotor);
     let frequency_axis = Axis::covering(
-        all_points().flat_map(|p| {
-            p.modes
-                .iter()
-                .map(move |m| units.frequency(m.frequency_hz, m.frequency_per_rev))
-        }),
+        all_points()
+            .filter(|p| units.x(p) >= reference_x)
+            .flat_map(|p| {
+                p.modes
+                    .iter()
+                    .map(move |m| units.frequency(m.frequency_hz, m.frequency_per_rev))
+            })
+            .chain(
+                output
+                    .onsets
+                    .iter()
+                    .chain(&output.offsets)
+                    .map(|o| units.frequency(o.frequency_hz, o.frequency_per_rev)),
+            ),
         &[0.0],
         6,
     );
     let threshold = output.onsets.first().map_or(0.0, |o| o.damping_threshold);
-    let damping_axis = damping_axis(output, &names, threshold);
+    let damping_values: Vec<f64> = all_points()
+        .flat_map(|p| p.modes.iter().map(|m| m.damping_ratio))
+        .collect();
+    let damping_axis = damping_axis(&damping_values, threshold);
 
     let mut svg = Svg::new(width, height);
     let title = if units.rotor {
@@ -437,12 +474,12 @@ pub fn render(output: &FlutterSweepOutput) -> String {
                     attrs!["fill" => "#444444", "font-size" => 10.0],
                 );
             }
-            // Every n/rev while they are at least 20 px apart, else every 2nd, 5th, … (a sweep
+            // Every n/rev while they are at least 30 px apart, else every 2nd, 5th, … (a sweep
             // that starts at low speed has per-rev frequencies far above the interesting ones).
             let px_per_rev = frequency.height / (frequency_axis.hi - frequency_axis.lo);
             let every = [1.0, 2.0, 5.0, 10.0, 20.0, 50.0]
                 .into_iter()
-                .find(|k| k * px_per_rev >= 20.0)
+                .find(|k| k * px_per_rev >= 30.0)
                 .unwrap_or(100.0);
             let mut n = every;
             while n <= frequency_axis.hi {
