@@ -236,6 +236,13 @@ fn clipped_mark(svg: &mut Svg, c: EdgeCrossing, colour: &str, label: &str) {
 /// joins them.
 pub fn draw_series(svg: &mut Svg, panel: &Panel, series: &[Series]) {
     let rect = (panel.left, panel.top, panel.right(), panel.bottom());
+    // The clip path is only a safety net (everything drawn here is inside already); the group
+    // names the panel that its lines belong to.
+    svg.open(
+        "g",
+        attrs!["class" => "tracks", "data-panel" => panel.id.as_str(),
+               "clip-path" => format!("url(#{})", panel.id)],
+    );
     for s in series {
         let pixels: Vec<(f64, f64)> = s.points.iter().map(|&(x, y)| panel.point(x, y)).collect();
         let (inside, crossings) = clip_to_rect(&pixels, rect);
@@ -274,6 +281,7 @@ pub fn draw_series(svg: &mut Svg, panel: &Panel, series: &[Series]) {
             clipped_mark(svg, EdgeCrossing { x: cx, y: cy, top }, s.colour, label);
         }
     }
+    svg.close();
     let ends: Vec<(usize, (f64, f64), Option<&str>)> = series
         .iter()
         .enumerate()
