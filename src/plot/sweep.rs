@@ -9,6 +9,7 @@
 use super::axes::{Axis, Panel, format_significant};
 use super::labels::{Series, caption, colour, draw_series, halo_text, heading, text_width};
 use super::svg::Svg;
+use crate::aeroelastic::classification::InstabilityKind;
 use crate::aeroelastic::tracking::LOW_CONFIDENCE;
 use crate::analysis::flutter_sweep::{
     FlutterSweepOutput, ModeRecord, ModelResult, OnsetRecord, PointRecord,
@@ -22,11 +23,20 @@ const AXIS_ROOM_PX: f64 = 56.0;
 const TOP_PX: f64 = 86.0;
 const PANEL_HEIGHT_PX: f64 = 240.0;
 const PANEL_GAP_PX: f64 = 52.0;
+/// Height of a row of the symbol key.
+const KEY_ROW_PX: f64 = 18.0;
 /// Damping ratios below this are where flutter is decided: the damping axis always covers them.
 const LIGHT_DAMPING: f64 = 0.2;
 /// How far above the lightly damped core the damping axis may grow to show more of the data,
 /// as a multiple of the core's span (the core keeps at least 1/this of the panel height).
 const DAMPING_EXTENSION: f64 = 1.5;
+/// Marker colours: flutter black, divergence dark red, an aerodynamic root purple; the unstable
+/// roots and the tint of the unstable spans red.
+const ONSET_INK: &str = "#111111";
+const DIVERGENCE_INK: &str = "#8b0000";
+const AERO_INK: &str = "#5b2a86";
+const UNSTABLE_ROOT_INK: &str = "#c00000";
+const UNSTABLE_TINT: &str = "#f6d5d5";
 
 /// Whether the sweep is over rotor speed (per cent nominal, per rev) or airspeed (m/s, Hz).
 #[derive(Clone, Copy)]
@@ -117,20 +127,182 @@ fn trace(
         .collect()
 }
 
-/// A diamond marker: filled for an onset, hollow for a re-stabilisation.
-fn diamond(svg: &mut Svg, x: f64, y: f64, filled: bool) {
+/// The marker of an onset of `kind`, or of a re-stabilisation (`None`): flutter a filled diamond
+/// (hollow where damping recovers), divergence a filled square, an aerodynamic root going
+/// unstable a filled triangle. Distinct in shape, so that they read in grey print too.
+fn onset_marker(svg: &mut Svg, x: f64, y: f64, kind: Option<InstabilityKind>) {
     let r = 6.0;
-    let (fill, stroke) = if filled {
-        ("#111111", "#ffffff")
-    } else {
-        ("#ffffff", "#111111")
+    let (points, fill, stroke): (Vec<(f64, f64)>, &str, &str) = match kind {
+        Some(InstabilityKind::Flutter) => (
+            vec![(x, y - r), (x + r, y), (x, y + r), (x - r, y), (x, y - r)],
+            ONSET_INK,
+            "#ffffff",
+        ),
+        None => (
+            vec![(x, y - r), (x + r, y), (x, y + r), (x - r, y), (x, y - r)],
+            "#ffffff",
+            ONSET_INK,
+        ),
+        Some(InstabilityKind::Divergence) => {
+            let h = 0.8 * r;
+            (
+                vec![
+                    (x - h, y - h),
+                    (x + h, y - h),
+                    (x + h, y + h),
+                    (x - h, y + h),
+                    (x - h, y - h),
+                ],
+                DIVERGENCE_INK,
+                "#ffffff",
+            )
+        }
+        Some(InstabilityKind::Aerodynamic) => (
+            vec![
+                (x, y - r),
+                (x + r, y + 0.8 * r),
+                (x - r, y + 0.8 * r),
+                (x, y - r),
+            ],
+            AERO_INK,
+            "#ffffff",
+        ),
     };
-    // The class lets a test (and a style sheet) find the markers.
-    let class = if filled { "onset" } else { "offset" };
+    // The classes let a test (and a style sheet) find the markers by kind.
+    let (class, data_kind) = match kind {
+        None => ("offset", "flutter"),
+        Some(k) => ("onset", kind_name(k)),
+    };
     svg.polyline(
-        [(x, y - r), (x + r, y), (x, y + r), (x - r, y), (x, y - r)],
-        attrs!["class" => class, "fill" => fill, "stroke" => stroke, "stroke-width" => 1.5],
+        points,
+        attrs!["class" => class, "data-kind" => data_kind, "fill" => fill, "stroke" => stroke,
+               "stroke-width" => 1.5],
     );
+}
+
+/// The serde name of an instability kind, as the output and the markers' `data-kind` spell it.
+fn kind_name(kind: InstabilityKind) -> &'static str {
+    match kind {
+        InstabilityKind::Flutter => "flutter",
+        InstabilityKind::Divergence => "divergence",
+        InstabilityKind::Aerodynamic => "aerodynamic",
+    }
+}
+
+/// What an onset label calls its kind.
+fn kind_label(kind: InstabilityKind) -> &'static str {
+    match kind {
+        InstabilityKind::Flutter => "flutter",
+        InstabilityKind::Divergence => "divergence",
+        InstabilityKind::Aerodynamic => "aero root",
+    }
+}
+
+/// Where an onset sits in the damping panel: flutter where the damping ratio crosses the
+/// threshold; divergence and an aerodynamic root where the real part of the root crosses zero
+/// (ζ = 0).
+fn onset_damping(o: &OnsetRecord) -> f64 {
+    match o.kind {
+        InstabilityKind::Flutter => o.damping_threshold,
+        InstabilityKind::Divergence | InstabilityKind::Aerodynamic => 0.0,
+    }
+}
+
+/// A cross (×) where an aerodynamic root has a positive real part: at its frequency (0 for a
+/// real root) in the frequency panel and its damping ratio in the damping panel, held at the
+/// panel's edge (and then drawn hollow-centred with a bar, `data-clipped`) when the value is
+/// beyond the axis, as the damping ratio −1 of a real unstable root usually is.
+fn unstable_root_marker(svg: &mut Svg, panel: &Panel, x: f64, y: f64) {
+    if !(x.is_finite() && y.is_finite() && panel.x.contains(x)) {
+        return;
+    }
+    let clipped = !panel.y.contains(y);
+    let y_shown = y.clamp(panel.y.lo, panel.y.hi);
+    let (px, py) = panel.point(x, y_shown);
+    let r = 4.0;
+    svg.polyline(
+        [
+            (px - r, py - r),
+            (px + r, py + r),
+            (px, py),
+            (px + r, py - r),
+            (px - r, py + r),
+        ],
+        attrs!["class" => "unstable-root", "data-clipped" => if clipped { "true" } else { "false" },
+               "stroke" => UNSTABLE_ROOT_INK, "stroke-width" => 2.0, "stroke-linecap" => "round"],
+    );
+    if clipped {
+        // A bar on the edge: the root is further out than the axis shows.
+        let edge = if y > panel.y.hi {
+            panel.top
+        } else {
+            panel.bottom()
+        };
+        svg.element(
+            "line",
+            attrs!["class" => "unstable-root-edge", "x1" => px - 5.0, "y1" => edge,
+                   "x2" => px + 5.0, "y2" => edge, "stroke" => UNSTABLE_ROOT_INK,
+                   "stroke-width" => 3.0],
+        );
+    }
+}
+
+/// The unstable aerodynamic roots of one model in both its panels.
+fn unstable_roots(
+    svg: &mut Svg,
+    frequency: &Panel,
+    damping: &Panel,
+    model: &ModelResult,
+    units: Units,
+) {
+    for p in &model.points {
+        let x = units.x(p);
+        for r in p.aerodynamic_roots.iter().filter(|r| r.unstable) {
+            let (re, im) = (r.eigenvalue_real, r.eigenvalue_imag.abs());
+            let modulus = re.hypot(im);
+            // ζ = −Re s / |s|: −1 for a real root with Re s > 0.
+            let zeta = if modulus > 0.0 { -re / modulus } else { 0.0 };
+            let frequency_hz = im / (2.0 * std::f64::consts::PI);
+            // Per rev: ω / Ω, with Ω the sweep value [rad/s] of a rotor sweep.
+            let per_rev = (units.rotor && p.value > 0.0).then(|| im / p.value);
+            unstable_root_marker(svg, frequency, x, units.frequency(frequency_hz, per_rev));
+            unstable_root_marker(svg, damping, x, zeta);
+        }
+    }
+}
+
+/// A light tint over the spans of the sweep where not every root is stable, one rectangle per
+/// such point reaching halfway to its neighbours: where the sweep is unstable, whatever the
+/// lines show (a root the lines do not carry, such as a real root, counts too).
+fn unstable_points(svg: &mut Svg, panels: [&Panel; 2], model: &ModelResult, units: Units) {
+    let xs: Vec<f64> = model.points.iter().map(|p| units.x(p)).collect();
+    for (i, p) in model.points.iter().enumerate() {
+        if p.all_stable || !xs[i].is_finite() {
+            continue;
+        }
+        let half_left = if i > 0 {
+            0.5 * (xs[i] - xs[i - 1])
+        } else {
+            0.0
+        };
+        let half_right = if i + 1 < xs.len() {
+            0.5 * (xs[i + 1] - xs[i])
+        } else {
+            0.0
+        };
+        for panel in panels {
+            let lo = (xs[i] - half_left.max(0.0)).max(panel.x.lo);
+            let hi = (xs[i] + half_right.max(0.0)).min(panel.x.hi);
+            if hi > lo {
+                svg.element(
+                    "rect",
+                    attrs!["class" => "unstable-span", "x" => panel.px(lo), "y" => panel.top,
+                           "width" => panel.px(hi) - panel.px(lo), "height" => panel.height,
+                           "fill" => UNSTABLE_TINT, "fill-opacity" => 0.45],
+                );
+            }
+        }
+    }
 }
 
 /// Hollow rings on the points whose join to the previous point is below the tracking threshold.
@@ -163,8 +335,9 @@ fn low_confidence_rings(
     }
 }
 
-/// Marks the onsets (filled) and offsets (hollow) of one model in its two panels and labels the
-/// onsets "F2-F3 151 %" next to their marker in the damping panel, stacked where they crowd.
+/// Marks the onsets (by kind) and offsets (hollow diamonds) of one model in its two panels and
+/// labels the onsets "flutter F2-F3 151 %", "divergence F1-T1 184 %" or "aero root 2.9 m/s"
+/// next to their marker in the damping panel, stacked where they crowd.
 fn mark_crossings(
     svg: &mut Svg,
     frequency: &Panel,
@@ -174,23 +347,36 @@ fn mark_crossings(
     units: Units,
 ) {
     let mut taken: Vec<(f64, f64, f64)> = Vec::new(); // label rows: (left, right, y)
-    for (records, filled) in [(offsets, false), (onsets, true)] {
+    for (records, is_onset) in [(offsets, false), (onsets, true)] {
         for o in records.iter() {
+            let kind = is_onset.then_some(o.kind);
             let x = units.onset_x(o);
             let f = units.frequency(o.frequency_hz, o.frequency_per_rev);
             let (fx, fy) = frequency.point(x, f);
             if frequency.x.contains(x) && frequency.y.contains(f) {
-                diamond(svg, fx, fy, filled);
+                onset_marker(svg, fx, fy, kind);
             }
-            let (dx, dy) = damping.point(x, o.damping_threshold);
-            if !(damping.x.contains(x) && damping.y.contains(o.damping_threshold)) {
+            let zeta = onset_damping(o);
+            let (dx, dy) = damping.point(x, zeta);
+            if !(damping.x.contains(x) && damping.y.contains(zeta)) {
                 continue;
             }
-            diamond(svg, dx, dy, filled);
-            if !filled {
+            onset_marker(svg, dx, dy, kind);
+            if !is_onset {
                 continue;
             }
-            let label = format!("{} {}", onset_name(o), units.value_label(x));
+            let at = if o.from_sweep_start { "\u{2264} " } else { "" };
+            let label = match o.kind {
+                InstabilityKind::Aerodynamic => {
+                    format!("{} {at}{}", kind_label(o.kind), units.value_label(x))
+                }
+                _ => format!(
+                    "{} {} {at}{}",
+                    kind_label(o.kind),
+                    onset_name(o),
+                    units.value_label(x)
+                ),
+            };
             let width = text_width(&label, 11.0);
             // Right of the marker, or left of it near the panel's right edge.
             let (left, anchor, tx) = if dx + 9.0 + width < damping.right() {
@@ -206,7 +392,12 @@ fn mark_crossings(
                 y -= 14.0;
             }
             taken.push((left, left + width, y));
-            halo_text(svg, tx, y, &label, anchor, "#111111", "onset-label");
+            let ink = match o.kind {
+                InstabilityKind::Flutter => ONSET_INK,
+                InstabilityKind::Divergence => DIVERGENCE_INK,
+                InstabilityKind::Aerodynamic => AERO_INK,
+            };
+            halo_text(svg, tx, y, &label, anchor, ink, "onset-label");
         }
     }
 }
@@ -221,55 +412,126 @@ fn onset_name(o: &OnsetRecord) -> String {
     }
 }
 
-/// The legend of the symbols (not of the lines: those carry their names).
-fn symbol_key(svg: &mut Svg, x0: f64, y: f64, output: &FlutterSweepOutput, units: Units) {
+/// The legend of the symbols (not of the lines: those carry their names), one entry for each
+/// symbol the picture uses.
+fn symbol_key(
+    svg: &mut Svg,
+    x0: f64,
+    y0: f64,
+    x_max: f64,
+    output: &FlutterSweepOutput,
+    units: Units,
+) {
     let mut x = x0;
+    let mut y = y0;
     let threshold = output.onsets.first().map_or(0.0, |o| o.damping_threshold);
-    let has_low = output.results.iter().any(|m| {
-        m.points
-            .iter()
-            .any(|p| p.modes.iter().any(|m| m.low_confidence))
-    });
-    let mut item = |svg: &mut Svg, draw: &dyn Fn(&mut Svg, f64), text: &str| {
-        draw(svg, x);
+    let points = || output.results.iter().flat_map(|m| m.points.iter());
+    let has_low = points().any(|p| p.modes.iter().any(|m| m.low_confidence));
+    let has_unstable_root = points().any(|p| p.aerodynamic_roots.iter().any(|r| r.unstable));
+    let has_unstable_point = points().any(|p| !p.all_stable);
+    // Entries run on in rows; one that would pass `x_max` starts the next row.
+    let mut item = |svg: &mut Svg, draw: &dyn Fn(&mut Svg, f64, f64), text: &str| {
+        if x > x0 && x + 12.0 + text_width(text, 11.0) > x_max {
+            x = x0;
+            y += KEY_ROW_PX;
+        }
+        draw(svg, x, y);
         svg.text(
             x + 12.0,
             y + 4.0,
             text,
-            attrs!["fill" => "#333333", "font-size" => 11.0],
+            attrs!["class" => "key", "fill" => "#333333", "font-size" => 11.0],
         );
-        x += 12.0 + text_width(text, 11.0) + 22.0;
+        x += 12.0 + text_width(text, 11.0) + 18.0;
     };
-    if !output.onsets.is_empty() {
-        item(
-            svg,
-            &|svg, x| diamond(svg, x, y, true),
-            &format!(
-                "flutter onset (ζ falls below {})",
-                format_significant(threshold)
-            ),
-        );
+    for kind in [
+        InstabilityKind::Flutter,
+        InstabilityKind::Divergence,
+        InstabilityKind::Aerodynamic,
+    ] {
+        if !output.onsets.iter().any(|o| o.kind == kind) {
+            continue;
+        }
+        let text = match kind {
+            InstabilityKind::Flutter => {
+                format!("flutter (ζ falls below {})", format_significant(threshold))
+            }
+            InstabilityKind::Divergence => "divergence (real root crosses 0)".to_string(),
+            InstabilityKind::Aerodynamic => "aero root goes unstable".to_string(),
+        };
+        item(svg, &|svg, x, y| onset_marker(svg, x, y, Some(kind)), &text);
     }
     if !output.offsets.is_empty() {
-        item(svg, &|svg, x| diamond(svg, x, y, false), "damping recovers");
+        item(
+            svg,
+            &|svg, x, y| onset_marker(svg, x, y, None),
+            "damping recovers",
+        );
     }
+    if has_unstable_root {
+        item(
+            svg,
+            &|svg, x, y| {
+                svg.polyline(
+                    [
+                        (x - 4.0, y - 4.0),
+                        (x + 4.0, y + 4.0),
+                        (x, y),
+                        (x + 4.0, y - 4.0),
+                        (x - 4.0, y + 4.0),
+                    ],
+                    attrs!["stroke" => UNSTABLE_ROOT_INK, "stroke-width" => 2.0],
+                )
+            },
+            "unstable aero root (bar: beyond the axis)",
+        );
+    }
+    if has_unstable_point {
+        item(
+            svg,
+            &|svg, x, y| {
+                svg.element(
+                    "rect",
+                    attrs!["x" => x - 6.0, "y" => y - 6.0, "width" => 12.0, "height" => 12.0,
+                           "fill" => UNSTABLE_TINT, "stroke" => UNSTABLE_ROOT_INK,
+                           "stroke-width" => 0.8],
+                )
+            },
+            "not all roots stable",
+        );
+    }
+    item(
+        svg,
+        &|svg, x, y| {
+            svg.polyline(
+                [
+                    (x - 4.5, y + 3.5),
+                    (x + 4.5, y + 3.5),
+                    (x, y - 3.5),
+                    (x - 4.5, y + 3.5),
+                ],
+                attrs!["fill" => "#555555"],
+            )
+        },
+        "line goes on beyond the axis",
+    );
     if has_low {
         item(
             svg,
-            &|svg, x| {
+            &|svg, x, y| {
                 svg.element(
                     "circle",
                     attrs!["cx" => x, "cy" => y, "r" => 4.5, "fill" => "#ffffff",
                            "stroke" => "#555555", "stroke-width" => 1.6],
                 )
             },
-            &format!("mode tracking confidence below {LOW_CONFIDENCE}: check"),
+            &format!("tracking confidence below {LOW_CONFIDENCE}"),
         );
     }
     if units.rotor {
         item(
             svg,
-            &|svg, x| {
+            &|svg, x, y| {
                 svg.element(
                     "line",
                     attrs!["x1" => x - 6.0, "y1" => y, "x2" => x + 6.0, "y2" => y,
@@ -281,11 +543,12 @@ fn symbol_key(svg: &mut Svg, x0: f64, y: f64, output: &FlutterSweepOutput, units
     }
 }
 
-/// "Onsets: Wagner F1-T1 at 2.13 m/s; quasi-steady …", or that there is none in the range.
+/// "First onset — Wagner: flutter F1-T1 at 2.13 m/s; quasi-steady: divergence …", or that there
+/// is none in the range. The first onset of a model is the first of any kind.
 fn onset_summary(output: &FlutterSweepOutput, units: Units) -> String {
     if output.onsets.is_empty() {
         return format!(
-            "No flutter onset in the swept range ({} model{}).",
+            "No onset (flutter, divergence or aero root) in the swept range ({} model{}).",
             output.results.len(),
             if output.results.len() == 1 { "" } else { "s" }
         );
@@ -299,15 +562,24 @@ fn onset_summary(output: &FlutterSweepOutput, units: Units) -> String {
                 .iter()
                 .filter(|o| o.aero_model == model.aero_model)
                 .min_by(|a, b| units.onset_x(a).total_cmp(&units.onset_x(b)))?;
+            let name = match first.kind {
+                InstabilityKind::Aerodynamic => String::new(),
+                _ => format!(" {}", onset_name(first)),
+            };
             Some(format!(
-                "{}: {} at {}",
+                "{}: {}{name} at {}{}",
                 model.label,
-                onset_name(first),
+                kind_label(first.kind),
+                if first.from_sweep_start {
+                    "\u{2264} "
+                } else {
+                    ""
+                },
                 units.value_label(units.onset_x(first)),
             ))
         })
         .collect();
-    format!("First flutter onset — {}.", parts.join("; "))
+    format!("First onset — {}.", parts.join("; "))
 }
 
 /// The damping-ratio axis, chosen from the data so that what decides flutter is never cut:
@@ -361,7 +633,8 @@ pub fn render(output: &FlutterSweepOutput) -> String {
     let stride = panel_width + GUTTER_PX + AXIS_ROOM_PX;
     let width = LEFT_MARGIN_PX + columns as f64 * stride - AXIS_ROOM_PX + 10.0;
     let damping_top = TOP_PX + PANEL_HEIGHT_PX + PANEL_GAP_PX;
-    let height = damping_top + PANEL_HEIGHT_PX + 78.0;
+    // Room below the damping panel for its axis title and two rows of the symbol key.
+    let height = damping_top + PANEL_HEIGHT_PX + 78.0 + KEY_ROW_PX;
 
     // Shared axes over every model, so that the columns compare directly.
     let all_points = || output.results.iter().flat_map(|m| m.points.iter());
@@ -511,6 +784,8 @@ pub fn render(output: &FlutterSweepOutput) -> String {
         };
         let frequency_series = series_of(&|m| units.frequency(m.frequency_hz, m.frequency_per_rev));
         let damping_series = series_of(&|m| m.damping_ratio);
+        // The unstable spans under the lines, the unstable roots over them.
+        unstable_points(&mut svg, [&frequency, &damping], model, units);
         draw_series(&mut svg, &frequency, &frequency_series);
         draw_series(&mut svg, &damping, &damping_series);
         low_confidence_rings(&mut svg, &frequency, model, units, &names, true);
@@ -526,8 +801,16 @@ pub fn render(output: &FlutterSweepOutput) -> String {
             .iter()
             .filter(|o| o.aero_model == model.aero_model)
             .collect();
+        unstable_roots(&mut svg, &frequency, &damping, model, units);
         mark_crossings(&mut svg, &frequency, &damping, &onsets, &offsets, units);
     }
-    symbol_key(&mut svg, LEFT_MARGIN_PX, height - 16.0, output, units);
+    symbol_key(
+        &mut svg,
+        LEFT_MARGIN_PX,
+        height - 16.0 - KEY_ROW_PX,
+        width - 10.0,
+        output,
+        units,
+    );
     svg.finish()
 }
