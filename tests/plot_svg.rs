@@ -849,23 +849,29 @@ fn hp1_unstable_aero_roots_and_unstable_points_are_drawn() {
             "{}: real unstable roots at frequency 0",
             model.label
         );
-        // The tint: one span per point that is not all stable, in each panel.
+        // The tint: it covers every point that is not all stable, and no other point.
         let damping = panels(&doc, &format!("sweep-damping-{c}")).remove(0);
-        let not_stable = model.points.iter().filter(|p| !p.all_stable).count();
+        let xs: Vec<f64> = model.points.iter().map(|p| p.value).collect();
+        let (x_lo, x_hi) = (xs[0], xs[xs.len() - 1]);
         for panel in [&frequency, &damping] {
-            let spans = doc
+            let spans: Vec<(f64, f64)> = doc
                 .descendants()
                 .filter(|n| n.has_tag_name("rect") && n.attribute("class") == Some("unstable-span"))
                 .filter(|n| {
                     let (x, y) = (number(*n, "x"), number(*n, "y"));
                     x >= panel.left - 0.01 && x <= panel.right && (y - panel.top).abs() < 0.01
                 })
-                .count();
-            assert_eq!(
-                spans, not_stable,
-                "{}: unstable spans in {}",
-                model.label, panel.id
-            );
+                .map(|n| (number(n, "x"), number(n, "x") + number(n, "width")))
+                .collect();
+            for p in &model.points {
+                let px = panel.left + (p.value - x_lo) / (x_hi - x_lo) * (panel.right - panel.left);
+                let tinted = spans.iter().any(|&(a, b)| px >= a - 0.01 && px <= b + 0.01);
+                assert_eq!(
+                    tinted, !p.all_stable,
+                    "{}: the point at {} m/s (all stable: {}) in {}",
+                    model.label, p.value, p.all_stable, panel.id
+                );
+            }
         }
     }
 }

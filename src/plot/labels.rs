@@ -233,8 +233,9 @@ fn clipped_mark(svg: &mut Svg, c: EdgeCrossing, colour: &str, label: &str) {
 /// a [`clipped_mark`] says so, and a line whose end is off the scale has its label held at the
 /// edge with an arrow. A label sits at the height of its line's end unless neighbours force it
 /// away ([`spread`]); then, or when the line ends short of the panel's right edge, a thin leader
-/// joins them.
-pub fn draw_series(svg: &mut Svg, panel: &Panel, series: &[Series]) {
+/// joins them. Returns whether any line was marked as clipped (for a key entry).
+pub fn draw_series(svg: &mut Svg, panel: &Panel, series: &[Series]) -> bool {
+    let mut any_clipped = false;
     let rect = (panel.left, panel.top, panel.right(), panel.bottom());
     // The clip path is only a safety net (everything drawn here is inside already); the group
     // names the panel that its lines belong to.
@@ -267,6 +268,7 @@ pub fn draw_series(svg: &mut Svg, panel: &Panel, series: &[Series]) {
                 continue;
             }
             clipped_mark(svg, c, s.colour, label);
+            any_clipped = true;
             last = Some(c);
         }
         // A line entirely beyond the scale has no crossing: mark it where it ends.
@@ -279,6 +281,7 @@ pub fn draw_series(svg: &mut Svg, panel: &Panel, series: &[Series]) {
             let (cx, cy) = panel.point(x, y);
             let top = y >= panel.y.hi;
             clipped_mark(svg, EdgeCrossing { x: cx, y: cy, top }, s.colour, label);
+            any_clipped = true;
         }
     }
     svg.close();
@@ -312,6 +315,7 @@ pub fn draw_series(svg: &mut Svg, panel: &Panel, series: &[Series]) {
                    "font-size" => 11.0, "font-weight" => "bold"],
         );
     }
+    any_clipped
 }
 
 /// The picture's title and, below it, a line of detail (e.g. the onsets found).

@@ -271,36 +271,45 @@ fn unstable_roots(
     }
 }
 
-/// A light tint over the spans of the sweep where not every root is stable, one rectangle per
-/// such point reaching halfway to its neighbours: where the sweep is unstable, whatever the
-/// lines show (a root the lines do not carry, such as a real root, counts too).
+/// A light tint over the spans of the sweep where not every root is stable: one rectangle per
+/// run of such points, reaching halfway to the stable neighbours on either side (one rectangle,
+/// not one per point, so that no seams show between them). It says where the sweep is unstable,
+/// whatever the lines show: a root the lines do not carry, such as a real root, counts too.
 fn unstable_points(svg: &mut Svg, panels: [&Panel; 2], model: &ModelResult, units: Units) {
     let xs: Vec<f64> = model.points.iter().map(|p| units.x(p)).collect();
-    for (i, p) in model.points.iter().enumerate() {
-        if p.all_stable || !xs[i].is_finite() {
+    let unstable = |i: usize| !model.points[i].all_stable && xs[i].is_finite();
+    let mut i = 0;
+    while i < xs.len() {
+        if !unstable(i) {
+            i += 1;
             continue;
         }
-        let half_left = if i > 0 {
-            0.5 * (xs[i] - xs[i - 1])
+        let first = i;
+        while i + 1 < xs.len() && unstable(i + 1) {
+            i += 1;
+        }
+        let last = i;
+        i += 1;
+        let lo = if first > 0 {
+            0.5 * (xs[first - 1] + xs[first])
         } else {
-            0.0
+            xs[first]
         };
-        let half_right = if i + 1 < xs.len() {
-            0.5 * (xs[i + 1] - xs[i])
+        let hi = if last + 1 < xs.len() {
+            0.5 * (xs[last] + xs[last + 1])
         } else {
-            0.0
+            xs[last]
         };
         for panel in panels {
-            let lo = (xs[i] - half_left.max(0.0)).max(panel.x.lo);
-            let hi = (xs[i] + half_right.max(0.0)).min(panel.x.hi);
-            if hi > lo {
-                svg.element(
-                    "rect",
-                    attrs!["class" => "unstable-span", "x" => panel.px(lo), "y" => panel.top,
-                           "width" => panel.px(hi) - panel.px(lo), "height" => panel.height,
-                           "fill" => UNSTABLE_TINT, "fill-opacity" => 0.45],
-                );
-            }
+            let (lo, hi) = (lo.max(panel.x.lo), hi.min(panel.x.hi));
+            // A lone unstable point at the sweep's end still gets a visible sliver.
+            let (left, right) = (panel.px(lo), panel.px(hi).max(panel.px(lo) + 2.0));
+            svg.element(
+                "rect",
+                attrs!["class" => "unstable-span", "data-points" => format!("{}", last - first + 1),
+                       "x" => left, "y" => panel.top, "width" => right - left,
+                       "height" => panel.height, "fill" => UNSTABLE_TINT, "fill-opacity" => 0.45],
+            );
         }
     }
 }
@@ -421,6 +430,7 @@ fn symbol_key(
     x_max: f64,
     output: &FlutterSweepOutput,
     units: Units,
+    any_clipped: bool,
 ) {
     let mut x = x0;
     let mut y = y0;
@@ -500,21 +510,23 @@ fn symbol_key(
             "not all roots stable",
         );
     }
-    item(
-        svg,
-        &|svg, x, y| {
-            svg.polyline(
-                [
-                    (x - 4.5, y + 3.5),
-                    (x + 4.5, y + 3.5),
-                    (x, y - 3.5),
-                    (x - 4.5, y + 3.5),
-                ],
-                attrs!["fill" => "#555555"],
-            )
-        },
-        "line goes on beyond the axis",
-    );
+    if any_clipped {
+        item(
+            svg,
+            &|svg, x, y| {
+                svg.polyline(
+                    [
+                        (x - 4.5, y + 3.5),
+                        (x + 4.5, y + 3.5),
+                        (x, y - 3.5),
+                        (x - 4.5, y + 3.5),
+                    ],
+                    attrs!["fill" => "#555555"],
+                )
+            },
+            "line goes on beyond the axis",
+        );
+    }
     if has_low {
         item(
             svg,
@@ -690,6 +702,8 @@ pub fn render(output: &FlutterSweepOutput) -> String {
         &onset_summary(output, units),
     );
 
+    // Whether any line leaves its panel's scale: the key then explains the mark.
+    let mut any_clipped = false;
     for (c, model) in output.results.iter().enumerate() {
         let left = LEFT_MARGIN_PX + c as f64 * stride;
         let frequency = Panel {
@@ -786,8 +800,8 @@ pub fn render(output: &FlutterSweepOutput) -> String {
         let damping_series = series_of(&|m| m.damping_ratio);
         // The unstable spans under the lines, the unstable roots over them.
         unstable_points(&mut svg, [&frequency, &damping], model, units);
-        draw_series(&mut svg, &frequency, &frequency_series);
-        draw_series(&mut svg, &damping, &damping_series);
+        any_clipped |= draw_series(&mut svg, &frequency, &frequency_series);
+        any_clipped |= draw_series(&mut svg, &damping, &damping_series);
         low_confidence_rings(&mut svg, &frequency, model, units, &names, true);
         low_confidence_rings(&mut svg, &damping, model, units, &names, false);
 
@@ -811,6 +825,7 @@ pub fn render(output: &FlutterSweepOutput) -> String {
         width - 10.0,
         output,
         units,
+        any_clipped,
     );
     svg.finish()
 }
