@@ -353,36 +353,32 @@ fn panels(doc: &roxmltree::Document, prefix: &str) -> Vec<PanelBox> {
 /// The points of a path's data ("M x y L x y M …"), in order.
 fn path_points(d: &str) -> Vec<(f64, f64)> {
     let numbers: Vec<f64> = d
-        .split(|c: char| c == ' ' || c == 'M' || c == 'L' || c == ',')
+        .split([' ', 'M', 'L', ','])
         .filter(|t| !t.is_empty())
         .filter_map(|t| t.parse().ok())
         .collect();
     numbers.chunks_exact(2).map(|c| (c[0], c[1])).collect()
 }
 
-/// The lines drawn in a panel (the paths in the group clipped to it, markers left out), with
-/// the name of their mode where the picture gives it (`data-label`) and their colour.
-fn tracks<'a>(
-    doc: &'a roxmltree::Document,
-    panel: &PanelBox,
-) -> Vec<(
-    Option<String>,
-    String,
-    Vec<(f64, f64)>,
-    roxmltree::Node<'a, 'a>,
-)> {
+/// A line drawn in a panel: its mode's name where the picture gives it (`data-label`), its
+/// colour and its points [px].
+struct Track {
+    label: Option<String>,
+    colour: String,
+    points: Vec<(f64, f64)>,
+}
+
+/// The lines drawn in a panel (the paths in the group clipped to it, markers left out).
+fn tracks(doc: &roxmltree::Document, panel: &PanelBox) -> Vec<Track> {
     let clip = format!("url(#{})", panel.id);
     doc.descendants()
         .filter(|g| g.has_tag_name("g") && g.attribute("clip-path") == Some(clip.as_str()))
         .flat_map(|g| g.descendants().filter(|n| n.has_tag_name("path")))
         .filter(|p| p.attribute("class").is_none_or(|c| c == "track"))
-        .map(|p| {
-            (
-                p.attribute("data-label").map(str::to_string),
-                p.attribute("stroke").unwrap_or_default().to_string(),
-                path_points(p.attribute("d").unwrap_or_default()),
-                p,
-            )
+        .map(|p| Track {
+            label: p.attribute("data-label").map(str::to_string),
+            colour: p.attribute("stroke").unwrap_or_default().to_string(),
+            points: path_points(p.attribute("d").unwrap_or_default()),
         })
         .collect()
 }
@@ -419,7 +415,12 @@ fn assert_tracks_inside_or_marked(sweep: &FlutterSweepOutput, svg: &str, case: &
     for panel in &all {
         let lines = tracks(&doc, panel);
         assert!(!lines.is_empty(), "{case}: no lines in {}", panel.id);
-        for (label, colour, points, _) in &lines {
+        for Track {
+            label,
+            colour,
+            points,
+        } in &lines
+        {
             for &(x, y) in points {
                 assert!(
                     x >= panel.left - 0.02
@@ -505,10 +506,10 @@ fn assert_end_labels_at_their_lines(svg: &str, case: &str) {
             // By name where the picture gives it, else by colour when that is unambiguous.
             let by_name: Vec<_> = lines
                 .iter()
-                .filter(|l| l.0.as_deref() == Some(name.as_str()))
+                .filter(|l| l.label.as_deref() == Some(name.as_str()))
                 .collect();
             let candidates = if by_name.is_empty() {
-                lines.iter().filter(|l| l.1 == colour).collect()
+                lines.iter().filter(|l| l.colour == colour).collect()
             } else {
                 by_name
             };
@@ -519,7 +520,7 @@ fn assert_end_labels_at_their_lines(svg: &str, case: &str) {
             } else if content.ends_with('\u{2193}') {
                 (None, panel.bottom)
             } else if candidates.len() == 1
-                && let Some(&last) = candidates[0].2.last()
+                && let Some(&last) = candidates[0].points.last()
             {
                 (Some(last), last.1)
             } else {
@@ -652,9 +653,6 @@ fn assert_frequency_axis_spreads_the_modes(sweep: &FlutterSweepOutput, svg: &str
             panel.y_hi,
             100.0 * top / panel.y_hi
         );
-        // And the modes really are spread: the lowest and highest tracked ones are apart.
-        let _ = panel.py(top);
-        let _ = panel.value_at(panel.top);
     }
 }
 
