@@ -230,7 +230,7 @@ fn clipped_mark(svg: &mut Svg, c: EdgeCrossing, colour: &str, label: &str) {
 
 /// Draws `series` inside `panel` and labels each at its end in the gutter right of the panel.
 /// Only what lies inside the panel is drawn; where a line leaves the scale at the top or bottom
-/// a [`clipped_mark`] says so, and a line whose end is off the scale has its label held at the
+/// a small triangle (`clipped_mark`) says so, and a line whose end is off the scale has its label held at the
 /// edge with an arrow. A label sits at the height of its line's end unless neighbours force it
 /// away ([`spread`]); then, or when the line ends short of the panel's right edge, a thin leader
 /// joins them. Returns whether any line was marked as clipped (for a key entry).

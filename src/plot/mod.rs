@@ -2,10 +2,16 @@
 //!
 //! Pure: an [`AnalysisOutput`] in, SVG text out, no I/O. Every line is labelled at its end in its
 //! own colour, so that the picture reads without a legend hunt; non-finite values leave gaps.
+//! Every line stays inside its panel, marked where it leaves the scale; an end label sits at its
+//! line's end unless crowding moves it, and then a leader joins them ([`labels`]).
+//!
+//! Elements carry classes (and `data-label`, `data-kind`) that tests and style sheets use:
+//! `track`, `clipped`, `leader`, `end-label`, `onset`/`offset`, `onset-label`, `unstable-root`,
+//! `unstable-span`, `low-confidence`.
 //!
 //! | kind | picture | file |
 //! |---|---|---|
-//! | `flutter_sweep` | frequency and damping ratio against the sweep parameter, per model | [`sweep`] |
+//! | `flutter_sweep` | frequency and damping ratio against the sweep parameter, per model, onsets by kind, unstable roots | [`sweep`] |
 //! | `modes` | Campbell (fan) diagram with the per-rev lines | [`fan`] |
 //! | `frequency_response` | amplitude and phase of the lift deficiency, references dashed | [`section`] |
 //! | `pitch_step` | effective angle of attack and pitch against time | [`section`] |

@@ -1,10 +1,27 @@
 //! The flutter-sweep picture: for each aerodynamic model a column with the frequency diagram
 //! above the damping diagram, both against the sweep parameter; one line per tracked mode in
-//! the same colour in every panel; flutter onsets marked and labelled where they happen.
+//! the same colour in every panel; every onset marked and labelled by its kind where it happens.
 //!
 //! Rotors: per cent of nominal rotor speed on x, frequency per rev with the n/rev lines, the
 //! 100 % line. Airstream sweeps: airspeed in m/s on x, frequency in Hz. The columns share their
 //! axes, so that models compare at a glance.
+//!
+//! What the picture shows of the verdict (crate::analysis::flutter_sweep):
+//!
+//! | what | mark | where |
+//! |---|---|---|
+//! | flutter onset | filled diamond, label "flutter F1-F2 147 %" | at its frequency; at ζ = threshold |
+//! | divergence onset | dark-red square, label "divergence …" | at frequency 0; at ζ = 0 (s = 0) |
+//! | aerodynamic onset | purple triangle, label "aero root …" | at its frequency; at ζ = 0 |
+//! | damping recovers | hollow diamond | as flutter |
+//! | unstable aerodynamic root (Re s > 0) | red ×, a bar on the edge when beyond the axis | ω = \|Im s\| (per rev: ω/Ω), 0 for a real root; ζ = −Re s/\|s\| (−1 for a real root) |
+//! | point where not all roots are stable | light red tint over its span | both panels |
+//! | line beyond the axis | small triangle on the edge where it leaves; arrow in its label | |
+//!
+//! Axes are chosen from the data: the damping axis always covers ζ < 0.2 and every negative
+//! value (see `damping_axis`); the frequency axis covers the modes from the speeds that matter
+//! up (see `frequency_reference_x`). Lines are drawn only inside their panel
+//! ([`super::labels::draw_series`]), never silently cut.
 
 use super::axes::{Axis, Panel, format_significant};
 use super::labels::{Series, caption, colour, draw_series, halo_text, heading, text_width};
