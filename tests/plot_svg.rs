@@ -489,15 +489,27 @@ fn assert_end_labels_at_their_lines(svg: &str, case: &str) {
         .collect();
     for panel in panels(&doc, "sweep-") {
         let lines = tracks(&doc, &panel);
-        let label_x = panel.right + 8.0;
-        // (name, row the label is centred on, row of its line's end)
-        let mut labels: Vec<(String, f64, f64)> = Vec::new();
+        // The labels in the gutter right of the panel: marked as end labels where the picture
+        // says so, else those in its first column (8 px right of the panel).
+        let marked = doc
+            .descendants()
+            .any(|n| n.attribute("class") == Some("end-label"));
+        // (column x, name, row the label is centred on, row of its line's end)
+        let mut labels: Vec<(f64, String, f64, f64)> = Vec::new();
         for text in doc.descendants().filter(|n| {
+            let x = number(*n, "x");
             n.has_tag_name("text")
-                && (number(*n, "x") - label_x).abs() < 0.01
+                && if marked {
+                    n.attribute("class") == Some("end-label")
+                        && x > panel.right
+                        && x < panel.right + 100.0
+                } else {
+                    (x - (panel.right + 8.0)).abs() < 0.01
+                }
                 && number(*n, "y") > panel.top - 1.0
                 && number(*n, "y") < panel.bottom + 8.0
         }) {
+            let label_x = number(text, "x");
             let content = text.text().unwrap_or_default();
             let name = content
                 .trim_end_matches([' ', '\u{2191}', '\u{2193}'])
@@ -542,37 +554,47 @@ fn assert_end_labels_at_their_lines(svg: &str, case: &str) {
                     row - end_y
                 );
             }
-            labels.push((name, row, end_y));
+            labels.push((label_x, name, row, end_y));
         }
         assert!(
             !labels.is_empty(),
             "{case}: no end labels found in {}",
             panel.id
         );
-        labels.sort_by(|a, b| a.1.total_cmp(&b.1));
-        // Blocks of labels packed at the label spacing (13 px, less only when crowded).
-        let mut start = 0;
-        for k in 1..=labels.len() {
-            if k < labels.len() && labels[k].1 - labels[k - 1].1 <= 13.5 {
-                continue;
+        let mut columns: Vec<f64> = labels.iter().map(|l| l.0).collect();
+        columns.sort_by(f64::total_cmp);
+        columns.dedup();
+        for column in columns {
+            let mut labels: Vec<(String, f64, f64)> = labels
+                .iter()
+                .filter(|l| l.0 == column)
+                .map(|l| (l.1.clone(), l.2, l.3))
+                .collect();
+            labels.sort_by(|a, b| a.1.total_cmp(&b.1));
+            // Blocks of labels packed at the label spacing (13 px, less only when crowded).
+            let mut start = 0;
+            for k in 1..=labels.len() {
+                if k < labels.len() && labels[k].1 - labels[k - 1].1 <= 13.5 {
+                    continue;
+                }
+                let block = &labels[start..k];
+                let held =
+                    block[0].1 <= panel.top + 4.5 || block[block.len() - 1].1 >= panel.bottom - 2.5;
+                let mean: f64 =
+                    block.iter().map(|(_, row, end)| row - end).sum::<f64>() / block.len() as f64;
+                assert!(
+                    held || mean.abs() <= 1.0,
+                    "{case}: labels {:?} in {} moved by {mean:.1} px on average, more than \
+                     their overlap requires (row − line end: {:?})",
+                    block.iter().map(|b| b.0.as_str()).collect::<Vec<_>>(),
+                    panel.id,
+                    block
+                        .iter()
+                        .map(|b| (b.1 - b.2).round())
+                        .collect::<Vec<_>>()
+                );
+                start = k;
             }
-            let block = &labels[start..k];
-            let held =
-                block[0].1 <= panel.top + 4.5 || block[block.len() - 1].1 >= panel.bottom - 2.5;
-            let mean: f64 =
-                block.iter().map(|(_, row, end)| row - end).sum::<f64>() / block.len() as f64;
-            assert!(
-                held || mean.abs() <= 1.0,
-                "{case}: labels {:?} in {} moved by {mean:.1} px on average, more than \
-                 their overlap requires (row − line end: {:?})",
-                block.iter().map(|b| b.0.as_str()).collect::<Vec<_>>(),
-                panel.id,
-                block
-                    .iter()
-                    .map(|b| (b.1 - b.2).round())
-                    .collect::<Vec<_>>()
-            );
-            start = k;
         }
     }
 }
@@ -664,8 +686,39 @@ fn seven_ad_like_keeps_every_track_inside_its_panel_or_marks_it_clipped() {
 
 #[test]
 fn seven_ad_like_end_labels_sit_at_their_own_lines() {
-    let (_, svg) = seven_ad();
+    let (sweep, svg) = seven_ad();
     assert_end_labels_at_their_lines(svg, "7ad-like");
+    // The issue's case: L2 ends at ζ = +0.026 and was labelled near ζ = −0.03 (a 38 px move in
+    // one column). Five lines end within 9 px there, so two columns still move the outer ones
+    // by about 8 px; the label stays within 10 px of its line's end in every damping panel.
+    let doc = roxmltree::Document::parse(svg).expect("XML");
+    for (c, model) in sweep.results.iter().enumerate() {
+        let damping = panels(&doc, &format!("sweep-damping-{c}")).remove(0);
+        let end = model
+            .points
+            .last()
+            .and_then(|p| p.modes.iter().find(|m| m.name == "L2"))
+            .expect("L2 at the last point")
+            .damping_ratio;
+        let label = doc
+            .descendants()
+            .find(|n| {
+                n.has_tag_name("text")
+                    && n.text() == Some("L2")
+                    && number(*n, "x") > damping.right
+                    && number(*n, "x") < damping.right + 100.0
+                    && number(*n, "y") > damping.top
+                    && number(*n, "y") < damping.bottom + 8.0
+            })
+            .expect("an L2 label by the damping panel");
+        let row = number(label, "y") - 4.0;
+        assert!(
+            (row - damping.py(end)).abs() <= 10.0,
+            "{}: L2 (ζ = {end:.3}) labelled at ζ = {:.3}",
+            model.label,
+            damping.value_at(row)
+        );
+    }
 }
 
 #[test]

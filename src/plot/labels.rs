@@ -209,6 +209,70 @@ pub fn spread(wanted: &[f64], gap: f64, top: f64, bottom: f64) -> Vec<f64> {
     out
 }
 
+/// Rows of end labels in one column are at least this far apart (11 px text) [px].
+pub const LABEL_GAP_PX: f64 = 13.0;
+
+/// Where end labels go: `(x offset from the first column, row)` for each label that wants to
+/// sit at row `wanted[i]` and is `widths[i]` wide.
+///
+/// One column first ([`spread`]). Where that packs labels into a block (they would overlap at
+/// their own rows), the block's labels alternate between two columns, the second right of the
+/// widest of the block's first-column labels, and each column is spread on its own: two
+/// columns hold twice the labels per pixel, so crowded labels stay nearer their lines (in
+/// 7ad-like six damping lines end within about 30 px, and one column moved L2 by 22 px).
+/// Labels that overlap nothing stay in the first column, where they want to be.
+pub fn place_labels(
+    wanted: &[f64],
+    widths: &[f64],
+    gap: f64,
+    top: f64,
+    bottom: f64,
+) -> Vec<(f64, f64)> {
+    let single = spread(wanted, gap, top, bottom);
+    let mut order: Vec<usize> = (0..wanted.len()).collect();
+    order.sort_by(|&a, &b| single[a].total_cmp(&single[b]));
+    // Column of each label: 1 for every second member of a packed block.
+    let mut column = vec![0usize; wanted.len()];
+    let mut in_block = vec![false; wanted.len()];
+    let mut k = 0;
+    while k < order.len() {
+        let mut end = k + 1;
+        while end < order.len() && single[order[end]] - single[order[end - 1]] <= gap + 1e-6 {
+            end += 1;
+        }
+        if end - k > 1 {
+            for (m, &i) in order[k..end].iter().enumerate() {
+                column[i] = m % 2;
+                in_block[i] = true;
+            }
+        }
+        k = end;
+    }
+    if !in_block.iter().any(|&b| b) {
+        return single.into_iter().map(|row| (0.0, row)).collect();
+    }
+    // The second column starts right of the widest first-column label of the blocks.
+    let second_dx = (0..wanted.len())
+        .filter(|&i| in_block[i] && column[i] == 0)
+        .map(|i| widths[i])
+        .fold(0.0, f64::max)
+        + 6.0;
+    let mut out = vec![(0.0, 0.0); wanted.len()];
+    for c in [0, 1] {
+        let members: Vec<usize> = (0..wanted.len()).filter(|&i| column[i] == c).collect();
+        let rows = spread(
+            &members.iter().map(|&i| wanted[i]).collect::<Vec<_>>(),
+            gap,
+            top,
+            bottom,
+        );
+        for (&i, row) in members.iter().zip(rows) {
+            out[i] = (if c == 0 { 0.0 } else { second_dx }, row);
+        }
+    }
+    out
+}
+
 /// A label further than this from its line's end [px] gets a leader line to it.
 pub const LEADER_THRESHOLD_PX: f64 = 1.5;
 
@@ -294,11 +358,21 @@ pub fn draw_series(svg: &mut Svg, panel: &Panel, series: &[Series]) -> bool {
         })
         .collect();
     let wanted: Vec<f64> = ends.iter().map(|(_, (_, y), _)| *y).collect();
-    let rows = spread(&wanted, 13.0, panel.top + 4.0, panel.bottom() - 2.0);
-    let label_x = panel.right() + 8.0;
-    for ((i, (x, y), arrow), row) in ends.iter().zip(rows) {
+    let texts: Vec<String> = ends
+        .iter()
+        .map(|(i, _, arrow)| format!("{}{}", series[*i].label, arrow.unwrap_or("")))
+        .collect();
+    let widths: Vec<f64> = texts.iter().map(|t| text_width(t, 11.0)).collect();
+    let placed = place_labels(
+        &wanted,
+        &widths,
+        LABEL_GAP_PX,
+        panel.top + 4.0,
+        panel.bottom() - 2.0,
+    );
+    for (((i, (x, y), _), text), (dx, row)) in ends.iter().zip(&texts).zip(placed) {
         let s = &series[*i];
-        let text = format!("{}{}", s.label, arrow.unwrap_or(""));
+        let label_x = panel.right() + 8.0 + dx;
         if (row - y).abs() > LEADER_THRESHOLD_PX || panel.right() - x > LEADER_THRESHOLD_PX {
             svg.polyline(
                 [(*x, *y), (panel.right() + 1.0, *y), (label_x - 2.0, row)],
@@ -310,7 +384,7 @@ pub fn draw_series(svg: &mut Svg, panel: &Panel, series: &[Series]) -> bool {
         svg.text(
             label_x,
             row + 4.0,
-            &text,
+            text,
             attrs!["class" => "end-label", "data-label" => s.label.as_str(), "fill" => s.colour,
                    "font-size" => 11.0, "font-weight" => "bold"],
         );
@@ -387,6 +461,26 @@ mod tests {
         let tight = spread(&[5.0, 5.0, 5.0], 10.0, 0.0, 10.0);
         assert_eq!(tight, vec![0.0, 5.0, 10.0]);
         assert!(spread(&[], 10.0, 0.0, 1.0).is_empty());
+    }
+
+    #[test]
+    fn crowded_labels_take_two_columns_and_stay_at_their_lines() {
+        // Six lines ending within 30 px: one column moves the outer ones by 17.5 px.
+        let wanted = [100.0, 106.0, 112.0, 118.0, 124.0, 130.0];
+        let single = spread(&wanted, 13.0, 0.0, 500.0);
+        assert!((single[0] - wanted[0] + 17.5).abs() < 1e-9, "{single:?}");
+        let placed = place_labels(&wanted, &[12.0; 6], 13.0, 0.0, 500.0);
+        for (&(dx, row), &w) in placed.iter().zip(&wanted) {
+            assert!((row - w).abs() <= 1.0, "{placed:?}");
+            assert!(dx == 0.0 || dx == 18.0, "{placed:?}");
+        }
+        // Alternating columns, and within a column at least the gap apart.
+        assert_eq!(placed[0].0, 0.0);
+        assert_eq!(placed[1].0, 18.0);
+        assert!(placed[2].1 - placed[0].1 >= 13.0);
+        // Labels that overlap nothing stay in the first column at their rows.
+        let apart = place_labels(&[10.0, 40.0], &[12.0; 2], 13.0, 0.0, 100.0);
+        assert_eq!(apart, vec![(0.0, 10.0), (0.0, 40.0)]);
     }
 
     #[test]
