@@ -81,20 +81,24 @@ fn hp1_sweep_marks_and_labels_its_onsets() {
     let modes = sweep.results[0].points[0].modes.len();
     assert!(check_well_formed(&svg) >= 2 * sweep.results.len() * modes);
     // Each onset: one marker in the frequency panel, one in the damping panel, one label;
-    // plus the symbol key's.
+    // plus one in the symbol key for each kind of onset there is.
+    let mut kinds: Vec<InstabilityKind> = sweep.onsets.iter().map(|o| o.kind).collect();
+    kinds.dedup();
+    kinds.sort_by_key(|k| *k as u8);
+    kinds.dedup();
     assert_eq!(
         count_class(&svg, "path", "onset"),
-        2 * sweep.onsets.len() + 1
+        2 * sweep.onsets.len() + kinds.len()
     );
     assert_eq!(count_class(&svg, "text", "onset-label"), sweep.onsets.len());
     let wagner = sweep
         .onsets
         .iter()
-        .find(|o| o.aero_model.name() == "wagner")
-        .expect("a Wagner onset");
+        .find(|o| o.aero_model.name() == "wagner" && o.kind == InstabilityKind::Flutter)
+        .expect("a Wagner flutter onset");
     // Three significant digits: 2.17 m/s.
     assert!((1.0..10.0).contains(&wagner.value));
-    let label = format!("{} {:.2} m/s", wagner.coupled_with, wagner.value);
+    let label = format!("flutter {} {:.2} m/s", wagner.coupled_with, wagner.value);
     assert!(
         texts(&svg).iter().any(|t| t == &label),
         "no label {label:?} in {:?}",
@@ -125,11 +129,7 @@ fn a_sweep_without_onset_draws_no_onset_marker() {
     assert_eq!(count_class(&svg, "text", "onset-label"), 0);
     // Not even in the symbol key.
     assert_eq!(count_class(&svg, "path", "onset"), 0);
-    assert!(
-        texts(&svg)
-            .iter()
-            .any(|t| t.starts_with("No flutter onset"))
-    );
+    assert!(texts(&svg).iter().any(|t| t.starts_with("No onset")));
 }
 
 #[test]
@@ -245,4 +245,726 @@ fn run_writes_the_picture_with_svg() {
     let svg = std::fs::read_to_string(&out).expect("the picture was written");
     check_well_formed(&svg);
     assert!(count_class(&svg, "path", "onset") > 1);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The geometry of the flutter-sweep picture (issue 9, item 5): every line inside its panel or
+// visibly marked where it leaves the scale, every end label at its own line, axes chosen from
+// the data. The panels and their scales are read back from the SVG itself (clip rectangles and
+// tick labels), so these checks hold for any way of drawing that shows the same thing.
+// ---------------------------------------------------------------------------------------------
+
+use std::sync::OnceLock;
+
+use rotorflutter::aeroelastic::classification::InstabilityKind;
+use rotorflutter::analysis::flutter_sweep::FlutterSweepOutput;
+
+/// The shipped 7ad-like example, as shipped (40–200 %, three models): computed once, shared.
+fn seven_ad() -> &'static (FlutterSweepOutput, String) {
+    static CELL: OnceLock<(FlutterSweepOutput, String)> = OnceLock::new();
+    CELL.get_or_init(|| sweep_and_svg(example("7ad-like.json")))
+}
+
+fn sweep_and_svg(document: Value) -> (FlutterSweepOutput, String) {
+    let output = run(document);
+    let svg = rotorflutter::plot::render_svg(&output);
+    let AnalysisOutput::FlutterSweep(sweep) = output else {
+        panic!("a flutter sweep");
+    };
+    (*sweep, svg)
+}
+
+/// A panel of the picture as the SVG shows it: its rectangle [px] and its y scale, recovered
+/// from two of its tick labels (each drawn 4 px below its tick).
+#[derive(Debug, Clone)]
+struct PanelBox {
+    id: String,
+    left: f64,
+    top: f64,
+    right: f64,
+    bottom: f64,
+    y_lo: f64,
+    y_hi: f64,
+}
+
+impl PanelBox {
+    /// The data value at pixel row `py`.
+    fn value_at(&self, py: f64) -> f64 {
+        self.y_lo + (self.bottom - py) / (self.bottom - self.top) * (self.y_hi - self.y_lo)
+    }
+
+    fn py(&self, value: f64) -> f64 {
+        self.bottom - (value - self.y_lo) / (self.y_hi - self.y_lo) * (self.bottom - self.top)
+    }
+}
+
+fn number(node: roxmltree::Node, attribute: &str) -> f64 {
+    node.attribute(attribute)
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(f64::NAN)
+}
+
+/// The panels whose clip-path id starts with `prefix`, with their y scales.
+fn panels(doc: &roxmltree::Document, prefix: &str) -> Vec<PanelBox> {
+    let tick_labels: Vec<(f64, f64, f64)> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text") && n.attribute("text-anchor") == Some("end"))
+        .filter_map(|n| {
+            let value: f64 = n.text()?.replace('\u{2212}', "-").parse().ok()?;
+            Some((number(n, "x"), number(n, "y"), value))
+        })
+        .collect();
+    doc.descendants()
+        .filter(|n| n.has_tag_name("clipPath"))
+        .filter(|n| n.attribute("id").is_some_and(|id| id.starts_with(prefix)))
+        .map(|clip| {
+            let rect = clip
+                .children()
+                .find(|c| c.has_tag_name("rect"))
+                .expect("a clip rectangle");
+            let (left, top) = (number(rect, "x"), number(rect, "y"));
+            let (right, bottom) = (left + number(rect, "width"), top + number(rect, "height"));
+            let ticks: Vec<(f64, f64)> = tick_labels
+                .iter()
+                .filter(|(x, y, _)| {
+                    (x - (left - 6.0)).abs() < 0.01 && *y >= top - 1.0 && *y <= bottom + 5.0
+                })
+                .map(|&(_, y, v)| (y - 4.0, v))
+                .collect();
+            assert!(
+                ticks.len() >= 2,
+                "panel at {left},{top} has fewer than two tick labels"
+            );
+            let (first, last) = (ticks[0], ticks[ticks.len() - 1]);
+            let per_px = (last.1 - first.1) / (last.0 - first.0);
+            PanelBox {
+                id: clip.attribute("id").unwrap_or_default().to_string(),
+                left,
+                top,
+                right,
+                bottom,
+                y_lo: first.1 + (bottom - first.0) * per_px,
+                y_hi: first.1 + (top - first.0) * per_px,
+            }
+        })
+        .collect()
+}
+
+/// The points of a path's data ("M x y L x y M …"), in order.
+fn path_points(d: &str) -> Vec<(f64, f64)> {
+    let numbers: Vec<f64> = d
+        .split([' ', 'M', 'L', ','])
+        .filter(|t| !t.is_empty())
+        .filter_map(|t| t.parse().ok())
+        .collect();
+    numbers.chunks_exact(2).map(|c| (c[0], c[1])).collect()
+}
+
+/// A line drawn in a panel: its mode's name where the picture gives it (`data-label`), its
+/// colour and its points [px].
+struct Track {
+    label: Option<String>,
+    colour: String,
+    points: Vec<(f64, f64)>,
+}
+
+/// The lines drawn in a panel (the paths in the group clipped to it, markers left out).
+fn tracks(doc: &roxmltree::Document, panel: &PanelBox) -> Vec<Track> {
+    let clip = format!("url(#{})", panel.id);
+    doc.descendants()
+        .filter(|g| g.has_tag_name("g") && g.attribute("clip-path") == Some(clip.as_str()))
+        .flat_map(|g| g.descendants().filter(|n| n.has_tag_name("path")))
+        .filter(|p| p.attribute("class").is_none_or(|c| c == "track"))
+        .map(|p| Track {
+            label: p.attribute("data-label").map(str::to_string),
+            colour: p.attribute("stroke").unwrap_or_default().to_string(),
+            points: path_points(p.attribute("d").unwrap_or_default()),
+        })
+        .collect()
+}
+
+/// The modes' values in a model's points (`None` where the mode is absent), by mode name.
+fn mode_values(
+    sweep: &FlutterSweepOutput,
+    model: usize,
+    value: impl Fn(&rotorflutter::analysis::flutter_sweep::ModeRecord) -> f64,
+) -> Vec<(String, Vec<f64>)> {
+    let mut out: Vec<(String, Vec<f64>)> = Vec::new();
+    for p in &sweep.results[model].points {
+        for m in &p.modes {
+            match out.iter_mut().find(|(n, _)| *n == m.name) {
+                Some((_, v)) => v.push(value(m)),
+                None => out.push((m.name.clone(), vec![value(m)])),
+            }
+        }
+    }
+    out
+}
+
+/// Every drawn point of every line lies in its panel's rectangle; a damping value beyond the
+/// damping axis is marked where its line leaves the scale; no damping below 0.2 (where flutter
+/// is decided) and no onset is beyond the axis.
+fn assert_tracks_inside_or_marked(sweep: &FlutterSweepOutput, svg: &str, case: &str) {
+    let doc = roxmltree::Document::parse(svg).expect("XML");
+    let all = panels(&doc, "sweep-");
+    assert_eq!(
+        all.len(),
+        2 * sweep.results.len(),
+        "{case}: two panels per model"
+    );
+    for panel in &all {
+        let lines = tracks(&doc, panel);
+        assert!(!lines.is_empty(), "{case}: no lines in {}", panel.id);
+        for Track {
+            label,
+            colour,
+            points,
+        } in &lines
+        {
+            for &(x, y) in points {
+                assert!(
+                    x >= panel.left - 0.02
+                        && x <= panel.right + 0.02
+                        && y >= panel.top - 0.02
+                        && y <= panel.bottom + 0.02,
+                    "{case}: line {label:?} ({colour}) of {} drawn at ({x}, {y}), outside \
+                     [{}, {}] x [{}, {}]",
+                    panel.id,
+                    panel.left,
+                    panel.right,
+                    panel.top,
+                    panel.bottom
+                );
+            }
+        }
+    }
+    for (c, model) in sweep.results.iter().enumerate() {
+        let damping = all
+            .iter()
+            .find(|p| p.id == format!("sweep-damping-{c}"))
+            .expect("a damping panel per model");
+        let clip = format!("url(#{})", damping.id);
+        let marked: Vec<String> = doc
+            .descendants()
+            .filter(|g| g.has_tag_name("g") && g.attribute("clip-path") == Some(clip.as_str()))
+            .flat_map(|g| g.descendants())
+            .filter(|n| n.attribute("class") == Some("clipped"))
+            .filter_map(|n| n.attribute("data-label").map(str::to_string))
+            .collect();
+        let tolerance = 1e-3 * (damping.y_hi - damping.y_lo);
+        for (name, values) in mode_values(sweep, c, |m| m.damping_ratio) {
+            let beyond = values
+                .iter()
+                .any(|&z| z > damping.y_hi + tolerance || z < damping.y_lo - tolerance);
+            assert!(
+                !beyond || marked.contains(&name),
+                "{case}: {name}'s damping leaves [{:.3}, {:.3}] in {} ({}) without a mark",
+                damping.y_lo,
+                damping.y_hi,
+                damping.id,
+                model.label
+            );
+            for &z in values.iter().filter(|z| **z < 0.2) {
+                assert!(
+                    z >= damping.y_lo - tolerance && z <= damping.y_hi + tolerance,
+                    "{case}: {name} at ζ = {z:.4} cut by the damping axis [{:.3}, {:.3}]",
+                    damping.y_lo,
+                    damping.y_hi
+                );
+            }
+        }
+    }
+}
+
+/// Each end label sits at the height of its line's end, unless labels would overlap; then the
+/// crowded labels move as a block no further than the overlap requires (the block's mean move
+/// is zero unless it is held at the panel's top or bottom), and a leader joins each moved label
+/// to its line.
+fn assert_end_labels_at_their_lines(svg: &str, case: &str) {
+    let doc = roxmltree::Document::parse(svg).expect("XML");
+    let leaders: Vec<Vec<(f64, f64)>> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("path"))
+        .map(|n| path_points(n.attribute("d").unwrap_or_default()))
+        .collect();
+    for panel in panels(&doc, "sweep-") {
+        let lines = tracks(&doc, &panel);
+        // The labels in the gutter right of the panel: marked as end labels where the picture
+        // says so, else those in its first column (8 px right of the panel).
+        let marked = doc
+            .descendants()
+            .any(|n| n.attribute("class") == Some("end-label"));
+        // (column x, name, row the label is centred on, row of its line's end)
+        let mut labels: Vec<(f64, String, f64, f64)> = Vec::new();
+        for text in doc.descendants().filter(|n| {
+            let x = number(*n, "x");
+            n.has_tag_name("text")
+                && if marked {
+                    n.attribute("class") == Some("end-label")
+                        && x > panel.right
+                        && x < panel.right + 100.0
+                } else {
+                    (x - (panel.right + 8.0)).abs() < 0.01
+                }
+                && number(*n, "y") > panel.top - 1.0
+                && number(*n, "y") < panel.bottom + 8.0
+        }) {
+            let label_x = number(text, "x");
+            let content = text.text().unwrap_or_default();
+            let name = content
+                .trim_end_matches([' ', '\u{2191}', '\u{2193}'])
+                .to_string();
+            let colour = text.attribute("fill").unwrap_or_default();
+            // By name where the picture gives it, else by colour when that is unambiguous.
+            let by_name: Vec<_> = lines
+                .iter()
+                .filter(|l| l.label.as_deref() == Some(name.as_str()))
+                .collect();
+            let candidates = if by_name.is_empty() {
+                lines.iter().filter(|l| l.colour == colour).collect()
+            } else {
+                by_name
+            };
+            let row = number(text, "y") - 4.0;
+            // A line that ends off the scale has its end held at the edge it left by.
+            let (end, end_y) = if content.ends_with('\u{2191}') {
+                (None, panel.top)
+            } else if content.ends_with('\u{2193}') {
+                (None, panel.bottom)
+            } else if candidates.len() == 1
+                && let Some(&last) = candidates[0].points.last()
+            {
+                (Some(last), last.1)
+            } else {
+                // A repeated colour: this label cannot be told from the picture alone.
+                continue;
+            };
+            let moved = (row - end_y).abs() > 3.0;
+            if moved {
+                assert!(
+                    leaders.iter().any(|p| {
+                        p.first().is_some_and(|a| {
+                            (a.1 - end_y).abs() < 1.0 && end.is_none_or(|e| (a.0 - e.0).abs() < 1.0)
+                        }) && p.last().is_some_and(|b| {
+                            (b.0 - (label_x - 2.0)).abs() < 1.0 && (b.1 - row).abs() < 1.0
+                        })
+                    }),
+                    "{case}: label {name} in {} moved {:.1} px from its line with no leader",
+                    panel.id,
+                    row - end_y
+                );
+            }
+            labels.push((label_x, name, row, end_y));
+        }
+        assert!(
+            !labels.is_empty(),
+            "{case}: no end labels found in {}",
+            panel.id
+        );
+        let mut columns: Vec<f64> = labels.iter().map(|l| l.0).collect();
+        columns.sort_by(f64::total_cmp);
+        columns.dedup();
+        for column in columns {
+            let mut labels: Vec<(String, f64, f64)> = labels
+                .iter()
+                .filter(|l| l.0 == column)
+                .map(|l| (l.1.clone(), l.2, l.3))
+                .collect();
+            labels.sort_by(|a, b| a.1.total_cmp(&b.1));
+            // Blocks of labels packed at the label spacing (13 px, less only when crowded).
+            let mut start = 0;
+            for k in 1..=labels.len() {
+                if k < labels.len() && labels[k].1 - labels[k - 1].1 <= 13.5 {
+                    continue;
+                }
+                let block = &labels[start..k];
+                let held =
+                    block[0].1 <= panel.top + 4.5 || block[block.len() - 1].1 >= panel.bottom - 2.5;
+                let mean: f64 =
+                    block.iter().map(|(_, row, end)| row - end).sum::<f64>() / block.len() as f64;
+                assert!(
+                    held || mean.abs() <= 1.0,
+                    "{case}: labels {:?} in {} moved by {mean:.1} px on average, more than \
+                     their overlap requires (row − line end: {:?})",
+                    block.iter().map(|b| b.0.as_str()).collect::<Vec<_>>(),
+                    panel.id,
+                    block
+                        .iter()
+                        .map(|b| (b.1 - b.2).round())
+                        .collect::<Vec<_>>()
+                );
+                start = k;
+            }
+        }
+    }
+}
+
+/// The frequency axis starts at 0 (divergence and real roots live there), covers every tracked
+/// mode at the speeds that matter (from the nominal speed, the first onset or the middle of the
+/// sweep, whichever is lowest) and ends no higher than 1.5 times the highest of them.
+fn assert_frequency_axis_spreads_the_modes(sweep: &FlutterSweepOutput, svg: &str, case: &str) {
+    let doc = roxmltree::Document::parse(svg).expect("XML");
+    let rotor = sweep.nominal_rotor_speed_rad_s.is_some();
+    let x = |p: &rotorflutter::analysis::flutter_sweep::PointRecord| {
+        if rotor {
+            p.percent_nominal.unwrap_or(f64::NAN)
+        } else {
+            p.value
+        }
+    };
+    let xs: Vec<f64> = sweep
+        .results
+        .iter()
+        .flat_map(|m| m.points.iter().map(x))
+        .collect();
+    let (x_lo, x_hi) = xs
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
+    let first_onset = sweep
+        .onsets
+        .iter()
+        .map(|o| {
+            if rotor {
+                o.percent_nominal.unwrap_or(f64::NAN)
+            } else {
+                o.value
+            }
+        })
+        .fold(f64::INFINITY, f64::min);
+    let reference = if rotor {
+        100.0_f64
+            .min(0.5 * (x_lo + x_hi))
+            .min(first_onset)
+            .max(x_lo)
+    } else {
+        x_lo
+    };
+    let frequencies: Vec<f64> = sweep
+        .results
+        .iter()
+        .flat_map(|m| m.points.iter())
+        .filter(|p| x(p) >= reference)
+        .flat_map(|p| p.modes.iter())
+        .map(|m| {
+            if rotor {
+                m.frequency_per_rev.unwrap_or(f64::NAN)
+            } else {
+                m.frequency_hz
+            }
+        })
+        .filter(|f| f.is_finite())
+        .collect();
+    let top = frequencies.iter().copied().fold(0.0, f64::max);
+    for panel in panels(&doc, "sweep-frequency-") {
+        assert!(
+            panel.y_lo.abs() < 1e-9,
+            "{case}: frequency axis from {}",
+            panel.y_lo
+        );
+        assert!(
+            panel.y_hi >= top,
+            "{case}: axis to {} cuts the modes (up to {top})",
+            panel.y_hi
+        );
+        assert!(
+            panel.y_hi <= 1.5 * top,
+            "{case}: frequency axis to {} for modes up to {top:.2} from {reference:.0}: the \
+             modes are squeezed into {:.0} % of the panel",
+            panel.y_hi,
+            100.0 * top / panel.y_hi
+        );
+    }
+}
+
+#[test]
+fn seven_ad_like_keeps_every_track_inside_its_panel_or_marks_it_clipped() {
+    let (sweep, svg) = seven_ad();
+    assert_tracks_inside_or_marked(sweep, svg, "7ad-like");
+}
+
+#[test]
+fn seven_ad_like_end_labels_sit_at_their_own_lines() {
+    let (sweep, svg) = seven_ad();
+    assert_end_labels_at_their_lines(svg, "7ad-like");
+    // The issue's case: L2 ends at ζ = +0.026 and was labelled near ζ = −0.03 (a 38 px move in
+    // one column). Five lines end within 9 px there, so two columns still move the outer ones
+    // by about 8 px; the label stays within 10 px of its line's end in every damping panel.
+    let doc = roxmltree::Document::parse(svg).expect("XML");
+    for (c, model) in sweep.results.iter().enumerate() {
+        let damping = panels(&doc, &format!("sweep-damping-{c}")).remove(0);
+        let end = model
+            .points
+            .last()
+            .and_then(|p| p.modes.iter().find(|m| m.name == "L2"))
+            .expect("L2 at the last point")
+            .damping_ratio;
+        let label = doc
+            .descendants()
+            .find(|n| {
+                n.has_tag_name("text")
+                    && n.text() == Some("L2")
+                    && number(*n, "x") > damping.right
+                    && number(*n, "x") < damping.right + 100.0
+                    && number(*n, "y") > damping.top
+                    && number(*n, "y") < damping.bottom + 8.0
+            })
+            .expect("an L2 label by the damping panel");
+        let row = number(label, "y") - 4.0;
+        assert!(
+            (row - damping.py(end)).abs() <= 10.0,
+            "{}: L2 (ζ = {end:.3}) labelled at ζ = {:.3}",
+            model.label,
+            damping.value_at(row)
+        );
+    }
+}
+
+#[test]
+fn seven_ad_like_frequency_axis_spreads_its_modes() {
+    let (sweep, svg) = seven_ad();
+    assert_frequency_axis_spreads_the_modes(sweep, svg, "7ad-like");
+}
+
+/// The other shipped sweeps, rotor and airstream: the same three properties.
+#[test]
+fn shipped_sweeps_keep_tracks_labels_and_frequency_axis_right() {
+    for name in [
+        "hingeless-rotor-flutter.json",
+        "goland-wing.json",
+        "typical-section-hp1.json",
+    ] {
+        let (sweep, svg) = sweep_and_svg(example(name));
+        check_well_formed(&svg);
+        assert_tracks_inside_or_marked(&sweep, &svg, name);
+        assert_end_labels_at_their_lines(&svg, name);
+        assert_frequency_axis_spreads_the_modes(&sweep, &svg, name);
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Every root counts in the picture too: divergence, unstable aerodynamic roots, onsets by kind,
+// the points where not every root is stable.
+// ---------------------------------------------------------------------------------------------
+
+/// The centre of a marker path (the mean of its distinct corners) [px].
+fn centre(node: roxmltree::Node) -> (f64, f64) {
+    let mut points = path_points(node.attribute("d").unwrap_or_default());
+    if points.len() > 1 && points.first() == points.last() {
+        points.pop();
+    }
+    let n = points.len() as f64;
+    let (sx, sy) = points
+        .iter()
+        .fold((0.0, 0.0), |(a, b), p| (a + p.0, b + p.1));
+    (sx / n, sy / n)
+}
+
+fn inside(panel: &PanelBox, (x, y): (f64, f64)) -> bool {
+    x >= panel.left - 0.5
+        && x <= panel.right + 0.5
+        && y >= panel.top - 0.5
+        && y <= panel.bottom + 0.5
+}
+
+fn hp1() -> &'static (FlutterSweepOutput, String) {
+    static CELL: OnceLock<(FlutterSweepOutput, String)> = OnceLock::new();
+    CELL.get_or_init(|| sweep_and_svg(example("typical-section-hp1.json")))
+}
+
+/// HP-1 diverges at sqrt(8) = 2.83 m/s under both models: each divergence onset has a marker of
+/// its own kind at frequency 0 in the frequency panel and at ζ = 0 in the damping panel, a label
+/// "divergence … 2.83 m/s", and a colour unlike the flutter marker's.
+#[test]
+fn hp1_divergence_onsets_are_marked_as_divergence_at_zero_frequency() {
+    let (sweep, svg) = hp1();
+    let doc = roxmltree::Document::parse(svg).expect("XML");
+    let divergences: Vec<_> = sweep
+        .onsets
+        .iter()
+        .filter(|o| o.kind == InstabilityKind::Divergence)
+        .collect();
+    assert_eq!(divergences.len(), 2, "HP-1 diverges under both models");
+    let markers = |kind: &str| -> Vec<roxmltree::Node> {
+        doc.descendants()
+            .filter(|n| {
+                n.attribute("class") == Some("onset") && n.attribute("data-kind") == Some(kind)
+            })
+            .collect()
+    };
+    let divergence_markers = markers("divergence");
+    // Two panels per onset and one key entry.
+    assert_eq!(divergence_markers.len(), 2 * divergences.len() + 1);
+    let flutter_fill = markers("flutter")[0].attribute("fill");
+    assert_ne!(
+        divergence_markers[0].attribute("fill"),
+        flutter_fill,
+        "same colour as flutter"
+    );
+    for (c, model) in sweep.results.iter().enumerate() {
+        let frequency = panels(&doc, &format!("sweep-frequency-{c}")).remove(0);
+        let damping = panels(&doc, &format!("sweep-damping-{c}")).remove(0);
+        let in_frequency: Vec<_> = divergence_markers
+            .iter()
+            .map(|m| centre(*m))
+            .filter(|&p| inside(&frequency, p))
+            .collect();
+        let in_damping: Vec<_> = divergence_markers
+            .iter()
+            .map(|m| centre(*m))
+            .filter(|&p| inside(&damping, p))
+            .collect();
+        assert_eq!(
+            in_frequency.len(),
+            1,
+            "{}: one divergence marker in the frequency panel",
+            model.label
+        );
+        assert_eq!(
+            in_damping.len(),
+            1,
+            "{}: one in the damping panel",
+            model.label
+        );
+        assert!(
+            (in_frequency[0].1 - frequency.py(0.0)).abs() < 0.5,
+            "{}: divergence drawn at {} Hz, not 0",
+            model.label,
+            frequency.value_at(in_frequency[0].1)
+        );
+        assert!(
+            (in_damping[0].1 - damping.py(0.0)).abs() < 0.5,
+            "{}: divergence drawn at ζ = {}, not 0",
+            model.label,
+            damping.value_at(in_damping[0].1)
+        );
+    }
+    let labels = texts(svg);
+    for o in &divergences {
+        let label = format!("divergence {} {:.2} m/s", o.coupled_with, o.value);
+        assert!(labels.contains(&label), "no label {label:?} in {labels:?}");
+    }
+}
+
+/// Every unstable aerodynamic root of the sweep (HP-1 under Wagner: the real root past
+/// divergence, filed among the aerodynamic roots) is drawn in both panels of its model, at
+/// frequency 0 when it is real; and every point where not all roots are stable is tinted.
+#[test]
+fn hp1_unstable_aero_roots_and_unstable_points_are_drawn() {
+    let (sweep, svg) = hp1();
+    let doc = roxmltree::Document::parse(svg).expect("XML");
+    let unstable: usize = sweep
+        .results
+        .iter()
+        .flat_map(|m| m.points.iter().flat_map(|p| p.aerodynamic_roots.iter()))
+        .filter(|r| r.unstable)
+        .count();
+    assert!(
+        unstable > 0,
+        "HP-1's Wagner sweep has an unstable real root past 2.83 m/s"
+    );
+    assert!(
+        sweep
+            .results
+            .iter()
+            .flat_map(|m| m.points.iter().flat_map(|p| p.aerodynamic_roots.iter()))
+            .filter(|r| r.unstable)
+            .all(|r| r.eigenvalue_real > 0.0),
+        "an unstable root has Re s > 0"
+    );
+    let markers: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.attribute("class") == Some("unstable-root"))
+        .collect();
+    assert_eq!(
+        markers.len(),
+        2 * unstable,
+        "one marker per root in each of two panels"
+    );
+    for (c, model) in sweep.results.iter().enumerate() {
+        let frequency = panels(&doc, &format!("sweep-frequency-{c}")).remove(0);
+        let real_roots = model
+            .points
+            .iter()
+            .flat_map(|p| p.aerodynamic_roots.iter())
+            .filter(|r| r.unstable && r.eigenvalue_imag == 0.0)
+            .count();
+        let at_zero = markers
+            .iter()
+            .map(|m| centre(*m))
+            .filter(|&p| inside(&frequency, p) && (p.1 - frequency.py(0.0)).abs() < 0.5)
+            .count();
+        assert_eq!(
+            at_zero, real_roots,
+            "{}: real unstable roots at frequency 0",
+            model.label
+        );
+        // The tint: it covers every point that is not all stable, and no other point.
+        let damping = panels(&doc, &format!("sweep-damping-{c}")).remove(0);
+        let xs: Vec<f64> = model.points.iter().map(|p| p.value).collect();
+        let (x_lo, x_hi) = (xs[0], xs[xs.len() - 1]);
+        for panel in [&frequency, &damping] {
+            let spans: Vec<(f64, f64)> = doc
+                .descendants()
+                .filter(|n| n.has_tag_name("rect") && n.attribute("class") == Some("unstable-span"))
+                .filter(|n| {
+                    let (x, y) = (number(*n, "x"), number(*n, "y"));
+                    x >= panel.left - 0.01 && x <= panel.right && (y - panel.top).abs() < 0.01
+                })
+                .map(|n| (number(n, "x"), number(n, "x") + number(n, "width")))
+                .collect();
+            for p in &model.points {
+                let px = panel.left + (p.value - x_lo) / (x_hi - x_lo) * (panel.right - panel.left);
+                let tinted = spans.iter().any(|&(a, b)| px >= a - 0.01 && px <= b + 0.01);
+                assert_eq!(
+                    tinted, !p.all_stable,
+                    "{}: the point at {} m/s (all stable: {}) in {}",
+                    model.label, p.value, p.all_stable, panel.id
+                );
+            }
+        }
+    }
+}
+
+/// An aerodynamic root that goes unstable is an onset of its own kind: its marker and its
+/// label ("aero root …") differ from flutter's and divergence's. No shipped example has one,
+/// so the HP-1 sweep is given one (a copy of its Wagner flutter onset, re-kinded).
+#[test]
+fn an_aerodynamic_onset_has_the_aero_root_marker_and_label() {
+    let (sweep, _) = hp1();
+    let mut sweep = sweep.clone();
+    let mut aero = sweep
+        .onsets
+        .iter()
+        .find(|o| o.aero_model.name() == "wagner" && o.kind == InstabilityKind::Flutter)
+        .expect("a Wagner flutter onset")
+        .clone();
+    aero.kind = InstabilityKind::Aerodynamic;
+    aero.value = 1.5;
+    sweep.onsets.push(aero);
+    let svg = rotorflutter::plot::render_svg(&AnalysisOutput::FlutterSweep(Box::new(sweep)));
+    check_well_formed(&svg);
+    let doc = roxmltree::Document::parse(&svg).expect("XML");
+    let fills = |kind: &str| -> Vec<String> {
+        doc.descendants()
+            .filter(|n| {
+                n.attribute("class") == Some("onset") && n.attribute("data-kind") == Some(kind)
+            })
+            .map(|n| n.attribute("fill").unwrap_or_default().to_string())
+            .collect()
+    };
+    let aero_fills = fills("aerodynamic");
+    assert_eq!(aero_fills.len(), 2 + 1, "two panels and the key");
+    for other in ["flutter", "divergence"] {
+        assert!(
+            !fills(other).contains(&aero_fills[0]),
+            "aero root marker coloured like {other}"
+        );
+    }
+    assert!(
+        texts(&svg).iter().any(|t| t == "aero root 1.50 m/s"),
+        "no aero root label in {:?}",
+        texts(&svg)
+    );
 }

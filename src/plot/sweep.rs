@@ -1,14 +1,32 @@
 //! The flutter-sweep picture: for each aerodynamic model a column with the frequency diagram
 //! above the damping diagram, both against the sweep parameter; one line per tracked mode in
-//! the same colour in every panel; flutter onsets marked and labelled where they happen.
+//! the same colour in every panel; every onset marked and labelled by its kind where it happens.
 //!
 //! Rotors: per cent of nominal rotor speed on x, frequency per rev with the n/rev lines, the
 //! 100 % line. Airstream sweeps: airspeed in m/s on x, frequency in Hz. The columns share their
 //! axes, so that models compare at a glance.
+//!
+//! What the picture shows of the verdict (crate::analysis::flutter_sweep):
+//!
+//! | what | mark | where |
+//! |---|---|---|
+//! | flutter onset | filled diamond, label "flutter F1-F2 147 %" | at its frequency; at ζ = threshold |
+//! | divergence onset | dark-red square, label "divergence …" | at frequency 0; at ζ = 0 (s = 0) |
+//! | aerodynamic onset | purple triangle, label "aero root …" | at its frequency; at ζ = 0 |
+//! | damping recovers | hollow diamond | as flutter |
+//! | unstable aerodynamic root (Re s > 0) | red ×, a bar on the edge when beyond the axis | ω = \|Im s\| (per rev: ω/Ω), 0 for a real root; ζ = −Re s/\|s\| (−1 for a real root) |
+//! | point where not all roots are stable | light red tint over its span | both panels |
+//! | line beyond the axis | small triangle on the edge where it leaves; arrow in its label | |
+//!
+//! Axes are chosen from the data: the damping axis always covers ζ < 0.2 and every negative
+//! value (see `damping_axis`); the frequency axis covers the modes from the speeds that matter
+//! up (see `frequency_reference_x`). Lines are drawn only inside their panel
+//! ([`super::labels::draw_series`]), never silently cut.
 
 use super::axes::{Axis, Panel, format_significant};
 use super::labels::{Series, caption, colour, draw_series, halo_text, heading, text_width};
 use super::svg::Svg;
+use crate::aeroelastic::classification::InstabilityKind;
 use crate::aeroelastic::tracking::LOW_CONFIDENCE;
 use crate::analysis::flutter_sweep::{
     FlutterSweepOutput, ModeRecord, ModelResult, OnsetRecord, PointRecord,
@@ -22,8 +40,20 @@ const AXIS_ROOM_PX: f64 = 56.0;
 const TOP_PX: f64 = 86.0;
 const PANEL_HEIGHT_PX: f64 = 240.0;
 const PANEL_GAP_PX: f64 = 52.0;
-/// Modes damped less than this somewhere in the sweep set the damping axis.
+/// Height of a row of the symbol key.
+const KEY_ROW_PX: f64 = 18.0;
+/// Damping ratios below this are where flutter is decided: the damping axis always covers them.
 const LIGHT_DAMPING: f64 = 0.2;
+/// How far above the lightly damped core the damping axis may grow to show more of the data,
+/// as a multiple of the core's span (the core keeps at least 1/this of the panel height).
+const DAMPING_EXTENSION: f64 = 1.5;
+/// Marker colours: flutter black, divergence dark red, an aerodynamic root purple; the unstable
+/// roots and the tint of the unstable spans red.
+const ONSET_INK: &str = "#111111";
+const DIVERGENCE_INK: &str = "#8b0000";
+const AERO_INK: &str = "#5b2a86";
+const UNSTABLE_ROOT_INK: &str = "#c00000";
+const UNSTABLE_TINT: &str = "#f6d5d5";
 
 /// Whether the sweep is over rotor speed (per cent nominal, per rev) or airspeed (m/s, Hz).
 #[derive(Clone, Copy)]
@@ -114,20 +144,191 @@ fn trace(
         .collect()
 }
 
-/// A diamond marker: filled for an onset, hollow for a re-stabilisation.
-fn diamond(svg: &mut Svg, x: f64, y: f64, filled: bool) {
+/// The marker of an onset of `kind`, or of a re-stabilisation (`None`): flutter a filled diamond
+/// (hollow where damping recovers), divergence a filled square, an aerodynamic root going
+/// unstable a filled triangle. Distinct in shape, so that they read in grey print too.
+fn onset_marker(svg: &mut Svg, x: f64, y: f64, kind: Option<InstabilityKind>) {
     let r = 6.0;
-    let (fill, stroke) = if filled {
-        ("#111111", "#ffffff")
-    } else {
-        ("#ffffff", "#111111")
+    let (points, fill, stroke): (Vec<(f64, f64)>, &str, &str) = match kind {
+        Some(InstabilityKind::Flutter) => (
+            vec![(x, y - r), (x + r, y), (x, y + r), (x - r, y), (x, y - r)],
+            ONSET_INK,
+            "#ffffff",
+        ),
+        None => (
+            vec![(x, y - r), (x + r, y), (x, y + r), (x - r, y), (x, y - r)],
+            "#ffffff",
+            ONSET_INK,
+        ),
+        Some(InstabilityKind::Divergence) => {
+            let h = 0.8 * r;
+            (
+                vec![
+                    (x - h, y - h),
+                    (x + h, y - h),
+                    (x + h, y + h),
+                    (x - h, y + h),
+                    (x - h, y - h),
+                ],
+                DIVERGENCE_INK,
+                "#ffffff",
+            )
+        }
+        Some(InstabilityKind::Aerodynamic) => (
+            vec![
+                (x, y - r),
+                (x + r, y + 0.8 * r),
+                (x - r, y + 0.8 * r),
+                (x, y - r),
+            ],
+            AERO_INK,
+            "#ffffff",
+        ),
     };
-    // The class lets a test (and a style sheet) find the markers.
-    let class = if filled { "onset" } else { "offset" };
+    // The classes let a test (and a style sheet) find the markers by kind.
+    let (class, data_kind) = match kind {
+        None => ("offset", "flutter"),
+        Some(k) => ("onset", kind_name(k)),
+    };
     svg.polyline(
-        [(x, y - r), (x + r, y), (x, y + r), (x - r, y), (x, y - r)],
-        attrs!["class" => class, "fill" => fill, "stroke" => stroke, "stroke-width" => 1.5],
+        points,
+        attrs!["class" => class, "data-kind" => data_kind, "fill" => fill, "stroke" => stroke,
+               "stroke-width" => 1.5],
     );
+}
+
+/// The serde name of an instability kind, as the output and the markers' `data-kind` spell it.
+fn kind_name(kind: InstabilityKind) -> &'static str {
+    match kind {
+        InstabilityKind::Flutter => "flutter",
+        InstabilityKind::Divergence => "divergence",
+        InstabilityKind::Aerodynamic => "aerodynamic",
+    }
+}
+
+/// What an onset label calls its kind.
+fn kind_label(kind: InstabilityKind) -> &'static str {
+    match kind {
+        InstabilityKind::Flutter => "flutter",
+        InstabilityKind::Divergence => "divergence",
+        InstabilityKind::Aerodynamic => "aero root",
+    }
+}
+
+/// Where an onset sits in the damping panel: flutter where the damping ratio crosses the
+/// threshold; divergence and an aerodynamic root where the real part of the root crosses zero
+/// (ζ = 0).
+fn onset_damping(o: &OnsetRecord) -> f64 {
+    match o.kind {
+        InstabilityKind::Flutter => o.damping_threshold,
+        InstabilityKind::Divergence | InstabilityKind::Aerodynamic => 0.0,
+    }
+}
+
+/// A cross (×) where an aerodynamic root has a positive real part: at its frequency (0 for a
+/// real root) in the frequency panel and its damping ratio in the damping panel, held at the
+/// panel's edge (and then drawn hollow-centred with a bar, `data-clipped`) when the value is
+/// beyond the axis, as the damping ratio −1 of a real unstable root usually is.
+fn unstable_root_marker(svg: &mut Svg, panel: &Panel, x: f64, y: f64) {
+    if !(x.is_finite() && y.is_finite() && panel.x.contains(x)) {
+        return;
+    }
+    let clipped = !panel.y.contains(y);
+    let y_shown = y.clamp(panel.y.lo, panel.y.hi);
+    let (px, py) = panel.point(x, y_shown);
+    let r = 4.0;
+    svg.polyline(
+        [
+            (px - r, py - r),
+            (px + r, py + r),
+            (px, py),
+            (px + r, py - r),
+            (px - r, py + r),
+        ],
+        attrs!["class" => "unstable-root", "data-clipped" => if clipped { "true" } else { "false" },
+               "stroke" => UNSTABLE_ROOT_INK, "stroke-width" => 2.0, "stroke-linecap" => "round"],
+    );
+    if clipped {
+        // A bar on the edge: the root is further out than the axis shows.
+        let edge = if y > panel.y.hi {
+            panel.top
+        } else {
+            panel.bottom()
+        };
+        svg.element(
+            "line",
+            attrs!["class" => "unstable-root-edge", "x1" => px - 5.0, "y1" => edge,
+                   "x2" => px + 5.0, "y2" => edge, "stroke" => UNSTABLE_ROOT_INK,
+                   "stroke-width" => 3.0],
+        );
+    }
+}
+
+/// The unstable aerodynamic roots of one model in both its panels.
+fn unstable_roots(
+    svg: &mut Svg,
+    frequency: &Panel,
+    damping: &Panel,
+    model: &ModelResult,
+    units: Units,
+) {
+    for p in &model.points {
+        let x = units.x(p);
+        for r in p.aerodynamic_roots.iter().filter(|r| r.unstable) {
+            let (re, im) = (r.eigenvalue_real, r.eigenvalue_imag.abs());
+            let modulus = re.hypot(im);
+            // ζ = −Re s / |s|: −1 for a real root with Re s > 0.
+            let zeta = if modulus > 0.0 { -re / modulus } else { 0.0 };
+            let frequency_hz = im / (2.0 * std::f64::consts::PI);
+            // Per rev: ω / Ω, with Ω the sweep value [rad/s] of a rotor sweep.
+            let per_rev = (units.rotor && p.value > 0.0).then(|| im / p.value);
+            unstable_root_marker(svg, frequency, x, units.frequency(frequency_hz, per_rev));
+            unstable_root_marker(svg, damping, x, zeta);
+        }
+    }
+}
+
+/// A light tint over the spans of the sweep where not every root is stable: one rectangle per
+/// run of such points, reaching halfway to the stable neighbours on either side (one rectangle,
+/// not one per point, so that no seams show between them). It says where the sweep is unstable,
+/// whatever the lines show: a root the lines do not carry, such as a real root, counts too.
+fn unstable_points(svg: &mut Svg, panels: [&Panel; 2], model: &ModelResult, units: Units) {
+    let xs: Vec<f64> = model.points.iter().map(|p| units.x(p)).collect();
+    let unstable = |i: usize| !model.points[i].all_stable && xs[i].is_finite();
+    let mut i = 0;
+    while i < xs.len() {
+        if !unstable(i) {
+            i += 1;
+            continue;
+        }
+        let first = i;
+        while i + 1 < xs.len() && unstable(i + 1) {
+            i += 1;
+        }
+        let last = i;
+        i += 1;
+        let lo = if first > 0 {
+            0.5 * (xs[first - 1] + xs[first])
+        } else {
+            xs[first]
+        };
+        let hi = if last + 1 < xs.len() {
+            0.5 * (xs[last] + xs[last + 1])
+        } else {
+            xs[last]
+        };
+        for panel in panels {
+            let (lo, hi) = (lo.max(panel.x.lo), hi.min(panel.x.hi));
+            // A lone unstable point at the sweep's end still gets a visible sliver.
+            let (left, right) = (panel.px(lo), panel.px(hi).max(panel.px(lo) + 2.0));
+            svg.element(
+                "rect",
+                attrs!["class" => "unstable-span", "data-points" => format!("{}", last - first + 1),
+                       "x" => left, "y" => panel.top, "width" => right - left,
+                       "height" => panel.height, "fill" => UNSTABLE_TINT, "fill-opacity" => 0.45],
+            );
+        }
+    }
 }
 
 /// Hollow rings on the points whose join to the previous point is below the tracking threshold.
@@ -160,8 +361,9 @@ fn low_confidence_rings(
     }
 }
 
-/// Marks the onsets (filled) and offsets (hollow) of one model in its two panels and labels the
-/// onsets "F2-F3 151 %" next to their marker in the damping panel, stacked where they crowd.
+/// Marks the onsets (by kind) and offsets (hollow diamonds) of one model in its two panels and
+/// labels the onsets "flutter F2-F3 151 %", "divergence F1-T1 184 %" or "aero root 2.9 m/s"
+/// next to their marker in the damping panel, stacked where they crowd.
 fn mark_crossings(
     svg: &mut Svg,
     frequency: &Panel,
@@ -171,23 +373,36 @@ fn mark_crossings(
     units: Units,
 ) {
     let mut taken: Vec<(f64, f64, f64)> = Vec::new(); // label rows: (left, right, y)
-    for (records, filled) in [(offsets, false), (onsets, true)] {
+    for (records, is_onset) in [(offsets, false), (onsets, true)] {
         for o in records.iter() {
+            let kind = is_onset.then_some(o.kind);
             let x = units.onset_x(o);
             let f = units.frequency(o.frequency_hz, o.frequency_per_rev);
             let (fx, fy) = frequency.point(x, f);
             if frequency.x.contains(x) && frequency.y.contains(f) {
-                diamond(svg, fx, fy, filled);
+                onset_marker(svg, fx, fy, kind);
             }
-            let (dx, dy) = damping.point(x, o.damping_threshold);
-            if !(damping.x.contains(x) && damping.y.contains(o.damping_threshold)) {
+            let zeta = onset_damping(o);
+            let (dx, dy) = damping.point(x, zeta);
+            if !(damping.x.contains(x) && damping.y.contains(zeta)) {
                 continue;
             }
-            diamond(svg, dx, dy, filled);
-            if !filled {
+            onset_marker(svg, dx, dy, kind);
+            if !is_onset {
                 continue;
             }
-            let label = format!("{} {}", onset_name(o), units.value_label(x));
+            let at = if o.from_sweep_start { "\u{2264} " } else { "" };
+            let label = match o.kind {
+                InstabilityKind::Aerodynamic => {
+                    format!("{} {at}{}", kind_label(o.kind), units.value_label(x))
+                }
+                _ => format!(
+                    "{} {} {at}{}",
+                    kind_label(o.kind),
+                    onset_name(o),
+                    units.value_label(x)
+                ),
+            };
             let width = text_width(&label, 11.0);
             // Right of the marker, or left of it near the panel's right edge.
             let (left, anchor, tx) = if dx + 9.0 + width < damping.right() {
@@ -203,7 +418,12 @@ fn mark_crossings(
                 y -= 14.0;
             }
             taken.push((left, left + width, y));
-            halo_text(svg, tx, y, &label, anchor, "#111111", "onset-label");
+            let ink = match o.kind {
+                InstabilityKind::Flutter => ONSET_INK,
+                InstabilityKind::Divergence => DIVERGENCE_INK,
+                InstabilityKind::Aerodynamic => AERO_INK,
+            };
+            halo_text(svg, tx, y, &label, anchor, ink, "onset-label");
         }
     }
 }
@@ -218,55 +438,129 @@ fn onset_name(o: &OnsetRecord) -> String {
     }
 }
 
-/// The legend of the symbols (not of the lines: those carry their names).
-fn symbol_key(svg: &mut Svg, x0: f64, y: f64, output: &FlutterSweepOutput, units: Units) {
+/// The legend of the symbols (not of the lines: those carry their names), one entry for each
+/// symbol the picture uses.
+fn symbol_key(
+    svg: &mut Svg,
+    x0: f64,
+    y0: f64,
+    x_max: f64,
+    output: &FlutterSweepOutput,
+    units: Units,
+    any_clipped: bool,
+) {
     let mut x = x0;
+    let mut y = y0;
     let threshold = output.onsets.first().map_or(0.0, |o| o.damping_threshold);
-    let has_low = output.results.iter().any(|m| {
-        m.points
-            .iter()
-            .any(|p| p.modes.iter().any(|m| m.low_confidence))
-    });
-    let mut item = |svg: &mut Svg, draw: &dyn Fn(&mut Svg, f64), text: &str| {
-        draw(svg, x);
+    let points = || output.results.iter().flat_map(|m| m.points.iter());
+    let has_low = points().any(|p| p.modes.iter().any(|m| m.low_confidence));
+    let has_unstable_root = points().any(|p| p.aerodynamic_roots.iter().any(|r| r.unstable));
+    let has_unstable_point = points().any(|p| !p.all_stable);
+    // Entries run on in rows; one that would pass `x_max` starts the next row.
+    let mut item = |svg: &mut Svg, draw: &dyn Fn(&mut Svg, f64, f64), text: &str| {
+        if x > x0 && x + 12.0 + text_width(text, 11.0) > x_max {
+            x = x0;
+            y += KEY_ROW_PX;
+        }
+        draw(svg, x, y);
         svg.text(
             x + 12.0,
             y + 4.0,
             text,
-            attrs!["fill" => "#333333", "font-size" => 11.0],
+            attrs!["class" => "key", "fill" => "#333333", "font-size" => 11.0],
         );
-        x += 12.0 + text_width(text, 11.0) + 22.0;
+        x += 12.0 + text_width(text, 11.0) + 18.0;
     };
-    if !output.onsets.is_empty() {
-        item(
-            svg,
-            &|svg, x| diamond(svg, x, y, true),
-            &format!(
-                "flutter onset (ζ falls below {})",
-                format_significant(threshold)
-            ),
-        );
+    for kind in [
+        InstabilityKind::Flutter,
+        InstabilityKind::Divergence,
+        InstabilityKind::Aerodynamic,
+    ] {
+        if !output.onsets.iter().any(|o| o.kind == kind) {
+            continue;
+        }
+        let text = match kind {
+            InstabilityKind::Flutter => {
+                format!("flutter (ζ falls below {})", format_significant(threshold))
+            }
+            InstabilityKind::Divergence => "divergence (real root crosses 0)".to_string(),
+            InstabilityKind::Aerodynamic => "aero root goes unstable".to_string(),
+        };
+        item(svg, &|svg, x, y| onset_marker(svg, x, y, Some(kind)), &text);
     }
     if !output.offsets.is_empty() {
-        item(svg, &|svg, x| diamond(svg, x, y, false), "damping recovers");
+        item(
+            svg,
+            &|svg, x, y| onset_marker(svg, x, y, None),
+            "damping recovers",
+        );
+    }
+    if has_unstable_root {
+        item(
+            svg,
+            &|svg, x, y| {
+                svg.polyline(
+                    [
+                        (x - 4.0, y - 4.0),
+                        (x + 4.0, y + 4.0),
+                        (x, y),
+                        (x + 4.0, y - 4.0),
+                        (x - 4.0, y + 4.0),
+                    ],
+                    attrs!["stroke" => UNSTABLE_ROOT_INK, "stroke-width" => 2.0],
+                )
+            },
+            "unstable aero root (bar: beyond the axis)",
+        );
+    }
+    if has_unstable_point {
+        item(
+            svg,
+            &|svg, x, y| {
+                svg.element(
+                    "rect",
+                    attrs!["x" => x - 6.0, "y" => y - 6.0, "width" => 12.0, "height" => 12.0,
+                           "fill" => UNSTABLE_TINT, "stroke" => UNSTABLE_ROOT_INK,
+                           "stroke-width" => 0.8],
+                )
+            },
+            "not all roots stable",
+        );
+    }
+    if any_clipped {
+        item(
+            svg,
+            &|svg, x, y| {
+                svg.polyline(
+                    [
+                        (x - 4.5, y + 3.5),
+                        (x + 4.5, y + 3.5),
+                        (x, y - 3.5),
+                        (x - 4.5, y + 3.5),
+                    ],
+                    attrs!["fill" => "#555555"],
+                )
+            },
+            "line goes on beyond the axis",
+        );
     }
     if has_low {
         item(
             svg,
-            &|svg, x| {
+            &|svg, x, y| {
                 svg.element(
                     "circle",
                     attrs!["cx" => x, "cy" => y, "r" => 4.5, "fill" => "#ffffff",
                            "stroke" => "#555555", "stroke-width" => 1.6],
                 )
             },
-            &format!("mode tracking confidence below {LOW_CONFIDENCE}: check"),
+            &format!("tracking confidence below {LOW_CONFIDENCE}"),
         );
     }
     if units.rotor {
         item(
             svg,
-            &|svg, x| {
+            &|svg, x, y| {
                 svg.element(
                     "line",
                     attrs!["x1" => x - 6.0, "y1" => y, "x2" => x + 6.0, "y2" => y,
@@ -278,11 +572,12 @@ fn symbol_key(svg: &mut Svg, x0: f64, y: f64, output: &FlutterSweepOutput, units
     }
 }
 
-/// "Onsets: Wagner F1-T1 at 2.13 m/s; quasi-steady …", or that there is none in the range.
+/// "First onset — Wagner: flutter F1-T1 at 2.13 m/s; quasi-steady: divergence …", or that there
+/// is none in the range. The first onset of a model is the first of any kind.
 fn onset_summary(output: &FlutterSweepOutput, units: Units) -> String {
     if output.onsets.is_empty() {
         return format!(
-            "No flutter onset in the swept range ({} model{}).",
+            "No onset (flutter, divergence or aero root) in the swept range ({} model{}).",
             output.results.len(),
             if output.results.len() == 1 { "" } else { "s" }
         );
@@ -296,41 +591,65 @@ fn onset_summary(output: &FlutterSweepOutput, units: Units) -> String {
                 .iter()
                 .filter(|o| o.aero_model == model.aero_model)
                 .min_by(|a, b| units.onset_x(a).total_cmp(&units.onset_x(b)))?;
+            let name = match first.kind {
+                InstabilityKind::Aerodynamic => String::new(),
+                _ => format!(" {}", onset_name(first)),
+            };
             Some(format!(
-                "{}: {} at {}",
+                "{}: {}{name} at {}{}",
                 model.label,
-                onset_name(first),
+                kind_label(first.kind),
+                if first.from_sweep_start {
+                    "\u{2264} "
+                } else {
+                    ""
+                },
                 units.value_label(units.onset_x(first)),
             ))
         })
         .collect();
-    format!("First flutter onset — {}.", parts.join("; "))
+    format!("First onset — {}.", parts.join("; "))
 }
 
-/// The damping-ratio axis: it covers the lightly damped modes (those whose damping ratio falls
-/// below [`LIGHT_DAMPING`] somewhere), where flutter is decided; a heavily damped mode leaves the
-/// panel at the top and its label says so. ζ lies in [−1, 1] (±1: a real root).
-fn damping_axis(output: &FlutterSweepOutput, names: &[String], threshold: f64) -> Axis {
-    let all = || {
-        output
-            .results
-            .iter()
-            .flat_map(|m| m.points.iter().flat_map(|p| p.modes.iter()))
-            .filter(|m| m.damping_ratio.is_finite())
-    };
-    let light: Vec<&String> = names
-        .iter()
-        .filter(|n| all().any(|m| m.name == **n && m.damping_ratio < LIGHT_DAMPING))
-        .collect();
-    let shown = all()
-        .filter(|m| light.is_empty() || light.contains(&&m.name))
-        .map(|m| m.damping_ratio);
-    let axis = Axis::covering(shown, &[0.0, threshold], 6);
+/// The damping-ratio axis, chosen from the data so that what decides flutter is never cut:
+/// it covers every value below [`LIGHT_DAMPING`] (all the negative ones: the instabilities) and
+/// 0 and the threshold, the "core". Values above the core are included while they lie within
+/// [`DAMPING_EXTENSION`] times the core's span of its bottom; a value beyond that is far outside
+/// (a heavily damped mode, ζ up to 1) and is drawn clipped at the top edge with a mark, its label
+/// carrying an arrow, rather than squeezing the core into a sliver of the panel. ζ lies in
+/// [−1, 1] (±1: a real root).
+fn damping_axis(values: &[f64], threshold: f64) -> Axis {
+    let finite = || values.iter().copied().filter(|v| v.is_finite());
+    let core_lo = finite().fold(threshold.min(0.0), f64::min);
+    let core_hi = finite()
+        .filter(|&v| v < LIGHT_DAMPING)
+        .fold(threshold.max(0.0), f64::max);
+    let limit = core_lo + DAMPING_EXTENSION * (core_hi - core_lo).max(LIGHT_DAMPING);
+    let hi = finite().filter(|&v| v <= limit).fold(core_hi, f64::max);
+    // Finer ticks than the other axes: a tenth of the span is too coarse a step for ζ.
+    let axis = Axis::covering([core_lo, hi], &[0.0, threshold], 8);
     Axis {
         lo: axis.lo.max(-1.0),
         hi: axis.hi.min(1.0),
         ..axis
     }
+}
+
+/// The lowest sweep value [% nominal] whose frequencies set the frequency axis of a rotor
+/// sweep: the nominal speed, the first onset, or the middle of the sweep, whichever is lowest
+/// (but not below the sweep's start). Below it, per-rev frequencies grow as 1/Ω towards zero
+/// speed (a sweep from 40 % puts a 6/rev mode at 15/rev) and would squeeze the modes of the
+/// speeds that matter into the bottom of the panel; the lines that rise out of the panel there
+/// are drawn clipped with a mark.
+fn frequency_reference_x(x_lo: f64, x_hi: f64, first_onset: Option<f64>, rotor: bool) -> f64 {
+    if !rotor {
+        return x_lo;
+    }
+    let mut reference = 100.0_f64.min(0.5 * (x_lo + x_hi));
+    if let Some(onset) = first_onset.filter(|x| x.is_finite()) {
+        reference = reference.min(onset);
+    }
+    reference.max(x_lo)
 }
 
 pub fn render(output: &FlutterSweepOutput) -> String {
@@ -343,7 +662,8 @@ pub fn render(output: &FlutterSweepOutput) -> String {
     let stride = panel_width + GUTTER_PX + AXIS_ROOM_PX;
     let width = LEFT_MARGIN_PX + columns as f64 * stride - AXIS_ROOM_PX + 10.0;
     let damping_top = TOP_PX + PANEL_HEIGHT_PX + PANEL_GAP_PX;
-    let height = damping_top + PANEL_HEIGHT_PX + 78.0;
+    // Room below the damping panel for its axis title and two rows of the symbol key.
+    let height = damping_top + PANEL_HEIGHT_PX + 78.0 + KEY_ROW_PX;
 
     // Shared axes over every model, so that the columns compare directly.
     let all_points = || output.results.iter().flat_map(|m| m.points.iter());
@@ -355,17 +675,36 @@ pub fn render(output: &FlutterSweepOutput) -> String {
             (lo.min(x), hi.max(x))
         });
     let x_axis = Axis::exact(x_lo, x_hi, 6);
+    let first_onset = output
+        .onsets
+        .iter()
+        .map(|o| units.onset_x(o))
+        .filter(|x| x.is_finite())
+        .reduce(f64::min);
+    let reference_x = frequency_reference_x(x_lo, x_hi, first_onset, units.rotor);
     let frequency_axis = Axis::covering(
-        all_points().flat_map(|p| {
-            p.modes
-                .iter()
-                .map(move |m| units.frequency(m.frequency_hz, m.frequency_per_rev))
-        }),
+        all_points()
+            .filter(|p| units.x(p) >= reference_x)
+            .flat_map(|p| {
+                p.modes
+                    .iter()
+                    .map(move |m| units.frequency(m.frequency_hz, m.frequency_per_rev))
+            })
+            .chain(
+                output
+                    .onsets
+                    .iter()
+                    .chain(&output.offsets)
+                    .map(|o| units.frequency(o.frequency_hz, o.frequency_per_rev)),
+            ),
         &[0.0],
         6,
     );
     let threshold = output.onsets.first().map_or(0.0, |o| o.damping_threshold);
-    let damping_axis = damping_axis(output, &names, threshold);
+    let damping_values: Vec<f64> = all_points()
+        .flat_map(|p| p.modes.iter().map(|m| m.damping_ratio))
+        .collect();
+    let damping_axis = damping_axis(&damping_values, threshold);
 
     let mut svg = Svg::new(width, height);
     let title = if units.rotor {
@@ -380,6 +719,8 @@ pub fn render(output: &FlutterSweepOutput) -> String {
         &onset_summary(output, units),
     );
 
+    // Whether any line leaves its panel's scale: the key then explains the mark.
+    let mut any_clipped = false;
     for (c, model) in output.results.iter().enumerate() {
         let left = LEFT_MARGIN_PX + c as f64 * stride;
         let frequency = Panel {
@@ -437,12 +778,12 @@ pub fn render(output: &FlutterSweepOutput) -> String {
                     attrs!["fill" => "#444444", "font-size" => 10.0],
                 );
             }
-            // Every n/rev while they are at least 20 px apart, else every 2nd, 5th, … (a sweep
+            // Every n/rev while they are at least 30 px apart, else every 2nd, 5th, … (a sweep
             // that starts at low speed has per-rev frequencies far above the interesting ones).
             let px_per_rev = frequency.height / (frequency_axis.hi - frequency_axis.lo);
             let every = [1.0, 2.0, 5.0, 10.0, 20.0, 50.0]
                 .into_iter()
-                .find(|k| k * px_per_rev >= 20.0)
+                .find(|k| k * px_per_rev >= 30.0)
                 .unwrap_or(100.0);
             let mut n = every;
             while n <= frequency_axis.hi {
@@ -474,8 +815,10 @@ pub fn render(output: &FlutterSweepOutput) -> String {
         };
         let frequency_series = series_of(&|m| units.frequency(m.frequency_hz, m.frequency_per_rev));
         let damping_series = series_of(&|m| m.damping_ratio);
-        draw_series(&mut svg, &frequency, &frequency_series);
-        draw_series(&mut svg, &damping, &damping_series);
+        // The unstable spans under the lines, the unstable roots over them.
+        unstable_points(&mut svg, [&frequency, &damping], model, units);
+        any_clipped |= draw_series(&mut svg, &frequency, &frequency_series);
+        any_clipped |= draw_series(&mut svg, &damping, &damping_series);
         low_confidence_rings(&mut svg, &frequency, model, units, &names, true);
         low_confidence_rings(&mut svg, &damping, model, units, &names, false);
 
@@ -489,8 +832,17 @@ pub fn render(output: &FlutterSweepOutput) -> String {
             .iter()
             .filter(|o| o.aero_model == model.aero_model)
             .collect();
+        unstable_roots(&mut svg, &frequency, &damping, model, units);
         mark_crossings(&mut svg, &frequency, &damping, &onsets, &offsets, units);
     }
-    symbol_key(&mut svg, LEFT_MARGIN_PX, height - 16.0, output, units);
+    symbol_key(
+        &mut svg,
+        LEFT_MARGIN_PX,
+        height - 16.0 - KEY_ROW_PX,
+        width - 10.0,
+        output,
+        units,
+        any_clipped,
+    );
     svg.finish()
 }
