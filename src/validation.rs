@@ -5,6 +5,13 @@ use std::fmt;
 
 use serde::Serialize;
 
+/// The most problems an answer lists (the API's `errors`, with `error_count` giving them all).
+pub const MAX_LISTED_ERRORS: usize = 100;
+
+/// The most problems the one-line [`Display`](fmt::Display) of [`ValidationErrors`] spells
+/// out; the rest are counted ("... and 12345 more").
+pub const MAX_DISPLAYED_ERRORS: usize = 10;
+
 /// One offending field.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FieldError {
@@ -30,8 +37,10 @@ impl ValidationErrors {
 }
 
 impl fmt::Display for ValidationErrors {
+    /// The first [`MAX_DISPLAYED_ERRORS`] problems and the count of the rest: this line goes
+    /// into answers, logs and the stored error of an analysis, which must stay small.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        for (i, e) in self.0.iter().enumerate() {
+        for (i, e) in self.0.iter().take(MAX_DISPLAYED_ERRORS).enumerate() {
             if i > 0 {
                 write!(f, "; ")?;
             }
@@ -45,6 +54,9 @@ impl fmt::Display for ValidationErrors {
                 },
                 e.message
             )?;
+        }
+        if self.0.len() > MAX_DISPLAYED_ERRORS {
+            write!(f, "; ... and {} more", self.0.len() - MAX_DISPLAYED_ERRORS)?;
         }
         Ok(())
     }
@@ -182,5 +194,23 @@ mod tests {
         assert_eq!(errors.0.len(), 2);
         assert_eq!(errors.0[0].pointer, "/blade/stations/3/chord_m");
         assert_eq!(errors.0[1].pointer, "/blade/a~1b");
+    }
+
+    #[test]
+    fn the_display_names_the_first_ten_and_counts_the_rest() {
+        let errors = ValidationErrors(
+            (0..25)
+                .map(|i| FieldError {
+                    pointer: format!("/aero_models/{i}"),
+                    message: "duplicate".into(),
+                })
+                .collect(),
+        );
+        let line = errors.to_string();
+        assert!(line.contains("/aero_models/9: duplicate"), "{line}");
+        assert!(!line.contains("/aero_models/10:"), "{line}");
+        assert!(line.ends_with("; ... and 15 more"), "{line}");
+        let few = ValidationErrors::single("/a", "bad");
+        assert_eq!(few.to_string(), "/a: bad");
     }
 }

@@ -17,7 +17,7 @@ use tower_http::trace::{DefaultOnResponse, TraceLayer};
 use tracing::Level;
 
 use super::auth;
-use super::problem::ensure_problem_json;
+use super::problem::{StorageFailed, ensure_problem_json};
 use super::routes::{analyses, blades, health, openapi, rotors};
 use super::state::Shared;
 
@@ -67,7 +67,18 @@ pub fn router(shared: Arc<Shared>) -> Router {
             HeaderName::from_static("idempotent-replayed"),
         ]);
     let body_limit = config.body_limit_bytes;
+    let noted = Arc::clone(&shared);
     api.merge(long_poll)
+        // a request that failed on storage keeps `/readyz` not ready for a while
+        .layer(map_response(move |response: axum::response::Response| {
+            let noted = Arc::clone(&noted);
+            async move {
+                if let Some(StorageFailed(reason)) = response.extensions().get::<StorageFailed>() {
+                    noted.storage.note_failure(reason);
+                }
+                response
+            }
+        }))
         // outside the routes, so that an unauthenticated request learns nothing of them
         .layer(from_fn_with_state(Arc::clone(&shared), auth::require_token))
         .with_state(shared)

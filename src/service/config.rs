@@ -56,6 +56,34 @@ pub struct ServeArgs {
     /// ignored.
     #[arg(long, env = "ROTORFLUTTER_AUTH_TOKEN_FILE")]
     pub auth_token_file: Option<PathBuf>,
+
+    // --- slow clients, disks, integrity and retention (README, "Slow clients, disks, ...") ---
+    /// Open connections at most; capped at the open-file limit less a reserve.
+    #[arg(long, env = "ROTORFLUTTER_MAX_CONNECTIONS", default_value_t = 1024,
+          value_parser = clap::value_parser!(u32).range(1..))]
+    pub max_connections: u32,
+
+    /// Seconds a connection may take to send a request's headers, counted from its opening or
+    /// the end of its previous response (so also the idle keep-alive timeout).
+    #[arg(long, env = "ROTORFLUTTER_HEADER_TIMEOUT", default_value_t = 10,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub header_timeout_s: u64,
+
+    /// Free space, in MiB, the database's file system must keep: below it new work is refused
+    /// (507) and `/readyz` is not ready.
+    #[arg(long, env = "ROTORFLUTTER_MIN_FREE_DISK_MB", default_value_t = 64)]
+    pub min_free_disk_mb: u64,
+
+    /// Seconds after it finished that an analysis and its stored results are deleted.
+    #[arg(long, env = "ROTORFLUTTER_RETENTION", default_value_t = 30 * 24 * 3600,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub retention_s: u64,
+
+    /// Size quota of the database's content, in MiB: above it the oldest finished analyses and
+    /// their results are evicted; when nothing finished is left, new work gets 507.
+    #[arg(long, env = "ROTORFLUTTER_DATABASE_QUOTA_MB", default_value_t = 1024,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub database_quota_mb: u64,
 }
 
 /// A bearer token; its `Debug` does not show it.
@@ -113,6 +141,19 @@ pub struct Config {
     pub progress_interval: Duration,
     /// When set, every route but `/healthz` and `/readyz` requires this bearer token.
     pub auth_token: Option<AuthToken>,
+    // --- slow clients, disks, integrity and retention ---
+    /// Open connections at most (the listener caps it below the open-file limit).
+    pub max_connections: usize,
+    /// Time for a request's headers, and the idle keep-alive timeout.
+    pub header_timeout: Duration,
+    /// Free space the database's file system must keep for new work to be accepted.
+    pub min_free_bytes: u64,
+    /// Finished analyses older than this are deleted with their results.
+    pub retention: Duration,
+    /// The database's content above this evicts the oldest finished analyses.
+    pub quota_bytes: u64,
+    /// How often retention runs (and the quota is checked) in the background.
+    pub retention_interval: Duration,
 }
 
 /// The most worker threads the service ever runs.
@@ -132,6 +173,12 @@ impl Config {
             poll_interval: Duration::from_secs(1),
             progress_interval: Duration::from_millis(500),
             auth_token: None,
+            max_connections: 1024,
+            header_timeout: Duration::from_secs(10),
+            min_free_bytes: 64 << 20,
+            retention: Duration::from_secs(30 * 24 * 3600),
+            quota_bytes: 1 << 30,
+            retention_interval: Duration::from_secs(10),
         }
     }
 }
@@ -159,6 +206,13 @@ impl TryFrom<ServeArgs> for Config {
             max_wait: Duration::from_secs(args.max_wait_s),
             request_timeout: Duration::from_secs(args.request_timeout_s),
             auth_token,
+            max_connections: usize::try_from(args.max_connections).unwrap_or(usize::MAX),
+            header_timeout: Duration::from_secs(args.header_timeout_s),
+            min_free_bytes: args.min_free_disk_mb.saturating_mul(1 << 20),
+            retention: Duration::from_secs(args.retention_s),
+            quota_bytes: args.database_quota_mb.saturating_mul(1 << 20),
+            // often enough that a short retention (a test's) is kept to within a second
+            retention_interval: Duration::from_secs((args.retention_s / 10).clamp(1, 60)),
             ..Self::new(args.bind, args.database)
         })
     }

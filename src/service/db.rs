@@ -61,3 +61,43 @@ pub async fn open(path: &Path) -> Result<SqlitePool, DbError> {
         })?;
     Ok(pool)
 }
+
+/// The database failed `PRAGMA quick_check` at start-up.
+#[derive(Debug, thiserror::Error)]
+#[error(
+    "the database {path} is damaged ({problems} problem{s} found by quick_check, the first: \
+     {first}); move it aside and restore a backup",
+    s = if *.problems == 1 { "" } else { "s" }
+)]
+pub struct Damaged {
+    pub path: String,
+    pub problems: usize,
+    pub first: String,
+}
+
+/// `PRAGMA quick_check` (the structure of every b-tree page, without the index-to-table
+/// cross-check of `integrity_check`, so linear in the file's size): a damaged database is refused
+/// at start-up instead of serving what it holds. Damage inside a stored value is caught on read
+/// by the results' checksums.
+pub async fn quick_check(pool: &SqlitePool, path: &Path) -> Result<(), Damaged> {
+    use sqlx::Row;
+    let damaged = |problems, first: String| Damaged {
+        path: path.display().to_string(),
+        problems,
+        // one line whatever SQLite says
+        first: first.split_whitespace().collect::<Vec<_>>().join(" "),
+    };
+    let rows = sqlx::query("PRAGMA quick_check")
+        .fetch_all(pool)
+        .await
+        .map_err(|e| damaged(1, e.to_string()))?;
+    let messages: Vec<String> = rows
+        .iter()
+        .filter_map(|r| r.try_get::<String, _>(0).ok())
+        .collect();
+    match messages.as_slice() {
+        [only] if only == "ok" => Ok(()),
+        [] => Err(damaged(1, "quick_check gave no answer".to_string())),
+        [first, ..] => Err(damaged(messages.len(), first.clone())),
+    }
+}

@@ -53,19 +53,139 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
                 )
             }
         })?;
-        serde_json::from_slice::<Value>(&bytes)
-            .map(JsonBody)
-            .map_err(|e| {
-                Problem::new(
-                    Kind::MalformedJson,
-                    format!(
-                        "line {}, column {}: {}",
-                        e.line(),
-                        e.column(),
-                        strip_position(&e.to_string())
-                    ),
-                )
-            })
+        parse_strict(&bytes).map(JsonBody).map_err(|e| {
+            let (kind, error) = match e {
+                StrictError::Syntax(e) => (Kind::MalformedJson, e),
+                StrictError::DuplicateKey(e) => (Kind::DuplicateKey, e),
+            };
+            Problem::new(
+                kind,
+                format!(
+                    "line {}, column {}: {}",
+                    error.line(),
+                    error.column(),
+                    strip_position(&error.to_string())
+                ),
+            )
+        })
+    }
+}
+
+/// Why a body is not acceptable JSON.
+#[derive(Debug)]
+pub enum StrictError {
+    Syntax(serde_json::Error),
+    /// An object has a key twice; the message names it by JSON pointer.
+    DuplicateKey(serde_json::Error),
+}
+
+/// Parses JSON into a [`Value`], refusing an object that has a key twice: `serde_json` keeps the
+/// last silently, so that `{"count": 10, "count": 100000}` would be read as the client may not
+/// have meant (RFC 8259 §4 leaves duplicate names to the receiver).
+pub fn parse_strict(bytes: &[u8]) -> Result<Value, StrictError> {
+    use serde::de::DeserializeSeed;
+    let duplicate = std::cell::Cell::new(false);
+    let mut de = serde_json::Deserializer::from_slice(bytes);
+    let parsed = Strict {
+        pointer: String::new(),
+        duplicate: &duplicate,
+    }
+    .deserialize(&mut de)
+    .and_then(|v| de.end().map(|()| v));
+    parsed.map_err(|e| {
+        if duplicate.get() {
+            StrictError::DuplicateKey(e)
+        } else {
+            StrictError::Syntax(e)
+        }
+    })
+}
+
+/// A JSON value at `pointer`, read with duplicate keys refused.
+struct Strict<'a> {
+    pointer: String,
+    duplicate: &'a std::cell::Cell<bool>,
+}
+
+impl Strict<'_> {
+    fn at(&self, token: &str) -> Self {
+        Strict {
+            pointer: format!(
+                "{}/{}",
+                self.pointer,
+                crate::validation::escape_token(token)
+            ),
+            duplicate: self.duplicate,
+        }
+    }
+}
+
+impl<'de> serde::de::DeserializeSeed<'de> for Strict<'_> {
+    type Value = Value;
+
+    fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<Value, D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+impl<'de> serde::de::Visitor<'de> for Strict<'_> {
+    type Value = Value;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("a JSON value")
+    }
+
+    fn visit_bool<E>(self, v: bool) -> Result<Value, E> {
+        Ok(Value::Bool(v))
+    }
+
+    fn visit_i64<E>(self, v: i64) -> Result<Value, E> {
+        Ok(Value::from(v))
+    }
+
+    fn visit_u64<E>(self, v: u64) -> Result<Value, E> {
+        Ok(Value::from(v))
+    }
+
+    fn visit_f64<E>(self, v: f64) -> Result<Value, E> {
+        // as serde_json's own Value (JSON has no NaN or infinity)
+        Ok(serde_json::Number::from_f64(v).map_or(Value::Null, Value::Number))
+    }
+
+    fn visit_str<E>(self, v: &str) -> Result<Value, E> {
+        Ok(Value::String(v.to_string()))
+    }
+
+    fn visit_string<E>(self, v: String) -> Result<Value, E> {
+        Ok(Value::String(v))
+    }
+
+    fn visit_unit<E>(self) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+
+    fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<Value, A::Error> {
+        let mut items = Vec::new();
+        while let Some(item) = seq.next_element_seed(self.at(&items.len().to_string()))? {
+            items.push(item);
+        }
+        Ok(Value::Array(items))
+    }
+
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Value, A::Error> {
+        let mut object = serde_json::Map::new();
+        while let Some(key) = map.next_key::<String>()? {
+            if object.contains_key(&key) {
+                self.duplicate.set(true);
+                let pointer = self.at(&key).pointer;
+                return Err(serde::de::Error::custom(format!(
+                    "duplicate key {key:?} (at {pointer}): each key may appear once in an object"
+                )));
+            }
+            let value = map.next_value_seed(self.at(&key))?;
+            object.insert(key, value);
+        }
+        Ok(Value::Object(object))
     }
 }
 
@@ -100,6 +220,25 @@ mod tests {
         assert!(is_json_media_type("application/merge-patch+json"));
         assert!(!is_json_media_type("text/plain"));
         assert!(!is_json_media_type("application/x-www-form-urlencoded"));
+    }
+
+    #[test]
+    fn duplicate_keys_are_refused_by_pointer_and_values_parse_as_serde_json_does() {
+        let text = br#"{"a": [1, {"b": 2, "c/d": {"e": 1, "e": 2}}]}"#;
+        let Err(StrictError::DuplicateKey(e)) = parse_strict(text) else {
+            panic!("a duplicate key must be refused");
+        };
+        assert!(e.to_string().contains("/a/1/c~1d/e"), "{e}");
+        assert!(matches!(
+            parse_strict(br#"{"a": 1,}"#),
+            Err(StrictError::Syntax(_))
+        ));
+        assert!(matches!(parse_strict(b"{} x"), Err(StrictError::Syntax(_))));
+        let text = br#"{"x": [1, -2, 3.5, 1e300, "s\u00e9", null, true, {}], "y": {"x": 1}}"#;
+        assert_eq!(
+            parse_strict(text).unwrap(),
+            serde_json::from_slice::<Value>(text).unwrap()
+        );
     }
 
     #[test]

@@ -7,6 +7,9 @@
 //! - [`engine`]: the seam to [`crate::analysis`].
 //! - [`app`], [`routes`], [`extract`], [`problem`]: HTTP, errors as RFC 9457 problem+json.
 //! - [`auth`]: the optional bearer token.
+//! - [`listen`]: the listener (header timeout, connection limit below the open-file limit).
+//! - [`storage`], [`integrity`], [`retention`]: a full, failing, deleted or damaged database,
+//!   result checksums, and the age and size limits of what is stored.
 //! - [`shutdown`]: SIGTERM and Ctrl-C.
 //!
 //! The async runtime only serves HTTP and the database; every computation runs on a worker
@@ -19,11 +22,15 @@ pub mod core_engine;
 pub mod db;
 pub mod engine;
 pub mod extract;
+pub mod integrity;
+pub mod listen;
 pub mod problem;
 pub mod queue;
+pub mod retention;
 pub mod routes;
 pub mod shutdown;
 pub mod state;
+pub mod storage;
 pub mod store;
 pub mod time;
 pub mod worker;
@@ -59,6 +66,8 @@ pub enum ServiceError {
     Config(#[from] config::ConfigError),
     #[error("cannot build the async runtime: {0}")]
     Runtime(std::io::Error),
+    #[error(transparent)]
+    Damaged(#[from] db::Damaged),
 }
 
 /// A started service: database open and recovered, listener bound, workers running.
@@ -73,6 +82,12 @@ impl Server {
     /// starts the workers. Must run inside a multi-threaded tokio runtime.
     pub async fn start(config: Config, engine: Arc<dyn Engine>) -> Result<Self, ServiceError> {
         let pool = db::open(&config.database).await?;
+        // a damaged file is refused before anything is served from it
+        if let Err(damaged) = db::quick_check(&pool, &config.database).await {
+            pool.close().await;
+            return Err(damaged.into());
+        }
+        let storage = storage::Storage::new(&config.database, config.min_free_bytes);
         let (requeued, abandoned) = queue::recover(&pool, time::now_ms()).await?;
         if requeued + abandoned > 0 {
             tracing::warn!(requeued, abandoned, "recovered analyses left running");
@@ -95,6 +110,7 @@ impl Server {
             stopping: AtomicBool::new(false),
             instance: uuid::Uuid::new_v4().simple().to_string()[..12].to_string(),
             live_workers: AtomicUsize::new(0),
+            storage,
         });
         let workers = Workers::start(Arc::clone(&shared), workers)?;
         Ok(Self {
@@ -121,15 +137,29 @@ impl Server {
             workers,
         } = self;
         let addr = listener.local_addr()?;
-        tracing::info!(%addr, workers = workers.len(), database = %shared.config.database.display(), "serving");
+        let (max_connections, open_files) = listen::connection_cap(shared.config.max_connections);
+        tracing::info!(
+            %addr,
+            workers = workers.len(),
+            database = %shared.config.database.display(),
+            max_connections,
+            open_files,
+            "serving"
+        );
         let app = app::router(Arc::clone(&shared));
         let on_stop = Arc::clone(&shared);
-        let served = axum::serve(listener, app)
-            .with_graceful_shutdown(async move {
-                stop.await;
-                on_stop.begin_stop();
-            })
-            .await;
+        let retention = tokio::spawn(retention::run(Arc::clone(&shared)));
+        let limits = listen::Limits {
+            max_connections,
+            header_timeout: shared.config.header_timeout,
+            drain: listen::DRAIN,
+        };
+        let served = listen::serve(listener, app, limits, async move {
+            stop.await;
+            on_stop.begin_stop();
+        })
+        .await;
+        retention.abort();
         // also when serving failed: the workers must stop and give their work back
         shared.begin_stop();
         tokio::task::spawn_blocking(move || workers.join())

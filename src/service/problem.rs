@@ -5,7 +5,7 @@ use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde::Serialize;
 
-use crate::validation::{FieldError, ValidationErrors};
+use crate::validation::{FieldError, MAX_LISTED_ERRORS, ValidationErrors};
 
 pub const PROBLEM_JSON: &str = "application/problem+json";
 
@@ -27,6 +27,14 @@ pub enum Kind {
     QueueFull,
     Unavailable,
     Internal,
+    /// The database's file system is full (507).
+    StorageFull,
+    /// The database cannot be written now: read-only, failing, locked, or its file is gone (503).
+    StorageUnavailable,
+    /// A stored result failed its checksum or cannot be read (500, naming the analysis).
+    DamagedResult,
+    /// An object in the body has the same key twice (400).
+    DuplicateKey,
 }
 
 impl Kind {
@@ -47,12 +55,16 @@ impl Kind {
             Self::QueueFull => "queue-full",
             Self::Unavailable => "unavailable",
             Self::Internal => "internal",
+            Self::StorageFull => "storage-full",
+            Self::StorageUnavailable => "storage-unavailable",
+            Self::DamagedResult => "damaged-result",
+            Self::DuplicateKey => "duplicate-key",
         }
     }
 
     pub fn status(self) -> StatusCode {
         match self {
-            Self::MalformedJson | Self::BadRequest => StatusCode::BAD_REQUEST,
+            Self::MalformedJson | Self::BadRequest | Self::DuplicateKey => StatusCode::BAD_REQUEST,
             Self::Unauthorized => StatusCode::UNAUTHORIZED,
             Self::UnsupportedMediaType => StatusCode::UNSUPPORTED_MEDIA_TYPE,
             Self::NotAcceptable => StatusCode::NOT_ACCEPTABLE,
@@ -62,8 +74,11 @@ impl Kind {
             Self::Conflict => StatusCode::CONFLICT,
             Self::PayloadTooLarge => StatusCode::PAYLOAD_TOO_LARGE,
             Self::Timeout => StatusCode::REQUEST_TIMEOUT,
-            Self::QueueFull | Self::Unavailable => StatusCode::SERVICE_UNAVAILABLE,
-            Self::Internal => StatusCode::INTERNAL_SERVER_ERROR,
+            Self::QueueFull | Self::Unavailable | Self::StorageUnavailable => {
+                StatusCode::SERVICE_UNAVAILABLE
+            }
+            Self::StorageFull => StatusCode::INSUFFICIENT_STORAGE,
+            Self::Internal | Self::DamagedResult => StatusCode::INTERNAL_SERVER_ERROR,
         }
     }
 
@@ -84,6 +99,10 @@ impl Kind {
             Self::QueueFull => "The analysis queue is full",
             Self::Unavailable => "The service is not available",
             Self::Internal => "Internal error",
+            Self::StorageFull => "The service's storage is full",
+            Self::StorageUnavailable => "The service's storage cannot be written now",
+            Self::DamagedResult => "A stored result is damaged",
+            Self::DuplicateKey => "An object of the request body has a key twice",
         }
     }
 
@@ -101,6 +120,7 @@ impl Kind {
             StatusCode::UNPROCESSABLE_ENTITY => Self::Validation,
             StatusCode::CONFLICT => Self::Conflict,
             StatusCode::SERVICE_UNAVAILABLE => Self::Unavailable,
+            StatusCode::INSUFFICIENT_STORAGE => Self::StorageFull,
             s if s.is_server_error() => Self::Internal,
             _ => Self::BadRequest,
         }
@@ -114,7 +134,10 @@ pub struct Problem {
     status: StatusCode,
     detail: String,
     errors: Vec<FieldError>,
+    error_count: Option<usize>,
     retry_after_s: Option<u64>,
+    /// Set when the request failed on storage (see [`StorageFailed`]).
+    storage_failure: Option<String>,
 }
 
 #[derive(Serialize)]
@@ -126,6 +149,10 @@ struct Body<'a> {
     detail: &'a str,
     #[serde(skip_serializing_if = "<[_]>::is_empty")]
     errors: &'a [FieldError],
+    /// How many problems there were in all (`errors` lists the first
+    /// [`MAX_LISTED_ERRORS`](crate::validation::MAX_LISTED_ERRORS)).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    error_count: Option<usize>,
 }
 
 impl Problem {
@@ -135,11 +162,16 @@ impl Problem {
             status: kind.status(),
             detail: detail.into(),
             errors: Vec::new(),
+            error_count: None,
             retry_after_s: None,
+            storage_failure: None,
         }
     }
 
-    /// A 422 listing every offending field.
+    /// A 422 listing the offending fields: the first
+    /// [`MAX_LISTED_ERRORS`](crate::validation::MAX_LISTED_ERRORS) in `errors`, how many there
+    /// were in `error_count`, the first few in `detail` (a megabyte of bad entries must not
+    /// make a ten-megabyte answer).
     pub fn validation(errors: ValidationErrors) -> Self {
         let n = errors.0.len();
         let mut p = Self::new(
@@ -150,8 +182,24 @@ impl Problem {
                 if n == 1 { "is" } else { "are" }
             ),
         );
-        p.errors = errors.0;
+        let mut listed = errors.0;
+        listed.truncate(MAX_LISTED_ERRORS);
+        p.errors = listed;
+        p.error_count = Some(n);
         p
+    }
+
+    /// A stored result of `analysis` that cannot be served as stored: logged, answered 500
+    /// naming the analysis (never its damaged bytes).
+    pub fn damaged(analysis: &str, what: impl std::fmt::Display) -> Self {
+        tracing::error!(analysis, %what, "damaged stored result");
+        Self::new(
+            Kind::DamagedResult,
+            format!(
+                "the stored result of analysis {analysis} is damaged ({what}); it is not served. \
+                 Submit the analysis again to compute it anew"
+            ),
+        )
     }
 
     pub fn not_found(what: &str, id: &str) -> Self {
@@ -182,9 +230,29 @@ impl Problem {
     }
 }
 
+/// Marks a response whose request failed on storage, so that readiness learns of it (the
+/// `note_storage_failures` layer of the router).
+#[derive(Debug, Clone)]
+pub struct StorageFailed(pub String);
+
 impl From<sqlx::Error> for Problem {
+    /// A storage failure (full, read-only, failing, locked) is a 507 or 503 with `Retry-After`;
+    /// any other database error is internal.
     fn from(error: sqlx::Error) -> Self {
-        Self::internal(format!("database: {error}"))
+        match super::storage::storage_failure(&error) {
+            Some(kind) => {
+                tracing::error!(%error, "storage failure");
+                let detail = match kind {
+                    Kind::StorageFull => "the database's storage is full; retry later",
+                    _ => "the database cannot be written now; retry later",
+                };
+                let mut p = Self::new(kind, format!("{detail} ({error})"))
+                    .retry_after(super::storage::STORAGE_RETRY_AFTER_S);
+                p.storage_failure = Some(error.to_string());
+                p
+            }
+            None => Self::internal(format!("database: {error}")),
+        }
     }
 }
 
@@ -196,6 +264,7 @@ impl IntoResponse for Problem {
             status: self.status.as_u16(),
             detail: &self.detail,
             errors: &self.errors,
+            error_count: self.error_count,
         };
         let bytes = serde_json::to_vec(&body).unwrap_or_else(|_| b"{}".to_vec());
         let mut response = (self.status, bytes).into_response();
@@ -203,6 +272,9 @@ impl IntoResponse for Problem {
         headers.insert(header::CONTENT_TYPE, HeaderValue::from_static(PROBLEM_JSON));
         if let Some(s) = self.retry_after_s {
             headers.insert(header::RETRY_AFTER, HeaderValue::from(s));
+        }
+        if let Some(reason) = self.storage_failure {
+            response.extensions_mut().insert(StorageFailed(reason));
         }
         response
     }

@@ -370,7 +370,9 @@ pub async fn succeed(
     let mut tx = pool.begin_with("BEGIN IMMEDIATE").await?;
     sqlx::query(
         "INSERT INTO results (input_hash, kind, output_json, output_csv, onsets_json, output_svg, \
-         created_at) VALUES ($1, $2, $3, $4, $5, $6, $7) ON CONFLICT (input_hash) DO NOTHING",
+         created_at, output_json_sha256, output_csv_sha256, onsets_json_sha256, \
+         output_svg_sha256) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11) \
+         ON CONFLICT (input_hash) DO NOTHING",
     )
     .bind(input_hash)
     .bind(result.kind)
@@ -379,6 +381,15 @@ pub async fn succeed(
     .bind(result.onsets)
     .bind(result.svg)
     .bind(now)
+    // checksums verified on every read (integrity.rs)
+    .bind(super::integrity::sha256_hex(result.json.as_bytes()))
+    .bind(super::integrity::sha256_hex(result.csv.as_bytes()))
+    .bind(
+        result
+            .onsets
+            .map(|o| super::integrity::sha256_hex(o.as_bytes())),
+    )
+    .bind(super::integrity::sha256_hex(result.svg.as_bytes()))
     .execute(&mut *tx)
     .await?;
     sqlx::query(

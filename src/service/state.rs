@@ -28,6 +28,8 @@ pub struct Shared {
     pub instance: String,
     /// Worker threads currently in their loop.
     pub live_workers: AtomicUsize,
+    /// The database file's identity, free space and recent write failures (readiness, 503/507).
+    pub storage: super::storage::Storage,
 }
 
 impl Shared {

@@ -10,16 +10,17 @@ use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde::Deserialize;
 use serde_json::{Value, json};
-use sha2::{Digest, Sha256};
 use tokio::time::Instant;
 
 use super::{PageParams, parse_id};
 use crate::service::extract::{JsonBody, QueryParams};
+use crate::service::integrity::{self, ReadFailure};
 use crate::service::problem::{Kind, Problem};
 use crate::service::queue::{
     self, AnalysisRow, CancelOutcome, IdempotencyKey, NewAnalysis, ResultForm, Status,
     SubmitOutcome,
 };
+use crate::service::retention;
 use crate::service::state::Shared;
 use crate::service::store;
 use crate::service::time::{now_ms, rfc3339};
@@ -81,10 +82,7 @@ fn accepted(shared: &Shared, row: &AnalysisRow, replayed: bool) -> Response {
 }
 
 fn sha256_hex(bytes: &[u8]) -> String {
-    Sha256::digest(bytes)
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
+    integrity::sha256_hex(bytes)
 }
 
 /// The canonical form of a JSON document: keys sorted at every level, no whitespace, so equal
@@ -229,6 +227,8 @@ pub async fn submit(
         return respond(&shared, outcome);
     }
     let (_, new) = prepare(&shared, body).await?;
+    // the file, the free space and the quota, just before the write
+    retention::ensure_room(&shared).await?;
     let outcome = queue::submit(
         &shared.pool,
         new,
@@ -247,9 +247,15 @@ pub struct WaitParams {
 }
 
 async fn row_or_404(shared: &Shared, id: &str) -> Result<AnalysisRow, Problem> {
-    queue::get(&shared.pool, id)
-        .await?
-        .ok_or_else(|| Problem::not_found("analysis", id))
+    match queue::get(&shared.pool, id).await {
+        Ok(Some(row)) => Ok(row),
+        Ok(None) => Err(Problem::not_found("analysis", id)),
+        // a column that does not decode (an unknown status, text that is not UTF-8): damage
+        Err(e @ (sqlx::Error::Decode(_) | sqlx::Error::ColumnDecode { .. })) => {
+            Err(Problem::damaged(id, format!("its row cannot be read: {e}")))
+        }
+        Err(e) => Err(Problem::from(e)),
+    }
 }
 
 /// `GET /v1/analyses/{id}[?wait=SECONDS]`
@@ -289,7 +295,9 @@ pub async fn get(
 }
 
 /// `DELETE /v1/analyses/{id}`: a queued analysis is cancelled at once (200); a running one stops
-/// at its next point (202); a finished one cannot be cancelled (409).
+/// at its next point (202); a succeeded or failed one is deleted with its stored results (204;
+/// a result another analysis of the same input refers to stays for that one); a cancelled one
+/// stays cancelled (200).
 pub async fn cancel(
     State(shared): State<Arc<Shared>>,
     Path(id): Path<String>,
@@ -307,10 +315,15 @@ pub async fn cancel(
         CancelOutcome::AlreadyFinished(row) if row.status == Status::Cancelled => {
             Ok((StatusCode::OK, Json(view(&shared, &row))).into_response())
         }
-        CancelOutcome::AlreadyFinished(row) => Err(Problem::new(
-            Kind::Conflict,
-            format!("the analysis has already {}", row.status.as_str()),
-        )),
+        CancelOutcome::AlreadyFinished(_) => {
+            if retention::delete_finished(&shared.pool, &id).await? {
+                shared.announce();
+                Ok(StatusCode::NO_CONTENT.into_response())
+            } else {
+                // deleted meanwhile by another request (or by retention)
+                Err(Problem::not_found("analysis", &id))
+            }
+        }
         CancelOutcome::NotFound => Err(Problem::not_found("analysis", &id)),
     }
 }
@@ -385,11 +398,17 @@ async fn stored(
         };
         return Err(Problem::new(Kind::Conflict, detail));
     }
-    let body = queue::result(&shared.pool, &row.input_hash, form)
-        .await?
-        .ok_or_else(|| {
-            Problem::internal(format!("analysis {id} succeeded without a stored result"))
-        })?;
+    let body = match integrity::read_result(&shared.pool, &row.input_hash, form).await {
+        Ok(Some(body)) => body,
+        Ok(None) => {
+            return Err(Problem::damaged(
+                &id,
+                "the analysis succeeded but its result is missing",
+            ));
+        }
+        Err(ReadFailure::Damaged(what)) => return Err(Problem::damaged(&id, what)),
+        Err(ReadFailure::Sql(e)) => return Err(Problem::from(e)),
+    };
     Ok((row, body))
 }
 

@@ -90,6 +90,7 @@ pub async fn create(
         definition: body.to_string(),
         created_at: now_ms(),
     };
+    crate::service::retention::ensure_room(&shared).await?;
     store::insert(&shared.pool, kind, &row).await?;
     let location = format!("{}/{}", base(kind), row.id);
     let mut response = (StatusCode::CREATED, Json(view(kind, &row))).into_response();

@@ -1,5 +1,7 @@
-//! `/healthz` (liveness: the process answers) and `/readyz` (readiness: the database answers,
-//! the workers run, and the service is not shutting down).
+//! `/healthz` (liveness: the process answers) and `/readyz` (readiness: the database answers
+//! and can be written, its file is the one the service opened and has room, the workers run, and
+//! the service is not shutting down). Not ready is a 503 problem with `Retry-After` whose
+//! detail says why.
 
 use std::sync::Arc;
 use std::sync::atomic::Ordering;
@@ -11,6 +13,8 @@ use serde_json::{Value, json};
 use crate::service::problem::{Kind, Problem};
 use crate::service::queue;
 use crate::service::state::Shared;
+use crate::service::storage::STORAGE_RETRY_AFTER_S;
+use crate::service::time::now_ms;
 
 pub async fn healthz() -> Json<Value> {
     Json(json!({ "status": "ok" }))
@@ -28,7 +32,14 @@ pub async fn readyz(State(shared): State<Arc<Shared>>) -> Result<Json<Value>, Pr
             Kind::Unavailable,
             format!("the database does not answer: {e}"),
         )
+        .retry_after(STORAGE_RETRY_AFTER_S)
     })?;
+    if let Err(reason) = shared.storage.readiness(&shared.pool, now_ms()).await {
+        return Err(
+            Problem::new(Kind::Unavailable, format!("storage: {reason}"))
+                .retry_after(STORAGE_RETRY_AFTER_S),
+        );
+    }
     let live = shared.live_workers.load(Ordering::SeqCst);
     if live < shared.config.workers {
         return Err(Problem::new(
@@ -40,6 +51,11 @@ pub async fn readyz(State(shared): State<Arc<Shared>>) -> Result<Json<Value>, Pr
     Ok(Json(json!({
         "status": "ready",
         "workers": live,
+        "storage": {
+            "free_bytes": shared.storage.free_bytes(),
+            "min_free_bytes": shared.config.min_free_bytes,
+            "quota_bytes": shared.config.quota_bytes,
+        },
         "queue": {
             "queued": count("queued"),
             "running": count("running"),

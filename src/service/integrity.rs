@@ -1,0 +1,90 @@
+//! Integrity of stored results: each form (JSON, CSV, onsets, SVG) is stored with the SHA-256 of
+//! its text and verified when read, so that bytes damaged on disk are a 500 naming the analysis
+//! instead of invalid (or different, valid) JSON served as 200. The structure of the file is
+//! checked at start-up by [`db::quick_check`](super::db::quick_check).
+
+use sha2::{Digest, Sha256};
+use sqlx::{Row, SqlitePool};
+
+use super::queue::ResultForm;
+
+/// Lower-case hex SHA-256 of `bytes`.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// Why a stored result cannot be served.
+#[derive(Debug, thiserror::Error)]
+pub enum ReadFailure {
+    /// The database did not answer (storage, locks): the usual mapping of a database error.
+    #[error(transparent)]
+    Sql(#[from] sqlx::Error),
+    /// The stored bytes are not what was written.
+    #[error("{0}")]
+    Damaged(String),
+}
+
+fn columns(form: ResultForm) -> (&'static str, &'static str) {
+    match form {
+        ResultForm::Json => ("output_json", "output_json_sha256"),
+        ResultForm::Csv => ("output_csv", "output_csv_sha256"),
+        ResultForm::Onsets => ("onsets_json", "onsets_json_sha256"),
+        ResultForm::Svg => ("output_svg", "output_svg_sha256"),
+    }
+}
+
+/// One stored form of the result for `input_hash`, verified against its checksum: `Ok(None)`
+/// when there is no result, `Ok(Some(None))` when the result lacks this form (no onsets).
+pub async fn read_result(
+    pool: &SqlitePool,
+    input_hash: &str,
+    form: ResultForm,
+) -> Result<Option<Option<String>>, ReadFailure> {
+    let (body, checksum) = columns(form);
+    let sql = sqlx::AssertSqlSafe(format!(
+        "SELECT {body} AS body, {checksum} AS checksum FROM results WHERE input_hash = $1"
+    ));
+    let Some(row) = sqlx::query(sql)
+        .bind(input_hash)
+        .fetch_optional(pool)
+        .await?
+    else {
+        return Ok(None);
+    };
+    // as bytes: damage may leave text that is not UTF-8, which must be reported, not decoded
+    let bytes: Option<Vec<u8>> = row
+        .try_get_unchecked("body")
+        .map_err(|e| ReadFailure::Damaged(format!("the {body} column cannot be read: {e}")))?;
+    let expected: Option<String> = row
+        .try_get_unchecked::<Option<Vec<u8>>, _>("checksum")
+        .map_err(|e| ReadFailure::Damaged(format!("the {checksum} column cannot be read: {e}")))?
+        .map(|b| String::from_utf8_lossy(&b).into_owned());
+    let Some(bytes) = bytes else {
+        return match expected {
+            // a checksum of a form that is not there: the row's columns were damaged
+            Some(_) => Err(ReadFailure::Damaged(format!(
+                "{body} is missing but has a checksum"
+            ))),
+            None => Ok(Some(None)),
+        };
+    };
+    if let Some(expected) = expected
+        && sha256_hex(&bytes) != expected
+    {
+        return Err(ReadFailure::Damaged(format!(
+            "{body} does not match its SHA-256"
+        )));
+    }
+    let text = String::from_utf8(bytes)
+        .map_err(|_| ReadFailure::Damaged(format!("{body} is not UTF-8 text")))?;
+    // a result stored before checksums: at least its JSON must be JSON
+    if matches!(form, ResultForm::Json | ResultForm::Onsets)
+        && serde_json::from_str::<serde::de::IgnoredAny>(&text).is_err()
+    {
+        return Err(ReadFailure::Damaged(format!("{body} is not valid JSON")));
+    }
+    Ok(Some(Some(text)))
+}

@@ -1,0 +1,317 @@
+//! The listener: HTTP/1 connections with a header-read timeout and a connection limit below the
+//! process's open-file limit, so that slow or half-sent requests cannot use up the descriptors
+//! that `/healthz`, the database and new clients need.
+//!
+//! - **Header timeout.** A connection must deliver a request's complete headers within
+//!   `header_timeout` of its opening or of the end of its previous response (hyper's
+//!   `header_read_timeout`, whose clock also runs while a keep-alive connection waits for its
+//!   next request): a half-sent request and an idle keep-alive connection are both closed then.
+//!   The time a request's body and its handler may take is the router's request timeout.
+//! - **Connection limit.** At most `max_connections` connections are open, and never more than
+//!   the soft `RLIMIT_NOFILE` less [`RESERVED_FDS`] (the database, its WAL, the log pipe and the
+//!   runtime need descriptors too). A connection accepted at the limit closes the connection that
+//!   has been idle longest (one that has no request in progress: half-sent headers or a
+//!   keep-alive wait), so that a new client (a health probe) is served while slow clients hold
+//!   the rest; when every connection has a request in progress the new one is closed instead.
+//! - **Accept errors** (`EMFILE`, `ENFILE`) back off for [`ACCEPT_BACKOFF`] instead of a second:
+//!   the connection stays in the kernel's backlog and is accepted once a descriptor frees.
+//!
+//! Only HTTP/1.1 is served (as before, with axum's `serve`): HTTP/2's prior-knowledge sniffing
+//! waits for the preface without a time limit.
+
+use std::collections::HashMap;
+use std::convert::Infallible;
+use std::future::Future;
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::{Arc, Mutex, PoisonError};
+use std::time::{Duration, Instant};
+
+use axum::Router;
+use axum::body::Body;
+use axum::http::{Request, Response};
+use http_body_util::BodyExt;
+use hyper::body::Incoming;
+use hyper_util::rt::{TokioIo, TokioTimer};
+use tokio::net::TcpListener;
+use tokio::sync::{Notify, watch};
+use tokio::task::JoinSet;
+use tower::ServiceExt;
+
+/// Descriptors kept out of the connection limit: the database pool (8 connections, each with
+/// the database, its WAL and shared-memory files), the listener, stdio, the runtime's epoll and
+/// event descriptors, and the one connection accepted at the limit before the one it replaces
+/// has closed.
+pub const RESERVED_FDS: u64 = 64;
+
+/// How long the accept loop waits after a failed accept (out of descriptors) before trying again.
+pub const ACCEPT_BACKOFF: Duration = Duration::from_millis(20);
+
+/// How long shutdown lets requests in progress finish (long-polls answer at once on shutdown).
+pub const DRAIN: Duration = Duration::from_secs(10);
+
+/// The listener's limits.
+#[derive(Debug, Clone, Copy)]
+pub struct Limits {
+    /// Open connections at most (already capped by the open-file limit, see [`connection_cap`]).
+    pub max_connections: usize,
+    /// Time allowed for a request's headers (and for the wait between keep-alive requests).
+    pub header_timeout: Duration,
+    /// How long shutdown waits for requests in progress before closing their connections.
+    pub drain: Duration,
+}
+
+/// The connection limit the service runs with: `configured`, capped at the soft open-file limit
+/// less [`RESERVED_FDS`]; also answers that soft limit (None when unlimited).
+pub fn connection_cap(configured: usize) -> (usize, Option<u64>) {
+    let soft = rustix::process::getrlimit(rustix::process::Resource::Nofile).current;
+    let cap = soft.map_or(configured, |soft| {
+        let usable = soft.saturating_sub(RESERVED_FDS).max(1);
+        configured.min(usize::try_from(usable).unwrap_or(usize::MAX))
+    });
+    (cap.max(1), soft)
+}
+
+/// One open connection as the limit sees it.
+struct Conn {
+    /// Requests whose response has not been sent in full yet.
+    busy: AtomicUsize,
+    /// Milliseconds since the tracker's epoch at which `busy` last dropped to zero (or the
+    /// connection opened).
+    idle_since_ms: AtomicU64,
+    /// Closes the connection (it is dropped without a response).
+    close: Notify,
+}
+
+#[derive(Default)]
+struct Table {
+    next_id: u64,
+    open: HashMap<u64, Arc<Conn>>,
+}
+
+/// The open connections, for the limit.
+struct Tracker {
+    table: Mutex<Table>,
+    epoch: Instant,
+    shed_total: AtomicU64,
+    last_warning_ms: AtomicU64,
+}
+
+impl Tracker {
+    fn new() -> Self {
+        Self {
+            table: Mutex::new(Table::default()),
+            epoch: Instant::now(),
+            shed_total: AtomicU64::new(0),
+            last_warning_ms: AtomicU64::new(0),
+        }
+    }
+
+    fn now_ms(&self) -> u64 {
+        u64::try_from(self.epoch.elapsed().as_millis()).unwrap_or(u64::MAX)
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, Table> {
+        self.table.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+
+    /// Registers a new connection, first closing the longest-idle one when `limit` are open.
+    /// None: every open connection has a request in progress; the new one is refused.
+    fn admit(&self, limit: usize) -> Option<(u64, Arc<Conn>)> {
+        let now = self.now_ms();
+        let mut table = self.lock();
+        if table.open.len() >= limit {
+            let victim = table
+                .open
+                .iter()
+                .filter(|(_, c)| c.busy.load(Ordering::SeqCst) == 0)
+                .min_by_key(|(_, c)| c.idle_since_ms.load(Ordering::SeqCst))
+                .map(|(id, _)| *id);
+            let victim = victim.and_then(|id| table.open.remove(&id));
+            let shed = self.shed_total.fetch_add(1, Ordering::Relaxed) + 1;
+            // at most one warning a second, however fast connections arrive
+            let last = self.last_warning_ms.load(Ordering::Relaxed);
+            if now >= last + 1000 || last == 0 {
+                self.last_warning_ms.store(now.max(1), Ordering::Relaxed);
+                tracing::warn!(
+                    limit,
+                    shed_total = shed,
+                    "connection limit reached: closing the longest-idle connection"
+                );
+            }
+            match victim {
+                Some(conn) => conn.close.notify_one(),
+                None => return None,
+            }
+        }
+        let id = table.next_id;
+        table.next_id += 1;
+        let conn = Arc::new(Conn {
+            busy: AtomicUsize::new(0),
+            idle_since_ms: AtomicU64::new(now),
+            close: Notify::new(),
+        });
+        table.open.insert(id, Arc::clone(&conn));
+        Some((id, conn))
+    }
+
+    fn remove(&self, id: u64) {
+        self.lock().open.remove(&id);
+    }
+}
+
+/// Marks a connection busy from a request's headers until its response body is dropped (sent
+/// in full, or abandoned).
+struct Busy {
+    conn: Arc<Conn>,
+    tracker: Arc<Tracker>,
+}
+
+impl Busy {
+    fn new(conn: &Arc<Conn>, tracker: &Arc<Tracker>) -> Self {
+        conn.busy.fetch_add(1, Ordering::SeqCst);
+        Self {
+            conn: Arc::clone(conn),
+            tracker: Arc::clone(tracker),
+        }
+    }
+}
+
+impl Drop for Busy {
+    fn drop(&mut self) {
+        self.conn
+            .idle_since_ms
+            .store(self.tracker.now_ms(), Ordering::SeqCst);
+        self.conn.busy.fetch_sub(1, Ordering::SeqCst);
+    }
+}
+
+/// Serves `app` on `listener` until `stop` resolves; then stops accepting, lets requests in
+/// progress finish for up to `limits.drain`, and closes what is left.
+pub async fn serve(
+    listener: TcpListener,
+    app: Router,
+    limits: Limits,
+    stop: impl Future<Output = ()> + Send + 'static,
+) -> std::io::Result<()> {
+    let tracker = Arc::new(Tracker::new());
+    let mut http = hyper::server::conn::http1::Builder::new();
+    http.timer(TokioTimer::new())
+        .header_read_timeout(limits.header_timeout)
+        .keep_alive(true);
+    let (drain_tx, drain_rx) = watch::channel(false);
+    let mut tasks = JoinSet::new();
+    let mut last_accept_error = None::<Instant>;
+    tokio::pin!(stop);
+    loop {
+        let accepted = tokio::select! {
+            () = &mut stop => break,
+            Some(_) = tasks.join_next(), if !tasks.is_empty() => continue,
+            accepted = listener.accept() => accepted,
+        };
+        let stream = match accepted {
+            Ok((stream, _peer)) => stream,
+            Err(error) => {
+                if last_accept_error.is_none_or(|t| t.elapsed() > Duration::from_secs(1)) {
+                    tracing::warn!(%error, "cannot accept a connection; retrying");
+                    last_accept_error = Some(Instant::now());
+                }
+                tokio::time::sleep(ACCEPT_BACKOFF).await;
+                continue;
+            }
+        };
+        let Some((id, conn)) = tracker.admit(limits.max_connections) else {
+            // every connection has a request in progress: this one is closed unanswered
+            drop(stream);
+            continue;
+        };
+        let _ = stream.set_nodelay(true);
+        let app = app.clone();
+        let tracker = Arc::clone(&tracker);
+        let mut drain = drain_rx.clone();
+        let http = http.clone();
+        tasks.spawn(async move {
+            let service = {
+                let conn = Arc::clone(&conn);
+                let tracker = Arc::clone(&tracker);
+                hyper::service::service_fn(move |request: Request<Incoming>| {
+                    let busy = Busy::new(&conn, &tracker);
+                    let response = app.clone().oneshot(request.map(Body::new));
+                    async move {
+                        let response: Response<Body> = match response.await {
+                            Ok(r) => r,
+                            Err(never) => match never {},
+                        };
+                        // the connection stays busy until the body has been sent
+                        Ok::<_, Infallible>(response.map(move |body| {
+                            Body::new(body.map_frame(move |frame| {
+                                let _busy = &busy;
+                                frame
+                            }))
+                        }))
+                    }
+                })
+            };
+            let connection = http.serve_connection(TokioIo::new(stream), service);
+            tokio::pin!(connection);
+            tokio::select! {
+                served = connection.as_mut() => {
+                    if let Err(error) = served {
+                        tracing::debug!(%error, "connection ended with an error");
+                    }
+                }
+                () = conn.close.notified() => {}
+                _ = drain.changed() => {
+                    connection.as_mut().graceful_shutdown();
+                    let _ = connection.as_mut().await;
+                }
+            }
+            tracker.remove(id);
+        });
+    }
+    drop(listener);
+    let _ = drain_tx.send(true);
+    let drained = tokio::time::timeout(limits.drain, async {
+        while tasks.join_next().await.is_some() {}
+    })
+    .await;
+    if drained.is_err() {
+        tracing::warn!(
+            open = tasks.len(),
+            "closing connections whose requests did not finish"
+        );
+        tasks.shutdown().await;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn at_the_limit_the_longest_idle_connection_is_closed_and_busy_ones_are_kept() {
+        let tracker = Arc::new(Tracker::new());
+        let (a, conn_a) = tracker.admit(2).unwrap();
+        let (_b, conn_b) = tracker.admit(2).unwrap();
+        conn_a.idle_since_ms.store(5, Ordering::SeqCst);
+        conn_b.idle_since_ms.store(9, Ordering::SeqCst);
+        // the third replaces a, the longest idle
+        let (_c, conn_c) = tracker.admit(2).unwrap();
+        assert!(!tracker.lock().open.contains_key(&a));
+        assert_eq!(tracker.lock().open.len(), 2);
+        // with both busy, a fourth is refused
+        let _busy_b = Busy::new(&conn_b, &tracker);
+        let _busy_c = Busy::new(&conn_c, &tracker);
+        assert!(tracker.admit(2).is_none());
+        assert_eq!(tracker.lock().open.len(), 2);
+    }
+
+    #[test]
+    fn the_cap_stays_below_the_open_file_limit() {
+        let (cap, soft) = connection_cap(usize::MAX);
+        if let Some(soft) = soft {
+            assert!((cap as u64) < soft, "{cap} of {soft}");
+        }
+        assert_eq!(connection_cap(3).0, 3.min(cap));
+    }
+}

@@ -1,0 +1,192 @@
+//! Retention and the size quota: the database stays bounded however many analyses are
+//! submitted.
+//!
+//! - **Age.** A finished analysis (succeeded, failed or cancelled) is deleted `retention` after it
+//!   finished, with its idempotency keys and its stored result (unless another analysis with the
+//!   same input still refers to it). A background task runs every `retention_interval`.
+//! - **Quota.** The database's content is `(page_count - freelist_count) x page_size` (pages in
+//!   use; SQLite reuses freed pages, so the file stops growing at about the quota). When it
+//!   exceeds `quota_bytes` the oldest finished analyses are evicted, as above, in batches of
+//!   [`EVICTION_BATCH`], until it is below [`QUOTA_TARGET`] of the quota; when nothing finished is
+//!   left to evict, new work is answered `507 storage-full` with `Retry-After` (the queue's own
+//!   analyses then finish and become evictable). The check runs before every write of new work and
+//!   in the background task.
+//! - **DELETE** of a succeeded or failed analysis removes it the same way at once.
+//!
+//! Unfinished analyses (queued, running) and stored blades and rotors are never deleted.
+
+use std::sync::Arc;
+
+use sqlx::{Row, SqliteConnection, SqlitePool};
+
+use super::problem::{Kind, Problem};
+use super::state::Shared;
+use super::storage::STORAGE_RETRY_AFTER_S;
+use super::time::now_ms;
+
+/// Analyses deleted in one transaction (short enough not to hold the write lock for long).
+pub const EVICTION_BATCH: i64 = 200;
+
+/// Eviction stops below this fraction of the quota, so that it does not run on every
+/// submission once the quota is reached.
+pub const QUOTA_TARGET: f64 = 0.9;
+
+/// Bytes of the database's pages in use.
+pub async fn used_bytes(pool: &SqlitePool) -> Result<u64, sqlx::Error> {
+    let mut conn = pool.acquire().await?;
+    let mut pragma = async |name: &str| -> Result<i64, sqlx::Error> {
+        let sql = sqlx::AssertSqlSafe(format!("PRAGMA {name}"));
+        sqlx::query(sql).fetch_one(&mut *conn).await?.try_get(0)
+    };
+    let pages = pragma("page_count").await?;
+    let free = pragma("freelist_count").await?;
+    let size = pragma("page_size").await?;
+    Ok(u64::try_from((pages - free).max(0) * size).unwrap_or(0))
+}
+
+/// Deletes the analyses `ids` with their idempotency keys and the results no other analysis
+/// refers to. Runs inside the caller's transaction.
+async fn delete_ids(
+    tx: &mut SqliteConnection,
+    ids: &[(String, String)],
+) -> Result<(), sqlx::Error> {
+    for (id, input_hash) in ids {
+        sqlx::query("DELETE FROM idempotency_keys WHERE analysis_id = $1")
+            .bind(id)
+            .execute(&mut *tx)
+            .await?;
+        sqlx::query("DELETE FROM analyses WHERE id = $1")
+            .bind(id)
+            .execute(&mut *tx)
+            .await?;
+        sqlx::query(
+            "DELETE FROM results WHERE input_hash = $1 \
+             AND NOT EXISTS (SELECT 1 FROM analyses WHERE input_hash = $1)",
+        )
+        .bind(input_hash)
+        .execute(&mut *tx)
+        .await?;
+    }
+    Ok(())
+}
+
+/// Deletes up to [`EVICTION_BATCH`] of the oldest finished analyses (finished before
+/// `finished_before_ms`, when given); answers how many.
+async fn delete_oldest(
+    pool: &SqlitePool,
+    finished_before_ms: Option<i64>,
+) -> Result<usize, sqlx::Error> {
+    let mut tx = pool.begin_with("BEGIN IMMEDIATE").await?;
+    let rows = sqlx::query(
+        "SELECT id, input_hash FROM analyses \
+         WHERE status IN ('succeeded', 'failed', 'cancelled') AND finished_at < $1 \
+         ORDER BY finished_at, id LIMIT $2",
+    )
+    .bind(finished_before_ms.unwrap_or(i64::MAX))
+    .bind(EVICTION_BATCH)
+    .fetch_all(&mut *tx)
+    .await?;
+    let ids = rows
+        .iter()
+        .map(|r| Ok((r.try_get("id")?, r.try_get("input_hash")?)))
+        .collect::<Result<Vec<(String, String)>, sqlx::Error>>()?;
+    delete_ids(&mut tx, &ids).await?;
+    tx.commit().await?;
+    Ok(ids.len())
+}
+
+/// Deletes every finished analysis that finished before `before_ms`; answers how many.
+pub async fn delete_expired(pool: &SqlitePool, before_ms: i64) -> Result<usize, sqlx::Error> {
+    let mut total = 0;
+    loop {
+        let n = delete_oldest(pool, Some(before_ms)).await?;
+        total += n;
+        if n < usize::try_from(EVICTION_BATCH).unwrap_or(usize::MAX) {
+            return Ok(total);
+        }
+    }
+}
+
+/// Evicts the oldest finished analyses while the content exceeds the quota; answers the bytes
+/// in use after and how many were evicted.
+pub async fn enforce_quota(
+    pool: &SqlitePool,
+    quota_bytes: u64,
+) -> Result<(u64, usize), sqlx::Error> {
+    let mut used = used_bytes(pool).await?;
+    if used <= quota_bytes {
+        return Ok((used, 0));
+    }
+    let target = (quota_bytes as f64 * QUOTA_TARGET) as u64;
+    let mut evicted = 0;
+    while used > target {
+        let n = delete_oldest(pool, None).await?;
+        if n == 0 {
+            break;
+        }
+        evicted += n;
+        used = used_bytes(pool).await?;
+    }
+    if evicted > 0 {
+        tracing::info!(
+            evicted,
+            used_bytes = used,
+            quota_bytes,
+            "quota: evicted the oldest finished analyses"
+        );
+    }
+    Ok((used, evicted))
+}
+
+/// Before new work is written: room on the file system, the same database file, and content
+/// within the quota (evicting the oldest finished analyses if need be).
+pub async fn ensure_room(shared: &Shared) -> Result<(), Problem> {
+    shared.storage.check_writable()?;
+    let quota = shared.config.quota_bytes;
+    let (used, _) = enforce_quota(&shared.pool, quota).await?;
+    if used > quota {
+        let detail = format!(
+            "the database holds {used} bytes, more than its quota of {quota}, and nothing \
+             finished is left to evict; retry when queued analyses have finished"
+        );
+        shared.storage.note_failure(&detail);
+        return Err(Problem::new(Kind::StorageFull, detail).retry_after(STORAGE_RETRY_AFTER_S));
+    }
+    Ok(())
+}
+
+/// `DELETE` of a finished analysis: removes a succeeded or failed analysis with its keys and its
+/// result (unless shared). Answers whether it removed one.
+pub async fn delete_finished(pool: &SqlitePool, id: &str) -> Result<bool, sqlx::Error> {
+    let mut tx = pool.begin_with("BEGIN IMMEDIATE").await?;
+    let row = sqlx::query(
+        "SELECT input_hash FROM analyses WHERE id = $1 AND status IN ('succeeded', 'failed')",
+    )
+    .bind(id)
+    .fetch_optional(&mut *tx)
+    .await?;
+    let Some(row) = row else {
+        tx.rollback().await?;
+        return Ok(false);
+    };
+    delete_ids(&mut tx, &[(id.to_string(), row.try_get("input_hash")?)]).await?;
+    tx.commit().await?;
+    Ok(true)
+}
+
+/// The background task: expired analyses and the quota, every `retention_interval`, until the
+/// service stops.
+pub async fn run(shared: Arc<Shared>) {
+    let retention_ms = i64::try_from(shared.config.retention.as_millis()).unwrap_or(i64::MAX);
+    while !shared.is_stopping() {
+        match delete_expired(&shared.pool, now_ms().saturating_sub(retention_ms)).await {
+            Ok(0) => {}
+            Ok(n) => tracing::info!(deleted = n, "retention: deleted expired analyses"),
+            Err(error) => tracing::warn!(%error, "retention could not run"),
+        }
+        if let Err(error) = enforce_quota(&shared.pool, shared.config.quota_bytes).await {
+            tracing::warn!(%error, "the quota could not be enforced");
+        }
+        tokio::time::sleep(shared.config.retention_interval).await;
+    }
+}

@@ -1,0 +1,249 @@
+//! The health of the database's storage as the HTTP side sees it: whether the file the service
+//! opened is still the one at its path, whether its file system has room, and whether a write
+//! failed lately.
+//!
+//! - **Identity.** At start the database file's (device, inode) is recorded. A file deleted or
+//!   replaced under the running server (SQLite keeps writing to the open, unlinked inode, and
+//!   everything acknowledged since would be gone after a restart) makes `/readyz` not ready and
+//!   every new piece of work a `503 storage-unavailable`.
+//! - **Free space.** Below `min_free_bytes` free (statvfs of the database's directory, the space
+//!   an unprivileged writer may use) new work is a `507 storage-full` before anything is
+//!   written, and `/readyz` is not ready.
+//! - **Failed writes.** A write refused for space (`SQLITE_FULL`) answers 507, one refused by the
+//!   file system (`SQLITE_READONLY`, `SQLITE_IOERR`, `SQLITE_CANTOPEN`, `SQLITE_PERM`) or a
+//!   lock held too long (`SQLITE_BUSY`) 503, each with `Retry-After`
+//!   ([`Problem::from`](super::problem::Problem)); the failure is noted here and keeps
+//!   `/readyz` not ready for [`FAILURE_MEMORY`] after the last one.
+//! - **Probe.** `/readyz` also writes one row (`storage_probe`), so that a database that can no
+//!   longer be written is seen without waiting for a client's write to fail.
+
+use std::os::unix::fs::MetadataExt;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::sync::PoisonError;
+use std::time::{Duration, Instant};
+
+use sqlx::SqlitePool;
+
+use super::problem::{Kind, Problem};
+
+/// Seconds a client is asked to wait before retrying after a storage failure.
+pub const STORAGE_RETRY_AFTER_S: u64 = 5;
+
+/// How long a failed write keeps the service not ready (the same as the `Retry-After` it sent).
+pub const FAILURE_MEMORY: Duration = Duration::from_secs(STORAGE_RETRY_AFTER_S);
+
+/// The database file's identity and the storage's recent failures.
+#[derive(Debug)]
+pub struct Storage {
+    path: PathBuf,
+    identity: Option<(u64, u64)>,
+    min_free_bytes: u64,
+    last_failure: Mutex<Option<(Instant, String)>>,
+}
+
+/// Why storage cannot take new work.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Unfit {
+    /// The database file is not the one the service opened (deleted or replaced).
+    FileGone(String),
+    /// Less free space than the configured minimum.
+    Full(String),
+}
+
+impl Unfit {
+    pub fn detail(&self) -> &str {
+        match self {
+            Self::FileGone(d) | Self::Full(d) => d,
+        }
+    }
+
+    pub fn problem(&self) -> Problem {
+        let kind = match self {
+            Self::FileGone(_) => Kind::StorageUnavailable,
+            Self::Full(_) => Kind::StorageFull,
+        };
+        Problem::new(kind, self.detail()).retry_after(STORAGE_RETRY_AFTER_S)
+    }
+}
+
+fn identity_of(path: &Path) -> std::io::Result<(u64, u64)> {
+    let m = std::fs::metadata(path)?;
+    Ok((m.dev(), m.ino()))
+}
+
+impl Storage {
+    /// Records the identity of the database file at `path` (already opened and migrated).
+    pub fn new(path: &Path, min_free_bytes: u64) -> Self {
+        let identity = match identity_of(path) {
+            Ok(id) => Some(id),
+            Err(error) => {
+                tracing::warn!(%error, "cannot read the database file's identity");
+                None
+            }
+        };
+        Self {
+            path: path.to_path_buf(),
+            identity,
+            min_free_bytes,
+            last_failure: Mutex::new(None),
+        }
+    }
+
+    /// Whether the file at the database's path is still the one the service opened.
+    pub fn check_file(&self) -> Result<(), Unfit> {
+        let Some(expected) = self.identity else {
+            return Ok(());
+        };
+        let shown = self.path.display();
+        match identity_of(&self.path) {
+            Ok(found) if found == expected => Ok(()),
+            Ok(_) => Err(Unfit::FileGone(format!(
+                "the database file {shown} was replaced under the running service; restart it \
+                 on the file it should use"
+            ))),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Err(Unfit::FileGone(format!(
+                "the database file {shown} was deleted under the running service; nothing \
+                 written now would survive a restart"
+            ))),
+            Err(e) => Err(Unfit::FileGone(format!(
+                "the database file {shown} cannot be examined: {e}"
+            ))),
+        }
+    }
+
+    /// Bytes free for an unprivileged writer on the database's file system (None when it
+    /// cannot be read).
+    pub fn free_bytes(&self) -> Option<u64> {
+        let dir = self
+            .path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let stat = rustix::fs::statvfs(dir).ok()?;
+        Some(stat.f_bavail.saturating_mul(stat.f_frsize))
+    }
+
+    /// Whether there is the configured free space.
+    pub fn check_space(&self) -> Result<(), Unfit> {
+        match self.free_bytes() {
+            Some(free) if free < self.min_free_bytes => Err(Unfit::Full(format!(
+                "the database's file system has {free} bytes free, less than the {} it must \
+                 keep; retry when space has been freed",
+                self.min_free_bytes
+            ))),
+            _ => Ok(()),
+        }
+    }
+
+    /// Whether new work may be written: the same file, and room on its file system.
+    pub fn check_writable(&self) -> Result<(), Problem> {
+        self.check_file()
+            .and_then(|()| self.check_space())
+            .map_err(|unfit| {
+                self.note_failure(unfit.detail());
+                unfit.problem()
+            })
+    }
+
+    /// Notes a failed write (for readiness).
+    pub fn note_failure(&self, reason: &str) {
+        let mut last = self
+            .last_failure
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner);
+        *last = Some((Instant::now(), reason.to_string()));
+    }
+
+    /// The last failure within [`FAILURE_MEMORY`], if any.
+    pub fn recent_failure(&self) -> Option<String> {
+        let last = self
+            .last_failure
+            .lock()
+            .unwrap_or_else(PoisonError::into_inner);
+        last.as_ref()
+            .filter(|(at, _)| at.elapsed() < FAILURE_MEMORY)
+            .map(|(_, reason)| reason.clone())
+    }
+
+    /// Readiness of the storage: the same file, room, a write that succeeds now, no failure in
+    /// the last [`FAILURE_MEMORY`]. The error says why not, for the `/readyz` body.
+    pub async fn readiness(&self, pool: &SqlitePool, now_ms: i64) -> Result<(), String> {
+        self.check_file()
+            .and_then(|()| self.check_space())
+            .map_err(|u| u.detail().to_string())?;
+        sqlx::query(
+            "INSERT INTO storage_probe (id, written_at) VALUES (1, $1) \
+             ON CONFLICT (id) DO UPDATE SET written_at = excluded.written_at",
+        )
+        .bind(now_ms)
+        .execute(pool)
+        .await
+        .map_err(|e| {
+            let reason = format!("the database cannot be written: {e}");
+            self.note_failure(&reason);
+            reason
+        })?;
+        match self.recent_failure() {
+            Some(reason) => Err(format!(
+                "a write failed less than {} s ago: {reason}",
+                FAILURE_MEMORY.as_secs()
+            )),
+            None => Ok(()),
+        }
+    }
+}
+
+/// What a database error says about storage: `Some(kind)` when it is the storage's fault (the
+/// file system is full, read-only, failing, or the database is locked), so that the client is
+/// told to retry instead of an internal error.
+pub fn storage_failure(error: &sqlx::Error) -> Option<Kind> {
+    match error {
+        sqlx::Error::Database(e) => {
+            // SQLite reports its extended result code; the primary code is its low byte
+            let code = e.code()?.parse::<i64>().ok()? & 0xff;
+            match code {
+                13 => Some(Kind::StorageFull), // SQLITE_FULL
+                3 | 5 | 6 | 8 | 10 | 14 => Some(Kind::StorageUnavailable), // PERM BUSY LOCKED READONLY IOERR CANTOPEN
+                _ => None,
+            }
+        }
+        sqlx::Error::Io(_) | sqlx::Error::PoolTimedOut => Some(Kind::StorageUnavailable),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_deleted_or_replaced_file_is_unfit_and_a_present_one_is_not() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("db");
+        std::fs::write(&path, "x").unwrap();
+        let storage = Storage::new(&path, 0);
+        assert_eq!(storage.check_file(), Ok(()));
+        std::fs::remove_file(&path).unwrap();
+        assert!(matches!(storage.check_file(), Err(Unfit::FileGone(d)) if d.contains("deleted")));
+        // another file renamed onto the path (created while the first existed: another inode)
+        std::fs::write(&path, "x").unwrap();
+        let storage = Storage::new(&path, 0);
+        let other = dir.path().join("other");
+        std::fs::write(&other, "y").unwrap();
+        std::fs::rename(&other, &path).unwrap();
+        assert!(matches!(storage.check_file(), Err(Unfit::FileGone(d)) if d.contains("replaced")));
+    }
+
+    #[test]
+    fn too_little_free_space_is_a_507() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("db");
+        std::fs::write(&path, "x").unwrap();
+        let storage = Storage::new(&path, u64::MAX);
+        let problem = storage.check_writable().unwrap_err();
+        assert_eq!(problem.kind(), Kind::StorageFull);
+        assert!(storage.recent_failure().is_some());
+        assert_eq!(Storage::new(&path, 0).check_space(), Ok(()));
+    }
+}
