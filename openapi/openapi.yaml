@@ -21,6 +21,17 @@ info:
     `ROTORFLUTTER_AUTH_TOKEN` or `ROTORFLUTTER_AUTH_TOKEN_FILE`), every operation but `/healthz`
     and `/readyz` requires `Authorization: Bearer <token>` and answers `401` (`unauthorized`,
     with `WWW-Authenticate: Bearer`) without it. Without a configured token nothing is required.
+
+    Storage: a write refused because the database's file system is full (or has less than the
+    configured free space, or the database is above its size quota with nothing finished left
+    to evict) answers `507` (`storage-full`); one refused because the database cannot be written
+    (read-only, failing, locked, or its file was deleted or replaced under the server) answers
+    `503` (`storage-unavailable`); both carry `Retry-After`, and `/readyz` is not ready meanwhile.
+    Each stored result carries a checksum verified on every read: a damaged one is a `500`
+    (`damaged-result`) naming the analysis, never served. Finished analyses and their results
+    are deleted after the configured retention (30 days by default); above the size quota the
+    oldest finished analyses are evicted first. A body whose objects repeat a key is a `400`
+    (`duplicate-key`); a validation answer lists the first 100 problems and counts them all.
   license:
     name: MIT OR Apache-2.0
     identifier: MIT OR Apache-2.0
@@ -60,8 +71,10 @@ paths:
       security: []
       summary: Readiness
       description: |
-        Ready when the database answers, every worker thread runs and the service is not shutting
-        down.
+        Ready when the database answers and can be written, its file is still the one the service
+        opened, its file system keeps the configured free space, no write failed in the last few
+        seconds, every worker thread runs and the service is not shutting down. Otherwise `503`
+        (`unavailable`) whose detail says why, with `Retry-After`.
       responses:
         '200':
           description: Ready to take work.
@@ -118,6 +131,8 @@ paths:
         '413': { $ref: '#/components/responses/PayloadTooLarge' }
         '415': { $ref: '#/components/responses/UnsupportedMediaType' }
         '422': { $ref: '#/components/responses/ValidationFailed' }
+        '503': { $ref: '#/components/responses/StorageUnavailable' }
+        '507': { $ref: '#/components/responses/StorageFull' }
     get:
       tags: [definitions]
       operationId: listBlades
@@ -186,6 +201,8 @@ paths:
         '413': { $ref: '#/components/responses/PayloadTooLarge' }
         '415': { $ref: '#/components/responses/UnsupportedMediaType' }
         '422': { $ref: '#/components/responses/ValidationFailed' }
+        '503': { $ref: '#/components/responses/StorageUnavailable' }
+        '507': { $ref: '#/components/responses/StorageFull' }
     get:
       tags: [definitions]
       operationId: listRotors
@@ -303,6 +320,7 @@ paths:
         '415': { $ref: '#/components/responses/UnsupportedMediaType' }
         '422': { $ref: '#/components/responses/ValidationFailed' }
         '503': { $ref: '#/components/responses/QueueFull' }
+        '507': { $ref: '#/components/responses/StorageFull' }
     get:
       tags: [analyses]
       operationId: listAnalyses
@@ -344,6 +362,7 @@ paths:
               schema: { $ref: '#/components/schemas/Analysis' }
         '400': { $ref: '#/components/responses/BadRequest' }
         '404': { $ref: '#/components/responses/NotFound' }
+        '500': { $ref: '#/components/responses/DamagedResult' }
     delete:
       tags: [analyses]
       operationId: cancelAnalysis
@@ -351,8 +370,9 @@ paths:
       description: |
         A queued analysis is cancelled at once (`200`, status `cancelled`). A running one stops at
         its next point (`202`, `cancel_requested: true`; poll until `cancelled`). Cancelling a
-        cancelled analysis again answers `200`; a succeeded or failed one cannot be cancelled
-        (`409`).
+        cancelled analysis again answers `200`. A succeeded or failed analysis is deleted with its
+        stored results (`204`; afterwards the analysis is `404`; a result that another analysis of
+        the same input refers to stays for that analysis).
       responses:
         '401': { $ref: '#/components/responses/Unauthorized' }
         '200':
@@ -365,8 +385,11 @@ paths:
           content:
             application/json:
               schema: { $ref: '#/components/schemas/Analysis' }
+        '204':
+          description: The finished analysis and its stored results were deleted.
         '404': { $ref: '#/components/responses/NotFound' }
-        '409': { $ref: '#/components/responses/Conflict' }
+        '503': { $ref: '#/components/responses/StorageUnavailable' }
+        '507': { $ref: '#/components/responses/StorageFull' }
   /v1/analyses/{id}/results:
     parameters:
       - $ref: '#/components/parameters/Id'
@@ -391,6 +414,7 @@ paths:
         '404': { $ref: '#/components/responses/NotFound' }
         '406': { $ref: '#/components/responses/NotAcceptable' }
         '409': { $ref: '#/components/responses/Conflict' }
+        '500': { $ref: '#/components/responses/DamagedResult' }
   /v1/analyses/{id}/results.csv:
     parameters:
       - $ref: '#/components/parameters/Id'
@@ -407,6 +431,7 @@ paths:
               schema: { type: string }
         '404': { $ref: '#/components/responses/NotFound' }
         '409': { $ref: '#/components/responses/Conflict' }
+        '500': { $ref: '#/components/responses/DamagedResult' }
   /v1/analyses/{id}/onsets:
     parameters:
       - $ref: '#/components/parameters/Id'
@@ -426,6 +451,7 @@ paths:
               schema: { $ref: '#/components/schemas/Onsets' }
         '404': { $ref: '#/components/responses/NotFound' }
         '409': { $ref: '#/components/responses/Conflict' }
+        '500': { $ref: '#/components/responses/DamagedResult' }
   /v1/analyses/{id}/plot.svg:
     parameters:
       - $ref: '#/components/parameters/Id'
@@ -448,6 +474,7 @@ paths:
               schema: { type: string }
         '404': { $ref: '#/components/responses/NotFound' }
         '409': { $ref: '#/components/responses/Conflict' }
+        '500': { $ref: '#/components/responses/DamagedResult' }
 
 components:
   parameters:
@@ -502,7 +529,10 @@ components:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }
     BadRequest:
-      description: Malformed JSON (`malformed-json`, with line and column) or bad parameters (`bad-request`).
+      description: |
+        Malformed JSON (`malformed-json`, with line and column), an object with a key twice
+        (`duplicate-key`, naming it by JSON pointer, with line and column) or bad parameters
+        (`bad-request`).
       content:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }
@@ -519,7 +549,7 @@ components:
     Conflict:
       description: |
         The analysis is not in a state that allows this (`conflict`): no results before it has
-        succeeded (a failed analysis's detail gives the reason), no cancel after it has finished.
+        succeeded (a failed analysis's detail gives the reason).
       content:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }
@@ -535,9 +565,9 @@ components:
           schema: { $ref: '#/components/schemas/Problem' }
     ValidationFailed:
       description: |
-        The document is not acceptable (`validation`): `errors` lists every offending field by
-        JSON pointer. Also an Idempotency-Key reused with a different body
-        (`idempotency-key-reused`).
+        The document is not acceptable (`validation`): `errors` lists the offending fields by
+        JSON pointer (the first 100) and `error_count` counts them all. Also an Idempotency-Key
+        reused with a different body (`idempotency-key-reused`).
       content:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }
@@ -549,15 +579,47 @@ components:
             errors:
               - { pointer: /section/semichord_m, message: must be greater than zero (got -0.05) }
               - { pointer: /airspeed_m_s, message: must be a finite number }
+            error_count: 2
     QueueFull:
-      description: The queue is full (`queue-full`) or the service is shutting down (`unavailable`).
+      description: |
+        The queue is full (`queue-full`), the service is shutting down (`unavailable`) or the
+        database cannot be written now (`storage-unavailable`).
       headers:
         Retry-After: { $ref: '#/components/headers/RetryAfter' }
       content:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }
     Unavailable:
-      description: Not ready (`unavailable`).
+      description: Not ready (`unavailable`); the detail says why.
+      headers:
+        Retry-After: { $ref: '#/components/headers/RetryAfter' }
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+    StorageUnavailable:
+      description: |
+        The database cannot be written now (`storage-unavailable`): its file system is read-only
+        or failing, it is locked for too long, or its file was deleted or replaced under the
+        running server.
+      headers:
+        Retry-After: { $ref: '#/components/headers/RetryAfter' }
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+    StorageFull:
+      description: |
+        No room for new work (`storage-full`): the database's file system is full or has less
+        than the configured free space, or the database is above its size quota with nothing
+        finished left to evict.
+      headers:
+        Retry-After: { $ref: '#/components/headers/RetryAfter' }
+      content:
+        application/problem+json:
+          schema: { $ref: '#/components/schemas/Problem' }
+    DamagedResult:
+      description: |
+        The stored result failed its checksum or cannot be read (`damaged-result`); the detail
+        names the analysis. Submitting the analysis again computes it anew.
       content:
         application/problem+json:
           schema: { $ref: '#/components/schemas/Problem' }
@@ -575,14 +637,20 @@ components:
             `urn:rotorflutter:problem:` followed by one of malformed-json, bad-request, unauthorized,
             unsupported-media-type, not-acceptable, validation, not-found, method-not-allowed,
             conflict, idempotency-key-reused, payload-too-large, timeout, queue-full,
-            unavailable, internal.
+            unavailable, internal, storage-full, storage-unavailable, damaged-result,
+            duplicate-key.
         title: { type: string }
         status: { type: integer }
         detail: { type: string }
         errors:
           type: array
-          description: For `validation`, every offending field.
+          description: For `validation`, the offending fields (the first 100).
+          maxItems: 100
           items: { $ref: '#/components/schemas/FieldError' }
+        error_count:
+          type: integer
+          minimum: 1
+          description: For `validation`, how many fields are offending in all.
     FieldError:
       type: object
       required: [pointer, message]
@@ -889,10 +957,19 @@ components:
 
     Readiness:
       type: object
-      required: [status, workers, queue]
+      required: [status, workers, storage, queue]
       properties:
         status: { const: ready }
         workers: { type: integer, minimum: 1, maximum: 2 }
+        storage:
+          type: object
+          required: [free_bytes, min_free_bytes, quota_bytes]
+          properties:
+            free_bytes:
+              type: [integer, 'null']
+              description: Free space on the database's file system (null when it cannot be read).
+            min_free_bytes: { type: integer, description: Below this free space new work is refused. }
+            quota_bytes: { type: integer, description: The size quota of the database's content. }
         queue:
           type: object
           required: [queued, running, capacity]

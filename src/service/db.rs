@@ -84,16 +84,26 @@ pub async fn quick_check(pool: &SqlitePool, path: &Path) -> Result<(), Damaged> 
     let damaged = |problems, first: String| Damaged {
         path: path.display().to_string(),
         problems,
-        // one line whatever SQLite says
-        first: first.split_whitespace().collect::<Vec<_>>().join(" "),
+        // one short line whatever SQLite says
+        first: {
+            let line = first.split_whitespace().collect::<Vec<_>>().join(" ");
+            match line.char_indices().nth(200) {
+                Some((cut, _)) => format!("{} ...", &line[..cut]),
+                None => line,
+            }
+        },
     };
     let rows = sqlx::query("PRAGMA quick_check")
         .fetch_all(pool)
         .await
         .map_err(|e| damaged(1, e.to_string()))?;
+    // one problem a line (SQLite may put several in one row)
     let messages: Vec<String> = rows
         .iter()
         .filter_map(|r| r.try_get::<String, _>(0).ok())
+        .flat_map(|m| m.lines().map(str::to_string).collect::<Vec<_>>())
+        // "*** in database main ***" heads the list; it is not a problem
+        .filter(|l| !l.trim().is_empty() && !l.starts_with("***"))
         .collect();
     match messages.as_slice() {
         [only] if only == "ok" => Ok(()),

@@ -32,16 +32,22 @@ pub const EVICTION_BATCH: i64 = 200;
 pub const QUOTA_TARGET: f64 = 0.9;
 
 /// Bytes of the database's pages in use.
+///
+/// One statement, so that the three numbers come from one snapshot, read with `fetch_all`: a
+/// statement left unfinished (as `fetch_one` leaves it) keeps its read transaction open, and
+/// the pooled connection would go on seeing that old snapshot.
 pub async fn used_bytes(pool: &SqlitePool) -> Result<u64, sqlx::Error> {
-    let mut conn = pool.acquire().await?;
-    let mut pragma = async |name: &str| -> Result<i64, sqlx::Error> {
-        let sql = sqlx::AssertSqlSafe(format!("PRAGMA {name}"));
-        sqlx::query(sql).fetch_one(&mut *conn).await?.try_get(0)
-    };
-    let pages = pragma("page_count").await?;
-    let free = pragma("freelist_count").await?;
-    let size = pragma("page_size").await?;
-    Ok(u64::try_from((pages - free).max(0) * size).unwrap_or(0))
+    let rows = sqlx::query(
+        "SELECT (p.page_count - f.freelist_count) * s.page_size AS used \
+         FROM pragma_page_count() AS p, pragma_freelist_count() AS f, pragma_page_size() AS s",
+    )
+    .fetch_all(pool)
+    .await?;
+    let used: i64 = rows
+        .first()
+        .ok_or(sqlx::Error::RowNotFound)?
+        .try_get("used")?;
+    Ok(u64::try_from(used).unwrap_or(0))
 }
 
 /// Deletes the analyses `ids` with their idempotency keys and the results no other analysis
@@ -121,11 +127,12 @@ pub async fn enforce_quota(
     let mut evicted = 0;
     while used > target {
         let n = delete_oldest(pool, None).await?;
+        evicted += n;
+        // measured anew also when nothing was left: a concurrent request may have evicted
+        used = used_bytes(pool).await?;
         if n == 0 {
             break;
         }
-        evicted += n;
-        used = used_bytes(pool).await?;
     }
     if evicted > 0 {
         tracing::info!(

@@ -71,7 +71,7 @@ async fn cancel_queued_and_running_analyses() {
     )
     .await;
 
-    // the worker carries on with new work, and a succeeded analysis cannot be cancelled
+    // the worker carries on with new work, and DELETE of a succeeded analysis removes it
     let quick = app.submit(&docs::quick()).await;
     let quick_id = quick["id"].as_str().unwrap();
     assert_eq!(
@@ -84,5 +84,5 @@ async fn cancel_queued_and_running_analyses() {
         .send()
         .await
         .unwrap();
-    expect_problem(response, 409).await;
+    assert_eq!(response.status(), 204);
 }

@@ -22,3 +22,10 @@ mod queue_full;
 #[path = "../common/serving.rs"]
 mod serving;
 mod validation;
+// slow clients, disks, integrity and retention (issue 12, items 4, 5, 7, 8): on the binary
+mod binary;
+mod bounded;
+mod integrity;
+mod retention;
+mod slow_clients;
+mod storage;
