@@ -45,6 +45,10 @@ async fn a_megabyte_of_repeated_aero_models_is_a_bounded_422_with_the_count() {
     );
     // the issue measured 9.8 MB for this body
     assert!(text.len() < 32 * 1024, "a {} byte answer", text.len());
+    eprintln!(
+        "{sent} bytes of {entries} aero_models entries: a {} byte 422, error_count {count}",
+        text.len()
+    );
 }
 
 #[tokio::test]
