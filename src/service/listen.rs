@@ -13,6 +13,9 @@
 //!   has been idle longest (one that has no request in progress: half-sent headers or a
 //!   keep-alive wait), so that a new client (a health probe) is served while slow clients hold
 //!   the rest; when every connection has a request in progress the new one is closed instead.
+//!   A connection told to close keeps its descriptor until its task has dropped the socket; while
+//!   [`CLOSING_SLACK`] of them are pending the accept loop waits, so that the descriptors in use
+//!   stay below the limit plus the slack.
 //! - **Accept errors** (`EMFILE`, `ENFILE`) back off for [`ACCEPT_BACKOFF`] instead of a second:
 //!   the connection stays in the kernel's backlog and is accepted once a descriptor frees.
 //!
@@ -42,6 +45,10 @@ use tower::ServiceExt;
 /// event descriptors, and the one connection accepted at the limit before the one it replaces
 /// has closed.
 pub const RESERVED_FDS: u64 = 64;
+
+/// Connections closed for the limit whose sockets are not dropped yet, at most, before the
+/// accept loop waits for them (their descriptors are still open); within [`RESERVED_FDS`].
+pub const CLOSING_SLACK: usize = 16;
 
 /// How long the accept loop waits after a failed accept (out of descriptors) before trying again.
 pub const ACCEPT_BACKOFF: Duration = Duration::from_millis(20);
@@ -80,12 +87,16 @@ struct Conn {
     idle_since_ms: AtomicU64,
     /// Closes the connection (it is dropped without a response).
     close: Notify,
+    /// Told to close; its socket is open until its task ends.
+    closing: std::sync::atomic::AtomicBool,
 }
 
+/// Every connection whose socket is open, those told to close included.
 #[derive(Default)]
 struct Table {
     next_id: u64,
     open: HashMap<u64, Arc<Conn>>,
+    closing: usize,
 }
 
 /// The open connections, for the limit.
@@ -94,6 +105,8 @@ struct Tracker {
     epoch: Instant,
     shed_total: AtomicU64,
     last_warning_ms: AtomicU64,
+    /// Told when a connection's task ends (its socket is closed).
+    ended: Notify,
 }
 
 impl Tracker {
@@ -103,6 +116,7 @@ impl Tracker {
             epoch: Instant::now(),
             shed_total: AtomicU64::new(0),
             last_warning_ms: AtomicU64::new(0),
+            ended: Notify::new(),
         }
     }
 
@@ -119,14 +133,13 @@ impl Tracker {
     fn admit(&self, limit: usize) -> Option<(u64, Arc<Conn>)> {
         let now = self.now_ms();
         let mut table = self.lock();
-        if table.open.len() >= limit {
+        if table.open.len() - table.closing >= limit {
             let victim = table
                 .open
-                .iter()
-                .filter(|(_, c)| c.busy.load(Ordering::SeqCst) == 0)
-                .min_by_key(|(_, c)| c.idle_since_ms.load(Ordering::SeqCst))
-                .map(|(id, _)| *id);
-            let victim = victim.and_then(|id| table.open.remove(&id));
+                .values()
+                .filter(|c| !c.closing.load(Ordering::SeqCst) && c.busy.load(Ordering::SeqCst) == 0)
+                .min_by_key(|c| c.idle_since_ms.load(Ordering::SeqCst))
+                .cloned();
             let shed = self.shed_total.fetch_add(1, Ordering::Relaxed) + 1;
             // at most one warning a second, however fast connections arrive
             let last = self.last_warning_ms.load(Ordering::Relaxed);
@@ -139,7 +152,11 @@ impl Tracker {
                 );
             }
             match victim {
-                Some(conn) => conn.close.notify_one(),
+                Some(conn) => {
+                    conn.closing.store(true, Ordering::SeqCst);
+                    table.closing += 1;
+                    conn.close.notify_one();
+                }
                 None => return None,
             }
         }
@@ -149,13 +166,26 @@ impl Tracker {
             busy: AtomicUsize::new(0),
             idle_since_ms: AtomicU64::new(now),
             close: Notify::new(),
+            closing: std::sync::atomic::AtomicBool::new(false),
         });
         table.open.insert(id, Arc::clone(&conn));
         Some((id, conn))
     }
 
     fn remove(&self, id: u64) {
-        self.lock().open.remove(&id);
+        let mut table = self.lock();
+        if let Some(conn) = table.open.remove(&id)
+            && conn.closing.load(Ordering::SeqCst)
+        {
+            table.closing -= 1;
+        }
+        drop(table);
+        self.ended.notify_one();
+    }
+
+    /// Sockets open (the limit's connections and those still closing).
+    fn sockets(&self) -> usize {
+        self.lock().open.len()
     }
 }
 
@@ -203,6 +233,16 @@ pub async fn serve(
     let mut last_accept_error = None::<Instant>;
     tokio::pin!(stop);
     loop {
+        // the sockets of connections told to close are still open: wait for them rather than
+        // take more descriptors than the limit and the slack
+        if tracker.sockets() >= limits.max_connections + CLOSING_SLACK {
+            tokio::select! {
+                () = &mut stop => break,
+                () = tracker.ended.notified() => {}
+                () = tokio::time::sleep(ACCEPT_BACKOFF) => {}
+            }
+            continue;
+        }
         let accepted = tokio::select! {
             () = &mut stop => break,
             Some(_) = tasks.join_next(), if !tasks.is_empty() => continue,
@@ -297,13 +337,17 @@ mod tests {
         conn_b.idle_since_ms.store(9, Ordering::SeqCst);
         // the third replaces a, the longest idle
         let (_c, conn_c) = tracker.admit(2).unwrap();
-        assert!(!tracker.lock().open.contains_key(&a));
-        assert_eq!(tracker.lock().open.len(), 2);
+        assert!(tracker.lock().open[&a].closing.load(Ordering::SeqCst));
+        // a's socket counts until its task ends
+        assert_eq!(tracker.sockets(), 3);
+        tracker.remove(a);
+        assert_eq!(tracker.sockets(), 2);
         // with both busy, a fourth is refused
         let _busy_b = Busy::new(&conn_b, &tracker);
         let _busy_c = Busy::new(&conn_c, &tracker);
         assert!(tracker.admit(2).is_none());
-        assert_eq!(tracker.lock().open.len(), 2);
+        assert_eq!(tracker.sockets(), 2);
+        assert_eq!(tracker.lock().closing, 0);
     }
 
     #[test]

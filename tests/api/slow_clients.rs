@@ -11,7 +11,8 @@ use crate::binary::Binary;
 
 const HALF_SENT: usize = 1100;
 const OPEN_FILES: u32 = 1024;
-const HEADER_TIMEOUT_S: u64 = 3;
+// longer than opening the 1,100 takes, so that the connection limit is reached while all are held
+const HEADER_TIMEOUT_S: u64 = 10;
 
 /// Raises this test process's own open-file limit (it holds the 1,100 client ends); false when
 /// the hard limit does not allow it.
