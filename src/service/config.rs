@@ -59,6 +59,34 @@ pub struct ServeArgs {
     #[arg(long, env = "ROTORFLUTTER_AUTH_TOKEN_FILE")]
     pub auth_token_file: Option<PathBuf>,
 
+    // --- slow clients, disks, integrity and retention (README, "Slow clients, disks, ...") ---
+    /// Open connections at most; capped at the open-file limit less a reserve.
+    #[arg(long, env = "ROTORFLUTTER_MAX_CONNECTIONS", default_value_t = 1024,
+          value_parser = clap::value_parser!(u32).range(1..))]
+    pub max_connections: u32,
+
+    /// Seconds a connection may take to send a request's headers, counted from its opening or
+    /// the end of its previous response (so also the idle keep-alive timeout).
+    #[arg(long, env = "ROTORFLUTTER_HEADER_TIMEOUT", default_value_t = 10,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub header_timeout_s: u64,
+
+    /// Free space, in MiB, the database's file system must keep: below it new work is refused
+    /// (507) and `/readyz` is not ready.
+    #[arg(long, env = "ROTORFLUTTER_MIN_FREE_DISK_MB", default_value_t = 64)]
+    pub min_free_disk_mb: u64,
+
+    /// Seconds after it finished that an analysis and its stored results are deleted.
+    #[arg(long, env = "ROTORFLUTTER_RETENTION", default_value_t = 30 * 24 * 3600,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub retention_s: u64,
+
+    /// Size quota of the database's content, in MiB: above it the oldest finished analyses and
+    /// their results are evicted; when nothing finished is left, new work gets 507.
+    #[arg(long, env = "ROTORFLUTTER_DATABASE_QUOTA_MB", default_value_t = 1024,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub database_quota_mb: u64,
+
     // --- admission, scheduling, cancellation and leases (issue 12) ---
     /// Refuse (422) an analysis whose estimated computing time exceeds this, in seconds.
     #[arg(long, env = "ROTORFLUTTER_MAX_ESTIMATED_S", default_value_t = 600.0,
@@ -184,6 +212,19 @@ pub struct Config {
     pub shutdown_grace: Duration,
     /// A lease's validity without renewal; the heartbeat renews at a third of it.
     pub lease_ttl: Duration,
+    // --- slow clients, disks, integrity and retention ---
+    /// Open connections at most (the listener caps it below the open-file limit).
+    pub max_connections: usize,
+    /// Time for a request's headers, and the idle keep-alive timeout.
+    pub header_timeout: Duration,
+    /// Free space the database's file system must keep for new work to be accepted.
+    pub min_free_bytes: u64,
+    /// Finished analyses older than this are deleted with their results.
+    pub retention: Duration,
+    /// The database's content above this evicts the oldest finished analyses.
+    pub quota_bytes: u64,
+    /// How often retention runs (and the quota is checked) in the background.
+    pub retention_interval: Duration,
 }
 
 const MIB: f64 = 1024.0 * 1024.0;
@@ -214,6 +255,12 @@ impl Config {
             small_estimate: Duration::from_secs(10),
             shutdown_grace: Duration::from_secs(10),
             lease_ttl: Duration::from_secs(30),
+            max_connections: 1024,
+            header_timeout: Duration::from_secs(10),
+            min_free_bytes: 64 << 20,
+            retention: Duration::from_secs(30 * 24 * 3600),
+            quota_bytes: 1 << 30,
+            retention_interval: Duration::from_secs(10),
         }
     }
 }
@@ -250,6 +297,13 @@ impl TryFrom<ServeArgs> for Config {
             small_estimate: seconds(args.small_estimate_s),
             shutdown_grace: seconds(args.shutdown_grace_s),
             lease_ttl: seconds(args.lease_ttl_s),
+            max_connections: usize::try_from(args.max_connections).unwrap_or(usize::MAX),
+            header_timeout: Duration::from_secs(args.header_timeout_s),
+            min_free_bytes: args.min_free_disk_mb.saturating_mul(1 << 20),
+            retention: Duration::from_secs(args.retention_s),
+            quota_bytes: args.database_quota_mb.saturating_mul(1 << 20),
+            // often enough that a short retention (a test's) is kept to within a second
+            retention_interval: Duration::from_secs((args.retention_s / 10).clamp(1, 60)),
             ..Self::new(args.bind, args.database)
         })
     }

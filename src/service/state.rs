@@ -32,6 +32,8 @@ pub struct Shared {
     /// retries; cleared by the next successful store. For readiness and for answering writes
     /// with 503 + Retry-After (the HTTP side reads it; the worker sets it).
     pub storage_degraded: AtomicBool,
+    /// The database file's identity, free space and recent write failures (readiness, 503/507).
+    pub storage: super::storage::Storage,
 }
 
 impl Shared {
