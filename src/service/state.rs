@@ -29,8 +29,8 @@ pub struct Shared {
     /// Worker threads currently in their loop.
     pub live_workers: AtomicUsize,
     /// Set while a finished result cannot be stored (full disk, read-only file) and its worker
-    /// retries; cleared by the next successful store. For readiness and for answering writes
-    /// with 503 + Retry-After (the HTTP side reads it; the worker sets it).
+    /// retries; cleared by the next successful store (the worker also notes each failure in
+    /// `storage`, which keeps `/readyz` not ready meanwhile).
     pub storage_degraded: AtomicBool,
     /// The database file's identity, free space and recent write failures (readiness, 503/507).
     pub storage: super::storage::Storage,

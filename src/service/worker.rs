@@ -244,6 +244,10 @@ fn run_one(shared: &Shared, rt: &Handle, job: Claimed) {
                 break Err(error);
             }
             Err(error) => {
+                // keeps `/readyz` not ready while the result waits for storage
+                shared
+                    .storage
+                    .note_failure(&format!("a finished result cannot be stored: {error}"));
                 if !shared.storage_degraded.swap(true, Ordering::SeqCst) {
                     tracing::error!(%error, "cannot store; retrying until storage works again");
                 }
