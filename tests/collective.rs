@@ -226,6 +226,10 @@ fn seven_ad_like_runs_every_point_at_collective_minus_2_0_and_2() {
         let mut doc = example_7ad();
         doc["rotor"]["collective_deg"] = collective_deg.into();
         doc["sweep"]["count"] = 9.into();
+        // what runs at any collective is the trim: 20 strips and no discretisation check keep
+        // the test short (the check's own tests are in flutter_verdict.rs)
+        doc["strip_count"] = 20.into();
+        doc["discretisation_check"] = false.into();
         let out = run(doc);
         assert_eq!(out.results.len(), 3);
         for model in &out.results {

@@ -35,7 +35,7 @@ pub mod store;
 pub mod time;
 pub mod worker;
 
-use std::future::{Future, IntoFuture};
+use std::future::Future;
 use std::net::SocketAddr;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize};

@@ -136,14 +136,18 @@ fn example(name: &str) -> Value {
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
-/// The example hingeless rotor (24 elements, 6 modes, Wagner, Wagner+, Wagner++) over `count`
-/// points; `tag` makes the input distinct.
+/// The example hingeless rotor (24 elements, 6 modes, 20 strips, Wagner, Wagner+, Wagner++) over
+/// `count` points; `tag` makes the input distinct.
 fn rotor_sweep(count: u32, tag: u32) -> Value {
     let mut d = example("hingeless-rotor-flutter.json");
     d["sweep"] = json!({
         "unit": "percent_nominal", "from": 40.0, "to": 200.0 + f64::from(tag) * 1e-6,
         "count": count
     });
+    // 20 strips and no discretisation check: the admission tests need a sweep that is big in
+    // points but admitted (the document's default is 40 strips with the check on)
+    d["strip_count"] = json!(20);
+    d["discretisation_check"] = json!(false);
     d
 }
 

@@ -40,7 +40,7 @@ pub fn long(models: usize, tag: u32) -> Value {
 }
 
 /// A slow analysis with a small result: the example hingeless rotor (Wagner, Wagner+, Wagner++)
-/// over 300 points, minutes of computing, about 3 MB of result, each point well under a second
+/// over 300 points at 20 strips, minutes of computing, about 3 MB of result, each point well under a second
 /// (so a cancel or a shutdown stops it at once). `tag` makes the input distinct.
 pub fn slow(tag: u32) -> Value {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -54,5 +54,9 @@ pub fn slow(tag: u32) -> Value {
         "to": 200.0 + f64::from(tag) * 1e-6,
         "count": 300
     });
+    // 20 strips and no discretisation check keep the estimate under the default admission
+    // limit (the document's default is 40 strips since the strip-convergence study)
+    d["strip_count"] = json!(20);
+    d["discretisation_check"] = json!(false);
     d
 }

@@ -72,10 +72,24 @@ async fn two_thousand_small_submissions_keep_the_database_within_its_quota_and_r
         largest < quota_bytes + quota_bytes / 2,
         "largest database file {largest} bytes for a quota of {quota_bytes}"
     );
+    // one more of the same size, read as soon as it finishes (a result of the 2,000 may already
+    // have expired or been evicted by the time it is read)
+    let response = server
+        .client
+        .post(server.url("/v1/analyses"))
+        .json(&small(SUBMISSIONS, 40))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(response.status(), 202);
+    let body: Value = response.json().await.unwrap();
+    let probe = body["id"].as_str().unwrap().to_string();
+    server.wait_terminal(&probe, Duration::from_secs(120)).await;
     let mut one_result = 0;
     for form in ["results", "results.csv", "plot.svg"] {
-        let path = format!("/v1/analyses/{}/{form}", ids.last().unwrap());
-        one_result += server.get(&path).await.bytes().await.unwrap().len() as u64;
+        let response = server.get(&format!("/v1/analyses/{probe}/{form}")).await;
+        assert_eq!(response.status(), 200, "{form} of the probe analysis");
+        one_result += response.bytes().await.unwrap().len() as u64;
     }
     let unbounded = one_result * u64::from(SUBMISSIONS);
     eprintln!("one result: {one_result} bytes; {SUBMISSIONS} of them: {unbounded} bytes");
