@@ -265,7 +265,9 @@ fn seven_ad() -> &'static (FlutterSweepOutput, String) {
     CELL.get_or_init(|| sweep_and_svg(example("7ad-like.json")))
 }
 
-fn sweep_and_svg(document: Value) -> (FlutterSweepOutput, String) {
+fn sweep_and_svg(mut document: Value) -> (FlutterSweepOutput, String) {
+    // the picture does not draw the discretisation check: skipping it halves the test's time
+    document["discretisation_check"] = false.into();
     let output = run(document);
     let svg = rotorflutter::plot::render_svg(&output);
     let AnalysisOutput::FlutterSweep(sweep) = output else {
