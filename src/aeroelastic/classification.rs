@@ -27,9 +27,10 @@
 //!   with structural participation is *divergence* (frequency 0), whichever aerodynamic model:
 //!   under Wagner the static-divergence root is real and mixes the structure with the lift
 //!   deficiency states, so the tracker may well file it as an aerodynamic root, which is why
-//!   real roots are counted over all roots, tracked or not. Any other root that goes unstable
-//!   (a real root without structural participation, or an oscillatory root the tracker did not
-//!   join to a structural mode) is *aerodynamic*: it is reported, never dropped.
+//!   real roots are counted over all roots, tracked or not. An oscillatory root the tracker did not
+//!   join to a structural mode but with π ≥ the same threshold is *flutter* too: the blade
+//!   fluttering on a root filed elsewhere. Any other root that goes unstable (with (almost)
+//!   no structural part) is *aerodynamic*: it is reported, never dropped.
 
 use num_complex::Complex64;
 use serde::Serialize;
@@ -60,8 +61,7 @@ pub enum InstabilityKind {
     Flutter,
     /// A real root with structural participation crosses zero (static divergence).
     Divergence,
-    /// A root without structural participation, or one the tracker left untracked, goes
-    /// unstable.
+    /// A root without structural participation goes unstable.
     Aerodynamic,
 }
 
@@ -148,12 +148,17 @@ impl UnstableCounts {
     }
 }
 
-/// The kind of the instability that root `r` (counted among `which`) stands for.
+/// The kind of the instability that root `r` (counted among `which`) stands for: by its
+/// structural participation, not by whether the tracker joined it to a mode. A real root with
+/// π ≥ [`DIVERGENCE_PARTICIPATION`] is divergence; an untracked oscillatory root with the same
+/// structural share is the blade fluttering on a root the tracker filed elsewhere (7ad-like's
+/// Wagner divergence root turned oscillatory by the inflow lag, π ≈ 0.5): flutter. Only a root
+/// with (almost) no structural part is aerodynamic.
 pub fn kind_of(r: &Root, which: CountedRoots) -> InstabilityKind {
+    let structural = r.structural_participation >= DIVERGENCE_PARTICIPATION;
     match which {
-        CountedRoots::Real if r.structural_participation >= DIVERGENCE_PARTICIPATION => {
-            InstabilityKind::Divergence
-        }
+        CountedRoots::Real if structural => InstabilityKind::Divergence,
+        CountedRoots::UntrackedOscillatory if structural => InstabilityKind::Flutter,
         _ => InstabilityKind::Aerodynamic,
     }
 }
@@ -194,6 +199,23 @@ mod tests {
         let lag = root(0.2, 0.0, 0.01, false);
         assert_eq!(
             kind_of(&lag, CountedRoots::Real),
+            InstabilityKind::Aerodynamic
+        );
+    }
+
+    /// Review finding 1: an untracked oscillatory root with half its participation in the
+    /// structure (7ad-like's Wagner+ root at 0.36/rev, π = 0.51) is flutter; one with almost
+    /// none is aerodynamic.
+    #[test]
+    fn untracked_oscillatory_root_with_structural_part_is_flutter() {
+        let blade = root(3e-3, 0.36, 0.51, false);
+        assert_eq!(
+            kind_of(&blade, CountedRoots::UntrackedOscillatory),
+            InstabilityKind::Flutter
+        );
+        let inflow = root(3e-3, 0.5, 0.01, false);
+        assert_eq!(
+            kind_of(&inflow, CountedRoots::UntrackedOscillatory),
             InstabilityKind::Aerodynamic
         );
     }

@@ -632,6 +632,15 @@ fn discretisation_check(
     }))
 }
 
+/// The counted group of an untracked root.
+fn which_of(real: bool) -> CountedRoots {
+    if real {
+        CountedRoots::Real
+    } else {
+        CountedRoots::UntrackedOscillatory
+    }
+}
+
 /// Whether a point is stable throughout, and its least-damped root.
 fn verdict(p: &PointResult, damping_threshold: f64) -> (bool, Option<LeastDampedRoot>) {
     let bound = p.neutral_bound;
@@ -681,9 +690,9 @@ fn verdict(p: &PointResult, damping_threshold: f64) -> (bool, Option<LeastDamped
                 eigenvalue_real: r.value.re,
                 eigenvalue_imag: r.value.im,
                 damping_ratio: zeta(r.value),
-                // An untracked root is structural only as a real root with the structural
-                // participation of divergence (crate::aeroelastic::classification).
-                kind: if real && kind_of(r, CountedRoots::Real) == InstabilityKind::Divergence {
+                // An untracked root is structural by its structural participation, real
+                // (divergence) or oscillatory (flutter): crate::aeroelastic::classification.
+                kind: if kind_of(r, which_of(real)) != InstabilityKind::Aerodynamic {
                     RootKind::Structural
                 } else {
                     RootKind::Aerodynamic
