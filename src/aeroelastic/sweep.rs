@@ -22,12 +22,14 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use super::classification::{
-    CountedRoots, InstabilityKind, Root, UnstableCounts, is_real, kind_of, neutral_bound,
+    CountedRoots, DIVERGENCE_PARTICIPATION, InstabilityKind, Root, UnstableCounts, is_real,
+    kind_of, neutral_bound,
 };
 use super::setup::{PointSetup, SweepParameter, SweepProblem};
 use super::tracking::{self, TrackedMode, identify, track};
 use super::work::{self, PairWork};
 use crate::aero::AeroModel;
+use crate::aero::inflow::periodicity_factor;
 use crate::analysis::RunControl;
 use crate::error::AnalysisError;
 use crate::structure::{ModalModel, ModeContent};
@@ -214,6 +216,10 @@ pub(crate) fn solve_point(
         settings.max_periodicity_iterations,
         control,
     )?;
+    let roots = roots
+        .into_iter()
+        .map(|r| own_periodicity(point, model, r, settings, control).map(|(r, _)| r))
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(PointResult {
         value: point.setup.value,
         rotor_speed_rad_s: point.setup.rotor.map(|r| r.rotor_speed_rad_s),
@@ -221,6 +227,69 @@ pub(crate) fn solve_point(
         roots,
         neutral_bound: bound_of(&point.setup),
     })
+}
+
+/// Whether Wagner++ judges `r` at its own periodicity factor: an oscillatory root that no
+/// mode is joined to but that has a structural part (π ≥ [`DIVERGENCE_PARTICIPATION`]) is the
+/// blade moving at its own frequency ω, so its wake sees P(ω) = cos(2πω/(N_bΩ)) as a tracked
+/// mode's does. Real roots keep P(0) = 1, their own; so do oscillatory roots with (almost) no
+/// structural part: those are the inflow and lift-deficiency states themselves, and at a
+/// negative P the inflow state's own feedback turns positive and would show a spurious
+/// unstable root (see [`tracking::track`]).
+fn needs_own_periodicity(point: &Evaluated, model: AeroModel, r: &Root) -> bool {
+    model.has_periodicity()
+        && point.setup.rotor.is_some()
+        && !r.tracked
+        && !is_real(r.value, bound_of(&point.setup))
+        && r.structural_participation >= DIVERGENCE_PARTICIPATION
+}
+
+/// Root `r` of the P = 1 system of `point` moved to its own periodicity factor (when
+/// [`needs_own_periodicity`]): P iterated at the root's damped frequency, following the
+/// nearest eigenvalue, until the frequency changes by less than the sweep's periodicity
+/// tolerance. Returns the root and, when it moved, the solution it is in (with its index and P).
+fn own_periodicity(
+    point: &Evaluated,
+    model: AeroModel,
+    r: Root,
+    settings: &SweepSettings,
+    control: &RunControl,
+) -> Result<(Root, Option<(tracking::Solution, usize, f64)>), AnalysisError> {
+    let Some(rotor) = point
+        .setup
+        .rotor
+        .filter(|_| needs_own_periodicity(point, model, &r))
+    else {
+        return Ok((r, None));
+    };
+    let s_ref = tracking::reference_scale(&point.setup);
+    let mut root = r;
+    let mut found = None;
+    for _ in 0..settings.max_periodicity_iterations.max(1) {
+        control.checkpoint()?;
+        let omega = root.value.im;
+        let p = periodicity_factor(omega, rotor.blade_count, rotor.rotor_speed_rad_s);
+        let solution = tracking::solve(&point.setup, &point.basis, model, p, 1.0)?;
+        let Some(j) = (0..solution.pairs.len()).min_by(|&x, &y| {
+            let d = |k: usize| (solution.pairs[k].value - root.value).norm();
+            d(x).total_cmp(&d(y))
+        }) else {
+            break;
+        };
+        let pair = &solution.pairs[j];
+        root = Root {
+            value: pair.value,
+            structural_participation: pair.leading_participation,
+            tracked: false,
+        };
+        let converged = (pair.value.im - omega).abs()
+            <= settings.periodicity_tolerance * pair.value.im.abs().max(s_ref);
+        found = Some((solution, j, p));
+        if converged {
+            break;
+        }
+    }
+    Ok((root, found))
 }
 
 /// Runs the sweep; progress counts points × models.
@@ -302,7 +371,7 @@ fn find_crossings(
     for which in [CountedRoots::Real, CountedRoots::UntrackedOscillatory] {
         if first.counts().get(which) > 0 {
             crossings.push(at_sweep_start_counted(
-                problem, model, first, which, control,
+                problem, settings, model, first, which, control,
             )?);
         }
     }
@@ -606,12 +675,17 @@ pub(crate) fn roots_at(
     point: &Evaluated,
     model: AeroModel,
     previous: &[TrackedMode],
+    settings: &SweepSettings,
     control: &RunControl,
 ) -> Result<(Vec<Root>, tracking::Solution), AnalysisError> {
     control.checkpoint()?;
     let solution = tracking::solve(&point.setup, &point.basis, model, 1.0, 1.0)?;
     let joins = tracking::join(previous, &solution, tracking::reference_scale(&point.setup));
-    Ok((tracking::all_roots(&solution, &joins), solution))
+    let roots = tracking::all_roots(&solution, &joins)
+        .into_iter()
+        .map(|r| own_periodicity(point, model, r, settings, control).map(|(r, _)| r))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok((roots, solution))
 }
 
 /// The crossing of the counted root group `which` at `point`: the unstable member nearest
@@ -620,6 +694,8 @@ pub(crate) fn roots_at(
 fn counted_crossing(
     point: &Evaluated,
     model: AeroModel,
+    settings: &SweepSettings,
+    control: &RunControl,
     kind: CrossingKind,
     which: CountedRoots,
     roots: &[Root],
@@ -636,11 +712,21 @@ fn counted_crossing(
         .min_by(|x, y| x.value.re.total_cmp(&y.value.re))
         .copied()
         .ok_or_else(|| AnalysisError::numerical("no unstable root at a refined count change"))?;
+    // A root judged at its own periodicity factor is in that factor's solution: solving
+    // again from it (one iteration, it is converged) gives its eigenvector.
+    let (_, own) = own_periodicity(point, model, root, settings, control)?;
+    let (solution, periodicity) = match &own {
+        Some((own_solution, _, p)) => (own_solution, *p),
+        None => (solution, 1.0),
+    };
     let index = (0..solution.pairs.len())
-        .find(|&j| solution.pairs[j].value == root.value)
+        .min_by(|&x, &y| {
+            let d = |k: usize| (solution.pairs[k].value - root.value).norm();
+            d(x).total_cmp(&d(y))
+        })
         .ok_or_else(|| AnalysisError::numerical("the crossing root is not in its solution"))?;
     let modal = &solution.modal[index];
-    let d = described(&point.setup, model, 1.0, root.value, modal)?;
+    let d = described(&point.setup, model, periodicity, root.value, modal)?;
     let instability = kind_of(&root, which);
     Ok(Crossing {
         model,
@@ -676,16 +762,19 @@ fn counted_crossing(
 
 fn at_sweep_start_counted(
     problem: &dyn SweepProblem,
+    settings: &SweepSettings,
     model: AeroModel,
     first: &PointResult,
     which: CountedRoots,
     control: &RunControl,
 ) -> Result<Crossing, AnalysisError> {
     let point = evaluate(problem, first.value)?;
-    let (roots, solution) = roots_at(&point, model, &first.modes, control)?;
+    let (roots, solution) = roots_at(&point, model, &first.modes, settings, control)?;
     let mut c = counted_crossing(
         &point,
         model,
+        settings,
+        control,
         CrossingKind::Onset,
         which,
         &roots,
@@ -737,10 +826,12 @@ fn refine_counted(
         CrossingKind::Offset => (lo, &lo_modes),
     };
     let point = evaluate(problem, value)?;
-    let (roots, solution) = roots_at(&point, model, modes, control)?;
+    let (roots, solution) = roots_at(&point, model, modes, settings, control)?;
     counted_crossing(
         &point,
         model,
+        settings,
+        control,
         kind,
         which,
         &roots,
