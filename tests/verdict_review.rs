@@ -74,3 +74,46 @@ fn seven_ad_like_untracked_structural_root_is_flutter_at_its_own_periodicity() {
         plus.value
     );
 }
+
+/// Finding 3: the articulated blade with both hinges on the axis (the Johnson Lock-number
+/// case) has a rigid lag mode at a round-off split double zero root (Re s ≈ 1e-8..1e-11,
+/// within σ_0 = 1e-6·max(ω, Ω)); nothing else is unstable. Every point is stable throughout,
+/// its least-damped root has ζ ≥ 0, and no onset is reported, under every model (before the
+/// fix 3 of 6 Wagner points and 5 of 6 Wagner+ points read all_stable = false, with L1 the
+/// least-damped root at ζ = -1).
+#[test]
+fn articulated_blade_with_hinges_on_the_axis_is_stable_at_every_point() {
+    let (c, r, m) = (0.1, 2.0, 1.0);
+    let station = |radius: f64| {
+        json!({"radius_m": radius, "chord_m": c, "elastic_axis_chord_fraction": 0.25,
+               "center_of_gravity_chord_fraction": 0.25, "mass_per_length_kg_m": m,
+               "flap_stiffness_n_m2": 1e5, "lag_stiffness_n_m2": 1e6, "torsion_stiffness_n_m2": 1e5,
+               "torsional_inertia_kg_m": 1e-4})
+    };
+    let doc = json!({
+        "analysis": "flutter_sweep",
+        "rotor": {
+            "blade": {"type": "distributed", "stations": [station(0.0), station(r)], "mode_count": 4,
+                      "root": {"type": "articulated", "flap_hinge_offset_m": 0.0, "lag_hinge_offset_m": 0.0,
+                               "pitch_link_stiffness_n_m_rad": 1e5}},
+            "blade_count": 4, "nominal_rotor_speed_rad_s": 30.0, "collective_deg": 0.0, "density_kg_m3": 1.0},
+        "sweep": {"unit": "percent_nominal", "from": 50, "to": 100, "count": 6},
+        "strip_count": 40,
+        "discretisation_check": false,
+        "aero_models": ["quasi_steady", "wagner", "wagner_inflow", "wagner_inflow_periodic"]
+    });
+    let out = run_value(doc);
+    assert!(out.onsets.is_empty(), "{:?}", out.onsets);
+    for model in &out.results {
+        for p in &model.points {
+            let least = p.least_damped_root.as_ref().unwrap();
+            assert!(
+                p.all_stable,
+                "{} at {}: least-damped {least:?}",
+                model.aero_model.name(),
+                p.value
+            );
+            assert!(least.damping_ratio >= 0.0, "{least:?}");
+        }
+    }
+}

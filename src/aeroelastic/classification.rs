@@ -97,6 +97,18 @@ pub fn is_unstable(s: Complex64, bound: f64) -> bool {
     s.re > bound
 }
 
+/// The damping ratio ζ = -Re s / |s| as the verdict reads it: 0 for a neutral root,
+/// |Re s| ≤ σ_0. A rigid lag mode on a hinge at the axis sits at |s| ≈ √ε·scale with Re s of
+/// either sign from round-off, where -Re s/|s| is anything in [-1, 1]; it is neutral, and
+/// ranking or testing it by that ratio would call it the least-damped, unstable root.
+pub fn verdict_damping_ratio(s: Complex64, bound: f64) -> f64 {
+    if s.re.abs() <= bound || s.norm() == 0.0 {
+        0.0
+    } else {
+        -s.re / s.norm()
+    }
+}
+
 /// The counts whose changes between sweep points are the real-root and untracked-root
 /// instabilities (tracked oscillatory modes are followed by their damping ratio instead).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -173,6 +185,23 @@ mod tests {
             structural_participation: participation,
             tracked,
         }
+    }
+
+    /// Review finding 3: a round-off split zero root (Re s = 1e-9, |s| = 1e-8, raw ζ = -0.1)
+    /// is neutral for the verdict; a root beyond the bound keeps its ratio.
+    #[test]
+    fn neutral_root_has_zero_verdict_damping() {
+        let bound = 3.9e-3;
+        assert_eq!(
+            verdict_damping_ratio(Complex64::new(1e-9, 1e-8), bound),
+            0.0
+        );
+        assert_eq!(
+            verdict_damping_ratio(Complex64::new(-1e-11, 0.0), bound),
+            0.0
+        );
+        let s = Complex64::new(-0.3, 4.0);
+        assert_eq!(verdict_damping_ratio(s, bound), 0.3 / s.norm());
     }
 
     /// A root just above the bound counts, one at the bound or a round-off split zero root

@@ -20,7 +20,7 @@ use super::section_input::SEA_LEVEL_DENSITY_KG_M3;
 use super::{Analysis, RunControl};
 use crate::aero::{AeroModel, LoadComponents};
 use crate::aeroelastic::classification::{
-    CountedRoots, InstabilityKind, is_real, is_unstable, kind_of,
+    CountedRoots, InstabilityKind, is_real, is_unstable, kind_of, verdict_damping_ratio,
 };
 use crate::aeroelastic::convergence::relocate;
 use crate::aeroelastic::setup::SweepParameter;
@@ -641,16 +641,13 @@ fn which_of(real: bool) -> CountedRoots {
     }
 }
 
-/// Whether a point is stable throughout, and its least-damped root.
+/// Whether a point is stable throughout, and its least-damped root. The neutral bound is read
+/// as the sweep reads it (crate::aeroelastic::classification): a root with |Re s| ≤ σ_0 has
+/// ζ = 0 (for the threshold test and the ranking alike), a real root (tracked or not) is
+/// unstable only when Re s > σ_0, never by its damping ratio, and any root beyond the bound is
+/// unstable whatever the threshold.
 fn verdict(p: &PointResult, damping_threshold: f64) -> (bool, Option<LeastDampedRoot>) {
     let bound = p.neutral_bound;
-    let zeta = |s: num_complex::Complex64| {
-        if s.norm() == 0.0 {
-            0.0
-        } else {
-            -s.re / s.norm()
-        }
-    };
     let mut stable = true;
     let mut least: Option<LeastDampedRoot> = None;
     let mut consider = |candidate: LeastDampedRoot| {
@@ -664,13 +661,15 @@ fn verdict(p: &PointResult, damping_threshold: f64) -> (bool, Option<LeastDamped
         }
     };
     for m in &p.modes {
-        if m.damping_ratio() - damping_threshold < -1e-9 || is_unstable(m.eigenvalue, bound) {
+        let zeta = verdict_damping_ratio(m.eigenvalue, bound);
+        let real = is_real(m.eigenvalue, bound);
+        if (!real && zeta - damping_threshold < -1e-9) || is_unstable(m.eigenvalue, bound) {
             stable = false;
         }
         consider(LeastDampedRoot {
             eigenvalue_real: m.eigenvalue.re,
             eigenvalue_imag: m.eigenvalue.im,
-            damping_ratio: m.damping_ratio(),
+            damping_ratio: zeta,
             kind: RootKind::Structural,
             mode: Some(m.name.clone()),
         });
@@ -689,7 +688,7 @@ fn verdict(p: &PointResult, damping_threshold: f64) -> (bool, Option<LeastDamped
             consider(LeastDampedRoot {
                 eigenvalue_real: r.value.re,
                 eigenvalue_imag: r.value.im,
-                damping_ratio: zeta(r.value),
+                damping_ratio: verdict_damping_ratio(r.value, bound),
                 // An untracked root is structural by its structural participation, real
                 // (divergence) or oscillatory (flutter): crate::aeroelastic::classification.
                 kind: if kind_of(r, which_of(real)) != InstabilityKind::Aerodynamic {
