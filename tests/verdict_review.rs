@@ -117,3 +117,35 @@ fn articulated_blade_with_hinges_on_the_axis_is_stable_at_every_point() {
         }
     }
 }
+
+/// Finding 4: a negative damping threshold does not hide a growing root. HP-1 under Wagner
+/// with a threshold of -0.02 still reports the flutter onset where Re s crosses zero (2.1704,
+/// Hodges & Pierce problem 5.5) as an onset of damping ratio 0, before the threshold's own
+/// crossing (2.208 measured); every point from 2.1704 on is not stable throughout.
+#[test]
+fn negative_damping_threshold_still_reports_the_growing_root() {
+    let mut doc = example("typical-section-hp1.json");
+    doc["aero_models"] = json!(["wagner"]);
+    doc["damping_threshold"] = json!(-0.02);
+    doc["discretisation_check"] = json!(false);
+    let out = run_value(doc);
+    let first = &out.first_onsets[0];
+    assert_eq!(first.kind, InstabilityKind::Flutter);
+    assert_eq!(first.damping_threshold, 0.0, "{:?}", out.onsets);
+    assert!((first.value / 2.1704 - 1.0).abs() < 3e-3, "{}", first.value);
+    let at_threshold = out
+        .onsets
+        .iter()
+        .find(|o| o.damping_threshold == -0.02)
+        .unwrap_or_else(|| panic!("{:?}", out.onsets));
+    assert!(
+        at_threshold.value > first.value + 0.02,
+        "{}",
+        at_threshold.value
+    );
+    for p in &out.results[0].points {
+        if p.value > first.value + first.bracket_width && p.value < 2.8 {
+            assert!(!p.all_stable, "stable at {}", p.value);
+        }
+    }
+}

@@ -34,7 +34,8 @@ pub fn relocate(
     let point = evaluate(variant, start)?;
     let first = solve_point(&point, model, None, settings, control)?;
     // What "the event has happened" means in the variant.
-    let margin = |m: &TrackedMode| m.damping_ratio() - settings.damping_threshold;
+    let threshold = crossing.damping_threshold;
+    let margin = move |m: &TrackedMode| m.damping_ratio() - threshold;
     let happened: Box<dyn Fn(&super::sweep::PointResult) -> bool> = match crossing.event {
         Event::Tracked(k) => {
             let Some(nominal) = crossing.before_modes.get(k) else {

@@ -147,6 +147,9 @@ pub struct Crossing {
     pub from_sweep_start: bool,
     /// Whether Wagner++'s periodicity iteration converged at the refined point.
     pub periodicity_converged: Option<bool>,
+    /// The damping ratio the crossing is of: the sweep's threshold, or 0 for a tracked mode
+    /// growing beyond the neutral bound under a negative threshold.
+    pub damping_threshold: f64,
 }
 
 /// A row of the work table with the modes named.
@@ -361,11 +364,25 @@ fn find_crossings(
     let Some(first) = sweep.points.first() else {
         return Ok(crossings);
     };
-    let margin = |m: &TrackedMode| m.damping_ratio() - settings.damping_threshold;
-    // Unstable from the start: the onset lies at or before the first point.
+    // The damping ratios a tracked mode's crossing is looked for at: the user's threshold
+    // and, when that is negative, 0 as well, so that a mode growing beyond the neutral bound
+    // is an instability whatever the threshold (a threshold of -0.02 would otherwise hide
+    // HP-1's flutter from 2.1704 to 2.208).
+    let mut thresholds = vec![settings.damping_threshold];
+    if settings.damping_threshold < 0.0 {
+        thresholds.push(0.0);
+    }
+    // Unstable from the start: the onset lies at or before the first point (reported once,
+    // at the first threshold that flags it).
     for (k, m) in first.modes.iter().enumerate() {
-        if margin(m) < -NEUTRAL_MARGIN && !is_real(m.eigenvalue, first.neutral_bound) {
-            crossings.push(at_sweep_start_tracked(problem, model, first, k)?);
+        let flagged = thresholds
+            .iter()
+            .copied()
+            .find(|&t| m.damping_ratio() - t < -NEUTRAL_MARGIN);
+        if let Some(t) = flagged
+            && !is_real(m.eigenvalue, first.neutral_bound)
+        {
+            crossings.push(at_sweep_start_tracked(problem, model, first, k, t)?);
         }
     }
     for which in [CountedRoots::Real, CountedRoots::UntrackedOscillatory] {
@@ -375,22 +392,28 @@ fn find_crossings(
             )?);
         }
     }
-    for k in 0..first.modes.len() {
-        for i in 1..sweep.points.len() {
-            let (a, b) = (&sweep.points[i - 1], &sweep.points[i]);
-            let za = margin(&a.modes[k]);
-            let zb = margin(&b.modes[k]);
-            // A neutral mode (a rigid lag mode on a hinge at the axis) sits at ζ = ±0:
-            // only a sign change between clearly non-zero margins is a crossing.
-            if za.signum() == zb.signum() || za.abs() < NEUTRAL_MARGIN || zb.abs() < NEUTRAL_MARGIN
-            {
-                continue;
-            }
-            control.checkpoint()?;
-            let crossing = refine_tracked(problem, settings, model, a, b, k, control)?;
-            // Ending on a real root, it is the real-root count's event (reported there).
-            if !is_real(crossing.eigenvalue, b.neutral_bound.max(a.neutral_bound)) {
-                crossings.push(crossing);
+    for &threshold in &thresholds {
+        let margin = |m: &TrackedMode| m.damping_ratio() - threshold;
+        for k in 0..first.modes.len() {
+            for i in 1..sweep.points.len() {
+                let (a, b) = (&sweep.points[i - 1], &sweep.points[i]);
+                let za = margin(&a.modes[k]);
+                let zb = margin(&b.modes[k]);
+                // A neutral mode (a rigid lag mode on a hinge at the axis) sits at ζ = ±0:
+                // only a sign change between clearly non-zero margins is a crossing.
+                if za.signum() == zb.signum()
+                    || za.abs() < NEUTRAL_MARGIN
+                    || zb.abs() < NEUTRAL_MARGIN
+                {
+                    continue;
+                }
+                control.checkpoint()?;
+                let crossing =
+                    refine_tracked(problem, settings, model, a, b, k, threshold, control)?;
+                // Ending on a real root, it is the real-root count's event (reported there).
+                if !is_real(crossing.eigenvalue, b.neutral_bound.max(a.neutral_bound)) {
+                    crossings.push(crossing);
+                }
             }
         }
     }
@@ -550,6 +573,7 @@ fn tracked_crossing(
     before: (f64, &[TrackedMode]),
     after_value: f64,
     bisections: usize,
+    damping_threshold: f64,
 ) -> Result<Crossing, AnalysisError> {
     let periodicity = m.periodicity.map_or(1.0, |p| p.factor);
     let d = described(setup, model, periodicity, m.eigenvalue, &m.modal)?;
@@ -577,6 +601,7 @@ fn tracked_crossing(
         bisections,
         from_sweep_start: false,
         periodicity_converged: m.periodicity.map(|p| p.converged),
+        damping_threshold,
     })
 }
 
@@ -599,6 +624,7 @@ fn at_sweep_start_tracked(
     model: AeroModel,
     first: &PointResult,
     k: usize,
+    damping_threshold: f64,
 ) -> Result<Crossing, AnalysisError> {
     let point = evaluate(problem, first.value)?;
     let m = &first.modes[k];
@@ -612,12 +638,14 @@ fn at_sweep_start_tracked(
         (first.value, &first.modes),
         first.value,
         0,
+        damping_threshold,
     )?;
     c.from_sweep_start = true;
     Ok(c)
 }
 
 /// Bisection of the damping crossing of mode `k` between points `a` and `b`.
+#[allow(clippy::too_many_arguments)]
 fn refine_tracked(
     problem: &dyn SweepProblem,
     settings: &SweepSettings,
@@ -625,9 +653,10 @@ fn refine_tracked(
     a: &PointResult,
     b: &PointResult,
     k: usize,
+    damping_threshold: f64,
     control: &RunControl,
 ) -> Result<Crossing, AnalysisError> {
-    let margin = |m: &TrackedMode| m.damping_ratio() - settings.damping_threshold;
+    let margin = |m: &TrackedMode| m.damping_ratio() - damping_threshold;
     let kind = if margin(&a.modes[k]) > 0.0 {
         CrossingKind::Onset
     } else {
@@ -666,6 +695,7 @@ fn refine_tracked(
         (lo, &lo_modes),
         hi,
         bisections,
+        damping_threshold,
     )
 }
 
@@ -757,6 +787,7 @@ fn counted_crossing(
         bisections,
         from_sweep_start: false,
         periodicity_converged: None,
+        damping_threshold: settings.damping_threshold,
     })
 }
 

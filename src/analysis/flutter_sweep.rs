@@ -271,6 +271,9 @@ pub struct OnsetRecord {
     pub frequency_per_rev: Option<f64>,
     pub rotor_speed_rpm: Option<f64>,
     pub percent_nominal: Option<f64>,
+    /// The damping ratio this onset crosses: the document's threshold, or 0 for a mode that
+    /// grows (Re s beyond the neutral bound) under a negative threshold, which is reported
+    /// whatever the threshold.
     pub damping_threshold: f64,
     /// By share of modal energy (kinetic plus strain).
     pub participation: Vec<Participation>,
@@ -805,7 +808,7 @@ fn output(
         frequency_per_rev: c.rotor_speed_rad_s.map(|w| c.eigenvalue.im / w),
         rotor_speed_rpm: c.rotor_speed_rad_s.map(rpm),
         percent_nominal: c.rotor_speed_rad_s.and_then(percent),
-        damping_threshold,
+        damping_threshold: c.damping_threshold,
         participation: shares(&c.participation),
         participation_modal_amplitude: shares(&c.amplitude_participation),
         work_pairs: c
