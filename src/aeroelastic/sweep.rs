@@ -23,7 +23,7 @@ use num_complex::Complex64;
 
 use super::classification::{
     CountedRoots, DIVERGENCE_PARTICIPATION, InstabilityKind, Root, UnstableCounts, is_real,
-    kind_of, neutral_bound,
+    kind_of, neutral_bound, verdict_damping_ratio,
 };
 use super::setup::{PointSetup, SweepParameter, SweepProblem};
 use super::tracking::{self, TrackedMode, identify, track};
@@ -378,7 +378,7 @@ fn find_crossings(
         let flagged = thresholds
             .iter()
             .copied()
-            .find(|&t| m.damping_ratio() - t < -NEUTRAL_MARGIN);
+            .find(|&t| verdict_margin(m, first.neutral_bound, t) < -NEUTRAL_MARGIN);
         if let Some(t) = flagged
             && !is_real(m.eigenvalue, first.neutral_bound)
         {
@@ -393,27 +393,33 @@ fn find_crossings(
         }
     }
     for &threshold in &thresholds {
-        let margin = |m: &TrackedMode| m.damping_ratio() - threshold;
+        let margin =
+            |p: &PointResult, k: usize| verdict_margin(&p.modes[k], p.neutral_bound, threshold);
         for k in 0..first.modes.len() {
-            for i in 1..sweep.points.len() {
-                let (a, b) = (&sweep.points[i - 1], &sweep.points[i]);
-                let za = margin(&a.modes[k]);
-                let zb = margin(&b.modes[k]);
-                // A neutral mode (a rigid lag mode on a hinge at the axis) sits at ζ = ±0:
-                // only a sign change between clearly non-zero margins is a crossing.
-                if za.signum() == zb.signum()
-                    || za.abs() < NEUTRAL_MARGIN
-                    || zb.abs() < NEUTRAL_MARGIN
-                {
+            // A neutral margin (a rigid lag mode on a hinge at the axis sits at ζ = ±0, or a
+            // grid point lands on the threshold) has no sign: the crossing is between the
+            // last point with a clearly non-zero margin and the next one of the other sign,
+            // so that a grid point exactly at the onset cannot hide it.
+            let mut last: Option<usize> = None;
+            for i in 0..sweep.points.len() {
+                let z = margin(&sweep.points[i], k);
+                if z.abs() < NEUTRAL_MARGIN {
                     continue;
                 }
-                control.checkpoint()?;
-                let crossing =
-                    refine_tracked(problem, settings, model, a, b, k, threshold, control)?;
-                // Ending on a real root, it is the real-root count's event (reported there).
-                if !is_real(crossing.eigenvalue, b.neutral_bound.max(a.neutral_bound)) {
-                    crossings.push(crossing);
+                if let Some(j) = last
+                    && margin(&sweep.points[j], k).signum() != z.signum()
+                {
+                    let (a, b) = (&sweep.points[j], &sweep.points[i]);
+                    control.checkpoint()?;
+                    let crossing =
+                        refine_tracked(problem, settings, model, a, b, k, threshold, control)?;
+                    // Unstable on a real root, it is the real-root count's event (reported
+                    // there).
+                    if !is_real(crossing.eigenvalue, b.neutral_bound.max(a.neutral_bound)) {
+                        crossings.push(crossing);
+                    }
                 }
+                last = Some(i);
             }
         }
     }
@@ -429,6 +435,12 @@ fn find_crossings(
         }
     }
     Ok(crossings)
+}
+
+/// A tracked mode's damping margin over `threshold`, with the damping ratio read as the
+/// verdict reads it (0 within the neutral bound, [`verdict_damping_ratio`]).
+pub(crate) fn verdict_margin(m: &TrackedMode, bound: f64, threshold: f64) -> f64 {
+    verdict_damping_ratio(m.eigenvalue, bound) - threshold
 }
 
 /// Index of the sweep point at which tracks are named: the one nearest the nominal rotor
@@ -656,33 +668,45 @@ fn refine_tracked(
     damping_threshold: f64,
     control: &RunControl,
 ) -> Result<Crossing, AnalysisError> {
-    let margin = |m: &TrackedMode| m.damping_ratio() - damping_threshold;
-    let kind = if margin(&a.modes[k]) > 0.0 {
+    let margin = |m: &TrackedMode, bound: f64| verdict_margin(m, bound, damping_threshold);
+    let lo_sign = margin(&a.modes[k], a.neutral_bound).signum();
+    let kind = if lo_sign > 0.0 {
         CrossingKind::Onset
     } else {
         CrossingKind::Offset
     };
     let (mut lo, mut hi) = (a.value, b.value);
     let mut lo_modes = a.modes.clone();
-    let lo_sign = margin(&a.modes[k]).signum();
-    let mut best: Option<(PointResult, Evaluated)> = None;
+    // The last solution on either side; the crossing is described on its unstable side (after
+    // an onset, before an offset), so that whether it ends on a real root is read where the
+    // mode has gone unstable, not wherever the last midpoint fell.
+    let mut lo_result: Option<(PointResult, Evaluated)> = None;
+    let mut hi_result: Option<(PointResult, Evaluated)> = None;
     let mut bisections = 0;
     while hi - lo > settings.refine_tolerance && bisections < MAX_BISECTIONS {
         let mid = 0.5 * (lo + hi);
         let point = evaluate(problem, mid)?;
         let result = solve_point(&point, model, Some(&lo_modes), settings, control)?;
         bisections += 1;
-        if margin(&result.modes[k]).signum() == lo_sign {
+        // Inside the bracket the raw damping ratio is bisected: the crossing is where Re s
+        // changes sign, not where it leaves the neutral band (σ_0 / (dσ/dU) away, 5e-5 m/s on
+        // the quasi-steady HP-1 section).
+        if (result.modes[k].damping_ratio() - damping_threshold).signum() == lo_sign {
             lo = mid;
             lo_modes = result.modes.clone();
+            lo_result = Some((result, point));
         } else {
             hi = mid;
+            hi_result = Some((result, point));
         }
-        best = Some((result, point));
     }
-    let (result, point) = match best {
+    let (side, end) = match kind {
+        CrossingKind::Onset => (hi_result, b),
+        CrossingKind::Offset => (lo_result, a),
+    };
+    let (result, point) = match side {
         Some(found) => found,
-        None => (b.clone(), evaluate(problem, b.value)?),
+        None => (end.clone(), evaluate(problem, end.value)?),
     };
     let m = &result.modes[k];
     tracked_crossing(
@@ -932,6 +956,52 @@ mod tests {
             d.value
         );
         assert_eq!(d.eigenvalue.im, 0.0);
+    }
+}
+
+#[cfg(test)]
+mod neutral_grid_points {
+    use super::super::system::tests::Hp1Problem;
+    use super::*;
+    use crate::aero::Circulation;
+    use crate::analysis::with_silent_control;
+
+    fn settings(threshold: f64) -> SweepSettings {
+        SweepSettings {
+            values: (0..=50).map(|i| 0.5 + 0.05 * i as f64).collect(),
+            models: vec![AeroModel::Wagner],
+            damping_threshold: threshold,
+            refine_tolerance: 1e-6,
+            periodicity_tolerance: 1e-9,
+            max_periodicity_iterations: 1,
+            identification_steps: 4,
+        }
+    }
+
+    /// Review finding 5: a grid point whose margin is exactly zero (the threshold set to HP-1's
+    /// pitch-mode damping ratio at the point U = 2.0) used to make both neighbouring intervals
+    /// neutral and drop the crossing; the sign carried across it finds the onset at that point.
+    #[test]
+    fn a_grid_point_exactly_on_the_threshold_keeps_its_crossing() {
+        let problem = Hp1Problem(Circulation::Wagner);
+        let plain = with_silent_control(|c| run_sweep(&problem, &settings(0.0), c)).unwrap();
+        let points = &plain.models[0].points;
+        let at = points
+            .iter()
+            .min_by(|a, b| (a.value - 2.0).abs().total_cmp(&(b.value - 2.0).abs()))
+            .unwrap();
+        let alpha = at.modes.iter().find(|m| m.name == "alpha").unwrap();
+        let threshold = verdict_damping_ratio(alpha.eigenvalue, at.neutral_bound);
+        // The pitch mode's damping falls through this value at U = 2.0 (0.094 measured).
+        assert!(threshold > 0.0 && threshold < 0.2, "{threshold}");
+        let result = with_silent_control(|c| run_sweep(&problem, &settings(threshold), c)).unwrap();
+        let onset = result
+            .crossings
+            .iter()
+            .find(|c| c.kind == CrossingKind::Onset && (c.value - at.value).abs() < 0.05)
+            .unwrap_or_else(|| panic!("{:?}", result.crossings));
+        assert!((onset.value - at.value).abs() < 1e-5, "{}", onset.value);
+        assert!(!onset.from_sweep_start);
     }
 }
 

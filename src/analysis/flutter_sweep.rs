@@ -851,6 +851,27 @@ fn output(
         .iter()
         .filter_map(|m| onsets.iter().find(|o| o.aero_model == m.model).cloned())
         .collect();
+    for model in &results {
+        let stability: Vec<(f64, bool)> = model
+            .points
+            .iter()
+            .map(|p| (p.value, p.all_stable))
+            .collect();
+        let starts: Vec<f64> = result
+            .crossings
+            .iter()
+            .filter(|c| c.kind == CrossingKind::Onset && c.model == model.aero_model)
+            .map(|c| c.before_value.min(c.value))
+            .collect();
+        if let Some(value) = first_unexplained(&stability, &starts) {
+            warnings.push(format!(
+                "{}: the point at {value} has a root beyond the stability bound that no onset at \
+                 or below it explains; the sweep may have missed its crossing (see its \
+                 least_damped_root)",
+                model.aero_model.name()
+            ));
+        }
+    }
     FlutterSweepOutput {
         analysis: "flutter_sweep",
         parameter: result.parameter.name(),
@@ -872,6 +893,16 @@ fn output(
         results,
         warnings,
     }
+}
+
+/// The safety net under the crossing search: the first point, of `(value, all_stable)` points,
+/// that is not stable throughout although no onset starts at or below it (`onset_starts`, the
+/// stable ends of the onsets' brackets).
+fn first_unexplained(points: &[(f64, bool)], onset_starts: &[f64]) -> Option<f64> {
+    points
+        .iter()
+        .find(|(value, stable)| !stable && !onset_starts.iter().any(|s| s <= value))
+        .map(|(value, _)| *value)
 }
 
 /// The CSV header of the output contract (issue 4).
@@ -912,5 +943,21 @@ impl FlutterSweepOutput {
             }
         }
         t.finish()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::first_unexplained;
+
+    /// Review finding 5's safety net: an unstable point with no onset at or below it is
+    /// found; one above an onset is explained.
+    #[test]
+    fn an_unstable_point_without_an_onset_below_it_is_found() {
+        let points = [(1.0, true), (2.0, false), (3.0, false)];
+        assert_eq!(first_unexplained(&points, &[]), Some(2.0));
+        assert_eq!(first_unexplained(&points, &[2.5]), Some(2.0));
+        assert_eq!(first_unexplained(&points, &[1.5]), None);
+        assert_eq!(first_unexplained(&[(1.0, true)], &[]), None);
     }
 }
