@@ -6,7 +6,9 @@ use std::f64::consts::PI;
 use std::path::Path;
 use std::process::Command;
 
-use rotorflutter::analysis::flutter_sweep::{CSV_HEADER, FlutterSweepOutput, OnsetRecord};
+use rotorflutter::analysis::flutter_sweep::{
+    CSV_HEADER, CheckStatus, FlutterSweepOutput, OnsetRecord,
+};
 use rotorflutter::analysis::{AnalysisDocument, AnalysisOutput, with_silent_control};
 use serde_json::{Value, json};
 
@@ -173,10 +175,22 @@ fn rotor_examples_with_wagner_wagner_plus_and_wagner_plus_plus() {
                 .discretisation_check
                 .as_ref()
                 .unwrap_or_else(|| panic!("{name}: no check on {onset:?}: {:?}", out.warnings));
+            if check.status != CheckStatus::Checked {
+                // A start onset is not checked; a lost event warns with its reason.
+                assert_eq!(
+                    check.status == CheckStatus::Skipped,
+                    onset.from_sweep_start,
+                    "{name}: {check:?}"
+                );
+                assert_eq!(check.warning, check.status == CheckStatus::Lost);
+                assert!(check.reason.is_some());
+                continue;
+            }
             let worst = check
                 .strip_difference
+                .unwrap()
                 .abs()
-                .max(check.mode_difference.abs());
+                .max(check.mode_difference.unwrap().abs());
             assert_eq!(check.warning, worst > 0.5, "{name}: {check:?}");
             if check.warning {
                 assert!(

@@ -5,7 +5,9 @@
 use std::path::Path;
 
 use rotorflutter::aeroelastic::classification::InstabilityKind;
-use rotorflutter::analysis::flutter_sweep::{CheckUnit, FlutterSweepOutput, OnsetRecord};
+use rotorflutter::analysis::flutter_sweep::{
+    CheckStatus, CheckUnit, FlutterSweepOutput, OnsetRecord,
+};
 use rotorflutter::analysis::{AnalysisDocument, AnalysisOutput, with_silent_control};
 use serde_json::{Value, json};
 
@@ -117,8 +119,9 @@ fn hodges_pierce_divergence_under_every_model_elastic_axis_ahead_of_mid_chord() 
         let check = o.discretisation_check.as_ref().unwrap();
         assert_eq!(check.unit, CheckUnit::MS);
         assert_eq!((check.strip_count, check.doubled_strip_count), (1, 2));
+        assert_eq!(check.status, CheckStatus::Checked, "{check:?}");
         // A uniform section: twice the strips is the same section, to the bracket tolerance.
-        assert!(check.strip_difference.abs() <= 2.0 * o.bracket_width + 1e-12);
+        assert!(check.strip_difference.unwrap().abs() <= 2.0 * o.bracket_width + 1e-12);
         assert!(!check.warning);
     }
     assert_no_unreported_instability(&out);
@@ -150,6 +153,22 @@ fn divergence_comes_first_with_the_elastic_axis_behind_mid_chord() {
     let start = onsets_of(&out, "quasi_steady")[0];
     assert!(start.from_sweep_start && start.value == 0.5);
     assert!(out.warnings.iter().any(|w| w.contains("first sweep point")));
+    // Review finding 6(a): an onset from the sweep's start has no bracket to solve again; its
+    // check is skipped and says so, rather than finding the mode's re-stabilisation ("not
+    // found within 8 sweep steps").
+    let check = start.discretisation_check.as_ref().unwrap();
+    assert_eq!(check.status, CheckStatus::Skipped, "{check:?}");
+    assert!(check.reason.as_ref().unwrap().contains("first point"));
+    assert!(check.doubled_strips_value.is_none() && !check.warning);
+    for o in onsets_of(&out, "wagner") {
+        let check = o.discretisation_check.as_ref().unwrap();
+        assert_eq!(check.status, CheckStatus::Checked, "{o:?}");
+    }
+    assert!(
+        !out.warnings.iter().any(|w| w.contains("lost the event")),
+        "{:?}",
+        out.warnings
+    );
     assert_no_unreported_instability(&out);
 }
 
@@ -175,10 +194,16 @@ fn seven_ad_like_reports_its_real_root_crossing_under_wagner() {
         assert_eq!(check.unit, CheckUnit::PercentNominal);
         assert_eq!(check.doubled_strip_count, 2 * check.strip_count);
         assert_eq!(check.more_modes_count, check.mode_count + 4);
+        if o.from_sweep_start {
+            assert_eq!(check.status, CheckStatus::Skipped);
+            continue;
+        }
+        assert_eq!(check.status, CheckStatus::Checked, "{check:?}");
         let worst = check
             .strip_difference
+            .unwrap()
             .abs()
-            .max(check.mode_difference.abs());
+            .max(check.mode_difference.unwrap().abs());
         assert_eq!(check.warning, worst > 0.5);
         let rotor = o.tip_pitch_deg_per_tip_flap_percent_r.unwrap();
         assert!(rotor.is_finite() && rotor > 0.0);
@@ -221,16 +246,16 @@ fn erato_like_strip_check_warns_at_ten_strips_and_matches_a_twenty_strip_sweep()
     let check = onset.discretisation_check.unwrap();
     assert_eq!((check.strip_count, check.doubled_strip_count), (10, 20));
     assert!(
-        (check.doubled_strips_value - reference.value).abs()
+        (check.doubled_strips_value.unwrap() - reference.value).abs()
             <= onset.bracket_width + reference.bracket_width + 1e-9,
         "{} vs {}",
-        check.doubled_strips_value,
+        check.doubled_strips_value.unwrap(),
         reference.value
     );
     let nominal = coarse.nominal_rotor_speed_rad_s.unwrap();
     let points = 100.0 * (reference.value - onset.value) / nominal;
-    assert!((check.strip_difference - points).abs() < 0.01);
-    assert!(check.strip_difference > 3.0, "{}", check.strip_difference);
+    assert!((check.strip_difference.unwrap() - points).abs() < 0.01);
+    assert!(check.strip_difference.unwrap() > 3.0, "{check:?}");
     assert!(check.warning);
     assert!(coarse.warnings.iter().any(|w| w.contains("not converged")));
 }

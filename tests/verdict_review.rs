@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use rotorflutter::aeroelastic::classification::InstabilityKind;
-use rotorflutter::analysis::flutter_sweep::{FlutterSweepOutput, OnsetRecord};
+use rotorflutter::analysis::flutter_sweep::{CheckStatus, FlutterSweepOutput, OnsetRecord};
 use rotorflutter::analysis::{AnalysisDocument, AnalysisOutput, with_silent_control};
 use serde_json::{Value, json};
 
@@ -148,4 +148,51 @@ fn negative_damping_threshold_still_reports_the_growing_root() {
             assert!(!p.all_stable, "stable at {}", p.value);
         }
     }
+}
+
+/// Finding 6(b): the check follows the onset's own root, not a count of untracked roots.
+/// 7ad-like at zero collective, Wagner+, 20 strips: the flutter onset near 192.6 % on an
+/// untracked root was "not found with twice the strips" (no check, no warning), though an
+/// independent 40-strip sweep finds it 0.49 points lower (192.144 %). Now its doubled-strips
+/// value is the independent sweep's within the two bisection tolerances.
+#[test]
+fn seven_ad_like_untracked_onset_is_found_again_with_twice_the_strips() {
+    let run = |strips: usize, check: bool| {
+        let mut doc = example("7ad-like.json");
+        doc["rotor"]["collective_deg"] = json!(0.0);
+        doc["strip_count"] = json!(strips);
+        doc["discretisation_check"] = json!(check);
+        doc["aero_models"] = json!(["wagner_inflow"]);
+        doc["sweep"] = json!({"unit": "percent_nominal", "from": 185, "to": 200, "count": 6});
+        run_value(doc)
+    };
+    let near = |out: &FlutterSweepOutput| -> OnsetRecord {
+        out.onsets
+            .iter()
+            .find(|o| (190.0..195.0).contains(&o.percent_nominal.unwrap()))
+            .unwrap_or_else(|| panic!("{:?}", out.onsets))
+            .clone()
+    };
+    let out = run(20, true);
+    let onset = near(&out);
+    let reference = near(&run(40, false));
+    let check = onset
+        .discretisation_check
+        .as_ref()
+        .unwrap_or_else(|| panic!("{:?}", out.warnings));
+    assert_eq!(
+        check.status,
+        CheckStatus::Checked,
+        "{check:?} {:?}",
+        out.warnings
+    );
+    let doubled = check.doubled_strips_value.unwrap();
+    let nominal = out.nominal_rotor_speed_rad_s.unwrap();
+    assert!(
+        (doubled - reference.value).abs() <= onset.bracket_width + reference.bracket_width,
+        "twice the strips {} %, independent 40-strip sweep {} %",
+        100.0 * doubled / nominal,
+        reference.percent_nominal.unwrap()
+    );
+    assert!(check.strip_difference.unwrap() < -0.3, "{check:?}");
 }

@@ -3,62 +3,147 @@
 //! its bracket rather than the whole sweep.
 //!
 //! The variant's modes are identified afresh (in vacuo, then with the loads switched on) at
-//! the bracket's end where the event has not happened. A flutter onset follows the variant
-//! mode most like the nominal one there (modal assurance of the physical shapes plus the
-//! eigenvalue distance, as in the tracker); a real-root or untracked-root event follows the
-//! count of unstable roots. From that end the variant is marched in steps of `step` (the
-//! sweep's spacing) forward, or backward if the event has already happened there, until the
-//! event is bracketed, at most [`MAX_STEPS`] steps; the bracket is then bisected to the
-//! sweep's tolerance. An event not found within the march is `None`: the variant moved it by
-//! more than [`MAX_STEPS`] steps, or lost it.
+//! the bracket's end where the event has not happened. What is followed from there is the
+//! specific root of the event, never a count (a count of untracked roots depends on the
+//! tracking path, and the variant's may differ):
+//!
+//! - a tracked mode's crossing follows the variant mode most like the nominal one there
+//!   (modal assurance of the physical shapes plus the eigenvalue distance, as in the
+//!   tracker), and the event is its damping margin changing sign;
+//! - a real-root or untracked-root event follows the variant root nearest the nominal
+//!   crossing root (`|Δs| / max(|s|, s_ref) + |Δπ|`, π the structural participation, among
+//!   roots of the same class, real or oscillatory), then from point to point the root nearest
+//!   the one followed before; the event is that root's Re s passing the neutral bound σ_0.
+//!
+//! From the start the variant is marched in steps of `step` (the sweep's spacing) forward, or
+//! backward if the event has already happened there, until the event is bracketed, at most
+//! [`MAX_STEPS`] steps; the bracket is then bisected to the sweep's tolerance. The root found
+//! on the unstable side must be of the nominal onset's kind (flutter, divergence,
+//! aerodynamic). An event not found within the march, or found as another kind, is
+//! [`Relocation::Lost`] with the reason, which the caller reports as a warning.
 
+use super::classification::{CountedRoots, Root, is_real, is_unstable, kind_of};
 use super::setup::SweepProblem;
-use super::sweep::{Crossing, Event, SweepSettings, evaluate, solve_point};
-use super::tracking::{TrackedMode, mac, reference_scale};
+use super::sweep::{Crossing, Event, PointResult, SweepSettings, evaluate, solve_point};
+use super::tracking::{mac, reference_scale};
 use crate::analysis::RunControl;
 use crate::error::AnalysisError;
 
 /// Steps of the sweep's spacing that the variant's onset is searched for on either side.
 pub const MAX_STEPS: usize = 8;
 
-/// The parameter value at which `variant` shows the event of `crossing`, if found.
+/// What the variant gave.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Relocation {
+    /// The event's parameter value in the variant.
+    Found(f64),
+    /// Why the event was not found.
+    Lost(String),
+}
+
+/// The thing followed through the variant.
+enum Follower {
+    /// Tracked mode `index` of the variant, and the sign of its damping margin before.
+    Mode { index: usize, sign: f64 },
+    /// A root of the counted group.
+    Root,
+}
+
+/// A variant's solution with the root followed in it (counted events).
+struct Probe {
+    result: PointResult,
+    root: Option<Root>,
+}
+
+/// The root of `roots` nearest `target` (eigenvalue distance over `scale` plus the difference
+/// of structural participation), among those `admit` lets through.
+fn nearest(
+    roots: &[Root],
+    target: &Root,
+    scale: f64,
+    admit: impl Fn(&Root) -> bool,
+) -> Option<Root> {
+    roots
+        .iter()
+        .filter(|r| admit(r))
+        .min_by(|x, y| {
+            let cost = |r: &Root| {
+                (r.value - target.value).norm() / target.value.norm().max(scale)
+                    + (r.structural_participation - target.structural_participation).abs()
+            };
+            cost(x).total_cmp(&cost(y))
+        })
+        .copied()
+}
+
+/// The parameter value at which `variant` shows the event of `crossing`.
 pub fn relocate(
     variant: &dyn SweepProblem,
     settings: &SweepSettings,
     crossing: &Crossing,
     step: f64,
     control: &RunControl,
-) -> Result<Option<f64>, AnalysisError> {
+) -> Result<Relocation, AnalysisError> {
     let model = crossing.model;
     let start = crossing.before_value;
     let point = evaluate(variant, start)?;
+    let scale = reference_scale(&point.setup);
     let first = solve_point(&point, model, None, settings, control)?;
-    // What "the event has happened" means in the variant.
     let threshold = crossing.damping_threshold;
-    let margin = move |m: &TrackedMode| m.damping_ratio() - threshold;
-    let happened: Box<dyn Fn(&super::sweep::PointResult) -> bool> = match crossing.event {
+    let margin = |p: &PointResult, index: usize| p.modes[index].damping_ratio() - threshold;
+    let (follower, first_root) = match crossing.event {
         Event::Tracked(k) => {
             let Some(nominal) = crossing.before_modes.get(k) else {
-                return Ok(None);
+                return Ok(Relocation::Lost(
+                    "its mode is not in the nominal sweep".into(),
+                ));
             };
-            let scale = nominal.eigenvalue.norm().max(reference_scale(&point.setup));
+            let mode_scale = nominal.eigenvalue.norm().max(scale);
             let Some(index) = (0..first.modes.len()).min_by(|&x, &y| {
                 let cost = |j: usize| {
                     let m = &first.modes[j];
                     (1.0 - mac(&nominal.shape, &m.shape))
-                        + (m.eigenvalue - nominal.eigenvalue).norm() / scale
+                        + (m.eigenvalue - nominal.eigenvalue).norm() / mode_scale
                 };
                 cost(x).total_cmp(&cost(y))
             }) else {
-                return Ok(None);
+                return Ok(Relocation::Lost("the variant has no modes".into()));
             };
-            let sign = margin(nominal).signum();
-            Box::new(move |p| margin(&p.modes[index]).signum() != sign)
+            let sign = (nominal.damping_ratio() - threshold).signum();
+            (Follower::Mode { index, sign }, None)
         }
         Event::Counted(which) => {
-            let before = crossing.before_count;
-            Box::new(move |p| p.counts().get(which) != before)
+            let target = Root {
+                value: crossing.eigenvalue,
+                structural_participation: crossing.structural_participation,
+                tracked: false,
+            };
+            let bound = first.neutral_bound;
+            let class = move |r: &Root| match which {
+                CountedRoots::Real => is_real(r.value, bound),
+                CountedRoots::UntrackedOscillatory => !is_real(r.value, bound),
+            };
+            let Some(root) = nearest(&first.roots, &target, scale, class) else {
+                return Ok(Relocation::Lost(
+                    "the variant has no root of its class at the bracket".into(),
+                ));
+            };
+            (Follower::Root, Some(root))
         }
+    };
+    let happened = |probe: &Probe| match (&follower, &probe.root) {
+        (Follower::Mode { index, sign }, _) => margin(&probe.result, *index).signum() != *sign,
+        (Follower::Root, Some(r)) => is_unstable(r.value, probe.result.neutral_bound),
+        (Follower::Root, None) => false,
+    };
+    // The root followed into `result` from `from`.
+    let follow = |result: PointResult, from: Option<&Root>| -> Probe {
+        let root = from.and_then(|f| nearest(&result.roots, f, scale, |_| true));
+        Probe { result, root }
+    };
+    let first = Probe {
+        result: first,
+        root: first_root,
     };
     let forward = !happened(&first);
     let direction = if forward { 1.0 } else { -1.0 };
@@ -66,12 +151,19 @@ pub fn relocate(
     let mut found = None;
     for _ in 0..MAX_STEPS {
         control.checkpoint()?;
-        let value = previous.value + direction * step;
+        let value = previous.result.value + direction * step;
         if value <= 0.0 {
             break;
         }
         let point = evaluate(variant, value)?;
-        let next = solve_point(&point, model, Some(&previous.modes), settings, control)?;
+        let next = solve_point(
+            &point,
+            model,
+            Some(&previous.result.modes),
+            settings,
+            control,
+        )?;
+        let next = follow(next, previous.root.as_ref());
         if happened(&next) == forward {
             found = Some((previous, next));
             break;
@@ -79,26 +171,56 @@ pub fn relocate(
         previous = next;
     }
     let Some((clear, done)) = found else {
-        return Ok(None);
+        return Ok(Relocation::Lost(format!(
+            "not found within {MAX_STEPS} sweep steps of its bracket"
+        )));
     };
-    // `clear` has not had the event (forward) or has (backward); bisect between them.
+    // Order the bracket by the parameter; bisect, following from the lower end.
     let (mut lo, mut hi) = if forward {
         (clear, done)
     } else {
         (done, clear)
     };
     let mut bisections = 0;
-    while (hi.value - lo.value).abs() > settings.refine_tolerance && bisections < 60 {
+    while (hi.result.value - lo.result.value).abs() > settings.refine_tolerance && bisections < 60 {
         control.checkpoint()?;
-        let mid = 0.5 * (lo.value + hi.value);
+        let mid = 0.5 * (lo.result.value + hi.result.value);
         let point = evaluate(variant, mid)?;
-        let result = solve_point(&point, model, Some(&lo.modes), settings, control)?;
+        let result = solve_point(&point, model, Some(&lo.result.modes), settings, control)?;
+        let probe = follow(result, lo.root.as_ref());
         bisections += 1;
-        if happened(&result) == happened(&lo) {
-            lo = result;
+        if happened(&probe) == happened(&lo) {
+            lo = probe;
         } else {
-            hi = result;
+            hi = probe;
         }
     }
-    Ok(Some(0.5 * (lo.value + hi.value)))
+    // The kind on the unstable side must be the nominal onset's.
+    let unstable = if happened(&hi) { &hi } else { &lo };
+    let kind = match (&follower, &unstable.root) {
+        (Follower::Mode { index, .. }, _) => {
+            let s = unstable.result.modes[*index].eigenvalue;
+            if is_real(s, unstable.result.neutral_bound) {
+                None
+            } else {
+                Some(crossing.instability)
+            }
+        }
+        (Follower::Root, Some(r)) => {
+            let which = if is_real(r.value, unstable.result.neutral_bound) {
+                CountedRoots::Real
+            } else {
+                CountedRoots::UntrackedOscillatory
+            };
+            Some(kind_of(r, which))
+        }
+        (Follower::Root, None) => None,
+    };
+    if kind != Some(crossing.instability) {
+        return Ok(Relocation::Lost(format!(
+            "the root it follows goes unstable as {} instead",
+            kind.map_or("a real root", |k| k.name())
+        )));
+    }
+    Ok(Relocation::Found(0.5 * (lo.result.value + hi.result.value)))
 }

@@ -8,7 +8,9 @@
 //! (crate::aeroelastic::work), and, unless `discretisation_check` is off, its discretisation
 //! check: the bracket solved again with twice the strips and with [`EXTRA_MODES`] more modes
 //! (crate::aeroelastic::convergence), differences in points of nominal speed (rotor) or m/s
-//! (airstream), and a warning when either exceeds [`DISCRETISATION_WARNING`].
+//! (airstream), and a warning when either exceeds [`DISCRETISATION_WARNING`]; an onset from
+//! the sweep's start is not checked (status `skipped`), and an event a variant loses is a
+//! `lost` check with its reason and a warning.
 
 use std::f64::consts::PI;
 
@@ -22,7 +24,7 @@ use crate::aero::{AeroModel, LoadComponents};
 use crate::aeroelastic::classification::{
     CountedRoots, InstabilityKind, is_real, is_unstable, kind_of, verdict_damping_ratio,
 };
-use crate::aeroelastic::convergence::relocate;
+use crate::aeroelastic::convergence::{Relocation, relocate};
 use crate::aeroelastic::setup::SweepParameter;
 use crate::aeroelastic::sweep::{
     Crossing, CrossingKind, PointResult, SweepResult, SweepSettings, run_sweep,
@@ -234,24 +236,43 @@ pub enum CheckUnit {
     MS,
 }
 
+/// Whether a discretisation check was done.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CheckStatus {
+    /// Both variants found the onset (the values and differences are set).
+    Checked,
+    /// A variant lost the event or found it as another kind (`reason` says which and why);
+    /// `warning` is set.
+    Lost,
+    /// Not attempted: the onset lies at or below the sweep's first point, so there is no
+    /// bracket to solve again (`reason` says so).
+    Skipped,
+}
+
 /// The onset solved again with twice the strips and with more modes (differences are
 /// variant minus nominal).
 #[derive(Debug, Clone, Serialize)]
 pub struct DiscretisationCheck {
+    pub status: CheckStatus,
+    /// Why the check is lost or skipped.
+    pub reason: Option<String>,
     pub strip_count: usize,
     pub doubled_strip_count: usize,
     /// The onset with twice the strips, in the onset's `value` unit (rad/s or m/s).
-    pub doubled_strips_value: f64,
+    pub doubled_strips_value: Option<f64>,
     /// In `unit`: points of nominal speed for a rotor, m/s for an airstream.
-    pub strip_difference: f64,
+    pub strip_difference: Option<f64>,
     pub mode_count: usize,
     /// A typical section or a user's modal blade has all its modes: then this equals
     /// `mode_count`, `more_modes_value` the onset and the difference 0.
     pub more_modes_count: usize,
-    pub more_modes_value: f64,
-    pub mode_difference: f64,
+    pub more_modes_value: Option<f64>,
+    pub mode_difference: Option<f64>,
     pub unit: CheckUnit,
-    /// Either difference exceeds 0.5 points (or m/s).
+    /// The difference above which the check warns, in `unit`.
+    pub warning_limit: f64,
+    /// Either difference exceeds `warning_limit`, or the check lost the event.
     pub warning: bool,
 }
 
@@ -544,8 +565,9 @@ fn with_more_modes(problem: &BladeProblem, extra: usize) -> Option<BladeProblem>
 }
 
 /// Crossing `c` found again with twice the strips and with [`EXTRA_MODES`] more modes
-/// (crate::aeroelastic::convergence). A variant that fails to build or loses the onset is a
-/// warning, and the onset has no check.
+/// (crate::aeroelastic::convergence). An onset from the sweep's start is skipped (no bracket);
+/// a variant that fails to build or loses the event gives a `lost` check with its reason and a
+/// warning.
 fn discretisation_check(
     problem: &BladeProblem,
     settings: &SweepSettings,
@@ -555,11 +577,17 @@ fn discretisation_check(
     control: &RunControl,
     warnings: &mut Vec<String>,
 ) -> Result<Option<DiscretisationCheck>, AnalysisError> {
-    let (unit, difference) = match parameter {
-        SweepParameter::RotorSpeed { nominal_rad_s } => {
-            (CheckUnit::PercentNominal, 100.0 / nominal_rad_s)
-        }
-        SweepParameter::Airspeed => (CheckUnit::MS, 1.0),
+    let (unit, difference, warning_limit) = match parameter {
+        SweepParameter::RotorSpeed { nominal_rad_s } => (
+            CheckUnit::PercentNominal,
+            100.0 / nominal_rad_s,
+            DISCRETISATION_WARNING,
+        ),
+        SweepParameter::Airspeed => (CheckUnit::MS, 1.0, DISCRETISATION_WARNING),
+    };
+    let unit_name = match unit {
+        CheckUnit::PercentNominal => "points of nominal",
+        CheckUnit::MS => "m/s",
     };
     let at = match parameter {
         SweepParameter::RotorSpeed { nominal_rad_s } => {
@@ -573,66 +601,90 @@ fn discretisation_check(
         c.instability.name(),
         c.mode
     );
-    let mut attempt = |variant: &BladeProblem, label: &str| -> Result<Option<f64>, AnalysisError> {
-        match relocate(variant, settings, c, step, control) {
-            Ok(Some(v)) => Ok(Some(v)),
-            Ok(None) => {
-                warnings.push(format!(
-                    "{what}: not found with {label} within {} sweep steps; no discretisation check",
-                    crate::aeroelastic::convergence::MAX_STEPS
-                ));
-                Ok(None)
-            }
-            Err(AnalysisError::Cancelled) => Err(AnalysisError::Cancelled),
-            Err(e) => {
-                warnings.push(format!(
-                    "{what}: {label} failed ({e}); no discretisation check"
-                ));
-                Ok(None)
-            }
-        }
-    };
     let doubled = BladeProblem {
         strip_count: problem.strip_count * 2,
         ..problem.clone()
     };
-    let Some(doubled_value) = attempt(&doubled, "twice the strips")? else {
-        return Ok(None);
-    };
     let mode_count = c.before_modes.len();
-    let (more_modes_count, more_modes_value) = match with_more_modes(problem, EXTRA_MODES) {
-        Some(more) => match attempt(&more, &format!("{EXTRA_MODES} more modes"))? {
-            Some(v) => (mode_count + EXTRA_MODES, v),
-            None => return Ok(None),
-        },
-        None => (mode_count, c.value),
-    };
-    let strip_difference = (doubled_value - c.value) * difference;
-    let mode_difference = (more_modes_value - c.value) * difference;
-    let warning = strip_difference.abs() > DISCRETISATION_WARNING
-        || mode_difference.abs() > DISCRETISATION_WARNING;
-    if warning {
-        let unit_name = match unit {
-            CheckUnit::PercentNominal => "points of nominal",
-            CheckUnit::MS => "m/s",
-        };
-        warnings.push(format!(
-            "{what}: not converged in the discretisation, twice the strips move it by \
-             {strip_difference:+.2} and {EXTRA_MODES} more modes by {mode_difference:+.2} {unit_name}"
-        ));
-    }
-    Ok(Some(DiscretisationCheck {
+    let more = with_more_modes(problem, EXTRA_MODES);
+    let more_modes_count = mode_count + if more.is_some() { EXTRA_MODES } else { 0 };
+    let mut check = DiscretisationCheck {
+        status: CheckStatus::Checked,
+        reason: None,
         strip_count: problem.strip_count,
         doubled_strip_count: doubled.strip_count,
-        doubled_strips_value: doubled_value,
-        strip_difference,
+        doubled_strips_value: None,
+        strip_difference: None,
         mode_count,
         more_modes_count,
-        more_modes_value,
-        mode_difference,
+        more_modes_value: None,
+        mode_difference: None,
         unit,
-        warning,
-    }))
+        warning_limit,
+        warning: false,
+    };
+    if c.from_sweep_start {
+        // The event lies at or below the first point: there is no bracket whose event the
+        // variant could be asked for (a tracked mode's search would find its re-stabilisation,
+        // a count's an onset below the start).
+        check.status = CheckStatus::Skipped;
+        check.reason = Some(
+            "the onset lies at or below the sweep's first point: no bracket to solve again".into(),
+        );
+        return Ok(Some(check));
+    }
+    let attempt =
+        |variant: &BladeProblem, label: &str| -> Result<Result<f64, String>, AnalysisError> {
+            match relocate(variant, settings, c, step, control) {
+                Ok(Relocation::Found(v)) => Ok(Ok(v)),
+                Ok(Relocation::Lost(why)) => Ok(Err(format!("with {label}: {why}"))),
+                Err(AnalysisError::Cancelled) => Err(AnalysisError::Cancelled),
+                Err(e) => Ok(Err(format!("{label} failed ({e})"))),
+            }
+        };
+    let lost = |check: &mut DiscretisationCheck, warnings: &mut Vec<String>, why: String| {
+        warnings.push(format!("{what}: discretisation check lost the event {why}"));
+        check.status = CheckStatus::Lost;
+        check.reason = Some(why);
+        check.warning = true;
+    };
+    match attempt(&doubled, "twice the strips")? {
+        Ok(v) => {
+            check.doubled_strips_value = Some(v);
+            check.strip_difference = Some((v - c.value) * difference);
+        }
+        Err(why) => {
+            lost(&mut check, warnings, why);
+            return Ok(Some(check));
+        }
+    }
+    match &more {
+        Some(more) => match attempt(more, &format!("{EXTRA_MODES} more modes"))? {
+            Ok(v) => {
+                check.more_modes_value = Some(v);
+                check.mode_difference = Some((v - c.value) * difference);
+            }
+            Err(why) => {
+                lost(&mut check, warnings, why);
+                return Ok(Some(check));
+            }
+        },
+        None => {
+            check.more_modes_value = Some(c.value);
+            check.mode_difference = Some(0.0);
+        }
+    }
+    let strip_difference = check.strip_difference.unwrap_or(0.0);
+    let mode_difference = check.mode_difference.unwrap_or(0.0);
+    check.warning = strip_difference.abs() > warning_limit || mode_difference.abs() > warning_limit;
+    if check.warning {
+        warnings.push(format!(
+            "{what}: not converged in the discretisation, twice the strips move it by \
+             {strip_difference:+.2} and {EXTRA_MODES} more modes by {mode_difference:+.2} \
+             {unit_name} (limit {warning_limit:.3})"
+        ));
+    }
+    Ok(Some(check))
 }
 
 /// The counted group of an untracked root.
