@@ -787,7 +787,14 @@ fn counted_crossing(
         kind,
         instability,
         event: Event::Counted(which),
-        mode: d.mode_by_amplitude,
+        // A static root is named by the mode its sensitivity table puts first when that is a
+        // mode's own term (HP-1's divergence: alpha), not by amplitude (h there).
+        mode: match d.work_pairs.first() {
+            Some(top) if is_real(root.value, bound) && top.modes.0 == top.modes.1 => {
+                top.modes.0.clone()
+            }
+            _ => d.mode_by_amplitude,
+        },
         participation: d.participation,
         amplitude_participation: d.amplitude_participation,
         work_pairs: d.work_pairs,
@@ -950,6 +957,11 @@ mod tests {
         assert_eq!(o.work_pairs[0].modes, ("h".into(), "alpha".into()));
         let d = onsets[1];
         assert_eq!(d.instability, InstabilityKind::Divergence);
+        // Review finding 7: named by the left-eigenvector sensitivity, pitch's own term.
+        assert_eq!(
+            (d.mode.as_str(), d.coupled_with.as_str()),
+            ("alpha", "alpha")
+        );
         assert!(
             (d.value / 8f64.sqrt() - 1.0).abs() < 1e-3,
             "U_D = {}",

@@ -28,9 +28,14 @@
 //! dissipation, 0 without structural damping, so the pairs that feed energy are balanced by
 //! those that absorb it; the table keeps every pair, and `coupled_with` names the pair with the
 //! largest destabilising (positive) W. A divergence root is static (s = 0) and does no work per
-//! cycle; its table is the static analogue, the work `½·Re(q̂ᴴ Q̂)` that the aerodynamic load
-//! does while the displacement grows from zero to q̂, positive where the aerodynamics soften
-//! the structure. Shares are W_ij over the sum of the positive W_ij.
+//! cycle; its table is the eigenvalue sensitivity, each pair weighted by the left
+//! eigenvector ψ of the static problem (ψᴴ(s²M + sG + K - H(s)) = 0, scaled so that
+//! ψᴴKq̂ = q̂ᴴKq̂): `W_ii = ½·Re(ψ_i* H_ii q̂_i)`, `W_ij = ½·Re(ψ_i* H_ij q̂_j + ψ_j* H_ji q̂_i)`,
+//! positive where the aerodynamic stiffness softens the structure in the direction that
+//! governs the root. Weighting by q̂ itself (`½·Re(q̂ᴴ Q̂)`) would name the wrong pair: on the
+//! typical section the (h, α) term is the plunge spring's strain energy under the lift, yet
+//! the divergence speed depends on neither k_h nor x_α; ψ = (0, 1) there and the table names
+//! α's own aerodynamic moment. Shares are W_ij over the sum of the positive W_ij.
 //!
 //! q̂ is scaled to unit kinetic-energy norm, `q̂ᴴ M q̂ = 1`, so W is in J per (kg·m²) of modal
 //! mass.
@@ -163,13 +168,21 @@ pub fn describe(
             std::f64::consts::PI * z.im
         }
     };
+    // A static root's pairs are weighted by the left eigenvector (module documentation);
+    // an oscillatory root's by the motion itself.
+    let left = if static_root {
+        left_eigenvector(structure, &h, s, &q)
+    } else {
+        None
+    };
+    let weight = left.as_ref().unwrap_or(&q);
     let mut pairs = Vec::with_capacity(n * (n + 1) / 2);
     for i in 0..n {
         for j in i..n {
             let z = if i == j {
-                q[i].conj() * h[(i, i)] * q[i]
+                weight[i].conj() * h[(i, i)] * q[i]
             } else {
-                q[i].conj() * h[(i, j)] * q[j] + q[j].conj() * h[(j, i)] * q[i]
+                weight[i].conj() * h[(i, j)] * q[j] + weight[j].conj() * h[(j, i)] * q[i]
             };
             pairs.push(PairWork {
                 modes: (i, j),
@@ -235,6 +248,34 @@ pub fn describe(
         content,
         tip_pitch_deg_per_tip_flap_percent_r,
     })
+}
+
+/// The left eigenvector ψ of the static root s: ψᴴ·Z(s) = 0 with
+/// Z(s) = s²M + sG + K - H(s), the left singular vector of Z's smallest singular value, scaled
+/// so that ψᴴKq̂ = q̂ᴴKq̂ (so the static table keeps the unit and sum of the strain energy).
+/// `None` when that scaling is degenerate.
+fn left_eigenvector(
+    structure: &ModalModel,
+    h: &DMatrix<Complex64>,
+    s: Complex64,
+    q: &DVector<Complex64>,
+) -> Option<DVector<Complex64>> {
+    let c = |m: &DMatrix<f64>| m.map(|x| Complex64::new(x, 0.0));
+    let k = c(&structure.stiffness);
+    let z = c(&structure.mass) * s * s + c(&structure.damping) * s + &k - h;
+    let svd = z.svd(true, false);
+    let u = svd.u?;
+    let smallest = (0..svd.singular_values.len())
+        .min_by(|&a, &b| svd.singular_values[a].total_cmp(&svd.singular_values[b]))?;
+    let psi = u.column(smallest).into_owned();
+    let cross = (psi.adjoint() * &k * q)[(0, 0)];
+    let strain = (q.adjoint() * &k * q)[(0, 0)];
+    if cross.norm() <= 1e-12 * strain.norm() || !cross.is_finite() {
+        return None;
+    }
+    // ψ̃ = a·ψ with ψ̃ᴴKq̂ = a*·(ψᴴKq̂) = q̂ᴴKq̂.
+    let a = (strain / cross).conj();
+    Some(psi * a)
 }
 
 /// The content of in-vacuo mode `i`; a coordinate without content of its own (typical
@@ -338,6 +379,27 @@ mod tests {
                 (&lhs - &rhs).norm()
             );
         }
+    }
+
+    /// Review finding 7: HP-1's divergence (√8, a real root) is named by the pitch's own
+    /// aerodynamic moment, "alpha" (typical-section divergence depends on neither k_h nor x_α),
+    /// not by the (h, α) pair that weighting with the right eigenvector alone picks.
+    #[test]
+    fn hodges_pierce_divergence_is_named_alpha_by_the_left_eigenvector() {
+        let (structure, strips) = hp1(2.83, Circulation::Wagner);
+        let system = assemble(&structure, &strips, 1.0).unwrap();
+        let pairs = eigen_upper_half(system.a.as_ref(), 4).unwrap();
+        let root = pairs
+            .iter()
+            .filter(|p| p.value.im.abs() < 1e-9 && p.leading_participation > 0.05)
+            .min_by(|a, b| a.value.re.abs().total_cmp(&b.value.re.abs()))
+            .unwrap();
+        assert!(root.value.re.abs() < 1e-3, "{}", root.value);
+        let q = root.vector[..2].to_vec();
+        let d = describe(&structure, &strips, root.value, &q, false).unwrap();
+        assert_eq!(d.work_pairs[0].modes, (1, 1), "{:?}", d.work_pairs);
+        assert!(d.work_pairs[0].share > 0.95, "{:?}", d.work_pairs);
+        assert_eq!(coupling_name(&structure, &d.work_pairs), "alpha");
     }
 
     /// Without structural damping the aerodynamic work per cycle is the only energy input, so
