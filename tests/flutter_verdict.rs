@@ -120,6 +120,11 @@ fn hodges_pierce_divergence_under_every_model_elastic_axis_ahead_of_mid_chord() 
         assert_eq!(check.unit, CheckUnit::MS);
         assert_eq!((check.strip_count, check.doubled_strip_count), (1, 2));
         assert_eq!(check.status, CheckStatus::Checked, "{check:?}");
+        // Review finding 8: an airstream's limit is relative, 0.5 % of the onset airspeed.
+        assert!(
+            (check.warning_limit - 0.005 * o.value).abs() < 1e-12,
+            "{check:?}"
+        );
         // A uniform section: twice the strips is the same section, to the bracket tolerance.
         assert!(check.strip_difference.unwrap().abs() <= 2.0 * o.bracket_width + 1e-12);
         assert!(!check.warning);

@@ -27,9 +27,12 @@
 //! For C_T ≥ 0 this is Eq. 10 unchanged (λ0 ≥ 0, F = 2λ(λ + λ_c)). In hover (λ_c = 0) it is the
 //! exact momentum balance 2λ|λ| = C_T for both signs: a negative thrust drives the flow up
 //! through the disk, the mirror image of the positive case (λ0(-C_T) = -λ0(C_T), Eq. 12's
-//! λ = √(C_T/2) with the thrust's sign). In climb it is exact to first order about zero
-//! thrust: the windmill-brake balance 2λ(λ + λ_c) = C_T < 0 and F agree in λ0 = C_T/(2λ_c) +
-//! O(C_T²) and in the slope F'(0) = 2λ_c. They part at second order, and at C_T = -λ_c²/2 the
+//! λ = √(C_T/2) with the thrust's sign). In climb, for negative thrust, the steady
+//! inflow is exact to first order about zero thrust: the windmill-brake balance
+//! 2λ(λ + λ_c) = C_T < 0 and F agree in λ0 = C_T/(2λ_c) + O(C_T²) and in the slope
+//! F'(0) = 2λ_c. The pole is not: at λ0 < 0 this F has F'(λ0) = 2λ_c + 4|λ0| where the
+//! windmill-brake balance has 2λ_c - 4|λ0|, so the inflow pole is faster (more damped) than
+//! the windmill-brake state's by 8|λ0|·Ω/0.849, a first-order difference in |λ0|. They part at second order, and at C_T = -λ_c²/2 the
 //! windmill-brake balance has a fold (F' = 0, a neutral inflow pole) beyond which no momentum
 //! solution exists (the mirror image of the vortex-ring state the validation refuses in
 //! descent). 2λ|λ + λ_c| = C_T, the literal "flow through the disk" form, keeps that fold and

@@ -955,6 +955,15 @@ mod tests {
         assert_eq!(o.mode, "alpha");
         assert_eq!(o.coupled_with, "h-alpha");
         assert_eq!(o.work_pairs[0].modes, ("h".into(), "alpha".into()));
+        // Review finding 8: at the refined onset (Re s = 0, no structural damping) the pairs'
+        // works balance: the total is a small fraction of the feeding pair's (0.0003 against
+        // 0.33 measured).
+        let total: f64 = o.work_pairs.iter().map(|w| w.work).sum();
+        assert!(
+            total.abs() < 0.01 * o.work_pairs[0].work,
+            "total {total}, pair {}",
+            o.work_pairs[0].work
+        );
         let d = onsets[1];
         assert_eq!(d.instability, InstabilityKind::Divergence);
         // Review finding 7: named by the left-eigenvector sensitivity, pitch's own term.

@@ -8,7 +8,8 @@
 //! (crate::aeroelastic::work), and, unless `discretisation_check` is off, its discretisation
 //! check: the bracket solved again with twice the strips and with [`EXTRA_MODES`] more modes
 //! (crate::aeroelastic::convergence), differences in points of nominal speed (rotor) or m/s
-//! (airstream), and a warning when either exceeds [`DISCRETISATION_WARNING`]; an onset from
+//! (airstream), and a warning when either exceeds [`DISCRETISATION_WARNING`] points (rotor) or
+//! [`DISCRETISATION_WARNING_AIRSPEED_FRACTION`] of the onset airspeed (airstream); an onset from
 //! the sweep's start is not checked (status `skipped`), and an event a variant loses is a
 //! `lost` check with its reason and a warning.
 
@@ -92,9 +93,14 @@ fn default_true() -> bool {
 /// 80-strip onsets, which the discretisation check confirms at every run.
 pub const DEFAULT_STRIP_COUNT: usize = 40;
 
-/// Onsets that move by more than this with twice the strips or 4 more modes carry a warning
-/// [points of nominal speed, or m/s].
+/// Rotor onsets that move by more than this with twice the strips or 4 more modes carry a
+/// warning [points of nominal speed].
 pub const DISCRETISATION_WARNING: f64 = 0.5;
+
+/// Airstream onsets warn when they move by more than this fraction of the onset airspeed: an
+/// absolute 0.5 m/s would be 23 % of HP-1's U_F = 2.17 m/s, while 0.5 % matches the rotor's
+/// 0.5 points of nominal near a nominal-speed onset.
+pub const DISCRETISATION_WARNING_AIRSPEED_FRACTION: f64 = 0.005;
 
 /// Modes added by the mode-count check.
 pub const EXTRA_MODES: usize = 4;
@@ -270,7 +276,8 @@ pub struct DiscretisationCheck {
     pub more_modes_value: Option<f64>,
     pub mode_difference: Option<f64>,
     pub unit: CheckUnit,
-    /// The difference above which the check warns, in `unit`.
+    /// The difference above which the check warns, in `unit`: 0.5 points of nominal for a
+    /// rotor; 0.5 % of the onset airspeed for an airstream.
     pub warning_limit: f64,
     /// Either difference exceeds `warning_limit`, or the check lost the event.
     pub warning: bool,
@@ -583,7 +590,11 @@ fn discretisation_check(
             100.0 / nominal_rad_s,
             DISCRETISATION_WARNING,
         ),
-        SweepParameter::Airspeed => (CheckUnit::MS, 1.0, DISCRETISATION_WARNING),
+        SweepParameter::Airspeed => (
+            CheckUnit::MS,
+            1.0,
+            DISCRETISATION_WARNING_AIRSPEED_FRACTION * c.value.abs(),
+        ),
     };
     let unit_name = match unit {
         CheckUnit::PercentNominal => "points of nominal",
