@@ -695,8 +695,21 @@ components:
         aero_models:
           type: array
           items: { type: string, enum: [quasi_steady, wagner, wagner_inflow, wagner_inflow_periodic] }
-        strip_count: { type: integer, minimum: 1 }
-        damping_threshold: { type: number }
+        strip_count: { type: integer, minimum: 1, maximum: 200, description: 'Default 40.' }
+        discretisation_check:
+          type: boolean
+          default: true
+          description: |
+            Solve each onset's bracket again with twice the strips and with 4 more modes and
+            report both differences (`discretisation_check` of the onset). It about doubles a
+            sweep's run time; false skips it.
+        damping_threshold:
+          type: number
+          minimum: -0.5
+          maximum: 0.5
+          description: |
+            A mode is unstable below this damping ratio (default 0). Under a negative threshold
+            a mode whose damping crosses zero is reported too (its onset has damping_threshold 0).
         loads: { type: object }
         periodicity:
           type: object
@@ -796,13 +809,70 @@ components:
         analysis: { type: string }
     Onsets:
       type: array
-      description: The flutter onsets of a sweep, in increasing parameter order.
+      description: |
+        The onsets of every kind of a sweep, in increasing parameter order (`first_onsets` holds
+        each model's first, `offsets` the re-stabilisations, with the same fields).
       items:
         type: object
         properties:
           aero_model: { type: string }
+          kind:
+            type: string
+            enum: [flutter, divergence, aerodynamic]
+            description: |
+              flutter: a structural root (tracked, or untracked with structural participation
+              >= 0.05) oscillating; divergence: a real root with structural participation;
+              aerodynamic: a root with (almost) no structural part.
           mode: { type: string, description: 'The unstable mode (e.g. F2, T1).' }
-          coupled_with: { type: string, description: 'The coupling by participation (e.g. F2-T1).' }
+          coupled_with:
+            type: string
+            description: 'The pair doing most destabilising aerodynamic work (e.g. F2-T1), or one mode.'
+          work_pairs:
+            type: array
+            description: |
+              Aerodynamic work per cycle by pairs of modes, largest destabilising first (for a
+              divergence root, the left-eigenvector sensitivity).
+            items:
+              type: object
+              properties:
+                modes: { type: array, items: { type: string }, minItems: 2, maxItems: 2 }
+                work: { type: number }
+                share: { type: number }
+          participation_modal_amplitude:
+            type: array
+            items:
+              type: object
+              properties:
+                mode: { type: string }
+                share: { type: number }
+          content:
+            type: object
+            properties:
+              flap: { type: number }
+              lag: { type: number }
+              torsion: { type: number }
+          tip_pitch_deg_per_tip_flap_percent_r: { type: [number, 'null'] }
+          structural_participation: { type: number }
+          eigenvalue_real: { type: number }
+          from_sweep_start: { type: boolean }
+          periodicity_converged: { type: [boolean, 'null'] }
+          discretisation_check:
+            type: [object, 'null']
+            description: Null when the document's discretisation_check is false.
+            properties:
+              status: { type: string, enum: [checked, lost, skipped] }
+              reason: { type: [string, 'null'] }
+              strip_count: { type: integer }
+              doubled_strip_count: { type: integer }
+              doubled_strips_value: { type: [number, 'null'] }
+              strip_difference: { type: [number, 'null'] }
+              mode_count: { type: integer }
+              more_modes_count: { type: integer }
+              more_modes_value: { type: [number, 'null'] }
+              mode_difference: { type: [number, 'null'] }
+              unit: { type: string, enum: [percent_nominal, m_s] }
+              warning_limit: { type: number }
+              warning: { type: boolean }
           parameter: { type: string, enum: [rotor_speed, airspeed] }
           value: { type: number, description: The onset in the sweep's unit. }
           frequency_hz: { type: number }
