@@ -250,14 +250,14 @@ fn needs_own_periodicity(point: &Evaluated, model: AeroModel, r: &Root) -> bool 
 /// Root `r` of the P = 1 system of `point` moved to its own periodicity factor (when
 /// [`needs_own_periodicity`]): P iterated at the root's damped frequency, following the
 /// nearest eigenvalue, until the frequency changes by less than the sweep's periodicity
-/// tolerance. Returns the root and, when it moved, the solution it is in (with its index and P).
+/// tolerance. Returns the root and, when it moved, the solution it is in with its P.
 fn own_periodicity(
     point: &Evaluated,
     model: AeroModel,
     r: Root,
     settings: &SweepSettings,
     control: &RunControl,
-) -> Result<(Root, Option<(tracking::Solution, usize, f64)>), AnalysisError> {
+) -> Result<(Root, Option<(tracking::Solution, f64)>), AnalysisError> {
     let Some(rotor) = point
         .setup
         .rotor
@@ -287,7 +287,7 @@ fn own_periodicity(
         };
         let converged = (pair.value.im - omega).abs()
             <= settings.periodicity_tolerance * pair.value.im.abs().max(s_ref);
-        found = Some((solution, j, p));
+        found = Some((solution, p));
         if converged {
             break;
         }
@@ -770,7 +770,7 @@ fn counted_crossing(
     // again from it (one iteration, it is converged) gives its eigenvector.
     let (_, own) = own_periodicity(point, model, root, settings, control)?;
     let (solution, periodicity) = match &own {
-        Some((own_solution, _, p)) => (own_solution, *p),
+        Some((own_solution, p)) => (own_solution, *p),
         None => (solution, 1.0),
     };
     let index = (0..solution.pairs.len())
