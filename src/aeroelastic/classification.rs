@@ -27,9 +27,10 @@
 //!   with structural participation is *divergence* (frequency 0), whichever aerodynamic model:
 //!   under Wagner the static-divergence root is real and mixes the structure with the lift
 //!   deficiency states, so the tracker may well file it as an aerodynamic root, which is why
-//!   real roots are counted over all roots, tracked or not. Any other root that goes unstable
-//!   (a real root without structural participation, or an oscillatory root the tracker did not
-//!   join to a structural mode) is *aerodynamic*: it is reported, never dropped.
+//!   real roots are counted over all roots, tracked or not. An oscillatory root the tracker did not
+//!   join to a structural mode but with π ≥ the same threshold is *flutter* too: the blade
+//!   fluttering on a root filed elsewhere. Any other root that goes unstable (with (almost)
+//!   no structural part) is *aerodynamic*: it is reported, never dropped.
 
 use num_complex::Complex64;
 use serde::Serialize;
@@ -60,8 +61,7 @@ pub enum InstabilityKind {
     Flutter,
     /// A real root with structural participation crosses zero (static divergence).
     Divergence,
-    /// A root without structural participation, or one the tracker left untracked, goes
-    /// unstable.
+    /// A root without structural participation goes unstable.
     Aerodynamic,
 }
 
@@ -95,6 +95,18 @@ pub fn is_real(s: Complex64, bound: f64) -> bool {
 /// Whether `s` grows: Re s above the neutral bound.
 pub fn is_unstable(s: Complex64, bound: f64) -> bool {
     s.re > bound
+}
+
+/// The damping ratio ζ = -Re s / |s| as the verdict reads it: 0 for a neutral root,
+/// |Re s| ≤ σ_0. A rigid lag mode on a hinge at the axis sits at |s| ≈ √ε·scale with Re s of
+/// either sign from round-off, where -Re s/|s| is anything in [-1, 1]; it is neutral, and
+/// ranking or testing it by that ratio would call it the least-damped, unstable root.
+pub fn verdict_damping_ratio(s: Complex64, bound: f64) -> f64 {
+    if s.re.abs() <= bound || s.norm() == 0.0 {
+        0.0
+    } else {
+        -s.re / s.norm()
+    }
 }
 
 /// The counts whose changes between sweep points are the real-root and untracked-root
@@ -148,12 +160,17 @@ impl UnstableCounts {
     }
 }
 
-/// The kind of the instability that root `r` (counted among `which`) stands for.
+/// The kind of the instability that root `r` (counted among `which`) stands for: by its
+/// structural participation, not by whether the tracker joined it to a mode. A real root with
+/// π ≥ [`DIVERGENCE_PARTICIPATION`] is divergence; an untracked oscillatory root with the same
+/// structural share is the blade fluttering on a root the tracker filed elsewhere (7ad-like's
+/// Wagner divergence root turned oscillatory by the inflow lag, π ≈ 0.5): flutter. Only a root
+/// with (almost) no structural part is aerodynamic.
 pub fn kind_of(r: &Root, which: CountedRoots) -> InstabilityKind {
+    let structural = r.structural_participation >= DIVERGENCE_PARTICIPATION;
     match which {
-        CountedRoots::Real if r.structural_participation >= DIVERGENCE_PARTICIPATION => {
-            InstabilityKind::Divergence
-        }
+        CountedRoots::Real if structural => InstabilityKind::Divergence,
+        CountedRoots::UntrackedOscillatory if structural => InstabilityKind::Flutter,
         _ => InstabilityKind::Aerodynamic,
     }
 }
@@ -168,6 +185,23 @@ mod tests {
             structural_participation: participation,
             tracked,
         }
+    }
+
+    /// Review finding 3: a round-off split zero root (Re s = 1e-9, |s| = 1e-8, raw ζ = -0.1)
+    /// is neutral for the verdict; a root beyond the bound keeps its ratio.
+    #[test]
+    fn neutral_root_has_zero_verdict_damping() {
+        let bound = 3.9e-3;
+        assert_eq!(
+            verdict_damping_ratio(Complex64::new(1e-9, 1e-8), bound),
+            0.0
+        );
+        assert_eq!(
+            verdict_damping_ratio(Complex64::new(-1e-11, 0.0), bound),
+            0.0
+        );
+        let s = Complex64::new(-0.3, 4.0);
+        assert_eq!(verdict_damping_ratio(s, bound), 0.3 / s.norm());
     }
 
     /// A root just above the bound counts, one at the bound or a round-off split zero root
@@ -194,6 +228,23 @@ mod tests {
         let lag = root(0.2, 0.0, 0.01, false);
         assert_eq!(
             kind_of(&lag, CountedRoots::Real),
+            InstabilityKind::Aerodynamic
+        );
+    }
+
+    /// Review finding 1: an untracked oscillatory root with half its participation in the
+    /// structure (7ad-like's Wagner+ root at 0.36/rev, π = 0.51) is flutter; one with almost
+    /// none is aerodynamic.
+    #[test]
+    fn untracked_oscillatory_root_with_structural_part_is_flutter() {
+        let blade = root(3e-3, 0.36, 0.51, false);
+        assert_eq!(
+            kind_of(&blade, CountedRoots::UntrackedOscillatory),
+            InstabilityKind::Flutter
+        );
+        let inflow = root(3e-3, 0.5, 0.01, false);
+        assert_eq!(
+            kind_of(&inflow, CountedRoots::UntrackedOscillatory),
             InstabilityKind::Aerodynamic
         );
     }

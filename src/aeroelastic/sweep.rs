@@ -22,12 +22,14 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use super::classification::{
-    CountedRoots, InstabilityKind, Root, UnstableCounts, is_real, kind_of, neutral_bound,
+    CountedRoots, DIVERGENCE_PARTICIPATION, InstabilityKind, Root, UnstableCounts, is_real,
+    kind_of, neutral_bound, verdict_damping_ratio,
 };
 use super::setup::{PointSetup, SweepParameter, SweepProblem};
 use super::tracking::{self, TrackedMode, identify, track};
 use super::work::{self, PairWork};
 use crate::aero::AeroModel;
+use crate::aero::inflow::periodicity_factor;
 use crate::analysis::RunControl;
 use crate::error::AnalysisError;
 use crate::structure::{ModalModel, ModeContent};
@@ -145,6 +147,9 @@ pub struct Crossing {
     pub from_sweep_start: bool,
     /// Whether Wagner++'s periodicity iteration converged at the refined point.
     pub periodicity_converged: Option<bool>,
+    /// The damping ratio the crossing is of: the sweep's threshold, or 0 for a tracked mode
+    /// growing beyond the neutral bound under a negative threshold.
+    pub damping_threshold: f64,
 }
 
 /// A row of the work table with the modes named.
@@ -214,6 +219,10 @@ pub(crate) fn solve_point(
         settings.max_periodicity_iterations,
         control,
     )?;
+    let roots = roots
+        .into_iter()
+        .map(|r| own_periodicity(point, model, r, settings, control).map(|(r, _)| r))
+        .collect::<Result<Vec<_>, _>>()?;
     Ok(PointResult {
         value: point.setup.value,
         rotor_speed_rad_s: point.setup.rotor.map(|r| r.rotor_speed_rad_s),
@@ -221,6 +230,69 @@ pub(crate) fn solve_point(
         roots,
         neutral_bound: bound_of(&point.setup),
     })
+}
+
+/// Whether Wagner++ judges `r` at its own periodicity factor: an oscillatory root that no
+/// mode is joined to but that has a structural part (π ≥ [`DIVERGENCE_PARTICIPATION`]) is the
+/// blade moving at its own frequency ω, so its wake sees P(ω) = cos(2πω/(N_bΩ)) as a tracked
+/// mode's does. Real roots keep P(0) = 1, their own; so do oscillatory roots with (almost) no
+/// structural part: those are the inflow and lift-deficiency states themselves, and at a
+/// negative P the inflow state's own feedback turns positive and would show a spurious
+/// unstable root (see [`tracking::track`]).
+fn needs_own_periodicity(point: &Evaluated, model: AeroModel, r: &Root) -> bool {
+    model.has_periodicity()
+        && point.setup.rotor.is_some()
+        && !r.tracked
+        && !is_real(r.value, bound_of(&point.setup))
+        && r.structural_participation >= DIVERGENCE_PARTICIPATION
+}
+
+/// Root `r` of the P = 1 system of `point` moved to its own periodicity factor (when
+/// [`needs_own_periodicity`]): P iterated at the root's damped frequency, following the
+/// nearest eigenvalue, until the frequency changes by less than the sweep's periodicity
+/// tolerance. Returns the root and, when it moved, the solution it is in with its P.
+fn own_periodicity(
+    point: &Evaluated,
+    model: AeroModel,
+    r: Root,
+    settings: &SweepSettings,
+    control: &RunControl,
+) -> Result<(Root, Option<(tracking::Solution, f64)>), AnalysisError> {
+    let Some(rotor) = point
+        .setup
+        .rotor
+        .filter(|_| needs_own_periodicity(point, model, &r))
+    else {
+        return Ok((r, None));
+    };
+    let s_ref = tracking::reference_scale(&point.setup);
+    let mut root = r;
+    let mut found = None;
+    for _ in 0..settings.max_periodicity_iterations.max(1) {
+        control.checkpoint()?;
+        let omega = root.value.im;
+        let p = periodicity_factor(omega, rotor.blade_count, rotor.rotor_speed_rad_s);
+        let solution = tracking::solve(&point.setup, &point.basis, model, p, 1.0)?;
+        let Some(j) = (0..solution.pairs.len()).min_by(|&x, &y| {
+            let d = |k: usize| (solution.pairs[k].value - root.value).norm();
+            d(x).total_cmp(&d(y))
+        }) else {
+            break;
+        };
+        let pair = &solution.pairs[j];
+        root = Root {
+            value: pair.value,
+            structural_participation: pair.leading_participation,
+            tracked: false,
+        };
+        let converged = (pair.value.im - omega).abs()
+            <= settings.periodicity_tolerance * pair.value.im.abs().max(s_ref);
+        found = Some((solution, p));
+        if converged {
+            break;
+        }
+    }
+    Ok((root, found))
 }
 
 /// Runs the sweep; progress counts points × models.
@@ -292,36 +364,62 @@ fn find_crossings(
     let Some(first) = sweep.points.first() else {
         return Ok(crossings);
     };
-    let margin = |m: &TrackedMode| m.damping_ratio() - settings.damping_threshold;
-    // Unstable from the start: the onset lies at or before the first point.
+    // The damping ratios a tracked mode's crossing is looked for at: the user's threshold
+    // and, when that is negative, 0 as well, so that a mode growing beyond the neutral bound
+    // is an instability whatever the threshold (a threshold of -0.02 would otherwise hide
+    // HP-1's flutter from 2.1704 to 2.208).
+    let mut thresholds = vec![settings.damping_threshold];
+    if settings.damping_threshold < 0.0 {
+        thresholds.push(0.0);
+    }
+    // Unstable from the start: the onset lies at or before the first point (reported once,
+    // at the first threshold that flags it).
     for (k, m) in first.modes.iter().enumerate() {
-        if margin(m) < -NEUTRAL_MARGIN && !is_real(m.eigenvalue, first.neutral_bound) {
-            crossings.push(at_sweep_start_tracked(problem, model, first, k)?);
+        let flagged = thresholds
+            .iter()
+            .copied()
+            .find(|&t| verdict_margin(m, first.neutral_bound, t) < -NEUTRAL_MARGIN);
+        if let Some(t) = flagged
+            && !is_real(m.eigenvalue, first.neutral_bound)
+        {
+            crossings.push(at_sweep_start_tracked(problem, model, first, k, t)?);
         }
     }
     for which in [CountedRoots::Real, CountedRoots::UntrackedOscillatory] {
         if first.counts().get(which) > 0 {
             crossings.push(at_sweep_start_counted(
-                problem, model, first, which, control,
+                problem, settings, model, first, which, control,
             )?);
         }
     }
-    for k in 0..first.modes.len() {
-        for i in 1..sweep.points.len() {
-            let (a, b) = (&sweep.points[i - 1], &sweep.points[i]);
-            let za = margin(&a.modes[k]);
-            let zb = margin(&b.modes[k]);
-            // A neutral mode (a rigid lag mode on a hinge at the axis) sits at ζ = ±0:
-            // only a sign change between clearly non-zero margins is a crossing.
-            if za.signum() == zb.signum() || za.abs() < NEUTRAL_MARGIN || zb.abs() < NEUTRAL_MARGIN
-            {
-                continue;
-            }
-            control.checkpoint()?;
-            let crossing = refine_tracked(problem, settings, model, a, b, k, control)?;
-            // Ending on a real root, it is the real-root count's event (reported there).
-            if !is_real(crossing.eigenvalue, b.neutral_bound.max(a.neutral_bound)) {
-                crossings.push(crossing);
+    for &threshold in &thresholds {
+        let margin =
+            |p: &PointResult, k: usize| verdict_margin(&p.modes[k], p.neutral_bound, threshold);
+        for k in 0..first.modes.len() {
+            // A neutral margin (a rigid lag mode on a hinge at the axis sits at ζ = ±0, or a
+            // grid point lands on the threshold) has no sign: the crossing is between the
+            // last point with a clearly non-zero margin and the next one of the other sign,
+            // so that a grid point exactly at the onset cannot hide it.
+            let mut last: Option<usize> = None;
+            for i in 0..sweep.points.len() {
+                let z = margin(&sweep.points[i], k);
+                if z.abs() < NEUTRAL_MARGIN {
+                    continue;
+                }
+                if let Some(j) = last
+                    && margin(&sweep.points[j], k).signum() != z.signum()
+                {
+                    let (a, b) = (&sweep.points[j], &sweep.points[i]);
+                    control.checkpoint()?;
+                    let crossing =
+                        refine_tracked(problem, settings, model, a, b, k, threshold, control)?;
+                    // Unstable on a real root, it is the real-root count's event (reported
+                    // there).
+                    if !is_real(crossing.eigenvalue, b.neutral_bound.max(a.neutral_bound)) {
+                        crossings.push(crossing);
+                    }
+                }
+                last = Some(i);
             }
         }
     }
@@ -337,6 +435,12 @@ fn find_crossings(
         }
     }
     Ok(crossings)
+}
+
+/// A tracked mode's damping margin over `threshold`, with the damping ratio read as the
+/// verdict reads it (0 within the neutral bound, [`verdict_damping_ratio`]).
+pub(crate) fn verdict_margin(m: &TrackedMode, bound: f64, threshold: f64) -> f64 {
+    verdict_damping_ratio(m.eigenvalue, bound) - threshold
 }
 
 /// Index of the sweep point at which tracks are named: the one nearest the nominal rotor
@@ -481,6 +585,7 @@ fn tracked_crossing(
     before: (f64, &[TrackedMode]),
     after_value: f64,
     bisections: usize,
+    damping_threshold: f64,
 ) -> Result<Crossing, AnalysisError> {
     let periodicity = m.periodicity.map_or(1.0, |p| p.factor);
     let d = described(setup, model, periodicity, m.eigenvalue, &m.modal)?;
@@ -508,6 +613,7 @@ fn tracked_crossing(
         bisections,
         from_sweep_start: false,
         periodicity_converged: m.periodicity.map(|p| p.converged),
+        damping_threshold,
     })
 }
 
@@ -530,6 +636,7 @@ fn at_sweep_start_tracked(
     model: AeroModel,
     first: &PointResult,
     k: usize,
+    damping_threshold: f64,
 ) -> Result<Crossing, AnalysisError> {
     let point = evaluate(problem, first.value)?;
     let m = &first.modes[k];
@@ -543,12 +650,14 @@ fn at_sweep_start_tracked(
         (first.value, &first.modes),
         first.value,
         0,
+        damping_threshold,
     )?;
     c.from_sweep_start = true;
     Ok(c)
 }
 
 /// Bisection of the damping crossing of mode `k` between points `a` and `b`.
+#[allow(clippy::too_many_arguments)]
 fn refine_tracked(
     problem: &dyn SweepProblem,
     settings: &SweepSettings,
@@ -556,35 +665,48 @@ fn refine_tracked(
     a: &PointResult,
     b: &PointResult,
     k: usize,
+    damping_threshold: f64,
     control: &RunControl,
 ) -> Result<Crossing, AnalysisError> {
-    let margin = |m: &TrackedMode| m.damping_ratio() - settings.damping_threshold;
-    let kind = if margin(&a.modes[k]) > 0.0 {
+    let margin = |m: &TrackedMode, bound: f64| verdict_margin(m, bound, damping_threshold);
+    let lo_sign = margin(&a.modes[k], a.neutral_bound).signum();
+    let kind = if lo_sign > 0.0 {
         CrossingKind::Onset
     } else {
         CrossingKind::Offset
     };
     let (mut lo, mut hi) = (a.value, b.value);
     let mut lo_modes = a.modes.clone();
-    let lo_sign = margin(&a.modes[k]).signum();
-    let mut best: Option<(PointResult, Evaluated)> = None;
+    // The last solution on either side; the crossing is described on its unstable side (after
+    // an onset, before an offset), so that whether it ends on a real root is read where the
+    // mode has gone unstable, not wherever the last midpoint fell.
+    let mut lo_result: Option<(PointResult, Evaluated)> = None;
+    let mut hi_result: Option<(PointResult, Evaluated)> = None;
     let mut bisections = 0;
     while hi - lo > settings.refine_tolerance && bisections < MAX_BISECTIONS {
         let mid = 0.5 * (lo + hi);
         let point = evaluate(problem, mid)?;
         let result = solve_point(&point, model, Some(&lo_modes), settings, control)?;
         bisections += 1;
-        if margin(&result.modes[k]).signum() == lo_sign {
+        // Inside the bracket the raw damping ratio is bisected: the crossing is where Re s
+        // changes sign, not where it leaves the neutral band (σ_0 / (dσ/dU) away, 5e-5 m/s on
+        // the quasi-steady HP-1 section).
+        if (result.modes[k].damping_ratio() - damping_threshold).signum() == lo_sign {
             lo = mid;
             lo_modes = result.modes.clone();
+            lo_result = Some((result, point));
         } else {
             hi = mid;
+            hi_result = Some((result, point));
         }
-        best = Some((result, point));
     }
-    let (result, point) = match best {
+    let (side, end) = match kind {
+        CrossingKind::Onset => (hi_result, b),
+        CrossingKind::Offset => (lo_result, a),
+    };
+    let (result, point) = match side {
         Some(found) => found,
-        None => (b.clone(), evaluate(problem, b.value)?),
+        None => (end.clone(), evaluate(problem, end.value)?),
     };
     let m = &result.modes[k];
     tracked_crossing(
@@ -597,6 +719,7 @@ fn refine_tracked(
         (lo, &lo_modes),
         hi,
         bisections,
+        damping_threshold,
     )
 }
 
@@ -606,12 +729,17 @@ pub(crate) fn roots_at(
     point: &Evaluated,
     model: AeroModel,
     previous: &[TrackedMode],
+    settings: &SweepSettings,
     control: &RunControl,
 ) -> Result<(Vec<Root>, tracking::Solution), AnalysisError> {
     control.checkpoint()?;
     let solution = tracking::solve(&point.setup, &point.basis, model, 1.0, 1.0)?;
     let joins = tracking::join(previous, &solution, tracking::reference_scale(&point.setup));
-    Ok((tracking::all_roots(&solution, &joins), solution))
+    let roots = tracking::all_roots(&solution, &joins)
+        .into_iter()
+        .map(|r| own_periodicity(point, model, r, settings, control).map(|(r, _)| r))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok((roots, solution))
 }
 
 /// The crossing of the counted root group `which` at `point`: the unstable member nearest
@@ -620,6 +748,8 @@ pub(crate) fn roots_at(
 fn counted_crossing(
     point: &Evaluated,
     model: AeroModel,
+    settings: &SweepSettings,
+    control: &RunControl,
     kind: CrossingKind,
     which: CountedRoots,
     roots: &[Root],
@@ -636,18 +766,35 @@ fn counted_crossing(
         .min_by(|x, y| x.value.re.total_cmp(&y.value.re))
         .copied()
         .ok_or_else(|| AnalysisError::numerical("no unstable root at a refined count change"))?;
+    // A root judged at its own periodicity factor is in that factor's solution: solving
+    // again from it (one iteration, it is converged) gives its eigenvector.
+    let (_, own) = own_periodicity(point, model, root, settings, control)?;
+    let (solution, periodicity) = match &own {
+        Some((own_solution, p)) => (own_solution, *p),
+        None => (solution, 1.0),
+    };
     let index = (0..solution.pairs.len())
-        .find(|&j| solution.pairs[j].value == root.value)
+        .min_by(|&x, &y| {
+            let d = |k: usize| (solution.pairs[k].value - root.value).norm();
+            d(x).total_cmp(&d(y))
+        })
         .ok_or_else(|| AnalysisError::numerical("the crossing root is not in its solution"))?;
     let modal = &solution.modal[index];
-    let d = described(&point.setup, model, 1.0, root.value, modal)?;
+    let d = described(&point.setup, model, periodicity, root.value, modal)?;
     let instability = kind_of(&root, which);
     Ok(Crossing {
         model,
         kind,
         instability,
         event: Event::Counted(which),
-        mode: d.mode_by_amplitude,
+        // A static root is named by the mode its sensitivity table puts first when that is a
+        // mode's own term (HP-1's divergence: alpha), not by amplitude (h there).
+        mode: match d.work_pairs.first() {
+            Some(top) if is_real(root.value, bound) && top.modes.0 == top.modes.1 => {
+                top.modes.0.clone()
+            }
+            _ => d.mode_by_amplitude,
+        },
         participation: d.participation,
         amplitude_participation: d.amplitude_participation,
         work_pairs: d.work_pairs,
@@ -671,21 +818,25 @@ fn counted_crossing(
         bisections,
         from_sweep_start: false,
         periodicity_converged: None,
+        damping_threshold: settings.damping_threshold,
     })
 }
 
 fn at_sweep_start_counted(
     problem: &dyn SweepProblem,
+    settings: &SweepSettings,
     model: AeroModel,
     first: &PointResult,
     which: CountedRoots,
     control: &RunControl,
 ) -> Result<Crossing, AnalysisError> {
     let point = evaluate(problem, first.value)?;
-    let (roots, solution) = roots_at(&point, model, &first.modes, control)?;
+    let (roots, solution) = roots_at(&point, model, &first.modes, settings, control)?;
     let mut c = counted_crossing(
         &point,
         model,
+        settings,
+        control,
         CrossingKind::Onset,
         which,
         &roots,
@@ -737,10 +888,12 @@ fn refine_counted(
         CrossingKind::Offset => (lo, &lo_modes),
     };
     let point = evaluate(problem, value)?;
-    let (roots, solution) = roots_at(&point, model, modes, control)?;
+    let (roots, solution) = roots_at(&point, model, modes, settings, control)?;
     counted_crossing(
         &point,
         model,
+        settings,
+        control,
         kind,
         which,
         &roots,
@@ -802,14 +955,74 @@ mod tests {
         assert_eq!(o.mode, "alpha");
         assert_eq!(o.coupled_with, "h-alpha");
         assert_eq!(o.work_pairs[0].modes, ("h".into(), "alpha".into()));
+        // Review finding 8: at the refined onset (Re s = 0, no structural damping) the pairs'
+        // works balance: the total is a small fraction of the feeding pair's (0.0003 against
+        // 0.33 measured).
+        let total: f64 = o.work_pairs.iter().map(|w| w.work).sum();
+        assert!(
+            total.abs() < 0.01 * o.work_pairs[0].work,
+            "total {total}, pair {}",
+            o.work_pairs[0].work
+        );
         let d = onsets[1];
         assert_eq!(d.instability, InstabilityKind::Divergence);
+        // Review finding 7: named by the left-eigenvector sensitivity, pitch's own term.
+        assert_eq!(
+            (d.mode.as_str(), d.coupled_with.as_str()),
+            ("alpha", "alpha")
+        );
         assert!(
             (d.value / 8f64.sqrt() - 1.0).abs() < 1e-3,
             "U_D = {}",
             d.value
         );
         assert_eq!(d.eigenvalue.im, 0.0);
+    }
+}
+
+#[cfg(test)]
+mod neutral_grid_points {
+    use super::super::system::tests::Hp1Problem;
+    use super::*;
+    use crate::aero::Circulation;
+    use crate::analysis::with_silent_control;
+
+    fn settings(threshold: f64) -> SweepSettings {
+        SweepSettings {
+            values: (0..=50).map(|i| 0.5 + 0.05 * i as f64).collect(),
+            models: vec![AeroModel::Wagner],
+            damping_threshold: threshold,
+            refine_tolerance: 1e-6,
+            periodicity_tolerance: 1e-9,
+            max_periodicity_iterations: 1,
+            identification_steps: 4,
+        }
+    }
+
+    /// Review finding 5: a grid point whose margin is exactly zero (the threshold set to HP-1's
+    /// pitch-mode damping ratio at the point U = 2.0) used to make both neighbouring intervals
+    /// neutral and drop the crossing; the sign carried across it finds the onset at that point.
+    #[test]
+    fn a_grid_point_exactly_on_the_threshold_keeps_its_crossing() {
+        let problem = Hp1Problem(Circulation::Wagner);
+        let plain = with_silent_control(|c| run_sweep(&problem, &settings(0.0), c)).unwrap();
+        let points = &plain.models[0].points;
+        let at = points
+            .iter()
+            .min_by(|a, b| (a.value - 2.0).abs().total_cmp(&(b.value - 2.0).abs()))
+            .unwrap();
+        let alpha = at.modes.iter().find(|m| m.name == "alpha").unwrap();
+        let threshold = verdict_damping_ratio(alpha.eigenvalue, at.neutral_bound);
+        // The pitch mode's damping falls through this value at U = 2.0 (0.094 measured).
+        assert!(threshold > 0.0 && threshold < 0.2, "{threshold}");
+        let result = with_silent_control(|c| run_sweep(&problem, &settings(threshold), c)).unwrap();
+        let onset = result
+            .crossings
+            .iter()
+            .find(|c| c.kind == CrossingKind::Onset && (c.value - at.value).abs() < 0.05)
+            .unwrap_or_else(|| panic!("{:?}", result.crossings));
+        assert!((onset.value - at.value).abs() < 1e-5, "{}", onset.value);
+        assert!(!onset.from_sweep_start);
     }
 }
 

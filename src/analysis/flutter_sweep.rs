@@ -8,7 +8,10 @@
 //! (crate::aeroelastic::work), and, unless `discretisation_check` is off, its discretisation
 //! check: the bracket solved again with twice the strips and with [`EXTRA_MODES`] more modes
 //! (crate::aeroelastic::convergence), differences in points of nominal speed (rotor) or m/s
-//! (airstream), and a warning when either exceeds [`DISCRETISATION_WARNING`].
+//! (airstream), and a warning when either exceeds [`DISCRETISATION_WARNING`] points (rotor) or
+//! [`DISCRETISATION_WARNING_AIRSPEED_FRACTION`] of the onset airspeed (airstream); an onset from
+//! the sweep's start is not checked (status `skipped`), and an event a variant loses is a
+//! `lost` check with its reason and a warning.
 
 use std::f64::consts::PI;
 
@@ -20,9 +23,9 @@ use super::section_input::SEA_LEVEL_DENSITY_KG_M3;
 use super::{Analysis, RunControl};
 use crate::aero::{AeroModel, LoadComponents};
 use crate::aeroelastic::classification::{
-    CountedRoots, InstabilityKind, is_real, is_unstable, kind_of,
+    CountedRoots, InstabilityKind, is_real, is_unstable, kind_of, verdict_damping_ratio,
 };
-use crate::aeroelastic::convergence::relocate;
+use crate::aeroelastic::convergence::{Relocation, relocate};
 use crate::aeroelastic::setup::SweepParameter;
 use crate::aeroelastic::sweep::{
     Crossing, CrossingKind, PointResult, SweepResult, SweepSettings, run_sweep,
@@ -90,9 +93,14 @@ fn default_true() -> bool {
 /// 80-strip onsets, which the discretisation check confirms at every run.
 pub const DEFAULT_STRIP_COUNT: usize = 40;
 
-/// Onsets that move by more than this with twice the strips or 4 more modes carry a warning
-/// [points of nominal speed, or m/s].
+/// Rotor onsets that move by more than this with twice the strips or 4 more modes carry a
+/// warning [points of nominal speed].
 pub const DISCRETISATION_WARNING: f64 = 0.5;
+
+/// Airstream onsets warn when they move by more than this fraction of the onset airspeed: an
+/// absolute 0.5 m/s would be 23 % of HP-1's U_F = 2.17 m/s, while 0.5 % matches the rotor's
+/// 0.5 points of nominal near a nominal-speed onset.
+pub const DISCRETISATION_WARNING_AIRSPEED_FRACTION: f64 = 0.005;
 
 /// Modes added by the mode-count check.
 pub const EXTRA_MODES: usize = 4;
@@ -234,24 +242,44 @@ pub enum CheckUnit {
     MS,
 }
 
+/// Whether a discretisation check was done.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CheckStatus {
+    /// Both variants found the onset (the values and differences are set).
+    Checked,
+    /// A variant lost the event or found it as another kind (`reason` says which and why);
+    /// `warning` is set.
+    Lost,
+    /// Not attempted: the onset lies at or below the sweep's first point, so there is no
+    /// bracket to solve again (`reason` says so).
+    Skipped,
+}
+
 /// The onset solved again with twice the strips and with more modes (differences are
 /// variant minus nominal).
 #[derive(Debug, Clone, Serialize)]
 pub struct DiscretisationCheck {
+    pub status: CheckStatus,
+    /// Why the check is lost or skipped.
+    pub reason: Option<String>,
     pub strip_count: usize,
     pub doubled_strip_count: usize,
     /// The onset with twice the strips, in the onset's `value` unit (rad/s or m/s).
-    pub doubled_strips_value: f64,
+    pub doubled_strips_value: Option<f64>,
     /// In `unit`: points of nominal speed for a rotor, m/s for an airstream.
-    pub strip_difference: f64,
+    pub strip_difference: Option<f64>,
     pub mode_count: usize,
     /// A typical section or a user's modal blade has all its modes: then this equals
     /// `mode_count`, `more_modes_value` the onset and the difference 0.
     pub more_modes_count: usize,
-    pub more_modes_value: f64,
-    pub mode_difference: f64,
+    pub more_modes_value: Option<f64>,
+    pub mode_difference: Option<f64>,
     pub unit: CheckUnit,
-    /// Either difference exceeds 0.5 points (or m/s).
+    /// The difference above which the check warns, in `unit`: 0.5 points of nominal for a
+    /// rotor; 0.5 % of the onset airspeed for an airstream.
+    pub warning_limit: f64,
+    /// Either difference exceeds `warning_limit`, or the check lost the event.
     pub warning: bool,
 }
 
@@ -271,6 +299,9 @@ pub struct OnsetRecord {
     pub frequency_per_rev: Option<f64>,
     pub rotor_speed_rpm: Option<f64>,
     pub percent_nominal: Option<f64>,
+    /// The damping ratio this onset crosses: the document's threshold, or 0 for a mode that
+    /// grows (Re s beyond the neutral bound) under a negative threshold, which is reported
+    /// whatever the threshold.
     pub damping_threshold: f64,
     /// By share of modal energy (kinetic plus strain).
     pub participation: Vec<Participation>,
@@ -541,8 +572,9 @@ fn with_more_modes(problem: &BladeProblem, extra: usize) -> Option<BladeProblem>
 }
 
 /// Crossing `c` found again with twice the strips and with [`EXTRA_MODES`] more modes
-/// (crate::aeroelastic::convergence). A variant that fails to build or loses the onset is a
-/// warning, and the onset has no check.
+/// (crate::aeroelastic::convergence). An onset from the sweep's start is skipped (no bracket);
+/// a variant that fails to build or loses the event gives a `lost` check with its reason and a
+/// warning.
 fn discretisation_check(
     problem: &BladeProblem,
     settings: &SweepSettings,
@@ -552,11 +584,21 @@ fn discretisation_check(
     control: &RunControl,
     warnings: &mut Vec<String>,
 ) -> Result<Option<DiscretisationCheck>, AnalysisError> {
-    let (unit, difference) = match parameter {
-        SweepParameter::RotorSpeed { nominal_rad_s } => {
-            (CheckUnit::PercentNominal, 100.0 / nominal_rad_s)
-        }
-        SweepParameter::Airspeed => (CheckUnit::MS, 1.0),
+    let (unit, difference, warning_limit) = match parameter {
+        SweepParameter::RotorSpeed { nominal_rad_s } => (
+            CheckUnit::PercentNominal,
+            100.0 / nominal_rad_s,
+            DISCRETISATION_WARNING,
+        ),
+        SweepParameter::Airspeed => (
+            CheckUnit::MS,
+            1.0,
+            DISCRETISATION_WARNING_AIRSPEED_FRACTION * c.value.abs(),
+        ),
+    };
+    let unit_name = match unit {
+        CheckUnit::PercentNominal => "points of nominal",
+        CheckUnit::MS => "m/s",
     };
     let at = match parameter {
         SweepParameter::RotorSpeed { nominal_rad_s } => {
@@ -570,78 +612,108 @@ fn discretisation_check(
         c.instability.name(),
         c.mode
     );
-    let mut attempt = |variant: &BladeProblem, label: &str| -> Result<Option<f64>, AnalysisError> {
-        match relocate(variant, settings, c, step, control) {
-            Ok(Some(v)) => Ok(Some(v)),
-            Ok(None) => {
-                warnings.push(format!(
-                    "{what}: not found with {label} within {} sweep steps; no discretisation check",
-                    crate::aeroelastic::convergence::MAX_STEPS
-                ));
-                Ok(None)
-            }
-            Err(AnalysisError::Cancelled) => Err(AnalysisError::Cancelled),
-            Err(e) => {
-                warnings.push(format!(
-                    "{what}: {label} failed ({e}); no discretisation check"
-                ));
-                Ok(None)
-            }
-        }
-    };
     let doubled = BladeProblem {
         strip_count: problem.strip_count * 2,
         ..problem.clone()
     };
-    let Some(doubled_value) = attempt(&doubled, "twice the strips")? else {
-        return Ok(None);
-    };
     let mode_count = c.before_modes.len();
-    let (more_modes_count, more_modes_value) = match with_more_modes(problem, EXTRA_MODES) {
-        Some(more) => match attempt(&more, &format!("{EXTRA_MODES} more modes"))? {
-            Some(v) => (mode_count + EXTRA_MODES, v),
-            None => return Ok(None),
-        },
-        None => (mode_count, c.value),
-    };
-    let strip_difference = (doubled_value - c.value) * difference;
-    let mode_difference = (more_modes_value - c.value) * difference;
-    let warning = strip_difference.abs() > DISCRETISATION_WARNING
-        || mode_difference.abs() > DISCRETISATION_WARNING;
-    if warning {
-        let unit_name = match unit {
-            CheckUnit::PercentNominal => "points of nominal",
-            CheckUnit::MS => "m/s",
-        };
-        warnings.push(format!(
-            "{what}: not converged in the discretisation, twice the strips move it by \
-             {strip_difference:+.2} and {EXTRA_MODES} more modes by {mode_difference:+.2} {unit_name}"
-        ));
-    }
-    Ok(Some(DiscretisationCheck {
+    let more = with_more_modes(problem, EXTRA_MODES);
+    let more_modes_count = mode_count + if more.is_some() { EXTRA_MODES } else { 0 };
+    let mut check = DiscretisationCheck {
+        status: CheckStatus::Checked,
+        reason: None,
         strip_count: problem.strip_count,
         doubled_strip_count: doubled.strip_count,
-        doubled_strips_value: doubled_value,
-        strip_difference,
+        doubled_strips_value: None,
+        strip_difference: None,
         mode_count,
         more_modes_count,
-        more_modes_value,
-        mode_difference,
+        more_modes_value: None,
+        mode_difference: None,
         unit,
-        warning,
-    }))
+        warning_limit,
+        warning: false,
+    };
+    if c.from_sweep_start {
+        // The event lies at or below the first point: there is no bracket whose event the
+        // variant could be asked for (a tracked mode's search would find its re-stabilisation,
+        // a count's an onset below the start).
+        check.status = CheckStatus::Skipped;
+        check.reason = Some(
+            "the onset lies at or below the sweep's first point: no bracket to solve again".into(),
+        );
+        return Ok(Some(check));
+    }
+    let attempt =
+        |variant: &BladeProblem, label: &str| -> Result<Result<f64, String>, AnalysisError> {
+            match relocate(variant, settings, c, step, control) {
+                Ok(Relocation::Found(v)) => Ok(Ok(v)),
+                Ok(Relocation::Lost(why)) => Ok(Err(format!("with {label}: {why}"))),
+                Err(AnalysisError::Cancelled) => Err(AnalysisError::Cancelled),
+                Err(e) => Ok(Err(format!("{label} failed ({e})"))),
+            }
+        };
+    let lost = |check: &mut DiscretisationCheck, warnings: &mut Vec<String>, why: String| {
+        warnings.push(format!("{what}: discretisation check lost the event {why}"));
+        check.status = CheckStatus::Lost;
+        check.reason = Some(why);
+        check.warning = true;
+    };
+    match attempt(&doubled, "twice the strips")? {
+        Ok(v) => {
+            check.doubled_strips_value = Some(v);
+            check.strip_difference = Some((v - c.value) * difference);
+        }
+        Err(why) => {
+            lost(&mut check, warnings, why);
+            return Ok(Some(check));
+        }
+    }
+    match &more {
+        Some(more) => match attempt(more, &format!("{EXTRA_MODES} more modes"))? {
+            Ok(v) => {
+                check.more_modes_value = Some(v);
+                check.mode_difference = Some((v - c.value) * difference);
+            }
+            Err(why) => {
+                lost(&mut check, warnings, why);
+                return Ok(Some(check));
+            }
+        },
+        None => {
+            check.more_modes_value = Some(c.value);
+            check.mode_difference = Some(0.0);
+        }
+    }
+    let strip_difference = check.strip_difference.unwrap_or(0.0);
+    let mode_difference = check.mode_difference.unwrap_or(0.0);
+    check.warning = strip_difference.abs() > warning_limit || mode_difference.abs() > warning_limit;
+    if check.warning {
+        warnings.push(format!(
+            "{what}: not converged in the discretisation, twice the strips move it by \
+             {strip_difference:+.2} and {EXTRA_MODES} more modes by {mode_difference:+.2} \
+             {unit_name} (limit {warning_limit:.3})"
+        ));
+    }
+    Ok(Some(check))
 }
 
-/// Whether a point is stable throughout, and its least-damped root.
+/// The counted group of an untracked root.
+fn which_of(real: bool) -> CountedRoots {
+    if real {
+        CountedRoots::Real
+    } else {
+        CountedRoots::UntrackedOscillatory
+    }
+}
+
+/// Whether a point is stable throughout, and its least-damped root. The neutral bound is read
+/// as the sweep reads it (crate::aeroelastic::classification): a root with |Re s| ≤ σ_0 has
+/// ζ = 0 (for the threshold test and the ranking alike), a real root (tracked or not) is
+/// unstable only when Re s > σ_0, never by its damping ratio, and any root beyond the bound is
+/// unstable whatever the threshold.
 fn verdict(p: &PointResult, damping_threshold: f64) -> (bool, Option<LeastDampedRoot>) {
     let bound = p.neutral_bound;
-    let zeta = |s: num_complex::Complex64| {
-        if s.norm() == 0.0 {
-            0.0
-        } else {
-            -s.re / s.norm()
-        }
-    };
     let mut stable = true;
     let mut least: Option<LeastDampedRoot> = None;
     let mut consider = |candidate: LeastDampedRoot| {
@@ -655,13 +727,15 @@ fn verdict(p: &PointResult, damping_threshold: f64) -> (bool, Option<LeastDamped
         }
     };
     for m in &p.modes {
-        if m.damping_ratio() - damping_threshold < -1e-9 || is_unstable(m.eigenvalue, bound) {
+        let zeta = verdict_damping_ratio(m.eigenvalue, bound);
+        let real = is_real(m.eigenvalue, bound);
+        if (!real && zeta - damping_threshold < -1e-9) || is_unstable(m.eigenvalue, bound) {
             stable = false;
         }
         consider(LeastDampedRoot {
             eigenvalue_real: m.eigenvalue.re,
             eigenvalue_imag: m.eigenvalue.im,
-            damping_ratio: m.damping_ratio(),
+            damping_ratio: zeta,
             kind: RootKind::Structural,
             mode: Some(m.name.clone()),
         });
@@ -680,10 +754,10 @@ fn verdict(p: &PointResult, damping_threshold: f64) -> (bool, Option<LeastDamped
             consider(LeastDampedRoot {
                 eigenvalue_real: r.value.re,
                 eigenvalue_imag: r.value.im,
-                damping_ratio: zeta(r.value),
-                // An untracked root is structural only as a real root with the structural
-                // participation of divergence (crate::aeroelastic::classification).
-                kind: if real && kind_of(r, CountedRoots::Real) == InstabilityKind::Divergence {
+                damping_ratio: verdict_damping_ratio(r.value, bound),
+                // An untracked root is structural by its structural participation, real
+                // (divergence) or oscillatory (flutter): crate::aeroelastic::classification.
+                kind: if kind_of(r, which_of(real)) != InstabilityKind::Aerodynamic {
                     RootKind::Structural
                 } else {
                     RootKind::Aerodynamic
@@ -797,7 +871,7 @@ fn output(
         frequency_per_rev: c.rotor_speed_rad_s.map(|w| c.eigenvalue.im / w),
         rotor_speed_rpm: c.rotor_speed_rad_s.map(rpm),
         percent_nominal: c.rotor_speed_rad_s.and_then(percent),
-        damping_threshold,
+        damping_threshold: c.damping_threshold,
         participation: shares(&c.participation),
         participation_modal_amplitude: shares(&c.amplitude_participation),
         work_pairs: c
@@ -840,6 +914,27 @@ fn output(
         .iter()
         .filter_map(|m| onsets.iter().find(|o| o.aero_model == m.model).cloned())
         .collect();
+    for model in &results {
+        let stability: Vec<(f64, bool)> = model
+            .points
+            .iter()
+            .map(|p| (p.value, p.all_stable))
+            .collect();
+        let starts: Vec<f64> = result
+            .crossings
+            .iter()
+            .filter(|c| c.kind == CrossingKind::Onset && c.model == model.aero_model)
+            .map(|c| c.before_value.min(c.value))
+            .collect();
+        if let Some(value) = first_unexplained(&stability, &starts) {
+            warnings.push(format!(
+                "{}: the point at {value} has a root beyond the stability bound that no onset at \
+                 or below it explains; the sweep may have missed its crossing (see its \
+                 least_damped_root)",
+                model.aero_model.name()
+            ));
+        }
+    }
     FlutterSweepOutput {
         analysis: "flutter_sweep",
         parameter: result.parameter.name(),
@@ -861,6 +956,16 @@ fn output(
         results,
         warnings,
     }
+}
+
+/// The safety net under the crossing search: the first point, of `(value, all_stable)` points,
+/// that is not stable throughout although no onset starts at or below it (`onset_starts`, the
+/// stable ends of the onsets' brackets).
+fn first_unexplained(points: &[(f64, bool)], onset_starts: &[f64]) -> Option<f64> {
+    points
+        .iter()
+        .find(|(value, stable)| !stable && !onset_starts.iter().any(|s| s <= value))
+        .map(|(value, _)| *value)
 }
 
 /// The CSV header of the output contract (issue 4).
@@ -901,5 +1006,21 @@ impl FlutterSweepOutput {
             }
         }
         t.finish()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::first_unexplained;
+
+    /// Review finding 5's safety net: an unstable point with no onset at or below it is
+    /// found; one above an onset is explained.
+    #[test]
+    fn an_unstable_point_without_an_onset_below_it_is_found() {
+        let points = [(1.0, true), (2.0, false), (3.0, false)];
+        assert_eq!(first_unexplained(&points, &[]), Some(2.0));
+        assert_eq!(first_unexplained(&points, &[2.5]), Some(2.0));
+        assert_eq!(first_unexplained(&points, &[1.5]), None);
+        assert_eq!(first_unexplained(&[(1.0, true)], &[]), None);
     }
 }
