@@ -6,6 +6,7 @@ use std::f64::consts::PI;
 use std::path::Path;
 use std::process::Command;
 
+use rotorflutter::aeroelastic::classification::InstabilityKind;
 use rotorflutter::analysis::flutter_sweep::{
     CSV_HEADER, CheckStatus, FlutterSweepOutput, OnsetRecord,
 };
@@ -221,7 +222,19 @@ fn rotor_examples_with_wagner_wagner_plus_and_wagner_plus_plus() {
         if name == "7ad-like.json" {
             for o in &out.onsets {
                 assert!(o.percent_nominal.unwrap() > 100.0, "above nominal: {o:?}");
-                assert!(o.mode.starts_with('F') && o.coupled_with.contains('F'));
+                match o.kind {
+                    // the pitch-flap flutter of the CG behind the elastic axis
+                    InstabilityKind::Flutter => {
+                        assert!(
+                            o.mode.starts_with('F') && o.coupled_with.contains('F'),
+                            "{o:?}"
+                        )
+                    }
+                    // named by the left eigenvector (the eigenvalue's sensitivity to each pair):
+                    // the aerodynamic moment overcoming the torsional stiffness
+                    InstabilityKind::Divergence => assert!(o.mode.starts_with('T'), "{o:?}"),
+                    InstabilityKind::Aerodynamic => panic!("no aerodynamic onset expected: {o:?}"),
+                }
             }
         }
     }
