@@ -3,6 +3,10 @@
 //! thrust"), their inflow roots strictly stable, and `examples/7ad-like.json` swept at
 //! collective -2°, 0° and 2°.
 
+mod common;
+
+use common::{example, run_sweep};
+
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -13,20 +17,14 @@ use rotorflutter::aero::{
 };
 use rotorflutter::aeroelastic::setup::{PeriodicityFrequency, PointSetup, SweepProblem};
 use rotorflutter::aeroelastic::trim::{BladeProblem, Operation};
-use rotorflutter::analysis::flutter_sweep::FlutterSweepOutput;
-use rotorflutter::analysis::{AnalysisDocument, AnalysisOutput, with_silent_control};
+use rotorflutter::analysis::{AnalysisDocument, with_silent_control};
 use rotorflutter::structure::BladeDefinition;
 use serde_json::Value;
 
 const NOMINAL_RAD_S: f64 = 100.0;
 
-fn example_7ad() -> Value {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/7ad-like.json");
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
 fn problem_7ad(collective_deg: f64, climb_speed_m_s: f64) -> BladeProblem {
-    let doc = example_7ad();
+    let doc = example("7ad-like.json");
     let rotor = &doc["rotor"];
     BladeProblem {
         blade: BladeDefinition::from_json(&rotor["blade"]).unwrap(),
@@ -208,14 +206,6 @@ fn inflow_root_of_a_strip_stays_strictly_stable_at_zero_and_negative_thrust() {
     );
 }
 
-fn run(value: Value) -> FlutterSweepOutput {
-    let doc = AnalysisDocument::from_value(value).unwrap_or_else(|e| panic!("{e}"));
-    match with_silent_control(|c| doc.run(c)).unwrap() {
-        AnalysisOutput::FlutterSweep(o) => *o,
-        _ => panic!("not a flutter sweep"),
-    }
-}
-
 /// Issue 9, "done means": `examples/7ad-like.json` runs every point of its sweep (here 9
 /// points over its 40-200 % range, to keep the test short) at collective -2°, 0° and 2°, for
 /// all three of the paper's models. Every point has all its tracked modes with finite
@@ -226,7 +216,7 @@ fn run(value: Value) -> FlutterSweepOutput {
 #[test]
 fn seven_ad_like_runs_every_point_at_collective_minus_2_0_and_2() {
     for collective_deg in [-2.0, 0.0, 2.0] {
-        let mut doc = example_7ad();
+        let mut doc = example("7ad-like.json");
         doc["rotor"]["collective_deg"] = collective_deg.into();
         doc["sweep"]["count"] = 9.into();
         // what runs at any collective is the trim: 20 strips and no discretisation check keep
@@ -235,7 +225,7 @@ fn seven_ad_like_runs_every_point_at_collective_minus_2_0_and_2() {
         doc["discretisation_check"] = false.into();
         // issue 9 is about the collective's trim: the other inter-blade phases drive no inflow
         doc["blade_phases"] = serde_json::json!([0]);
-        let out = run(doc);
+        let out = run_sweep(doc);
         assert_eq!(out.results.len(), 3);
         for model in &out.results {
             let name = model.aero_model.name();

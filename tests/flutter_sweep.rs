@@ -2,38 +2,16 @@
 //! references, the rotor flap damping of strip theory, the output contract and the rotor
 //! examples with all three of the paper's aerodynamic models.
 
+mod common;
+
+use common::{articulated_rotor_on_the_axis, example, first_onset, run_sweep};
+
 use std::f64::consts::PI;
-use std::path::Path;
 use std::process::Command;
 
 use rotorflutter::aeroelastic::classification::InstabilityKind;
-use rotorflutter::analysis::flutter_sweep::{
-    CSV_HEADER, CheckStatus, FlutterSweepOutput, OnsetRecord,
-};
-use rotorflutter::analysis::{AnalysisDocument, AnalysisOutput, with_silent_control};
-use serde_json::{Value, json};
-
-fn run_value(value: Value) -> FlutterSweepOutput {
-    let doc = AnalysisDocument::from_value(value).unwrap_or_else(|e| panic!("{e}"));
-    match with_silent_control(|c| doc.run(c)).unwrap() {
-        AnalysisOutput::FlutterSweep(o) => *o,
-        _ => panic!("not a flutter sweep"),
-    }
-}
-
-fn first_onset<'a>(out: &'a FlutterSweepOutput, model: &str) -> &'a OnsetRecord {
-    out.onsets
-        .iter()
-        .find(|o| o.aero_model.name() == model)
-        .unwrap()
-}
-
-fn example(name: &str) -> Value {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("examples")
-        .join(name);
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
+use rotorflutter::analysis::flutter_sweep::{CSV_HEADER, CheckStatus};
+use serde_json::json;
 
 /// Hodges & Pierce problem 5.5 (MODEL.md §6), `examples/typical-section-hp1.json` with
 /// b = 1 m and ω_α = 1 rad/s: the Wagner (Jones) onset at U/(bω_α) = 2.1704 and ω/ω_α = 0.6443
@@ -41,7 +19,7 @@ fn example(name: &str) -> Value {
 /// U_D/(bω_α) = √(μ r_α² / (1 + 2a_h)) = √8 (flutter frequency zero).
 #[test]
 fn hodges_pierce_problem_5_5_onsets_from_the_example() {
-    let out = run_value(example("typical-section-hp1.json"));
+    let out = run_sweep(example("typical-section-hp1.json"));
     let wagner = first_onset(&out, "wagner");
     assert_eq!(wagner.parameter, "airspeed");
     assert!(
@@ -75,25 +53,15 @@ fn hodges_pierce_problem_5_5_onsets_from_the_example() {
 /// mass of the strips (Eq. 4) adds ρπb²R³/3 to I_β, which the reference includes.
 #[test]
 fn johnson_lock_number_flap_damping_of_an_articulated_blade() {
-    let (rho, c, r, m, omega) = (1.0, 0.1, 2.0, 1.0, 30.0);
-    let station = |radius: f64| {
-        json!({"radius_m": radius, "chord_m": c, "elastic_axis_chord_fraction": 0.25,
-               "center_of_gravity_chord_fraction": 0.25, "mass_per_length_kg_m": m,
-               "flap_stiffness_n_m2": 1e5, "lag_stiffness_n_m2": 1e6, "torsion_stiffness_n_m2": 1e5,
-               "torsional_inertia_kg_m": 1e-4})
-    };
+    let (rho, c, r, m, omega): (f64, f64, f64, f64, f64) = (1.0, 0.1, 2.0, 1.0, 30.0);
     let doc = json!({
         "analysis": "flutter_sweep",
-        "rotor": {
-            "blade": {"type": "distributed", "stations": [station(0.0), station(r)], "mode_count": 4,
-                      "root": {"type": "articulated", "flap_hinge_offset_m": 0.0, "lag_hinge_offset_m": 0.0,
-                               "pitch_link_stiffness_n_m_rad": 1e5}},
-            "blade_count": 4, "nominal_rotor_speed_rad_s": omega, "collective_deg": 0.0, "density_kg_m3": rho},
+        "rotor": articulated_rotor_on_the_axis(rho, omega),
         "sweep": {"unit": "percent_nominal", "from": 50, "to": 100, "count": 2},
         "strip_count": 200,
         "aero_models": ["quasi_steady"]
     });
-    let out = run_value(doc);
+    let out = run_sweep(doc);
     let i_beta = m * r.powi(3) / 3.0;
     let gamma = rho * 2.0 * PI * c * r.powi(4) / i_beta;
     let added = rho * PI * (c / 2.0f64).powi(2) * r.powi(3) / 3.0 / i_beta;
@@ -113,7 +81,7 @@ fn johnson_lock_number_flap_damping_of_an_articulated_blade() {
 /// The output contract: the CSV header exactly, one row per model, point and mode.
 #[test]
 fn csv_has_the_contract_header_and_one_row_per_model_point_and_mode() {
-    let out = run_value(example("typical-section-hp1.json"));
+    let out = run_sweep(example("typical-section-hp1.json"));
     let csv = out.to_csv();
     let mut lines = csv.lines();
     assert_eq!(
@@ -155,7 +123,7 @@ fn command_line_csv_of_a_sweep() {
 #[test]
 fn rotor_examples_with_wagner_wagner_plus_and_wagner_plus_plus() {
     for name in ["7ad-like.json", "erato-like.json", "hingeless.json"] {
-        let out = run_value(example(name));
+        let out = run_sweep(example(name));
         assert_eq!(out.parameter, "rotor_speed");
         for model in ["wagner", "wagner_inflow", "wagner_inflow_periodic"] {
             let onset = out
@@ -246,7 +214,7 @@ fn rotor_examples_with_wagner_wagner_plus_and_wagner_plus_plus() {
 /// 137.2 m/s and 70.7 rad/s; the Wagner (Jones) state space agrees within 2 % and 3 %.
 #[test]
 fn goland_wing_flutter_speed_and_frequency() {
-    let out = run_value(example("goland-wing.json"));
+    let out = run_sweep(example("goland-wing.json"));
     let wagner = first_onset(&out, "wagner");
     assert_eq!(wagner.parameter, "airspeed");
     assert!(

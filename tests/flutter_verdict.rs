@@ -2,36 +2,14 @@
 //! its closed form, every onset with its kind and discretisation check, no unstable point
 //! before the first onset, and the discretisation check catching an unconverged strip count.
 
-use std::path::Path;
+mod common;
+
+use common::{example, onsets_of, run_sweep};
 
 use rotorflutter::aeroelastic::classification::InstabilityKind;
-use rotorflutter::analysis::flutter_sweep::{
-    CheckStatus, CheckUnit, FlutterSweepOutput, OnsetRecord,
-};
-use rotorflutter::analysis::{AnalysisDocument, AnalysisOutput, with_silent_control};
+use rotorflutter::analysis::AnalysisDocument;
+use rotorflutter::analysis::flutter_sweep::{CheckStatus, CheckUnit, FlutterSweepOutput};
 use serde_json::{Value, json};
-
-fn run_value(value: Value) -> FlutterSweepOutput {
-    let doc = AnalysisDocument::from_value(value).unwrap_or_else(|e| panic!("{e}"));
-    match with_silent_control(|c| doc.run(c)).unwrap() {
-        AnalysisOutput::FlutterSweep(o) => *o,
-        _ => panic!("not a flutter sweep"),
-    }
-}
-
-fn example(name: &str) -> Value {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("examples")
-        .join(name);
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
-fn onsets_of<'a>(out: &'a FlutterSweepOutput, model: &str) -> Vec<&'a OnsetRecord> {
-    out.onsets
-        .iter()
-        .filter(|o| o.aero_model.name() == model)
-        .collect()
-}
 
 /// Every point that is not stable throughout lies at or above its model's first onset, and
 /// every point below it is stable: a root beyond the neutral bound never goes unreported.
@@ -103,7 +81,7 @@ fn assert_divergence_at(out: &FlutterSweepOutput, model: &str, expected: f64) ->
 /// flutter onset; every onset carries its kind and a discretisation check.
 #[test]
 fn hodges_pierce_divergence_under_every_model_elastic_axis_ahead_of_mid_chord() {
-    let out = run_value(example("typical-section-hp1.json"));
+    let out = run_sweep(example("typical-section-hp1.json"));
     let expected = divergence_closed_form(-0.2, 0.24);
     assert!((expected - 8f64.sqrt()).abs() < 1e-12);
     for model in ["quasi_steady", "wagner"] {
@@ -139,7 +117,7 @@ fn hodges_pierce_divergence_under_every_model_elastic_axis_ahead_of_mid_chord() 
 /// which is reported as an onset there.)
 #[test]
 fn divergence_comes_first_with_the_elastic_axis_behind_mid_chord() {
-    let out = run_value(section(0.3, -0.2, 0.25, 3.0, &["quasi_steady", "wagner"]));
+    let out = run_sweep(section(0.3, -0.2, 0.25, 3.0, &["quasi_steady", "wagner"]));
     let expected = divergence_closed_form(0.3, 0.25);
     assert_divergence_at(&out, "quasi_steady", expected);
     let u_d = assert_divergence_at(&out, "wagner", expected);
@@ -184,7 +162,7 @@ fn seven_ad_like_reports_its_real_root_crossing_under_wagner() {
     let mut doc = example("7ad-like.json");
     doc["aero_models"] = json!(["wagner"]);
     doc["sweep"] = json!({"unit": "percent_nominal", "from": 130, "to": 200, "count": 29});
-    let out = run_value(doc);
+    let out = run_sweep(doc);
     let wagner = onsets_of(&out, "wagner");
     let divergence = wagner
         .iter()
@@ -240,7 +218,7 @@ fn erato_like_strip_check_warns_at_ten_strips_and_matches_a_twenty_strip_sweep()
         doc["sweep"] = json!({"unit": "percent_nominal", "from": 100, "to": 120, "count": 9});
         doc["strip_count"] = json!(strips);
         doc["discretisation_check"] = json!(check);
-        run_value(doc)
+        run_sweep(doc)
     };
     let coarse = doc(10, true);
     let fine = doc(20, false);

@@ -2,18 +2,14 @@
 //! XML, lines drawn, onsets marked where (and only where) the sweep has them, low-confidence
 //! joins flagged, the rotor references (100 % nominal, n/rev) present; and `run --svg` writes it.
 
-use std::path::Path;
+mod common;
+
+use common::example;
+
 use std::process::Command;
 
 use rotorflutter::analysis::{AnalysisDocument, AnalysisOutput, with_silent_control};
 use serde_json::Value;
-
-fn example(name: &str) -> Value {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("examples")
-        .join(name);
-    serde_json::from_str(&std::fs::read_to_string(&path).expect("example readable")).expect("JSON")
-}
 
 fn run(document: Value) -> AnalysisOutput {
     let document = AnalysisDocument::from_value(document).expect("valid document");

@@ -1,34 +1,13 @@
 //! The review findings of issue 9's verdict, each checked on the case the reviewer measured it
 //! on (/work/prompts/review-findings.md, findings 1-8).
 
-use std::path::Path;
+mod common;
+
+use common::{articulated_rotor_on_the_axis, example, onsets_of, run_sweep};
 
 use rotorflutter::aeroelastic::classification::InstabilityKind;
 use rotorflutter::analysis::flutter_sweep::{CheckStatus, FlutterSweepOutput, OnsetRecord};
-use rotorflutter::analysis::{AnalysisDocument, AnalysisOutput, with_silent_control};
-use serde_json::{Value, json};
-
-fn run_value(value: Value) -> FlutterSweepOutput {
-    let doc = AnalysisDocument::from_value(value).unwrap_or_else(|e| panic!("{e}"));
-    match with_silent_control(|c| doc.run(c)).unwrap() {
-        AnalysisOutput::FlutterSweep(o) => *o,
-        _ => panic!("not a flutter sweep"),
-    }
-}
-
-fn example(name: &str) -> Value {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("examples")
-        .join(name);
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
-fn onsets_of<'a>(out: &'a FlutterSweepOutput, model: &str) -> Vec<&'a OnsetRecord> {
-    out.onsets
-        .iter()
-        .filter(|o| o.aero_model.name() == model)
-        .collect()
-}
+use serde_json::json;
 
 /// Findings 1 and 2: 7ad-like at zero collective (20 strips) goes unstable near 192.6 % of
 /// nominal on a root the tracker leaves untracked, oscillating at about 0.35/rev with half its
@@ -44,7 +23,7 @@ fn seven_ad_like_untracked_structural_root_is_flutter_at_its_own_periodicity() {
     doc["discretisation_check"] = json!(false);
     doc["aero_models"] = json!(["wagner_inflow", "wagner_inflow_periodic"]);
     doc["sweep"] = json!({"unit": "percent_nominal", "from": 185, "to": 200, "count": 6});
-    let out = run_value(doc);
+    let out = run_sweep(doc);
     let near = |model: &str| -> OnsetRecord {
         onsets_of(&out, model)
             .into_iter()
@@ -83,26 +62,15 @@ fn seven_ad_like_untracked_structural_root_is_flutter_at_its_own_periodicity() {
 /// least-damped root at ζ = -1).
 #[test]
 fn articulated_blade_with_hinges_on_the_axis_is_stable_at_every_point() {
-    let (c, r, m) = (0.1, 2.0, 1.0);
-    let station = |radius: f64| {
-        json!({"radius_m": radius, "chord_m": c, "elastic_axis_chord_fraction": 0.25,
-               "center_of_gravity_chord_fraction": 0.25, "mass_per_length_kg_m": m,
-               "flap_stiffness_n_m2": 1e5, "lag_stiffness_n_m2": 1e6, "torsion_stiffness_n_m2": 1e5,
-               "torsional_inertia_kg_m": 1e-4})
-    };
     let doc = json!({
         "analysis": "flutter_sweep",
-        "rotor": {
-            "blade": {"type": "distributed", "stations": [station(0.0), station(r)], "mode_count": 4,
-                      "root": {"type": "articulated", "flap_hinge_offset_m": 0.0, "lag_hinge_offset_m": 0.0,
-                               "pitch_link_stiffness_n_m_rad": 1e5}},
-            "blade_count": 4, "nominal_rotor_speed_rad_s": 30.0, "collective_deg": 0.0, "density_kg_m3": 1.0},
+        "rotor": articulated_rotor_on_the_axis(1.0, 30.0),
         "sweep": {"unit": "percent_nominal", "from": 50, "to": 100, "count": 6},
         "strip_count": 40,
         "discretisation_check": false,
         "aero_models": ["quasi_steady", "wagner", "wagner_inflow", "wagner_inflow_periodic"]
     });
-    let out = run_value(doc);
+    let out = run_sweep(doc);
     assert!(out.onsets.is_empty(), "{:?}", out.onsets);
     for model in &out.results {
         for p in &model.points {
@@ -128,7 +96,7 @@ fn negative_damping_threshold_still_reports_the_growing_root() {
     doc["aero_models"] = json!(["wagner"]);
     doc["damping_threshold"] = json!(-0.02);
     doc["discretisation_check"] = json!(false);
-    let out = run_value(doc);
+    let out = run_sweep(doc);
     let first = &out.first_onsets[0];
     assert_eq!(first.kind, InstabilityKind::Flutter);
     assert_eq!(first.damping_threshold, 0.0, "{:?}", out.onsets);
@@ -164,7 +132,7 @@ fn seven_ad_like_untracked_onset_is_found_again_with_twice_the_strips() {
         doc["discretisation_check"] = json!(check);
         doc["aero_models"] = json!(["wagner_inflow"]);
         doc["sweep"] = json!({"unit": "percent_nominal", "from": 185, "to": 200, "count": 6});
-        run_value(doc)
+        run_sweep(doc)
     };
     let near = |out: &FlutterSweepOutput| -> OnsetRecord {
         out.onsets
