@@ -24,6 +24,7 @@ pub mod eigen;
 pub mod periodicity;
 pub mod pk;
 pub mod reduced;
+pub mod sensitivity;
 pub mod setup;
 pub mod sweep;
 pub mod system;

@@ -37,6 +37,11 @@ use crate::error::AnalysisError;
 use crate::structure::{BladeDefinition, ModeContent};
 use crate::validation::Validator;
 
+use super::design_variables::{self, DesignVariable};
+use super::sweep_sensitivities::{
+    ModeSensitivity, OnsetSensitivity, RunSensitivities, Variables, run_sensitivities,
+};
+
 /// Unit of the sweep range.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -146,6 +151,12 @@ pub struct FlutterSweep {
     /// Inter-blade phase indices n a rotor sweep analyses (default all, 0 … N_b−1;
     /// crate::aeroelastic::blade_phase). Not for an airstream.
     pub blade_phases: Option<Vec<u32>>,
+    /// Scale factors and offsets of blade and rotor properties: the document is analysed at
+    /// their values and the output gives every mode's and onset's derivatives with respect
+    /// to them (crate::analysis::design_variables). Absent: no sensitivities, the output
+    /// unchanged.
+    #[serde(default)]
+    pub design_variables: Option<Vec<DesignVariable>>,
 }
 
 /// One structural mode at one sweep point.
@@ -168,6 +179,9 @@ pub struct ModeRecord {
     pub periodicity_converged: Option<bool>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub periodicity_iterations: Option<usize>,
+    /// With `design_variables`: dζ and df per variable (crate::analysis::sweep_sensitivities).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensitivities: Option<Vec<ModeSensitivity>>,
 }
 
 /// An aerodynamic lag root (not a structural mode).
@@ -349,6 +363,10 @@ pub struct OnsetRecord {
     pub periodicity_converged: Option<bool>,
     /// The rotor's inter-blade phase index that has this onset (null off a rotor).
     pub blade_phase: Option<BladePhase>,
+    /// With `design_variables`: d(value), d(percent_nominal) and d(frequency) per variable
+    /// (crate::analysis::sweep_sensitivities).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensitivities: Option<Vec<OnsetSensitivity>>,
 }
 
 /// The result of a `flutter_sweep` analysis.
@@ -375,6 +393,9 @@ pub struct FlutterSweepOutput {
     pub warnings: Vec<String>,
     /// The solver the points were solved with.
     pub solver: Solver,
+    /// The document's design variables with their defaults filled in (absent without them).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub design_variables: Option<Vec<DesignVariable>>,
 }
 
 impl FlutterSweep {
@@ -600,6 +621,9 @@ impl Analysis for FlutterSweep {
             });
         }
         v.in_range("damping_threshold", self.damping_threshold, -0.5, 0.5);
+        if let Some(variables) = &self.design_variables {
+            design_variables::validate(self, variables, v);
+        }
         v.at("periodicity", |v| {
             v.in_range("tolerance", self.periodicity.tolerance, 1e-12, 1e-2);
             if !(1..=200).contains(&self.periodicity.max_iterations) {
@@ -614,6 +638,31 @@ impl Analysis for FlutterSweep {
     }
 
     fn run(&self, control: &RunControl) -> Result<FlutterSweepOutput, AnalysisError> {
+        match &self.design_variables {
+            None => self.run_with(control, None),
+            Some(variables) => {
+                let vars = Variables::new(self, variables);
+                let mut out = vars.applied()?.run_with(control, Some(&vars))?;
+                let blade = self
+                    .rotor
+                    .as_ref()
+                    .map(|r| &r.blade)
+                    .or(self.blade.as_ref());
+                out.design_variables =
+                    Some(variables.iter().map(|dv| dv.with_defaults(blade)).collect());
+                Ok(out)
+            }
+        }
+    }
+}
+
+impl FlutterSweep {
+    /// The sweep of this (plain) document, with the sensitivities of `variables` when given.
+    fn run_with(
+        &self,
+        control: &RunControl,
+        variables: Option<&Variables>,
+    ) -> Result<FlutterSweepOutput, AnalysisError> {
         let problem = self.problem()?;
         let values = self.values();
         let range = values.last().copied().unwrap_or(0.0) - values.first().copied().unwrap_or(0.0);
@@ -733,10 +782,21 @@ impl Analysis for FlutterSweep {
                 }
                 _ => (result, checks, None),
             };
+            let sensitivities = match variables {
+                Some(vars) => Some(run_sensitivities(
+                    vars,
+                    &problem,
+                    &result,
+                    control,
+                    &mut warnings,
+                )?),
+                None => None,
+            };
             runs.push(PhaseRun {
                 phase,
                 result,
                 checks,
+                sensitivities,
             });
         }
         output(&runs, self.damping_threshold, warnings, self.solver)
@@ -751,6 +811,8 @@ struct PhaseRun {
     phase: Option<BladePhase>,
     result: SweepResult,
     checks: Vec<Option<DiscretisationCheck>>,
+    /// With design variables, per model, point and mode, and per crossing.
+    sensitivities: Option<RunSensitivities>,
 }
 
 /// The blade of `problem` with `extra` more modes, where the definition has a mode count.
@@ -989,14 +1051,21 @@ fn output(
     };
     let results: Vec<ModelResult> = runs
         .iter()
-        .flat_map(|run| run.result.models.iter().map(move |sweep| (run, sweep)))
-        .map(|(run, sweep)| {
+        .flat_map(|run| {
+            run.result
+                .models
+                .iter()
+                .enumerate()
+                .map(move |(s, sweep)| (run, s, sweep))
+        })
+        .map(|(run, s, sweep)| {
             let mut low = 0;
             let mut unconverged = 0;
             let points = sweep
                 .points
                 .iter()
-                .map(|p| {
+                .enumerate()
+                .map(|(i, p)| {
                     let (all_stable, least_damped_root) = verdict(p, damping_threshold);
                     PointRecord {
                     value: p.value,
@@ -1005,7 +1074,8 @@ fn output(
                     modes: p
                         .modes
                         .iter()
-                        .map(|m| {
+                        .enumerate()
+                        .map(|(j, m)| {
                             let low_confidence = m.confidence < LOW_CONFIDENCE;
                             low += usize::from(low_confidence);
                             unconverged += usize::from(m.periodicity.is_some_and(|it| !it.converged));
@@ -1021,6 +1091,9 @@ fn output(
                                 periodicity_factor: m.periodicity.map(|it| it.factor),
                                 periodicity_converged: m.periodicity.map(|it| it.converged),
                                 periodicity_iterations: m.periodicity.map(|it| it.iterations),
+                                sensitivities: run.sensitivities.as_ref().and_then(|r| {
+                                    r.modes.get(s)?.get(i)?.get(j).cloned()
+                                }),
                             }
                         })
                         .collect(),
@@ -1070,7 +1143,10 @@ fn output(
             })
             .collect::<Vec<_>>()
     };
-    let record = |c: &Crossing, check: &Option<DiscretisationCheck>, phase: &Option<BladePhase>| {
+    let record = |c: &Crossing,
+                  check: &Option<DiscretisationCheck>,
+                  phase: &Option<BladePhase>,
+                  sensitivities: &Option<Vec<OnsetSensitivity>>| {
         OnsetRecord {
             aero_model: c.model,
             kind: c.instability,
@@ -1104,22 +1180,36 @@ fn output(
             discretisation_check: check.clone(),
             periodicity_converged: c.periodicity_converged,
             blade_phase: phase.clone(),
+            sensitivities: sensitivities.clone(),
         }
     };
     // Every crossing of every index with its check, in increasing parameter order (a stable
     // sort: at equal values the indices keep their order).
-    let mut all: Vec<(&Crossing, &Option<DiscretisationCheck>, &Option<BladePhase>)> = runs
+    type Row<'r> = (
+        &'r Crossing,
+        &'r Option<DiscretisationCheck>,
+        &'r Option<BladePhase>,
+        Option<Vec<OnsetSensitivity>>,
+    );
+    let mut all: Vec<Row> = runs
         .iter()
         .flat_map(|run| {
             run.result
                 .crossings
                 .iter()
                 .zip(&run.checks)
-                .map(move |(c, check)| (c, check, &run.phase))
+                .enumerate()
+                .map(move |(k, (c, check))| {
+                    let sens = run
+                        .sensitivities
+                        .as_ref()
+                        .and_then(|r| r.crossings.get(k).cloned());
+                    (c, check, &run.phase, sens)
+                })
         })
         .collect();
     all.sort_by(|x, y| x.0.value.total_cmp(&y.0.value));
-    for (c, _, phase) in all.iter().filter(|(c, _, _)| c.from_sweep_start) {
+    for (c, _, phase, _) in all.iter().filter(|(c, _, _, _)| c.from_sweep_start) {
         warnings.push(format!(
             "{}: {} is already unstable ({}) at the first sweep point {}; the onset lies at or below it",
             label(c.model, phase),
@@ -1130,8 +1220,8 @@ fn output(
     }
     let onsets: Vec<OnsetRecord> = all
         .iter()
-        .filter(|(c, _, _)| c.kind == CrossingKind::Onset)
-        .map(|(c, check, phase)| record(c, check, phase))
+        .filter(|(c, _, _, _)| c.kind == CrossingKind::Onset)
+        .map(|(c, check, phase, sens)| record(c, check, phase, sens))
         .collect();
     let aero_models: Vec<AeroModel> = first_run.result.models.iter().map(|m| m.model).collect();
     let first_onsets = aero_models
@@ -1146,12 +1236,12 @@ fn output(
             .collect();
         let starts: Vec<f64> = all
             .iter()
-            .filter(|(c, _, phase)| {
+            .filter(|(c, _, phase, _)| {
                 c.kind == CrossingKind::Onset
                     && c.model == model.aero_model
                     && **phase == model.blade_phase
             })
-            .map(|(c, _, _)| c.before_value.min(c.value))
+            .map(|(c, _, _, _)| c.before_value.min(c.value))
             .collect();
         if let Some(value) = first_unexplained(&stability, &starts) {
             warnings.push(format!(
@@ -1176,12 +1266,13 @@ fn output(
         first_onsets,
         offsets: all
             .iter()
-            .filter(|(c, _, _)| c.kind == CrossingKind::Offset)
-            .map(|(c, check, phase)| record(c, check, phase))
+            .filter(|(c, _, _, _)| c.kind == CrossingKind::Offset)
+            .map(|(c, check, phase, sens)| record(c, check, phase, sens))
             .collect(),
         results,
         warnings,
         solver,
+        design_variables: None,
     })
 }
 

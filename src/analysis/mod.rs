@@ -17,11 +17,13 @@ use crate::validation::{ValidationErrors, Validator};
 pub mod cost;
 pub mod csv;
 pub mod definitions;
+pub mod design_variables;
 pub mod flutter_sweep;
 pub mod frequency_response;
 pub mod modes;
 pub mod pitch_step;
 pub mod section_input;
+pub mod sweep_sensitivities;
 
 // The run control lives below the core (crate::control) so that the core does not depend on
 // this module; it is re-exported here, where the documents' runs take it.

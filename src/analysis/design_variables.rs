@@ -1,0 +1,463 @@
+//! Design variables of a `flutter_sweep` (issue 14 item 1): scale factors or offsets of blade
+//! and rotor properties, applied to the document before it is analysed. The document is
+//! analysed **at** the given values; the sensitivities ([`crate::aeroelastic::sensitivity`])
+//! are derivatives with respect to `value`.
+//!
+//! Which property applies to which blade (anything else is refused, naming
+//! `/design_variables/i/property`):
+//!
+//! | property | distributed blade | typical section | modal blade |
+//! |---|---|---|---|
+//! | `flap_stiffness`, `lag_stiffness`, `torsion_stiffness` | EI_flap, EI_lag, GJ [N·m²] at the stations in `span_range` | `flap_stiffness`: K_h (ω_h scales by √value); `torsion_stiffness`: K_α (ω_α by √value); scale only | no |
+//! | `mass`, `torsional_inertia` | m [kg/m], I_θ [kg·m] at the stations in `span_range` | no | no |
+//! | `cg_position`, `elastic_axis_position` | chordwise position [m, positive aft]: the station's chord fraction moves by value/c | `cg_position`: x_α moves by value/b (offset only) | no |
+//! | `pitch_link_stiffness` | articulated: the pitch link; hingeless: the torsion root spring (when one is given) | no | no |
+//! | `hinge_offset` | articulated: the flap and the lag hinge offsets together [m] | no | no |
+//! | `lag_damper` | articulated: the lag damper [N·m·s/rad] | no | no |
+//! | `collective` | a rotor's collective [deg] (offset; a scale multiplies it) | no | a rotor's collective |
+//!
+//! - `operation`: `scale` multiplies the property by `value` (default 1); `offset` adds `value`
+//!   in the property's SI unit (default 0). Positions are offsets in metres of chord, positive
+//!   aft; the collective an offset in degrees.
+//! - `span_range` = [r_start, r_end] as fractions r/R of the tip radius (default [0, 1]); a
+//!   property is changed at the **stations** whose r/R lies in the range (ends included).
+//!   Between stations every property is interpolated linearly (crate::structure::distributed),
+//!   so the change ramps to zero over the intervals next to the range's end stations. A range
+//!   with no station in it is refused.
+//! - Variables are applied in their order (a scale and an offset of the same property
+//!   compose in that order).
+
+use serde::{Deserialize, Serialize};
+
+use super::flutter_sweep::FlutterSweep;
+use crate::structure::BladeDefinition;
+use crate::structure::distributed::{BladeRoot, DistributedBlade};
+use crate::validation::Validator;
+
+/// The property a design variable changes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Property {
+    FlapStiffness,
+    LagStiffness,
+    TorsionStiffness,
+    Mass,
+    TorsionalInertia,
+    CgPosition,
+    ElasticAxisPosition,
+    PitchLinkStiffness,
+    HingeOffset,
+    LagDamper,
+    Collective,
+}
+
+impl Property {
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::FlapStiffness => "flap_stiffness",
+            Self::LagStiffness => "lag_stiffness",
+            Self::TorsionStiffness => "torsion_stiffness",
+            Self::Mass => "mass",
+            Self::TorsionalInertia => "torsional_inertia",
+            Self::CgPosition => "cg_position",
+            Self::ElasticAxisPosition => "elastic_axis_position",
+            Self::PitchLinkStiffness => "pitch_link_stiffness",
+            Self::HingeOffset => "hinge_offset",
+            Self::LagDamper => "lag_damper",
+            Self::Collective => "collective",
+        }
+    }
+
+    /// A property of the blade's stations (over a `span_range`), not of the hub or rotor.
+    pub fn is_distributed(self) -> bool {
+        !matches!(
+            self,
+            Self::PitchLinkStiffness | Self::HingeOffset | Self::LagDamper | Self::Collective
+        )
+    }
+}
+
+/// How `value` changes the property.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DesignOperation {
+    /// Multiply by `value` (default 1).
+    Scale,
+    /// Add `value` in the property's SI unit (metres of chord for positions, degrees for the
+    /// collective; default 0).
+    Offset,
+}
+
+/// One design variable of the document.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DesignVariable {
+    /// The user's identifier, `[A-Za-z0-9_.-]{1,64}`, unique: the key of the sensitivities.
+    pub name: String,
+    pub property: Property,
+    pub operation: DesignOperation,
+    /// The value the document is analysed at (default 1 for a scale, 0 for an offset).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub value: Option<f64>,
+    /// [r_start, r_end] as fractions of the tip radius (default [0, 1]); distributed
+    /// properties only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub span_range: Option<[f64; 2]>,
+}
+
+impl DesignVariable {
+    /// The value the document is analysed at.
+    pub fn value(&self) -> f64 {
+        self.value.unwrap_or(match self.operation {
+            DesignOperation::Scale => 1.0,
+            DesignOperation::Offset => 0.0,
+        })
+    }
+
+    /// The span range, default the whole blade.
+    pub fn span_range(&self) -> [f64; 2] {
+        self.span_range.unwrap_or([0.0, 1.0])
+    }
+
+    /// The variable as echoed in the output: defaults filled in (a span range only for a
+    /// distributed property of a distributed blade).
+    pub fn with_defaults(&self, blade: Option<&BladeDefinition>) -> Self {
+        let distributed_blade = matches!(blade, Some(BladeDefinition::Distributed(_)));
+        Self {
+            value: Some(self.value()),
+            span_range: (self.property.is_distributed() && distributed_blade)
+                .then(|| self.span_range()),
+            ..self.clone()
+        }
+    }
+
+    /// The central-difference step of the assembly's derivative with respect to `value`: a
+    /// relative 1e-4 of a scale; of an offset, 1e-4 of the property's typical size (the
+    /// mean magnitude over the affected stations, 0.1 m for positions and hinge offsets, 1°
+    /// for the collective). The modal solve is accurate to about 1e-13 relative, so the
+    /// difference's rounding (≈1e-9) and its truncation (≈1e-8) are both far below 1 %.
+    pub fn step(&self, document: &FlutterSweep) -> f64 {
+        let typical = match (self.operation, self.property) {
+            (DesignOperation::Scale, _) => 1.0,
+            (_, Property::CgPosition | Property::ElasticAxisPosition | Property::HingeOffset) => {
+                0.1
+            }
+            (_, Property::Collective) => 1.0,
+            _ => magnitude(document, self)
+                .filter(|m| *m > 0.0)
+                .unwrap_or(1.0),
+        };
+        1e-4 * self.value().abs().max(typical)
+    }
+}
+
+fn blade_of(document: &FlutterSweep) -> Option<&BladeDefinition> {
+    document
+        .rotor
+        .as_ref()
+        .map(|r| &r.blade)
+        .or(document.blade.as_ref())
+}
+
+fn blade_of_mut(document: &mut FlutterSweep) -> Option<&mut BladeDefinition> {
+    match &mut document.rotor {
+        Some(r) => Some(&mut r.blade),
+        None => document.blade.as_mut(),
+    }
+}
+
+/// Indices of the stations of `blade` whose r/R lies in `range`.
+fn stations_in(blade: &DistributedBlade, range: [f64; 2]) -> Vec<usize> {
+    let tip = blade.tip_radius_m();
+    blade
+        .stations
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| {
+            let x = if tip > 0.0 { s.radius_m / tip } else { 0.0 };
+            x >= range[0] - 1e-12 && x <= range[1] + 1e-12
+        })
+        .map(|(i, _)| i)
+        .collect()
+}
+
+/// Why `property` does not apply to the document's blade or operation (`None`: it does).
+fn inapplicable(document: &FlutterSweep, property: Property) -> Option<String> {
+    let rotor = document.rotor.is_some();
+    let Some(blade) = blade_of(document) else {
+        return Some("the document has no blade".into());
+    };
+    let name = property.name();
+    match (blade, property) {
+        (_, Property::Collective) if !rotor => {
+            Some("'collective' needs a rotor (an airstream's pitch is pitch_deg)".into())
+        }
+        (BladeDefinition::Modal(_), Property::Collective) => None,
+        (BladeDefinition::Modal(_), _) => Some(format!(
+            "a modal blade's structure is the user's modes: '{name}' does not apply (only \
+             'collective' does)"
+        )),
+        (
+            BladeDefinition::TypicalSection(_),
+            Property::FlapStiffness | Property::TorsionStiffness | Property::CgPosition,
+        ) => None,
+        (BladeDefinition::TypicalSection(_), _) => Some(format!(
+            "a typical section takes flap_stiffness, torsion_stiffness and cg_position, not \
+             '{name}'"
+        )),
+        (BladeDefinition::Distributed(_), Property::Collective) => None,
+        (BladeDefinition::Distributed(_), p) if p.is_distributed() => None,
+        (BladeDefinition::Distributed(b), p) => match (&b.root, p) {
+            (BladeRoot::Articulated(_), _) => None,
+            (BladeRoot::Hingeless(h), Property::PitchLinkStiffness)
+                if h.torsion_spring_n_m_rad.is_some() =>
+            {
+                None
+            }
+            (BladeRoot::Hingeless(_), Property::PitchLinkStiffness) => Some(
+                "a hingeless root without torsion_spring_n_m_rad has no pitch link to change"
+                    .into(),
+            ),
+            (BladeRoot::Hingeless(_), _) => Some(format!("'{name}' needs an articulated root")),
+        },
+    }
+}
+
+/// Checks the document's `design_variables` (pointers `/design_variables/i/...`).
+pub fn validate(document: &FlutterSweep, variables: &[DesignVariable], v: &mut Validator) {
+    v.at("design_variables", |v| {
+        if variables.is_empty() {
+            v.error(
+                "",
+                "needs at least one variable (or leave design_variables out)",
+            );
+        }
+        for (i, dv) in variables.iter().enumerate() {
+            v.at(i, |v| {
+                let valid_name = (1..=64).contains(&dv.name.len())
+                    && dv
+                        .name
+                        .chars()
+                        .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '.' | '-'));
+                if !valid_name {
+                    v.error("name", "must match [A-Za-z0-9_.-]{1,64}");
+                }
+                if variables[..i].iter().any(|o| o.name == dv.name) {
+                    v.error("name", format!("'{}' is used twice", dv.name));
+                }
+                if let Some(why) = inapplicable(document, dv.property) {
+                    v.error("property", why);
+                }
+                if let Some(x) = dv.value {
+                    v.finite("value", x);
+                }
+                let section =
+                    matches!(blade_of(document), Some(BladeDefinition::TypicalSection(_)));
+                if section {
+                    match (dv.property, dv.operation) {
+                        (
+                            Property::FlapStiffness | Property::TorsionStiffness,
+                            DesignOperation::Offset,
+                        ) => v.error(
+                            "operation",
+                            "a typical section's spring is given by its frequency: scale it",
+                        ),
+                        (Property::CgPosition, DesignOperation::Scale) => v.error(
+                            "operation",
+                            "a typical section's CG position takes an offset [m]",
+                        ),
+                        _ => {}
+                    }
+                    if dv.value() < 0.0 && dv.operation == DesignOperation::Scale {
+                        v.error("value", "a stiffness scale must not be negative");
+                    }
+                }
+                if let Some(range) = dv.span_range {
+                    match blade_of(document) {
+                        Some(BladeDefinition::Distributed(b)) if dv.property.is_distributed() => {
+                            if !(range[0].is_finite()
+                                && range[1].is_finite()
+                                && 0.0 <= range[0]
+                                && range[0] <= range[1]
+                                && range[1] <= 1.0)
+                            {
+                                v.error(
+                                    "span_range",
+                                    "must be [r_start, r_end] with 0 ≤ r_start ≤ r_end ≤ 1",
+                                );
+                            } else if stations_in(b, range).is_empty() {
+                                v.error("span_range", "no station of the blade lies in this range");
+                            }
+                        }
+                        _ => v.error(
+                            "span_range",
+                            "only a distributed blade's sectional properties take a span_range",
+                        ),
+                    }
+                }
+            });
+        }
+    });
+}
+
+/// The mean magnitude of the property over the stations the variable changes (`None` when
+/// it does not apply).
+fn magnitude(document: &FlutterSweep, dv: &DesignVariable) -> Option<f64> {
+    let blade = blade_of(document)?;
+    match blade {
+        BladeDefinition::Distributed(b) => {
+            if dv.property.is_distributed() {
+                let idx = stations_in(b, dv.span_range());
+                let values: Vec<f64> = idx
+                    .iter()
+                    .map(|&i| {
+                        let s = &b.stations[i];
+                        match dv.property {
+                            Property::FlapStiffness => s.flap_stiffness_n_m2,
+                            Property::LagStiffness => s.lag_stiffness_n_m2,
+                            Property::TorsionStiffness => s.torsion_stiffness_n_m2,
+                            Property::Mass => s.mass_per_length_kg_m,
+                            Property::TorsionalInertia => s.torsional_inertia_kg_m,
+                            _ => s.chord_m,
+                        }
+                        .abs()
+                    })
+                    .collect();
+                (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64)
+            } else {
+                match (&b.root, dv.property) {
+                    (BladeRoot::Articulated(a), Property::PitchLinkStiffness) => {
+                        Some(a.pitch_link_stiffness_n_m_rad)
+                    }
+                    (BladeRoot::Articulated(a), Property::LagDamper) => {
+                        Some(a.lag_damper_n_m_s_rad)
+                    }
+                    (BladeRoot::Hingeless(h), Property::PitchLinkStiffness) => {
+                        h.torsion_spring_n_m_rad
+                    }
+                    _ => None,
+                }
+            }
+        }
+        _ => None,
+    }
+}
+
+/// `x` changed by `operation` with `value`.
+fn changed(x: f64, operation: DesignOperation, value: f64) -> f64 {
+    match operation {
+        DesignOperation::Scale => x * value,
+        DesignOperation::Offset => x + value,
+    }
+}
+
+/// The document with `dv` applied at `value`. The variable must have passed [`validate`];
+/// an inapplicable one is an error naming it.
+pub fn apply(document: &mut FlutterSweep, dv: &DesignVariable, value: f64) -> Result<(), String> {
+    if let Some(why) = inapplicable(document, dv.property) {
+        return Err(format!("design variable '{}': {why}", dv.name));
+    }
+    let op = dv.operation;
+    if dv.property == Property::Collective {
+        if let Some(rotor) = &mut document.rotor {
+            rotor.collective_deg = changed(rotor.collective_deg, op, value);
+        }
+        return Ok(());
+    }
+    let range = dv.span_range();
+    let Some(blade) = blade_of_mut(document) else {
+        return Err("the document has no blade".into());
+    };
+    match blade {
+        BladeDefinition::TypicalSection(t) => match dv.property {
+            // K = m·ω²: a stiffness scale s multiplies the uncoupled frequency by √s.
+            Property::FlapStiffness => t.plunge_frequency_rad_s *= value.max(0.0).sqrt(),
+            Property::TorsionStiffness => t.pitch_frequency_rad_s *= value.max(0.0).sqrt(),
+            Property::CgPosition => t.static_unbalance_x_alpha += value / t.semichord_m,
+            _ => return Err(format!("design variable '{}' does not apply", dv.name)),
+        },
+        BladeDefinition::Distributed(b) => {
+            if dv.property.is_distributed() {
+                for i in stations_in(b, range) {
+                    let s = &mut b.stations[i];
+                    match dv.property {
+                        Property::FlapStiffness => {
+                            s.flap_stiffness_n_m2 = changed(s.flap_stiffness_n_m2, op, value)
+                        }
+                        Property::LagStiffness => {
+                            s.lag_stiffness_n_m2 = changed(s.lag_stiffness_n_m2, op, value)
+                        }
+                        Property::TorsionStiffness => {
+                            s.torsion_stiffness_n_m2 = changed(s.torsion_stiffness_n_m2, op, value)
+                        }
+                        Property::Mass => {
+                            s.mass_per_length_kg_m = changed(s.mass_per_length_kg_m, op, value)
+                        }
+                        Property::TorsionalInertia => {
+                            s.torsional_inertia_kg_m = changed(s.torsional_inertia_kg_m, op, value)
+                        }
+                        // Positions in metres of chord: a scale multiplies the position
+                        // from the leading edge, an offset moves it by value/c.
+                        Property::CgPosition => {
+                            s.center_of_gravity_chord_fraction = match op {
+                                DesignOperation::Scale => {
+                                    s.center_of_gravity_chord_fraction * value
+                                }
+                                DesignOperation::Offset => {
+                                    s.center_of_gravity_chord_fraction + value / s.chord_m
+                                }
+                            }
+                        }
+                        Property::ElasticAxisPosition => {
+                            s.elastic_axis_chord_fraction = match op {
+                                DesignOperation::Scale => s.elastic_axis_chord_fraction * value,
+                                DesignOperation::Offset => {
+                                    s.elastic_axis_chord_fraction + value / s.chord_m
+                                }
+                            }
+                        }
+                        _ => {}
+                    }
+                }
+            } else {
+                match (&mut b.root, dv.property) {
+                    (BladeRoot::Articulated(a), Property::PitchLinkStiffness) => {
+                        a.pitch_link_stiffness_n_m_rad =
+                            changed(a.pitch_link_stiffness_n_m_rad, op, value)
+                    }
+                    (BladeRoot::Articulated(a), Property::HingeOffset) => {
+                        a.flap_hinge_offset_m = changed(a.flap_hinge_offset_m, op, value);
+                        a.lag_hinge_offset_m = changed(a.lag_hinge_offset_m, op, value);
+                    }
+                    (BladeRoot::Articulated(a), Property::LagDamper) => {
+                        a.lag_damper_n_m_s_rad = changed(a.lag_damper_n_m_s_rad, op, value)
+                    }
+                    (BladeRoot::Hingeless(h), Property::PitchLinkStiffness) => {
+                        h.torsion_spring_n_m_rad =
+                            h.torsion_spring_n_m_rad.map(|k| changed(k, op, value))
+                    }
+                    _ => return Err(format!("design variable '{}' does not apply", dv.name)),
+                }
+            }
+        }
+        BladeDefinition::Modal(_) => {
+            return Err(format!("design variable '{}' does not apply", dv.name));
+        }
+    }
+    Ok(())
+}
+
+/// The document with every variable applied at `values` (one per variable, in order) and
+/// without its `design_variables`: the plain document the sweep analyses.
+pub fn applied(
+    document: &FlutterSweep,
+    variables: &[DesignVariable],
+    values: &[f64],
+) -> Result<FlutterSweep, String> {
+    let mut d = document.clone();
+    d.design_variables = None;
+    for (dv, &x) in variables.iter().zip(values) {
+        apply(&mut d, dv, x)?;
+    }
+    Ok(d)
+}
