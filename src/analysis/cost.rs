@@ -63,6 +63,13 @@
 //! [`PERIODICITY_ITERATION_SHARE`]); so can a run on a machine shared with other work (wall
 //! time above CPU time). The per-analysis time limit bounds both.
 //!
+//! - design variables (crate::analysis::sweep_sensitivities): per variable, every point of
+//!   every index that solves a model sets its structure up twice more (value ± step), and
+//!   each model's point pays one more system solve for its modes' eigenvector LUs (one
+//!   complex LU of size N per mode, about a dense solve's work for all of them); each assumed
+//!   crossing adds 2·variables + 3 setups (its point, Ω ± h and the variables' ± steps) and
+//!   one solve.
+//!
 //! Cheap kinds: a frequency response costs [`RESPONSE_S_PER_EVALUATION`] per frequency and
 //! model (a strip's closed-form harmonic response), a pitch step a time-marching of at most
 //! [`PITCH_STEP_MAX_S`] (the most its step count allows; the estimate does not refine it).
@@ -403,7 +410,18 @@ fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
         roots += strips * strip_states(model, on_rotor);
     }
     // every index that solves a model sets its points up again
-    work_s += per_phase.iter().filter(|m| !m.is_empty()).count() as f64 * points * beam;
+    let solving_phases = per_phase.iter().filter(|m| !m.is_empty()).count() as f64;
+    work_s += solving_phases * points * beam;
+    let variables = a.design_variables.as_ref().map_or(0, Vec::len) as f64;
+    if variables > 0.0 {
+        work_s += solving_phases * points * 2.0 * variables * beam;
+        for &model in &models {
+            let (solve, _) = point_of(model, size.modes, strips);
+            let crossings = ASSUMED_CROSSINGS_PER_MODEL * per_phase.len() as f64;
+            work_s += per_phase.len() as f64 * points * solve
+                + crossings * ((2.0 * variables + 3.0) * beam + solve);
+        }
+    }
     work_s *= RELEASE_CPU_S_PER_MODEL_S;
 
     let model_count = models.len() as f64;
@@ -427,6 +445,9 @@ fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
     }
     if !variants.is_empty() {
         work_drivers.push(Driver::new("/discretisation_check", 1.0));
+    }
+    if variables > 0.0 {
+        work_drivers.push(Driver::new("/design_variables", variables));
     }
     let (largest_solve_s, solve_drivers) = if beam_solve >= largest_system {
         (beam_solve, size.beam_drivers.clone())

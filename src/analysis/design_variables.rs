@@ -298,6 +298,21 @@ pub fn validate(document: &FlutterSweep, variables: &[DesignVariable], v: &mut V
             });
         }
     });
+    // The blade at the variables' values must itself be valid (a scale of 0 on a stiffness,
+    // a CG moved off the chord): reported at /design_variables with the blade's own problems.
+    let values: Vec<f64> = variables.iter().map(DesignVariable::value).collect();
+    if let Ok(d) = applied(document, variables, &values)
+        && let Some(blade) = blade_of(&d)
+    {
+        let mut inner = Validator::new();
+        blade.validate(&mut inner);
+        if let Err(errors) = inner.finish() {
+            v.error(
+                "design_variables",
+                format!("at these values the blade is not valid: {errors}"),
+            );
+        }
+    }
 }
 
 /// The mean magnitude of the property over the stations the variable changes (`None` when
