@@ -350,3 +350,53 @@ fn without_design_variables_the_output_is_unchanged() {
         serde_json::to_string(&with).unwrap()
     );
 }
+
+/// CPU seconds (user + sys) of `target/debug/rotorflutter run DOC` (the optimised dev
+/// profile) on the shipped examples with `"discretisation_check": false`, without and with
+/// four design variables (GJ and mass scales, CG offset, flap EI scale), measured with
+/// `/usr/bin/time -f "%U %S"` on the shared 2-core machine.
+const MEASURED_CPU_S: &[(&str, f64, f64)] = &[
+    ("goland-wing.json", 1.10, 3.48),
+    ("7ad-like.json", 14.78, 20.98),
+    ("hingeless.json", 12.08, 18.11),
+];
+
+/// The admission estimate (crate::analysis::cost) counts the sensitivities: with four design
+/// variables it is above the plain document's and, like tests/cost_estimate.rs holds it for
+/// the plain examples, within [1, 4] times the measured CPU time.
+#[test]
+fn the_admission_estimate_counts_the_design_variables() {
+    use rotorflutter::analysis::cost;
+    let variables = json!([
+        {"name": "gj", "property": "torsion_stiffness", "operation": "scale"},
+        {"name": "cg", "property": "cg_position", "operation": "offset"},
+        {"name": "m", "property": "mass", "operation": "scale"},
+        {"name": "ei", "property": "flap_stiffness", "operation": "scale"}
+    ]);
+    for &(name, plain_s, with_s) in MEASURED_CPU_S {
+        let mut doc = example(name);
+        doc["discretisation_check"] = json!(false);
+        let estimate = |v: Value| {
+            cost::estimate(&AnalysisDocument::from_value(v).unwrap_or_else(|e| panic!("{e}")))
+        };
+        let plain = estimate(doc.clone());
+        let with = estimate(with_variables(&doc, &variables));
+        let ratio = with.work_s / with_s;
+        eprintln!(
+            "{name}: estimate {:.2} s / {:.2} s, measured {plain_s:.2} s / {with_s:.2} s \
+             (without / with)",
+            plain.work_s, with.work_s
+        );
+        assert!(with.work_s > plain.work_s);
+        assert!(
+            (1.0..=4.0).contains(&ratio),
+            "{name}: estimate {:.2} s, measured {with_s:.2} s",
+            with.work_s
+        );
+        assert!(
+            with.work_drivers
+                .iter()
+                .any(|d| d.pointer == "/design_variables")
+        );
+    }
+}

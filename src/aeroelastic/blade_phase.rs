@@ -104,7 +104,7 @@ pub fn all_phases(blade_count: u32) -> Vec<u32> {
 
 /// The model whose system `model` has at an index that does not drive the inflow: without the
 /// inflow state Wagner+ and Wagner++ are Wagner.
-fn representative(model: AeroModel, drives_inflow: bool) -> AeroModel {
+pub fn representative(model: AeroModel, drives_inflow: bool) -> AeroModel {
     if drives_inflow || model == AeroModel::QuasiSteady {
         model
     } else {

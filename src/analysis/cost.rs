@@ -64,9 +64,11 @@
 //! time above CPU time). The per-analysis time limit bounds both.
 //!
 //! - design variables (crate::analysis::sweep_sensitivities): per variable, every point of
-//!   every index that solves a model sets its structure up twice more (value ± step), and
-//!   each model's point pays one more system solve for its modes' eigenvector LUs (one
-//!   complex LU of size N per mode, about a dense solve's work for all of them); each assumed
+//!   every index that solves a model sets its point up twice more (value ± step), and
+//!   each solved model's point pays one more system solve for its modes' eigenvector LUs (one
+//!   complex LU of size N per mode, about a dense solve's work for all of them; a model
+//!   reused or copied at another index carries its source's sensitivities); a setup is
+//!   counted as the beam plus a solve's per-strip part (the trim and the strips); each assumed
 //!   crossing adds 2·variables + 3 setups (its point, Ω ± h and the variables' ± steps) and
 //!   one solve.
 //!
@@ -414,12 +416,15 @@ fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
     work_s += solving_phases * points * beam;
     let variables = a.design_variables.as_ref().map_or(0, Vec::len) as f64;
     if variables > 0.0 {
-        work_s += solving_phases * points * 2.0 * variables * beam;
-        for &model in &models {
+        // a setup: the beam, and the trim and strips (counted as a solve's per-strip part)
+        let setup = beam + SYSTEM_SOLVE_S_PER_STRIP * strips;
+        work_s += solving_phases * points * 2.0 * variables * setup;
+        // only the models solved at an index are differentiated there (a reused or copied
+        // model carries its source's sensitivities)
+        for &model in &solved {
             let (solve, _) = point_of(model, size.modes, strips);
-            let crossings = ASSUMED_CROSSINGS_PER_MODEL * per_phase.len() as f64;
-            work_s += per_phase.len() as f64 * points * solve
-                + crossings * ((2.0 * variables + 3.0) * beam + solve);
+            work_s += points * solve
+                + ASSUMED_CROSSINGS_PER_MODEL * ((2.0 * variables + 3.0) * setup + solve);
         }
     }
     work_s *= RELEASE_CPU_S_PER_MODEL_S;

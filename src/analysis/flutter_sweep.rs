@@ -725,15 +725,34 @@ impl FlutterSweep {
                         },
                     );
                 }
-                for sweep in result.models {
+                // The sensitivities of the models solved here; a reused or copied model
+                // carries its source's (the same system).
+                let sensitivities = match variables {
+                    Some(vars) => Some(run_sensitivities(
+                        vars,
+                        &problem,
+                        &result,
+                        control,
+                        &mut warnings,
+                    )?),
+                    None => None,
+                };
+                for (s, sweep) in result.models.into_iter().enumerate() {
                     let crossings = result
                         .crossings
                         .iter()
                         .zip(&checks)
-                        .filter(|(c, _)| c.model == sweep.model)
-                        .map(|(c, check)| (c.clone(), check.clone()))
+                        .enumerate()
+                        .filter(|(_, (c, _))| c.model == sweep.model)
+                        .map(|(i, (c, check))| {
+                            let onset = sensitivities
+                                .as_ref()
+                                .and_then(|r| r.crossings.get(i).cloned());
+                            (c.clone(), (check.clone(), onset))
+                        })
                         .collect();
-                    pieces.push((sweep, crossings));
+                    let modes = sensitivities.as_ref().and_then(|r| r.modes.get(s).cloned());
+                    pieces.push((sweep, crossings, modes));
                 }
             }
             let representatives = match phase {
@@ -741,27 +760,29 @@ impl FlutterSweep {
                 None => models.clone(),
             };
             let mut model_sweeps = Vec::with_capacity(representatives.len());
-            let mut crossings: Vec<(Crossing, Option<DiscretisationCheck>)> = Vec::new();
+            let mut model_sensitivities = Vec::with_capacity(representatives.len());
+            let mut crossings: Vec<(Crossing, CrossingItem)> = Vec::new();
             for m in representatives {
                 let piece = pieces
                     .iter()
-                    .find(|(s, _)| s.model == m)
-                    .or_else(|| reusable.iter().find(|(s, _)| s.model == m))
+                    .find(|(s, _, _)| s.model == m)
+                    .or_else(|| reusable.iter().find(|(s, _, _)| s.model == m))
                     .cloned()
                     .ok_or_else(|| {
                         AnalysisError::numerical(format!("no sweep of {} was run", m.name()))
                     })?;
-                if !m.has_inflow() && !reusable.iter().any(|(s, _)| s.model == m) {
+                if !m.has_inflow() && !reusable.iter().any(|(s, _, _)| s.model == m) {
                     // Counted once: a reused copy cost no eigen-solves.
                     let mut kept = piece.clone();
                     kept.0.solves = crate::aeroelastic::tracking::SolveCounts::default();
                     reusable.push(kept);
                 }
+                model_sensitivities.push((piece.0.model, piece.2));
                 model_sweeps.push(piece.0);
                 crossings.extend(piece.1);
             }
             crossings.sort_by(|x, y| x.0.value.total_cmp(&y.0.value));
-            let (crossings, checks): (Vec<Crossing>, Vec<Option<DiscretisationCheck>>) =
+            let (crossings, items): (Vec<Crossing>, Vec<CrossingItem>) =
                 crossings.into_iter().unzip();
             let result = SweepResult {
                 parameter: problem.parameter(),
@@ -775,23 +796,31 @@ impl FlutterSweep {
                 blade_phase: problem.blade_phase,
                 periodicity_frequency: problem.periodicity_frequency,
             });
-            let (result, checks, phase) = match (phase, rotor) {
+            let (result, items, phase) = match (phase, rotor) {
                 (Some(n), Some(rotor)) => {
-                    let (r, c) = blade_phase::expand(result, checks, &models, rotor);
+                    let (r, c) = blade_phase::expand(result, items, &models, rotor);
                     (r, c, Some(BladePhase::new(n, rotor.blade_count)))
                 }
-                _ => (result, checks, None),
+                _ => (result, items, None),
             };
-            let sensitivities = match variables {
-                Some(vars) => Some(run_sensitivities(
-                    vars,
-                    &problem,
-                    &result,
-                    control,
-                    &mut warnings,
-                )?),
-                None => None,
-            };
+            let drives_inflow = rotor.is_none_or(|r| r.drives_uniform_inflow());
+            let (checks, onsets): (Vec<_>, Vec<_>) = items.into_iter().unzip();
+            let sensitivities = variables.map(|_| RunSensitivities {
+                // Each reported model has its representative's points (blade_phase::expand).
+                modes: result
+                    .models
+                    .iter()
+                    .map(|m| {
+                        let source = blade_phase::representative(m.model, drives_inflow);
+                        model_sensitivities
+                            .iter()
+                            .find(|(s, _)| *s == source)
+                            .and_then(|(_, modes)| modes.clone())
+                            .unwrap_or_default()
+                    })
+                    .collect(),
+                crossings: onsets.into_iter().map(Option::unwrap_or_default).collect(),
+            });
             runs.push(PhaseRun {
                 phase,
                 result,
@@ -803,8 +832,19 @@ impl FlutterSweep {
     }
 }
 
-/// One model's sweep with its crossings and their checks.
-type ModelPiece = (ModelSweep, Vec<(Crossing, Option<DiscretisationCheck>)>);
+/// What travels with a crossing: its discretisation check and its sensitivities.
+type CrossingItem = (Option<DiscretisationCheck>, Option<Vec<OnsetSensitivity>>);
+
+/// Per point and mode, one entry per design variable.
+type ModeSensitivities = Vec<Vec<Vec<ModeSensitivity>>>;
+
+/// One model's sweep with its crossings (their checks and sensitivities) and its modes'
+/// sensitivities.
+type ModelPiece = (
+    ModelSweep,
+    Vec<(Crossing, CrossingItem)>,
+    Option<ModeSensitivities>,
+);
 
 /// One inter-blade phase index's sweep (or the whole airstream sweep) with its checks.
 struct PhaseRun {
