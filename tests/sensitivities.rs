@@ -68,8 +68,67 @@ fn relative(analytic: f64, fd: f64) -> f64 {
     (analytic - fd).abs() / fd.abs()
 }
 
-/// Checks every variable's onset derivatives (value, percent of nominal, frequency) against
-/// central differences of whole sweeps; returns the largest relative error.
+/// Checks every mode's dζ and df at the sweep's first point for variable `k` against the
+/// central difference of the runs at value ± h: within 1 % wherever the derivative is not
+/// small (above 1 % of the largest of its kind: below that the whole-sweep difference's own
+/// O(H²) error can exceed 1 % of the derivative, e.g. Goland's T2 dζ/d(EI scale) = -2.472e-4
+/// is -2.440e-4 / -2.470e-4 / -2.472e-4 by differences with H = 0.01 / 0.003 / 0.001).
+/// Returns how many were checked.
+fn check_modes(
+    out: &FlutterSweepOutput,
+    plus: &FlutterSweepOutput,
+    minus: &FlutterSweepOutput,
+    k: usize,
+    h: f64,
+) -> usize {
+    let point = &out.results[0].points[0];
+    let (pp, mp) = (&plus.results[0].points[0], &minus.results[0].points[0]);
+    let fd: Vec<(f64, f64)> = (0..point.modes.len())
+        .map(|j| {
+            assert_eq!(pp.modes[j].name, point.modes[j].name);
+            assert_eq!(mp.modes[j].name, point.modes[j].name);
+            (
+                (pp.modes[j].damping_ratio - mp.modes[j].damping_ratio) / (2.0 * h),
+                (pp.modes[j].frequency_hz - mp.modes[j].frequency_hz) / (2.0 * h),
+            )
+        })
+        .collect();
+    let largest_z = fd.iter().map(|f| f.0.abs()).fold(0.0, f64::max);
+    let largest_f = fd.iter().map(|f| f.1.abs()).fold(0.0, f64::max);
+    let mut checked = 0;
+    for (j, m) in point.modes.iter().enumerate() {
+        let s = &m.sensitivities.as_ref().expect("mode sensitivities")[k];
+        let dz = s.d_damping_ratio.expect("d_damping_ratio");
+        let df = s.d_frequency_hz.expect("d_frequency_hz");
+        eprintln!(
+            "  {} {}: dζ {dz:.6e} fd {:.6e}; df {df:.6e} fd {:.6e}",
+            s.design_variable, m.name, fd[j].0, fd[j].1
+        );
+        if fd[j].0.abs() > 1e-2 * largest_z {
+            assert!(
+                relative(dz, fd[j].0) < 0.01,
+                "{} {}: dζ",
+                s.design_variable,
+                m.name
+            );
+            checked += 1;
+        }
+        if fd[j].1.abs() > 1e-2 * largest_f {
+            assert!(
+                relative(df, fd[j].1) < 0.01,
+                "{} {}: df",
+                s.design_variable,
+                m.name
+            );
+            checked += 1;
+        }
+    }
+    checked
+}
+
+/// Checks every variable's onset derivatives (value, percent of nominal, frequency) and
+/// its modes' at the first point ([`check_modes`]) against central differences of whole
+/// sweeps; returns the largest relative error of the onsets'.
 fn check_onsets(doc: &Value, variables: &Value, steps: &[f64]) -> f64 {
     let out = run(with_variables(doc, variables));
     let onset = out
@@ -114,6 +173,10 @@ fn check_onsets(doc: &Value, variables: &Value, steps: &[f64]) -> f64 {
             other => panic!("{name}: percent_nominal and its derivative disagree: {other:?}"),
         }
         worst = worst.max(e_value).max(e_frequency);
+        assert!(
+            check_modes(&out, &plus, &minus, k, h) >= 4,
+            "{name}: modes checked"
+        );
     }
     worst
 }
@@ -179,8 +242,8 @@ fn hingeless_wagner_plus_onset_sensitivities_match_central_differences() {
 }
 
 /// Every mode's dζ and df at a sweep point against central differences of the whole sweep's
-/// mode records (Goland wing, the first point): within 1 % wherever the derivative is not
-/// negligible (above 1e-3 of the largest of its kind).
+/// mode records (Goland wing, the first point), for GJ and the elastic-axis position (the
+/// onset tests check their own variables' modes the same way).
 #[test]
 fn mode_damping_and_frequency_sensitivities_at_a_point_match_central_differences() {
     let doc = cheap("goland-wing.json", "wagner", "m_s", 130.0, 145.0);
@@ -188,52 +251,12 @@ fn mode_damping_and_frequency_sensitivities_at_a_point_match_central_differences
         {"name": "gj", "property": "torsion_stiffness", "operation": "scale"},
         {"name": "ea", "property": "elastic_axis_position", "operation": "offset"}
     ]);
-    let steps = [0.01, 0.005];
     let out = run(with_variables(&doc, &variables));
-    let point = &out.results[0].points[0];
     let mut checked = 0;
-    for (k, &h) in steps.iter().enumerate() {
+    for (k, h) in [0.01, 0.005].into_iter().enumerate() {
         let plus = run(moved(&doc, &variables, k, h));
         let minus = run(moved(&doc, &variables, k, -h));
-        let (pp, mp) = (&plus.results[0].points[0], &minus.results[0].points[0]);
-        let fd: Vec<(f64, f64)> = (0..point.modes.len())
-            .map(|j| {
-                assert_eq!(pp.modes[j].name, point.modes[j].name);
-                (
-                    (pp.modes[j].damping_ratio - mp.modes[j].damping_ratio) / (2.0 * h),
-                    (pp.modes[j].frequency_hz - mp.modes[j].frequency_hz) / (2.0 * h),
-                )
-            })
-            .collect();
-        let largest_z = fd.iter().map(|f| f.0.abs()).fold(0.0, f64::max);
-        let largest_f = fd.iter().map(|f| f.1.abs()).fold(0.0, f64::max);
-        for (j, m) in point.modes.iter().enumerate() {
-            let s = &m.sensitivities.as_ref().expect("mode sensitivities")[k];
-            let dz = s.d_damping_ratio.expect("d_damping_ratio");
-            let df = s.d_frequency_hz.expect("d_frequency_hz");
-            eprintln!(
-                "{} {}: dζ {dz:.6e} fd {:.6e}; df {df:.6e} fd {:.6e}",
-                s.design_variable, m.name, fd[j].0, fd[j].1
-            );
-            if fd[j].0.abs() > 1e-3 * largest_z {
-                assert!(
-                    relative(dz, fd[j].0) < 0.01,
-                    "{} {}: dζ",
-                    s.design_variable,
-                    m.name
-                );
-                checked += 1;
-            }
-            if fd[j].1.abs() > 1e-3 * largest_f {
-                assert!(
-                    relative(df, fd[j].1) < 0.01,
-                    "{} {}: df",
-                    s.design_variable,
-                    m.name
-                );
-                checked += 1;
-            }
-        }
+        checked += check_modes(&out, &plus, &minus, k, h);
     }
     assert!(checked >= 16, "only {checked} derivatives checked");
 }
