@@ -484,6 +484,92 @@ mod tests {
         assert!((damping_ratio_derivative(l, d) - fd).abs() < 1e-9);
     }
 
+    /// The Wagner++ loop on a system with a closed-form eigenvalue: A(P) = A0 + P·ΔA with
+    /// A0 = [[0, 1], [−k, −c]], ΔA = [[0, 0], [−d, 0]] and P = cos(2πω/(N_bΩ)) at the root's
+    /// own ω = Im λ. Its self-consistent λ(k, Ω) (fixed-point iteration on the closed form)
+    /// differenced in k and Ω equals [`eigenvalue_derivatives`]; without the loop (P held)
+    /// the derivative misses by far more than 1 %.
+    #[test]
+    fn periodicity_loop_matches_the_self_consistent_eigenvalue_of_a_two_by_two_system() {
+        use crate::aeroelastic::setup::PeriodicityFrequency;
+        let (c, d) = (0.3_f64, 1.5_f64);
+        let rotor = |omega_rotor: f64| RotorContext {
+            blade_count: 4,
+            rotor_speed_rad_s: omega_rotor,
+            blade_phase: 0,
+            periodicity_frequency: PeriodicityFrequency::Mode,
+        };
+        let root = |k: f64, p: f64| {
+            let stiffness = k + p * d;
+            Complex64::new(-c / 2.0, (stiffness - c * c / 4.0).sqrt())
+        };
+        let consistent = |k: f64, omega_rotor: f64| {
+            let r = rotor(omega_rotor);
+            let mut l = root(k, 1.0);
+            for _ in 0..200 {
+                l = root(k, r.periodicity_factor(l.im));
+            }
+            l
+        };
+        let (k, omega_rotor) = (4.0, 1.3);
+        let l = consistent(k, omega_rotor);
+        let base = Affine {
+            a0: Mat::from_fn(2, 2, |i, j| match (i, j) {
+                (0, 1) => 1.0,
+                (1, 0) => -k,
+                (1, 1) => -c,
+                _ => 0.0,
+            }),
+            delta: Some(Mat::from_fn(
+                2,
+                2,
+                |i, j| if (i, j) == (1, 0) { -d } else { 0.0 },
+            )),
+        };
+        let dk = VariableDerivative {
+            system: Ok(Affine {
+                a0: Mat::from_fn(2, 2, |i, j| if (i, j) == (1, 0) { -1.0 } else { 0.0 }),
+                delta: Some(Mat::zeros(2, 2)),
+            }),
+            explicit_periodicity: 0.0,
+        };
+        let d_rotor = VariableDerivative {
+            system: Ok(Affine {
+                a0: Mat::zeros(2, 2),
+                delta: Some(Mat::zeros(2, 2)),
+            }),
+            explicit_periodicity: periodicity_rotor_speed_slope(&rotor(omega_rotor), l.im),
+        };
+        let (value, ds) = eigenvalue_derivatives(
+            &base,
+            l,
+            Periodicity::Own(rotor(omega_rotor)),
+            &[&dk, &d_rotor],
+        )
+        .expect("derivatives");
+        assert!((value - l).norm() < 1e-9, "{value} {l}");
+        let h = 1e-5;
+        let fd_k = (consistent(k + h, omega_rotor) - consistent(k - h, omega_rotor)) / (2.0 * h);
+        let fd_rotor =
+            (consistent(k, omega_rotor + h) - consistent(k, omega_rotor - h)) / (2.0 * h);
+        let (an_k, an_rotor) = (ds[0].clone().expect("k"), ds[1].clone().expect("Ω"));
+        assert!((an_k - fd_k).norm() < 1e-6 * fd_k.norm(), "{an_k} {fd_k}");
+        assert!(
+            (an_rotor - fd_rotor).norm() < 1e-6 * fd_rotor.norm(),
+            "{an_rotor} {fd_rotor}"
+        );
+        // Held P: the loop's share is not small here.
+        let (_, held) = eigenvalue_derivatives(
+            &base,
+            l,
+            Periodicity::Fixed(rotor(omega_rotor).periodicity_factor(l.im)),
+            &[&dk],
+        )
+        .expect("held");
+        let held = held[0].clone().expect("k");
+        assert!((held - fd_k).norm() > 0.05 * fd_k.norm(), "{held} {fd_k}");
+    }
+
     /// A tie is refused: a 2×2 Jordan block's eigenvalue has yᴴx = 0.
     #[test]
     fn a_defective_eigenvalue_is_refused() {
