@@ -44,6 +44,7 @@ security:
 tags:
   - name: analyses
   - name: definitions
+  - name: studies
   - name: operation
 
 paths:
@@ -474,6 +475,153 @@ paths:
               schema: { type: string }
         '404': { $ref: '#/components/responses/NotFound' }
         '409': { $ref: '#/components/responses/Conflict' }
+        '500': { $ref: '#/components/responses/DamagedResult' }
+  /v1/studies:
+    post:
+      tags: [studies]
+      operationId: submitStudy
+      summary: Submit a design study (a base document and its variants)
+      description: |
+        One request queues a set of variants of a base analysis document, each as an ordinary
+        analysis: `variants`, a list of JSON Merge Patches (RFC 7396) applied to `base` one
+        member each, or `grid`, axes over the base's `design_variables` (a `flutter_sweep`'s),
+        whose cartesian product (last axis fastest) gives the members. An axis naming a design
+        variable the base does not define gives its `property` (and `operation`, `span_range`).
+
+        Every member is validated, cost-bounded and reused exactly as a `POST /v1/analyses`
+        submission; at most 100 members, no more than the queue holds, and an estimated
+        computing time of at most ten times the per-analysis limit. The study is committed whole
+        or not at all (`503` when the queue cannot take its members now). A problem is named by
+        JSON pointer into the study request: `/variants/3/sweep/count` for a patch that makes
+        member 3 invalid; `/base/...`, with the grid member's values in the message, for a grid
+        member. `Idempotency-Key` works as for analyses.
+      parameters:
+        - $ref: '#/components/parameters/IdempotencyKey'
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema: { $ref: '#/components/schemas/StudyRequest' }
+            examples:
+              mass-ratio-patches:
+                summary: The HP-1 typical section at three mass ratios (merge patches)
+                value:
+                  base:
+                    analysis: "flutter_sweep"
+                    blade: {"type": "typical_section", "semichord_m": 1.0, "elastic_axis_a_h": -0.2, "static_unbalance_x_alpha": 0.1, "radius_of_gyration_squared": 0.24, "mass_ratio": 20.0, "plunge_frequency_rad_s": 0.4, "pitch_frequency_rad_s": 1.0}
+                    density_kg_m3: 1.225
+                    sweep: {"unit": "m_s", "from": 0.5, "to": 3.0, "count": 11}
+                    aero_models: ["wagner"]
+                  variants:
+                    - {"blade": {"mass_ratio": 10.0}}
+                    - {}
+                    - {"blade": {"mass_ratio": 40.0}}
+      responses:
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '202':
+          description: Accepted (every member committed); poll the `Location`.
+          headers:
+            Location: { $ref: '#/components/headers/Location' }
+            Idempotent-Replayed:
+              description: Present (`true`) when this answers a retry with a known Idempotency-Key.
+              schema: { type: string, const: 'true' }
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Study' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+        '413': { $ref: '#/components/responses/PayloadTooLarge' }
+        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
+        '422': { $ref: '#/components/responses/ValidationFailed' }
+        '503': { $ref: '#/components/responses/QueueFull' }
+        '507': { $ref: '#/components/responses/StorageFull' }
+    get:
+      tags: [studies]
+      operationId: listStudies
+      summary: List studies, newest first (without their member lists)
+      parameters:
+        - $ref: '#/components/parameters/Limit'
+        - $ref: '#/components/parameters/Before'
+      responses:
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '200':
+          description: One page.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/StudyPage' }
+        '400': { $ref: '#/components/responses/BadRequest' }
+  /v1/studies/{id}:
+    parameters:
+      - $ref: '#/components/parameters/Id'
+    get:
+      tags: [studies]
+      operationId: getStudy
+      summary: A study's status, counts per state and members
+      responses:
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '200':
+          description: The study; `done` when every member is finished.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Study' }
+        '404': { $ref: '#/components/responses/NotFound' }
+    delete:
+      tags: [studies]
+      operationId: cancelStudy
+      summary: Cancel every unfinished member
+      description: |
+        Queued members are cancelled at once, running ones stop at their next point; finished
+        members and their results stay. `202` when a running member was asked to stop.
+      responses:
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '200':
+          description: Every unfinished member is cancelled.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Study' }
+        '202':
+          description: Running members were asked to stop.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/Study' }
+        '404': { $ref: '#/components/responses/NotFound' }
+  /v1/studies/{id}/results:
+    parameters:
+      - $ref: '#/components/parameters/Id'
+    get:
+      tags: [studies]
+      operationId: getStudyResults
+      summary: Every variant's onsets and sensitivities, as JSON rows
+      description: |
+        One row per variant and onset (one row with empty onset fields for a member without
+        onsets, or not finished yet: `status` tells), keyed by `columns`: `variant_index`, the
+        variant (`patch`, or `value[<name>]` per grid axis), `analysis_id`, `status`,
+        `aero_model`, `blade_phase`, `kind`, `mode`, `parameter`, `onset_value`,
+        `percent_nominal`, `frequency_hz`, then `d_value[<name>]` and
+        `d_percent_nominal[<name>]` for every design variable with sensitivities.
+      responses:
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '200':
+          description: The table.
+          content:
+            application/json:
+              schema: { $ref: '#/components/schemas/StudyResults' }
+        '404': { $ref: '#/components/responses/NotFound' }
+        '500': { $ref: '#/components/responses/DamagedResult' }
+  /v1/studies/{id}/results.csv:
+    parameters:
+      - $ref: '#/components/parameters/Id'
+    get:
+      tags: [studies]
+      operationId: getStudyResultsCsv
+      summary: Every variant's onsets and sensitivities, as CSV
+      responses:
+        '401': { $ref: '#/components/responses/Unauthorized' }
+        '200':
+          description: The table of `/v1/studies/{id}/results`, header line first.
+          content:
+            text/csv:
+              schema: { type: string }
+        '404': { $ref: '#/components/responses/NotFound' }
         '500': { $ref: '#/components/responses/DamagedResult' }
 
 components:
@@ -1074,3 +1222,130 @@ components:
             queued: { type: integer }
             running: { type: integer }
             capacity: { type: integer }
+
+    StudyRequest:
+      type: object
+      required: [base]
+      additionalProperties: false
+      description: A base document and exactly one of `variants`, `grid`.
+      properties:
+        base: { $ref: '#/components/schemas/AnalysisDocument' }
+        variants:
+          type: array
+          minItems: 1
+          maxItems: 100
+          description: JSON Merge Patches (RFC 7396), one member each.
+          items: {}
+        grid:
+          type: array
+          minItems: 1
+          maxItems: 8
+          description: Axes over design variables; at most 100 points in all.
+          items: { $ref: '#/components/schemas/GridAxis' }
+    GridAxis:
+      type: object
+      required: [name, values]
+      additionalProperties: false
+      properties:
+        name:
+          type: string
+          pattern: '^[A-Za-z0-9_.-]{1,64}$'
+          description: A design variable's name (the base's, or a new one with `property`).
+        values:
+          type: array
+          minItems: 1
+          items: { type: number }
+        property:
+          type: string
+          description: Only for a variable the base does not define.
+        operation:
+          type: string
+          enum: [scale, offset]
+        span_range:
+          type: array
+          items: { type: number, minimum: 0, maximum: 1 }
+          minItems: 2
+          maxItems: 2
+    StudyCounts:
+      type: object
+      required: [queued, running, succeeded, failed, cancelled, deleted]
+      properties:
+        queued: { type: integer, minimum: 0 }
+        running: { type: integer, minimum: 0 }
+        succeeded: { type: integer, minimum: 0 }
+        failed: { type: integer, minimum: 0 }
+        cancelled: { type: integer, minimum: 0 }
+        deleted:
+          type: integer
+          minimum: 0
+          description: Members whose analysis was deleted (by DELETE or retention).
+    StudyMember:
+      type: object
+      required: [variant_index, variant, analysis_id, status, links]
+      properties:
+        variant_index: { type: integer, minimum: 0 }
+        variant:
+          description: The merge patch, or the grid values by design-variable name.
+        analysis_id: { type: string, format: uuid }
+        status:
+          type: string
+          enum: [queued, running, succeeded, failed, cancelled, deleted]
+        links:
+          type: object
+          required: [analysis]
+          properties:
+            analysis: { type: string }
+    Study:
+      type: object
+      required: [id, variant_form, axes, member_count, status, done, counts, created_at, links]
+      properties:
+        id: { type: string, format: uuid }
+        variant_form: { type: string, enum: [patches, grid] }
+        axes:
+          type: array
+          items: { type: string }
+          description: The grid's design variables in axis order (empty for patches).
+        member_count: { type: integer, minimum: 1, maximum: 100 }
+        status:
+          type: string
+          enum: [queued, running, done]
+        done:
+          type: boolean
+          description: Every member is finished (succeeded, failed, cancelled or deleted).
+        counts: { $ref: '#/components/schemas/StudyCounts' }
+        created_at: { type: string, format: date-time }
+        members:
+          type: array
+          description: Every member in variant order (not in the list).
+          items: { $ref: '#/components/schemas/StudyMember' }
+        links:
+          type: object
+          required: [self, results, results_csv]
+          properties:
+            self: { type: string }
+            results: { type: string }
+            results_csv: { type: string }
+    StudyPage:
+      type: object
+      required: [items, next]
+      properties:
+        items:
+          type: array
+          items: { $ref: '#/components/schemas/Study' }
+        next:
+          type: [string, 'null']
+          description: The next page, when this one was full.
+    StudyResults:
+      type: object
+      required: [id, done, columns, rows]
+      properties:
+        id: { type: string, format: uuid }
+        done: { type: boolean }
+        columns:
+          type: array
+          items: { type: string }
+        rows:
+          type: array
+          items:
+            type: object
+            description: One value per column (null when empty).

@@ -18,7 +18,7 @@ use tracing::Level;
 
 use super::auth;
 use super::problem::{StorageFailed, ensure_problem_json};
-use super::routes::{analyses, blades, health, openapi, rotors};
+use super::routes::{analyses, blades, health, openapi, rotors, studies};
 use super::state::Shared;
 
 /// The API's router; `openapi/openapi.yaml` describes every route (a test checks both ways).
@@ -47,6 +47,14 @@ pub fn router(shared: Arc<Shared>) -> Router {
         .route("/v1/analyses/{id}/results.csv", get(analyses::results_csv))
         .route("/v1/analyses/{id}/onsets", get(analyses::onsets))
         .route("/v1/analyses/{id}/plot.svg", get(analyses::plot_svg))
+        // design studies (issue 14, item 3)
+        .route("/v1/studies", get(studies::list).post(studies::submit))
+        .route(
+            "/v1/studies/{id}",
+            get(studies::get).delete(studies::cancel),
+        )
+        .route("/v1/studies/{id}/results", get(studies::results))
+        .route("/v1/studies/{id}/results.csv", get(studies::results_csv))
         .layer(TimeoutLayer::with_status_code(
             StatusCode::REQUEST_TIMEOUT,
             config.request_timeout,

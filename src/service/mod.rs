@@ -34,6 +34,8 @@ pub mod shutdown;
 pub mod state;
 pub mod storage;
 pub mod store;
+pub mod study;
+pub mod study_store;
 pub mod time;
 pub mod worker;
 

@@ -26,6 +26,7 @@ mod queue_db;
 mod queue_full;
 mod read_only;
 mod spawn;
+mod studies;
 mod validation;
 // slow clients, disks, integrity and retention (issue 12, items 4, 5, 7, 8): on the binary
 mod bounded_answers;

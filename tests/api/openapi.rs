@@ -134,7 +134,7 @@ async fn every_documented_operation_is_served_and_nothing_else_on_its_path() {
     .into();
 
     let paths = spec["paths"].as_object().unwrap();
-    assert_eq!(paths.len(), 13, "{:?}", paths.keys().collect::<Vec<_>>());
+    assert_eq!(paths.len(), 17, "{:?}", paths.keys().collect::<Vec<_>>());
     for (path, item) in paths {
         let concrete = ids
             .iter()

@@ -87,7 +87,7 @@ fn sha256_hex(bytes: &[u8]) -> String {
 
 /// The canonical form of a JSON document: keys sorted at every level, no whitespace, so equal
 /// documents print identically whatever the key order and spacing they arrived with.
-fn canonical(value: &Value) -> String {
+pub(crate) fn canonical(value: &Value) -> String {
     let mut out = String::new();
     write_canonical(value, &mut out);
     out
@@ -124,7 +124,7 @@ fn write_canonical(value: &Value, out: &mut String) {
 }
 
 /// The `Idempotency-Key` header, if any: 1 to 255 visible ASCII characters.
-fn idempotency_key(headers: &HeaderMap) -> Result<Option<String>, Problem> {
+pub(crate) fn idempotency_key(headers: &HeaderMap) -> Result<Option<String>, Problem> {
     let Some(raw) = headers.get("idempotency-key") else {
         return Ok(None);
     };

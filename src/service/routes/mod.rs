@@ -6,6 +6,7 @@ mod definitions;
 pub mod health;
 pub mod openapi;
 pub mod rotors;
+pub mod studies;
 
 use serde::Deserialize;
 

@@ -1,0 +1,445 @@
+//! `/v1/studies`: submit a design study (a base document and its variants), poll its status,
+//! cancel its members, list studies, and fetch the table of every variant's onsets and
+//! sensitivities (crate::service::study).
+
+use std::cell::RefCell;
+use std::sync::Arc;
+
+use axum::Json;
+use axum::extract::{Path, State};
+use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
+use axum::response::{IntoResponse, Response};
+use serde::Serialize;
+use serde_json::{Value, json};
+
+use super::analyses::{canonical, idempotency_key};
+use super::{PageParams, parse_id};
+use crate::service::extract::{JsonBody, QueryParams};
+use crate::service::integrity::{self, ReadFailure};
+use crate::service::problem::{Kind, Problem};
+use crate::service::queue::{self, CancelOutcome, IdempotencyKey, NewAnalysis, ResultForm};
+use crate::service::retention;
+use crate::service::state::Shared;
+use crate::service::store;
+use crate::service::study::{self, MemberResult};
+use crate::service::study_store::{self, MemberRow, NewMember, NewStudy, StudyOutcome, StudyRow};
+use crate::service::time::{now_ms, rfc3339};
+use crate::validation::{FieldError, ValidationErrors};
+
+/// Seconds a client is asked to wait before retrying when the queue is full or the service is
+/// stopping (as for analyses).
+const RETRY_AFTER_S: u64 = 5;
+
+fn location(id: &str) -> String {
+    format!("/v1/studies/{id}")
+}
+
+/// The members' states, counted.
+#[derive(Debug, Default, Serialize)]
+pub struct StudyCounts {
+    pub queued: usize,
+    pub running: usize,
+    pub succeeded: usize,
+    pub failed: usize,
+    pub cancelled: usize,
+    /// Members whose analysis was deleted (DELETE of the analysis, or retention).
+    pub deleted: usize,
+}
+
+impl StudyCounts {
+    fn of(members: &[MemberRow]) -> Self {
+        let mut c = Self::default();
+        for m in members {
+            match m.status {
+                Some(queue::Status::Queued) => c.queued += 1,
+                Some(queue::Status::Running) => c.running += 1,
+                Some(queue::Status::Succeeded) => c.succeeded += 1,
+                Some(queue::Status::Failed) => c.failed += 1,
+                Some(queue::Status::Cancelled) => c.cancelled += 1,
+                None => c.deleted += 1,
+            }
+        }
+        c
+    }
+
+    /// `queued` (no member started), `running`, or `done` (every member finished).
+    fn status(&self) -> &'static str {
+        let unfinished = self.queued + self.running;
+        let total = unfinished + self.succeeded + self.failed + self.cancelled + self.deleted;
+        match unfinished {
+            0 => "done",
+            n if n == total && self.running == 0 => "queued",
+            _ => "running",
+        }
+    }
+}
+
+fn status_name(m: &MemberRow) -> &'static str {
+    m.status.map_or("deleted", queue::Status::as_str)
+}
+
+/// The representation of a study; `with_members` lists every member (the list endpoint does
+/// not).
+fn view(row: &StudyRow, members: &[MemberRow], with_members: bool) -> Value {
+    let counts = StudyCounts::of(members);
+    let base = location(&row.id);
+    let mut out = json!({
+        "id": row.id,
+        "variant_form": row.form.as_str(),
+        "axes": row.axes,
+        "member_count": row.member_count,
+        "status": counts.status(),
+        "done": counts.status() == "done",
+        "counts": counts,
+        "created_at": rfc3339(row.created_at),
+        "links": {
+            "self": base,
+            "results": format!("{base}/results"),
+            "results_csv": format!("{base}/results.csv"),
+        },
+    });
+    if with_members {
+        out["members"] = members
+            .iter()
+            .map(|m| {
+                json!({
+                    "variant_index": m.index,
+                    "variant": serde_json::from_str::<Value>(&m.variant).unwrap_or(Value::Null),
+                    "analysis_id": m.analysis_id,
+                    "status": status_name(m),
+                    "links": { "analysis": format!("/v1/analyses/{}", m.analysis_id) },
+                })
+            })
+            .collect();
+    }
+    out
+}
+
+async fn study_or_404(shared: &Shared, id: &str) -> Result<(StudyRow, Vec<MemberRow>), Problem> {
+    let id = parse_id("study", id)?;
+    let row = study_store::get(&shared.pool, &id)
+        .await?
+        .ok_or_else(|| Problem::not_found("study", &id))?;
+    let members = study_store::members(&shared.pool, &id).await?;
+    Ok((row, members))
+}
+
+/// Expands the request and validates every member as `POST /v1/analyses` would (references
+/// resolved, the document accepted, its cost within the per-analysis limit), off the async
+/// runtime; then the study's own bounds. Every problem is named in the study request.
+async fn prepare(shared: &Arc<Shared>, body: Value) -> Result<NewStudy, Problem> {
+    let shared = Arc::clone(shared);
+    let rt = tokio::runtime::Handle::current();
+    tokio::task::spawn_blocking(move || {
+        let request = study::parse(body).map_err(Problem::validation)?;
+        let expanded = study::expand(&request).map_err(Problem::validation)?;
+        let capacity = usize::try_from(shared.config.queue_capacity).unwrap_or(usize::MAX);
+        let at = match expanded.form {
+            study::VariantForm::Patches => "/variants",
+            study::VariantForm::Grid => "/grid",
+        };
+        if expanded.members.len() > capacity {
+            return Err(Problem::validation(ValidationErrors::single(
+                at,
+                format!(
+                    "the study has {} members; the queue holds at most {capacity}",
+                    expanded.members.len()
+                ),
+            )));
+        }
+        let db_error = RefCell::new(None);
+        let lookup = |kind, id: &str| match rt.block_on(store::get(&shared.pool, kind, id)) {
+            Ok(row) => row.and_then(|r| serde_json::from_str(&r.definition).ok()),
+            Err(e) => {
+                *db_error.borrow_mut() = Some(e);
+                None
+            }
+        };
+        let created_at = now_ms();
+        let mut errors: Vec<FieldError> = Vec::new();
+        let mut members = Vec::with_capacity(expanded.members.len());
+        let mut total_work_s = 0.0;
+        for draft in &expanded.members {
+            let mut document = draft.document.clone();
+            let checked = shared
+                .engine
+                .resolve(&mut document, &lookup)
+                .and_then(|()| shared.engine.accept(&document))
+                .and_then(|accepted| {
+                    let estimate = shared.engine.estimate(&document);
+                    if let Some(e) = &estimate {
+                        shared.config.limits.check(e)?;
+                    }
+                    Ok((accepted, estimate))
+                });
+            if let Some(e) = db_error.borrow_mut().take() {
+                return Err(Problem::from(e));
+            }
+            let (accepted, estimate) = match checked {
+                Ok(ok) => ok,
+                Err(e) => {
+                    errors.extend(study::locate(expanded.form, draft, e));
+                    continue;
+                }
+            };
+            total_work_s += estimate.as_ref().map_or(0.0, |e| e.work_s);
+            let text = canonical(&document);
+            members.push(NewMember {
+                index: i64::try_from(draft.index).unwrap_or(i64::MAX),
+                variant: draft.variant.to_string(),
+                analysis: NewAnalysis {
+                    id: uuid::Uuid::now_v7().to_string(),
+                    kind: accepted.kind,
+                    input_hash: integrity::sha256_hex(text.as_bytes()),
+                    document: text,
+                    points_total: i64::try_from(accepted.point_count).unwrap_or(i64::MAX),
+                    created_at,
+                    estimated_ms: estimate.map_or(0.0, |e| (e.work_s * 1e3).ceil()) as i64,
+                },
+            });
+        }
+        let limit_s = shared.config.limits.max_work_s * study::STUDY_WORK_MULTIPLE;
+        if errors.is_empty() && total_work_s > limit_s {
+            errors.push(FieldError {
+                pointer: at.to_string(),
+                message: format!(
+                    "the study's estimated computing time {total_work_s:.0} s exceeds the \
+                     limit of {limit_s:.0} s ({} times the limit of one analysis)",
+                    study::STUDY_WORK_MULTIPLE
+                ),
+            });
+        }
+        if !errors.is_empty() {
+            return Err(Problem::validation(ValidationErrors(errors)));
+        }
+        Ok(NewStudy {
+            id: uuid::Uuid::now_v7().to_string(),
+            form: expanded.form,
+            axes: serde_json::to_string(&expanded.axes).map_err(Problem::internal)?,
+            created_at,
+            members,
+        })
+    })
+    .await
+    .map_err(Problem::internal)?
+}
+
+/// `202 Accepted`, `Location`, and the study.
+async fn accepted(shared: &Shared, row: &StudyRow, replayed: bool) -> Result<Response, Problem> {
+    let members = study_store::members(&shared.pool, &row.id).await?;
+    let mut response = (StatusCode::ACCEPTED, Json(view(row, &members, true))).into_response();
+    let headers = response.headers_mut();
+    if let Ok(v) = HeaderValue::from_str(&location(&row.id)) {
+        headers.insert(header::LOCATION, v);
+    }
+    if replayed {
+        headers.insert("idempotent-replayed", HeaderValue::from_static("true"));
+    }
+    Ok(response)
+}
+
+async fn respond(shared: &Shared, outcome: StudyOutcome) -> Result<Response, Problem> {
+    match outcome {
+        StudyOutcome::Created { study, queued } => {
+            if queued > 0 {
+                shared.work.notify();
+            }
+            accepted(shared, &study, false).await
+        }
+        StudyOutcome::Replayed(study) => accepted(shared, &study, true).await,
+        StudyOutcome::KeyReused => Err(Problem::new(
+            Kind::IdempotencyKeyReused,
+            "this Idempotency-Key was first sent with a different body; use a new key for a new \
+             request",
+        )),
+        StudyOutcome::QueueFull => Err(Problem::new(
+            Kind::QueueFull,
+            format!(
+                "the queue (capacity {}) cannot take the study's members now; retry later",
+                shared.config.queue_capacity
+            ),
+        )
+        .retry_after(RETRY_AFTER_S)),
+    }
+}
+
+/// `POST /v1/studies`
+pub async fn submit(
+    State(shared): State<Arc<Shared>>,
+    headers: HeaderMap,
+    JsonBody(body): JsonBody,
+) -> Result<Response, Problem> {
+    if shared.is_stopping() {
+        return Err(
+            Problem::new(Kind::Unavailable, "the service is shutting down")
+                .retry_after(RETRY_AFTER_S),
+        );
+    }
+    let key = idempotency_key(&headers)?.map(|key| IdempotencyKey {
+        key,
+        request_hash: integrity::sha256_hex(canonical(&body).as_bytes()),
+    });
+    if let Some(key) = &key
+        && let Some(outcome) = study_store::lookup_key(&shared.pool, key).await?
+    {
+        return respond(&shared, outcome).await;
+    }
+    let new = prepare(&shared, body).await?;
+    retention::ensure_room(&shared).await?;
+    let outcome = study_store::submit(
+        &shared.pool,
+        new,
+        key.as_ref(),
+        shared.config.queue_capacity,
+    )
+    .await?;
+    respond(&shared, outcome).await
+}
+
+/// `GET /v1/studies/{id}`
+pub async fn get(
+    State(shared): State<Arc<Shared>>,
+    Path(id): Path<String>,
+) -> Result<Json<Value>, Problem> {
+    let (row, members) = study_or_404(&shared, &id).await?;
+    Ok(Json(view(&row, &members, true)))
+}
+
+/// `DELETE /v1/studies/{id}`: cancels every unfinished member (queued ones at once, running ones
+/// at their next point); finished members and their results stay. `202` when a running member
+/// was asked to stop, else `200`.
+pub async fn cancel(
+    State(shared): State<Arc<Shared>>,
+    Path(id): Path<String>,
+) -> Result<Response, Problem> {
+    let (row, members) = study_or_404(&shared, &id).await?;
+    let mut stopping = false;
+    let mut cancelled = false;
+    for m in members
+        .iter()
+        .filter(|m| m.status.is_some_and(|s| !s.is_terminal()))
+    {
+        match queue::cancel(&shared.pool, &m.analysis_id, now_ms()).await? {
+            CancelOutcome::Cancelled(_) => cancelled = true,
+            CancelOutcome::Requested(_) => {
+                shared.runs.cancel_by_client(&m.analysis_id);
+                stopping = true;
+            }
+            CancelOutcome::AlreadyFinished(_) | CancelOutcome::NotFound => {}
+        }
+    }
+    if cancelled {
+        shared.announce();
+    }
+    let members = study_store::members(&shared.pool, &row.id).await?;
+    let status = if stopping {
+        StatusCode::ACCEPTED
+    } else {
+        StatusCode::OK
+    };
+    Ok((status, Json(view(&row, &members, true))).into_response())
+}
+
+/// `GET /v1/studies?limit=&before=`: newest first, without their member lists.
+pub async fn list(
+    State(shared): State<Arc<Shared>>,
+    QueryParams(page): QueryParams<PageParams>,
+) -> Result<Json<Value>, Problem> {
+    let limit = page.limit()?;
+    let rows = study_store::list(&shared.pool, page.before.as_deref(), limit).await?;
+    let mut items = Vec::with_capacity(rows.len());
+    for row in &rows {
+        let members = study_store::members(&shared.pool, &row.id).await?;
+        items.push(view(row, &members, false));
+    }
+    let next = page.next(
+        "/v1/studies",
+        limit,
+        rows.len(),
+        rows.last().map(|r| r.id.as_str()),
+    );
+    Ok(Json(json!({ "items": items, "next": next })))
+}
+
+/// Every member with its onsets (those that succeeded so far).
+async fn member_results(
+    shared: &Shared,
+    members: &[MemberRow],
+) -> Result<Vec<MemberResult>, Problem> {
+    let mut out = Vec::with_capacity(members.len());
+    for m in members {
+        let onsets = match (m.status, &m.input_hash) {
+            (Some(queue::Status::Succeeded), Some(hash)) => {
+                match integrity::read_result(&shared.pool, hash, ResultForm::Onsets).await {
+                    Ok(Some(Some(text))) => Some(
+                        serde_json::from_str::<Vec<Value>>(&text)
+                            .map_err(|e| Problem::damaged(&m.analysis_id, e))?,
+                    ),
+                    Ok(Some(None)) => None,
+                    Ok(None) => {
+                        return Err(Problem::damaged(
+                            &m.analysis_id,
+                            "the analysis succeeded but its result is missing",
+                        ));
+                    }
+                    Err(ReadFailure::Damaged(what)) => {
+                        return Err(Problem::damaged(&m.analysis_id, what));
+                    }
+                    Err(ReadFailure::Sql(e)) => return Err(Problem::from(e)),
+                }
+            }
+            _ => None,
+        };
+        out.push(MemberResult {
+            index: m.index,
+            variant: serde_json::from_str(&m.variant).unwrap_or(Value::Null),
+            analysis_id: m.analysis_id.clone(),
+            status: status_name(m).to_string(),
+            onsets,
+        });
+    }
+    Ok(out)
+}
+
+/// `GET /v1/studies/{id}/results`: `{"columns": [...], "rows": [{column: value}]}`, one row
+/// per variant and onset (as far as the members have finished; `status` tells).
+pub async fn results(
+    State(shared): State<Arc<Shared>>,
+    Path(id): Path<String>,
+) -> Result<Json<Value>, Problem> {
+    let (row, members) = study_or_404(&shared, &id).await?;
+    let results = member_results(&shared, &members).await?;
+    let columns = study::columns(row.form, &row.axes, &results);
+    let rows = study::rows(row.form, &row.axes, &results);
+    Ok(Json(json!({
+        "id": row.id,
+        "done": StudyCounts::of(&members).status() == "done",
+        "columns": columns,
+        "rows": rows,
+    })))
+}
+
+/// `GET /v1/studies/{id}/results.csv`: the same table as CSV.
+pub async fn results_csv(
+    State(shared): State<Arc<Shared>>,
+    Path(id): Path<String>,
+) -> Result<Response, Problem> {
+    let (row, members) = study_or_404(&shared, &id).await?;
+    let results = member_results(&shared, &members).await?;
+    let columns = study::columns(row.form, &row.axes, &results);
+    let rows = study::rows(row.form, &row.axes, &results);
+    let mut response = (
+        [(
+            header::CONTENT_TYPE,
+            "text/csv; charset=utf-8; header=present",
+        )],
+        study::to_csv(&columns, &rows),
+    )
+        .into_response();
+    if let Ok(v) = HeaderValue::from_str(&format!("inline; filename=\"study-{}.csv\"", row.id)) {
+        response
+            .headers_mut()
+            .insert(header::CONTENT_DISPOSITION, v);
+    }
+    Ok(response)
+}

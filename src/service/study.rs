@@ -1,0 +1,759 @@
+//! Design studies (issue 14, item 3): one request submits a set of variants of a base analysis
+//! document, each queued as an ordinary analysis.
+//!
+//! A request is `{"base": DOCUMENT, "variants": [PATCH, ...]}` or
+//! `{"base": DOCUMENT, "grid": [AXIS, ...]}`:
+//!
+//! - **variants**: member `i` is `base` with the JSON Merge Patch `variants[i]` applied
+//!   (RFC 7396: an object merges key by key, `null` removes a key, anything else replaces).
+//! - **grid**: each axis names a design variable (the `design_variables` of a `flutter_sweep`,
+//!   crate::analysis) and its values; the members are the cartesian product of the axes, the
+//!   last axis varying fastest. A member is `base` with each named variable's `value` set; an
+//!   axis naming a variable the base does not define gives its `property` (and optionally
+//!   `operation`, `span_range`), and the variable is appended to the member's
+//!   `design_variables`.
+//!
+//! Every member passes the validation and the per-analysis cost limit of `POST /v1/analyses`;
+//! the study as a whole may cost at most [`STUDY_WORK_MULTIPLE`] times the per-analysis limit on
+//! computing time and may have at most [`MAX_MEMBERS`] members (and no more than the queue
+//! holds). An offending field is named by JSON pointer into the study request:
+//! `/variants/3/sweep/count` for a patch that makes member 3 invalid, `/base/...` (with the grid
+//! member's values in the message) for a grid member.
+//!
+//! This module is the study's model without HTTP: the request types, the expansion into member
+//! documents, and the rows of the study's results table. Storage is [`super::study_store`].
+
+use serde::{Deserialize, Serialize};
+use serde_json::{Map, Value, json};
+
+use crate::validation::{FieldError, ValidationErrors, pointer_of};
+
+/// The most members one study may have.
+pub const MAX_MEMBERS: usize = 100;
+
+/// The most axes of a grid.
+pub const MAX_AXES: usize = 8;
+
+/// A study's estimated computing time may be at most this many times the per-analysis limit.
+pub const STUDY_WORK_MULTIPLE: f64 = 10.0;
+
+/// `POST /v1/studies`: a base document and its variants (exactly one of `variants`, `grid`).
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudyRequest {
+    /// The analysis document every member starts from (as `POST /v1/analyses` takes it).
+    pub base: Value,
+    /// JSON Merge Patches (RFC 7396), one member each.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub variants: Option<Vec<Value>>,
+    /// A cartesian grid over design variables.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grid: Option<Vec<GridAxis>>,
+}
+
+/// One axis of a grid: a design variable and the values it takes.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct GridAxis {
+    /// The design variable's `name` (the base's, or a new one with `property`).
+    pub name: String,
+    /// The values of its `value`, in order.
+    pub values: Vec<f64>,
+    /// For a variable the base does not define: its `property`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub property: Option<String>,
+    /// For a variable the base does not define: `scale` or `offset`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub operation: Option<String>,
+    /// For a variable the base does not define: `[r_start, r_end]`, fractions of the span.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub span_range: Option<[f64; 2]>,
+}
+
+/// How a study's variants were given.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VariantForm {
+    Patches,
+    Grid,
+}
+
+impl VariantForm {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Patches => "patches",
+            Self::Grid => "grid",
+        }
+    }
+
+    pub fn parse(s: &str) -> Option<Self> {
+        match s {
+            "patches" => Some(Self::Patches),
+            "grid" => Some(Self::Grid),
+            _ => None,
+        }
+    }
+}
+
+/// One member before validation: its document and what distinguishes it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MemberDraft {
+    pub index: usize,
+    pub document: Value,
+    /// The merge patch, or the grid values as `{name: value}`.
+    pub variant: Value,
+}
+
+/// The members of a study, in variant order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Expanded {
+    pub form: VariantForm,
+    /// The grid's design-variable names in axis order (empty for patches).
+    pub axes: Vec<String>,
+    pub members: Vec<MemberDraft>,
+}
+
+/// RFC 7396 JSON Merge Patch: `patch` applied to `target` in place.
+pub fn merge_patch(target: &mut Value, patch: &Value) {
+    let Value::Object(entries) = patch else {
+        *target = patch.clone();
+        return;
+    };
+    if !target.is_object() {
+        *target = Value::Object(Map::new());
+    }
+    if let Value::Object(map) = target {
+        for (key, value) in entries {
+            if value.is_null() {
+                map.remove(key);
+            } else {
+                merge_patch(map.entry(key.clone()).or_insert(Value::Null), value);
+            }
+        }
+    }
+}
+
+/// Parses a study request, naming the offending field on failure.
+pub fn parse(body: Value) -> Result<StudyRequest, ValidationErrors> {
+    serde_path_to_error::deserialize(body).map_err(|e| {
+        let pointer = pointer_of(e.path());
+        ValidationErrors::single(pointer, e.inner().to_string())
+    })
+}
+
+fn valid_name(name: &str) -> bool {
+    (1..=64).contains(&name.len())
+        && name
+            .bytes()
+            .all(|b| b.is_ascii_alphanumeric() || matches!(b, b'_' | b'.' | b'-'))
+}
+
+/// The members of a request, or every problem with its variants (the members' documents are
+/// validated afterwards, by the engine).
+pub fn expand(request: &StudyRequest) -> Result<Expanded, ValidationErrors> {
+    match (&request.variants, &request.grid) {
+        (Some(patches), None) => expand_patches(&request.base, patches),
+        (None, Some(axes)) => expand_grid(&request.base, axes),
+        (Some(_), Some(_)) => Err(ValidationErrors::single(
+            "/grid",
+            "give either variants (merge patches) or grid, not both",
+        )),
+        (None, None) => Err(ValidationErrors::single(
+            "",
+            "a study needs variants (a list of JSON Merge Patches) or grid (axes over design \
+             variables)",
+        )),
+    }
+}
+
+fn expand_patches(base: &Value, patches: &[Value]) -> Result<Expanded, ValidationErrors> {
+    if patches.is_empty() || patches.len() > MAX_MEMBERS {
+        return Err(ValidationErrors::single(
+            "/variants",
+            format!(
+                "a study has 1 to {MAX_MEMBERS} variants (got {})",
+                patches.len()
+            ),
+        ));
+    }
+    let members = patches
+        .iter()
+        .enumerate()
+        .map(|(index, patch)| {
+            let mut document = base.clone();
+            merge_patch(&mut document, patch);
+            MemberDraft {
+                index,
+                document,
+                variant: patch.clone(),
+            }
+        })
+        .collect();
+    Ok(Expanded {
+        form: VariantForm::Patches,
+        axes: Vec::new(),
+        members,
+    })
+}
+
+/// The base's design variable named `name`: its index in `design_variables`.
+fn base_variable(base: &Value, name: &str) -> Option<usize> {
+    base.get("design_variables")?
+        .as_array()?
+        .iter()
+        .position(|v| v.get("name").and_then(Value::as_str) == Some(name))
+}
+
+fn check_axes(base: &Value, axes: &[GridAxis]) -> Result<usize, ValidationErrors> {
+    let mut errors = Vec::new();
+    let mut error = |pointer: String, message: String| errors.push(FieldError { pointer, message });
+    if axes.is_empty() || axes.len() > MAX_AXES {
+        error(
+            "/grid".into(),
+            format!("a grid has 1 to {MAX_AXES} axes (got {})", axes.len()),
+        );
+    }
+    if base
+        .get("design_variables")
+        .is_some_and(|v| !v.is_array() && !v.is_null())
+    {
+        error(
+            "/base/design_variables".into(),
+            "must be a list of design variables for a grid to set".into(),
+        );
+    }
+    let mut product: usize = 1;
+    for (i, axis) in axes.iter().enumerate() {
+        let at = |field: &str| format!("/grid/{i}/{field}");
+        if !valid_name(&axis.name) {
+            error(
+                at("name"),
+                "a design variable's name is 1 to 64 of A-Z a-z 0-9 _ . -".into(),
+            );
+        }
+        if axes[..i].iter().any(|a| a.name == axis.name) {
+            error(
+                at("name"),
+                format!("design variable {:?} has two axes", axis.name),
+            );
+        }
+        if axis.values.is_empty() {
+            error(at("values"), "an axis needs at least one value".into());
+        }
+        for (j, v) in axis.values.iter().enumerate() {
+            if !v.is_finite() {
+                error(format!("/grid/{i}/values/{j}"), "must be finite".into());
+            }
+        }
+        let defined = base_variable(base, &axis.name).is_some();
+        let restated = axis.property.is_some() || axis.operation.is_some();
+        if defined && (restated || axis.span_range.is_some()) {
+            error(
+                at("property"),
+                format!(
+                    "the base document defines design variable {:?}; its axis gives only name \
+                     and values",
+                    axis.name
+                ),
+            );
+        }
+        if !defined && axis.property.is_none() {
+            error(
+                at("property"),
+                format!(
+                    "the base document defines no design variable {:?}; give its property \
+                     (and operation, span_range) here",
+                    axis.name
+                ),
+            );
+        }
+        product = product.saturating_mul(axis.values.len().max(1));
+    }
+    if product > MAX_MEMBERS {
+        error(
+            "/grid".into(),
+            format!("the grid has {product} points; a study has at most {MAX_MEMBERS} members"),
+        );
+    }
+    if errors.is_empty() {
+        Ok(product)
+    } else {
+        Err(ValidationErrors(errors))
+    }
+}
+
+fn expand_grid(base: &Value, axes: &[GridAxis]) -> Result<Expanded, ValidationErrors> {
+    let count = check_axes(base, axes)?;
+    let mut members = Vec::with_capacity(count);
+    for index in 0..count {
+        // mixed radix, the last axis fastest
+        let mut rest = index;
+        let mut picks = vec![0.0; axes.len()];
+        for (k, axis) in axes.iter().enumerate().rev() {
+            let n = axis.values.len();
+            picks[k] = axis.values[rest % n];
+            rest /= n;
+        }
+        let mut document = base.clone();
+        let mut variant = Map::new();
+        for (axis, value) in axes.iter().zip(&picks) {
+            set_variable(&mut document, axis, *value);
+            variant.insert(axis.name.clone(), json!(value));
+        }
+        members.push(MemberDraft {
+            index,
+            document,
+            variant: Value::Object(variant),
+        });
+    }
+    Ok(Expanded {
+        form: VariantForm::Grid,
+        axes: axes.iter().map(|a| a.name.clone()).collect(),
+        members,
+    })
+}
+
+/// Sets the `value` of the design variable of `axis` in `document` (appending it if absent).
+fn set_variable(document: &mut Value, axis: &GridAxis, value: f64) {
+    let index = base_variable(document, &axis.name);
+    let Some(map) = document.as_object_mut() else {
+        return;
+    };
+    let list = map
+        .entry("design_variables")
+        .or_insert_with(|| Value::Array(Vec::new()));
+    if list.is_null() {
+        *list = Value::Array(Vec::new());
+    }
+    let Some(list) = list.as_array_mut() else {
+        return;
+    };
+    match index.and_then(|i| list.get_mut(i)) {
+        Some(Value::Object(variable)) => {
+            variable.insert("value".into(), json!(value));
+        }
+        _ => {
+            let mut variable = Map::new();
+            variable.insert("name".into(), json!(axis.name));
+            if let Some(p) = &axis.property {
+                variable.insert("property".into(), json!(p));
+            }
+            if let Some(o) = &axis.operation {
+                variable.insert("operation".into(), json!(o));
+            }
+            if let Some(r) = &axis.span_range {
+                variable.insert("span_range".into(), json!(r));
+            }
+            variable.insert("value".into(), json!(value));
+            list.push(Value::Object(variable));
+        }
+    }
+}
+
+/// The member's document errors, named in the study request: `/variants/i/...` for a patch,
+/// `/base/...` with the grid values in the message for a grid member.
+pub fn locate(
+    form: VariantForm,
+    member: &MemberDraft,
+    errors: ValidationErrors,
+) -> Vec<FieldError> {
+    errors
+        .0
+        .into_iter()
+        .map(|e| match form {
+            VariantForm::Patches => FieldError {
+                pointer: format!("/variants/{}{}", member.index, e.pointer),
+                message: e.message,
+            },
+            VariantForm::Grid => FieldError {
+                pointer: format!("/base{}", e.pointer),
+                message: format!(
+                    "grid member {} ({}): {}",
+                    member.index,
+                    grid_values(&member.variant),
+                    e.message
+                ),
+            },
+        })
+        .collect()
+}
+
+fn grid_values(variant: &Value) -> String {
+    variant
+        .as_object()
+        .map(|m| {
+            m.iter()
+                .map(|(k, v)| format!("{k} = {v}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        })
+        .unwrap_or_default()
+}
+
+/// One member as its results table sees it.
+#[derive(Debug, Clone)]
+pub struct MemberResult {
+    pub index: i64,
+    pub variant: Value,
+    pub analysis_id: String,
+    pub status: String,
+    /// The member's onsets (`/v1/analyses/{id}/onsets`), when it succeeded with a sweep.
+    pub onsets: Option<Vec<Value>>,
+}
+
+/// The design variables named in the onsets' sensitivities, in first-seen order (the grid's
+/// axes first).
+pub fn sensitivity_names(axes: &[String], members: &[MemberResult]) -> Vec<String> {
+    let mut names: Vec<String> = axes.to_vec();
+    for member in members {
+        for onset in member.onsets.iter().flatten() {
+            for s in onset
+                .get("sensitivities")
+                .and_then(Value::as_array)
+                .into_iter()
+                .flatten()
+            {
+                if let Some(name) = s.get("design_variable").and_then(Value::as_str)
+                    && !names.iter().any(|n| n == name)
+                {
+                    names.push(name.to_string());
+                }
+            }
+        }
+    }
+    // a grid axis that no onset reports a sensitivity for has no column
+    names.retain(|n| {
+        members.iter().any(|m| {
+            m.onsets.iter().flatten().any(|o| {
+                o.get("sensitivities")
+                    .and_then(Value::as_array)
+                    .is_some_and(|s| {
+                        s.iter()
+                            .any(|s| s.get("design_variable").and_then(Value::as_str) == Some(n))
+                    })
+            })
+        })
+    });
+    names
+}
+
+/// The rows of a study's results: one per member and onset (one with empty onset columns for a
+/// member without onsets), as JSON objects keyed by [`columns`].
+pub fn rows(
+    form: VariantForm,
+    axes: &[String],
+    members: &[MemberResult],
+) -> Vec<Map<String, Value>> {
+    let names = sensitivity_names(axes, members);
+    let mut out = Vec::new();
+    for member in members {
+        let mut head = Map::new();
+        head.insert("variant_index".into(), json!(member.index));
+        match form {
+            VariantForm::Patches => {
+                head.insert("patch".into(), member.variant.clone());
+            }
+            VariantForm::Grid => {
+                for axis in axes {
+                    head.insert(
+                        format!("value[{axis}]"),
+                        member.variant.get(axis).cloned().unwrap_or(Value::Null),
+                    );
+                }
+            }
+        }
+        head.insert("analysis_id".into(), json!(member.analysis_id));
+        head.insert("status".into(), json!(member.status));
+        let onsets = member.onsets.as_deref().unwrap_or(&[]);
+        if onsets.is_empty() {
+            let mut row = head.clone();
+            for c in ONSET_COLUMNS {
+                row.insert((*c).into(), Value::Null);
+            }
+            for n in &names {
+                row.insert(format!("d_value[{n}]"), Value::Null);
+                row.insert(format!("d_percent_nominal[{n}]"), Value::Null);
+            }
+            out.push(row);
+            continue;
+        }
+        for onset in onsets {
+            let mut row = head.clone();
+            let field = |k: &str| onset.get(k).cloned().unwrap_or(Value::Null);
+            row.insert("aero_model".into(), field("aero_model"));
+            row.insert(
+                "blade_phase".into(),
+                onset
+                    .get("blade_phase")
+                    .and_then(|p| p.get("name"))
+                    .cloned()
+                    .unwrap_or(Value::Null),
+            );
+            row.insert("kind".into(), field("kind"));
+            row.insert("mode".into(), field("mode"));
+            row.insert("parameter".into(), field("parameter"));
+            row.insert("onset_value".into(), field("value"));
+            row.insert("percent_nominal".into(), field("percent_nominal"));
+            row.insert("frequency_hz".into(), field("frequency_hz"));
+            let sensitivities = onset.get("sensitivities").and_then(Value::as_array);
+            for n in &names {
+                let s = sensitivities.and_then(|list| {
+                    list.iter()
+                        .find(|s| s.get("design_variable").and_then(Value::as_str) == Some(n))
+                });
+                let d = |k: &str| s.and_then(|s| s.get(k)).cloned().unwrap_or(Value::Null);
+                row.insert(format!("d_value[{n}]"), d("d_value"));
+                row.insert(format!("d_percent_nominal[{n}]"), d("d_percent_nominal"));
+            }
+            out.push(row);
+        }
+    }
+    out
+}
+
+/// The onset columns, after the member's.
+const ONSET_COLUMNS: &[&str] = &[
+    "aero_model",
+    "blade_phase",
+    "kind",
+    "mode",
+    "parameter",
+    "onset_value",
+    "percent_nominal",
+    "frequency_hz",
+];
+
+/// The header of a study's results table.
+pub fn columns(form: VariantForm, axes: &[String], members: &[MemberResult]) -> Vec<String> {
+    let mut columns = vec!["variant_index".to_string()];
+    match form {
+        VariantForm::Patches => columns.push("patch".into()),
+        VariantForm::Grid => columns.extend(axes.iter().map(|a| format!("value[{a}]"))),
+    }
+    columns.push("analysis_id".into());
+    columns.push("status".into());
+    columns.extend(ONSET_COLUMNS.iter().map(|c| (*c).to_string()));
+    for n in sensitivity_names(axes, members) {
+        columns.push(format!("d_value[{n}]"));
+        columns.push(format!("d_percent_nominal[{n}]"));
+    }
+    columns
+}
+
+/// RFC 4180 field: quoted when it holds a comma, a quote or a line break.
+fn csv_field(value: &Value) -> String {
+    let text = match value {
+        Value::Null => String::new(),
+        Value::String(s) => s.clone(),
+        other => other.to_string(),
+    };
+    if text.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text
+    }
+}
+
+/// The results table as CSV (header first, `\n` line ends).
+pub fn to_csv(columns: &[String], rows: &[Map<String, Value>]) -> String {
+    let mut out = columns
+        .iter()
+        .map(|c| csv_field(&Value::String(c.clone())))
+        .collect::<Vec<_>>()
+        .join(",");
+    out.push('\n');
+    for row in rows {
+        let line = columns
+            .iter()
+            .map(|c| csv_field(row.get(c).unwrap_or(&Value::Null)))
+            .collect::<Vec<_>>()
+            .join(",");
+        out.push_str(&line);
+        out.push('\n');
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// RFC 7396 section 3's example.
+    #[test]
+    fn merge_patch_follows_rfc_7396_section_3() {
+        let mut target = json!({
+            "title": "Goodbye!",
+            "author": {"givenName": "John", "familyName": "Doe"},
+            "tags": ["example", "sample"],
+            "content": "This will be unchanged"
+        });
+        let patch = json!({
+            "title": "Hello!",
+            "phoneNumber": "+01-123-456-7890",
+            "author": {"familyName": null},
+            "tags": ["example"]
+        });
+        merge_patch(&mut target, &patch);
+        assert_eq!(
+            target,
+            json!({
+                "title": "Hello!",
+                "author": {"givenName": "John"},
+                "tags": ["example"],
+                "content": "This will be unchanged",
+                "phoneNumber": "+01-123-456-7890"
+            })
+        );
+    }
+
+    /// RFC 7396 appendix A, a few of its cases.
+    #[test]
+    fn merge_patch_follows_rfc_7396_appendix_a() {
+        let cases = [
+            (json!({"a": "b"}), json!({"a": "c"}), json!({"a": "c"})),
+            (json!({"a": "b"}), json!({"a": null}), json!({})),
+            (json!({"a": ["b"]}), json!({"a": "c"}), json!({"a": "c"})),
+            (
+                json!({"a": {"b": "c"}}),
+                json!({"a": {"b": "d", "c": null}}),
+                json!({"a": {"b": "d"}}),
+            ),
+            (json!(["a", "b"]), json!({"a": "b"}), json!({"a": "b"})),
+            (
+                json!({"e": null}),
+                json!({"a": 1}),
+                json!({"e": null, "a": 1}),
+            ),
+            (json!({"a": "foo"}), json!(null), json!(null)),
+            (
+                json!({}),
+                json!({"a": {"bb": {"ccc": null}}}),
+                json!({"a": {"bb": {}}}),
+            ),
+        ];
+        for (mut target, patch, expected) in cases {
+            merge_patch(&mut target, &patch);
+            assert_eq!(target, expected, "patch {patch}");
+        }
+    }
+
+    fn base() -> Value {
+        json!({
+            "analysis": "flutter_sweep",
+            "design_variables": [{"name": "gj", "property": "torsion_stiffness", "value": 1.0}]
+        })
+    }
+
+    #[test]
+    fn grid_is_the_cartesian_product_last_axis_fastest() {
+        let request = StudyRequest {
+            base: base(),
+            variants: None,
+            grid: Some(vec![
+                GridAxis {
+                    name: "gj".into(),
+                    values: vec![0.9, 1.1],
+                    property: None,
+                    operation: None,
+                    span_range: None,
+                },
+                GridAxis {
+                    name: "cg".into(),
+                    values: vec![-0.01, 0.0, 0.01],
+                    property: Some("cg_position".into()),
+                    operation: Some("offset".into()),
+                    span_range: None,
+                },
+            ]),
+        };
+        let expanded = expand(&request).unwrap();
+        assert_eq!(expanded.members.len(), 6);
+        assert_eq!(expanded.axes, ["gj", "cg"]);
+        let m4 = &expanded.members[4];
+        assert_eq!(m4.variant, json!({"gj": 1.1, "cg": 0.0}));
+        assert_eq!(
+            m4.document["design_variables"],
+            json!([
+                {"name": "gj", "property": "torsion_stiffness", "value": 1.1},
+                {"name": "cg", "property": "cg_position", "operation": "offset", "value": 0.0}
+            ])
+        );
+        // the base is untouched
+        assert_eq!(request.base["design_variables"][0]["value"], 1.0);
+    }
+
+    #[test]
+    fn grid_errors_name_the_axis_field() {
+        let axis = |name: &str, n: usize| GridAxis {
+            name: name.into(),
+            values: (0..n).map(|i| i as f64).collect(),
+            property: None,
+            operation: None,
+            span_range: None,
+        };
+        let request = StudyRequest {
+            base: base(),
+            variants: None,
+            grid: Some(vec![axis("gj", 11), axis("kp", 10)]),
+        };
+        let errors = expand(&request).unwrap_err();
+        let pointers: Vec<&str> = errors.0.iter().map(|e| e.pointer.as_str()).collect();
+        assert_eq!(pointers, ["/grid/1/property", "/grid"], "{errors}");
+        assert!(errors.0[1].message.contains("110 points"), "{errors}");
+    }
+
+    #[test]
+    fn patch_errors_are_located_under_their_variant() {
+        let member = MemberDraft {
+            index: 3,
+            document: json!({}),
+            variant: json!({"sweep": {"count": 1}}),
+        };
+        let located = locate(
+            VariantForm::Patches,
+            &member,
+            ValidationErrors::single("/sweep/count", "must lie in [2, 2001]"),
+        );
+        assert_eq!(located[0].pointer, "/variants/3/sweep/count");
+    }
+
+    #[test]
+    fn csv_quotes_patches_and_keeps_one_column_per_sensitivity() {
+        let members = vec![
+            MemberResult {
+                index: 0,
+                variant: json!({"sweep": {"count": 3}}),
+                analysis_id: "a".into(),
+                status: "succeeded".into(),
+                onsets: Some(vec![json!({
+                    "aero_model": "wagner", "kind": "flutter", "mode": "F2",
+                    "parameter": "rotor_speed", "value": 54.0, "percent_nominal": 135.0,
+                    "frequency_hz": 16.5, "blade_phase": null,
+                    "sensitivities": [{"design_variable": "gj", "d_value": 2.0,
+                                       "d_percent_nominal": 5.0, "d_frequency_hz": 0.1}]
+                })]),
+            },
+            MemberResult {
+                index: 1,
+                variant: json!({}),
+                analysis_id: "b".into(),
+                status: "queued".into(),
+                onsets: None,
+            },
+        ];
+        let columns = columns(VariantForm::Patches, &[], &members);
+        let rows = rows(VariantForm::Patches, &[], &members);
+        let csv = to_csv(&columns, &rows);
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(
+            lines[0],
+            "variant_index,patch,analysis_id,status,aero_model,blade_phase,kind,mode,parameter,\
+             onset_value,percent_nominal,frequency_hz,d_value[gj],d_percent_nominal[gj]"
+        );
+        assert_eq!(
+            lines[1],
+            "0,\"{\"\"sweep\"\":{\"\"count\"\":3}}\",a,succeeded,wagner,,flutter,F2,rotor_speed,\
+             54.0,135.0,16.5,2.0,5.0"
+        );
+        assert_eq!(lines[2], "1,{},b,queued,,,,,,,,,,");
+    }
+}
