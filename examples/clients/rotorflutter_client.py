@@ -62,6 +62,11 @@ class FlutterMargin:
     analysis_id: str
     onsets: list = field(default_factory=list)
     """The onsets as the service reports them (aero_model, mode, coupled_with, percent_nominal…)."""
+    gradient: dict = field(default_factory=dict)
+    """d(margin_percent)/d(value) by design-variable name: the `d_percent_nominal` of the lowest
+    onset, when the document names `design_variables` (issue 14). Empty without them; zero for
+    every variable when `bounded` (no onset in range: the margin does not move with the design
+    until one enters the range)."""
 
 
 class Client:
@@ -180,11 +185,24 @@ class Client:
             for o in self.onsets(analysis_id)
             if aero_model is None or o.get("aero_model") == aero_model
         ]
-        speeds = [o["percent_nominal"] for o in onsets if o.get("percent_nominal") is not None]
-        if onsets and not speeds:
+        rotor_onsets = [o for o in onsets if o.get("percent_nominal") is not None]
+        if onsets and not rotor_onsets:
             raise ValueError("the onsets carry no percent_nominal: the margin needs a rotor sweep")
-        if speeds:
-            return FlutterMargin(min(speeds) - 100.0, False, analysis_id, onsets)
+        names = [v["name"] for v in document.get("design_variables") or []]
+        if rotor_onsets:
+            lowest = min(rotor_onsets, key=lambda o: o["percent_nominal"])
+            # the margin's gradient is that of the onset that sets it
+            by_name = {
+                s["design_variable"]: s.get("d_percent_nominal")
+                for s in lowest.get("sensitivities") or []
+            }
+            missing = [n for n in names if by_name.get(n) is None]
+            if missing:
+                raise ServiceError(
+                    f"analysis {analysis_id}: the lowest onset has no d_percent_nominal for {missing}"
+                )
+            gradient = {n: float(by_name[n]) for n in names}
+            return FlutterMargin(lowest["percent_nominal"] - 100.0, False, analysis_id, onsets, gradient)
         # No onset in the range: the margin is at least the top of the swept range.
         results = self.results(analysis_id)
         swept = [
@@ -196,7 +214,7 @@ class Client:
         ]
         if not swept:
             raise ValueError("the sweep has no rotor-speed points: the margin needs a rotor sweep")
-        return FlutterMargin(max(swept) - 100.0, True, analysis_id, [])
+        return FlutterMargin(max(swept) - 100.0, True, analysis_id, [], {n: 0.0 for n in names})
 
 
 def _json_or_empty(payload: bytes) -> dict:
