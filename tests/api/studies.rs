@@ -480,3 +480,106 @@ async fn studies_are_listed_newest_first_in_keyset_pages() {
     )
     .await;
 }
+
+/// A grid over design variables: the cartesian product, each member analysed at its values
+/// with the sensitivities in the table; the table's d(onset)/d(value) at the middle of an axis
+/// agrees with the central difference of its neighbours' onsets (whole sweeps, 1 % apart).
+#[tokio::test]
+async fn a_grid_study_tabulates_each_members_onsets_and_sensitivities() {
+    let app = spawn_app();
+    let mut base = section();
+    base["design_variables"] = json!([
+        {"name": "ka", "property": "torsion_stiffness", "operation": "scale", "value": 1.0}
+    ]);
+    base["sweep"] = json!({"unit": "m_s", "from": 0.5, "to": 3.0, "count": 26});
+    let request = json!({
+        "base": base,
+        "grid": [
+            {"name": "ka", "values": [0.99, 1.0, 1.01]},
+            {"name": "xa", "property": "cg_position", "operation": "offset", "values": [0.0, 0.01]}
+        ]
+    });
+    let study = submit_study(&app, &request).await;
+    assert_eq!(study["member_count"], 6);
+    assert_eq!(study["axes"], json!(["ka", "xa"]));
+    assert_eq!(
+        study["members"][3]["variant"],
+        json!({"ka": 1.0, "xa": 0.01})
+    );
+    let id = study["id"].as_str().unwrap();
+    let done = wait_done(&app, id, Duration::from_secs(60)).await;
+    assert_eq!(done["counts"]["succeeded"], 6, "{done}");
+
+    let table: Value = app
+        .get(&format!("/v1/studies/{id}/results"))
+        .await
+        .json()
+        .await
+        .unwrap();
+    let columns: Vec<&str> = table["columns"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c.as_str().unwrap())
+        .collect();
+    assert_eq!(
+        &columns[..5],
+        [
+            "variant_index",
+            "value[ka]",
+            "value[xa]",
+            "analysis_id",
+            "status"
+        ]
+    );
+    assert_eq!(
+        &columns[columns.len() - 4..],
+        [
+            "d_value[ka]",
+            "d_percent_nominal[ka]",
+            "d_value[xa]",
+            "d_percent_nominal[xa]"
+        ]
+    );
+    let rows = table["rows"].as_array().unwrap();
+    // the first onset of the member at (ka, xa = 0)
+    let onset = |ka: f64| {
+        rows.iter()
+            .find(|r| r["value[ka]"] == ka && r["value[xa]"] == 0.0)
+            .unwrap()
+    };
+    let (below, at, above) = (onset(0.99), onset(1.0), onset(1.01));
+    assert_eq!(below["mode"], at["mode"]);
+    assert_eq!(above["mode"], at["mode"]);
+    let central =
+        (above["onset_value"].as_f64().unwrap() - below["onset_value"].as_f64().unwrap()) / 0.02;
+    let analytic = at["d_value[ka]"].as_f64().unwrap();
+    assert!(
+        (analytic / central - 1.0).abs() < 0.01,
+        "d(onset)/d(ka): sensitivity {analytic}, central difference {central}"
+    );
+    assert!(
+        at["d_percent_nominal[ka]"].is_null(),
+        "no rotor: no % nominal"
+    );
+    // the member's own onsets are the table's
+    let member = &done["members"][1];
+    let onsets: Value = app
+        .get(&format!(
+            "/v1/analyses/{}/onsets",
+            member["analysis_id"].as_str().unwrap()
+        ))
+        .await
+        .json()
+        .await
+        .unwrap();
+    let mut document = section();
+    document["sweep"] = json!({"unit": "m_s", "from": 0.5, "to": 3.0, "count": 26});
+    document["design_variables"] = json!([
+        {"name": "ka", "property": "torsion_stiffness", "operation": "scale", "value": 0.99},
+        {"name": "xa", "property": "cg_position", "operation": "offset", "value": 0.01}
+    ]);
+    let library = library_onsets(&document);
+    assert_eq!(onsets.as_array().unwrap().len(), library.len());
+    assert_eq!(onsets[0]["value"], library[0]["value"]);
+}
