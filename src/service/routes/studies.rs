@@ -10,7 +10,7 @@ use axum::extract::{Path, State};
 use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
 use serde::Serialize;
-use serde_json::{Value, json};
+use serde_json::Value;
 
 use super::analyses::{canonical, idempotency_key};
 use super::{PageParams, parse_id};
@@ -78,41 +78,105 @@ fn status_name(m: &MemberRow) -> &'static str {
     m.status.map_or("deleted", queue::Status::as_str)
 }
 
+/// A member as the study shows it.
+#[derive(Debug, Serialize)]
+pub struct StudyMemberView {
+    pub variant_index: i64,
+    /// The merge patch, or the grid values by design-variable name.
+    pub variant: Value,
+    pub analysis_id: String,
+    /// The analysis's status, or `deleted`.
+    pub status: &'static str,
+    pub links: MemberLinks,
+}
+
+#[derive(Debug, Serialize)]
+pub struct MemberLinks {
+    pub analysis: String,
+}
+
+#[derive(Debug, Serialize)]
+pub struct StudyLinks {
+    #[serde(rename = "self")]
+    pub self_: String,
+    pub results: String,
+    pub results_csv: String,
+}
+
+/// The representation of a study (`GET /v1/studies/{id}`, and the list's items without
+/// `members`).
+#[derive(Debug, Serialize)]
+pub struct StudyView {
+    pub id: String,
+    /// `patches` or `grid`.
+    pub variant_form: &'static str,
+    /// The grid's design variables in axis order (empty for patches).
+    pub axes: Vec<String>,
+    pub member_count: i64,
+    /// `queued` (no member started), `running`, or `done` (every member finished).
+    pub status: &'static str,
+    pub done: bool,
+    pub counts: StudyCounts,
+    /// RFC 3339.
+    pub created_at: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub members: Option<Vec<StudyMemberView>>,
+    pub links: StudyLinks,
+}
+
+/// `GET /v1/studies`: one page, newest first.
+#[derive(Debug, Serialize)]
+pub struct StudyPage {
+    pub items: Vec<StudyView>,
+    /// The next page, when this one was full.
+    pub next: Option<String>,
+}
+
+/// `GET /v1/studies/{id}/results`: the table, one row per variant and onset.
+#[derive(Debug, Serialize)]
+pub struct StudyResults {
+    pub id: String,
+    pub done: bool,
+    pub columns: Vec<String>,
+    /// One object per row, keyed by `columns` (null when empty).
+    pub rows: Vec<serde_json::Map<String, Value>>,
+}
+
 /// The representation of a study; `with_members` lists every member (the list endpoint does
 /// not).
-fn view(row: &StudyRow, members: &[MemberRow], with_members: bool) -> Value {
+fn view(row: &StudyRow, members: &[MemberRow], with_members: bool) -> StudyView {
     let counts = StudyCounts::of(members);
     let base = location(&row.id);
-    let mut out = json!({
-        "id": row.id,
-        "variant_form": row.form.as_str(),
-        "axes": row.axes,
-        "member_count": row.member_count,
-        "status": counts.status(),
-        "done": counts.status() == "done",
-        "counts": counts,
-        "created_at": rfc3339(row.created_at),
-        "links": {
-            "self": base,
-            "results": format!("{base}/results"),
-            "results_csv": format!("{base}/results.csv"),
-        },
-    });
-    if with_members {
-        out["members"] = members
-            .iter()
-            .map(|m| {
-                json!({
-                    "variant_index": m.index,
-                    "variant": serde_json::from_str::<Value>(&m.variant).unwrap_or(Value::Null),
-                    "analysis_id": m.analysis_id,
-                    "status": status_name(m),
-                    "links": { "analysis": format!("/v1/analyses/{}", m.analysis_id) },
+    let status = counts.status();
+    StudyView {
+        id: row.id.clone(),
+        variant_form: row.form.as_str(),
+        axes: row.axes.clone(),
+        member_count: row.member_count,
+        status,
+        done: status == "done",
+        counts,
+        created_at: rfc3339(row.created_at),
+        members: with_members.then(|| {
+            members
+                .iter()
+                .map(|m| StudyMemberView {
+                    variant_index: m.index,
+                    variant: serde_json::from_str(&m.variant).unwrap_or(Value::Null),
+                    analysis_id: m.analysis_id.clone(),
+                    status: status_name(m),
+                    links: MemberLinks {
+                        analysis: format!("/v1/analyses/{}", m.analysis_id),
+                    },
                 })
-            })
-            .collect();
+                .collect()
+        }),
+        links: StudyLinks {
+            results: format!("{base}/results"),
+            results_csv: format!("{base}/results.csv"),
+            self_: base,
+        },
     }
-    out
 }
 
 async fn study_or_404(shared: &Shared, id: &str) -> Result<(StudyRow, Vec<MemberRow>), Problem> {
@@ -300,7 +364,7 @@ pub async fn submit(
 pub async fn get(
     State(shared): State<Arc<Shared>>,
     Path(id): Path<String>,
-) -> Result<Json<Value>, Problem> {
+) -> Result<Json<StudyView>, Problem> {
     let (row, members) = study_or_404(&shared, &id).await?;
     Ok(Json(view(&row, &members, true)))
 }
@@ -344,7 +408,7 @@ pub async fn cancel(
 pub async fn list(
     State(shared): State<Arc<Shared>>,
     QueryParams(page): QueryParams<PageParams>,
-) -> Result<Json<Value>, Problem> {
+) -> Result<Json<StudyPage>, Problem> {
     let limit = page.limit()?;
     let rows = study_store::list(&shared.pool, page.before.as_deref(), limit).await?;
     let mut items = Vec::with_capacity(rows.len());
@@ -358,7 +422,7 @@ pub async fn list(
         rows.len(),
         rows.last().map(|r| r.id.as_str()),
     );
-    Ok(Json(json!({ "items": items, "next": next })))
+    Ok(Json(StudyPage { items, next }))
 }
 
 /// Every member with its onsets (those that succeeded so far).
@@ -406,17 +470,15 @@ async fn member_results(
 pub async fn results(
     State(shared): State<Arc<Shared>>,
     Path(id): Path<String>,
-) -> Result<Json<Value>, Problem> {
+) -> Result<Json<StudyResults>, Problem> {
     let (row, members) = study_or_404(&shared, &id).await?;
     let results = member_results(&shared, &members).await?;
-    let columns = study::columns(row.form, &row.axes, &results);
-    let rows = study::rows(row.form, &row.axes, &results);
-    Ok(Json(json!({
-        "id": row.id,
-        "done": StudyCounts::of(&members).status() == "done",
-        "columns": columns,
-        "rows": rows,
-    })))
+    Ok(Json(StudyResults {
+        columns: study::columns(row.form, &row.axes, &results),
+        rows: study::rows(row.form, &row.axes, &results),
+        done: StudyCounts::of(&members).status() == "done",
+        id: row.id,
+    }))
 }
 
 /// `GET /v1/studies/{id}/results.csv`: the same table as CSV.
