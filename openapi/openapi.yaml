@@ -1229,7 +1229,11 @@ components:
       additionalProperties: false
       description: A base document and exactly one of `variants`, `grid`.
       properties:
-        base: { $ref: '#/components/schemas/AnalysisDocument' }
+        base:
+          type: object
+          description: |
+            The analysis document every member starts from (an AnalysisDocument once its
+            variant is applied: a patch may supply what the base leaves out).
         variants:
           type: array
           minItems: 1

@@ -134,6 +134,15 @@ pub fn merge_patch(target: &mut Value, patch: &Value) {
 
 /// Parses a study request, naming the offending field on failure.
 pub fn parse(body: Value) -> Result<StudyRequest, ValidationErrors> {
+    // `null` is no list (serde would read it as absent)
+    for field in ["variants", "grid"] {
+        if body.get(field).is_some_and(Value::is_null) {
+            return Err(ValidationErrors::single(
+                format!("/{field}"),
+                "must be a list (leave the field out instead of null)",
+            ));
+        }
+    }
     serde_path_to_error::deserialize(body).map_err(|e| {
         let pointer = pointer_of(e.path());
         ValidationErrors::single(pointer, e.inner().to_string())

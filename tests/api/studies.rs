@@ -247,6 +247,10 @@ async fn a_patch_that_makes_an_invalid_document_is_named_and_nothing_is_queued()
         ),
         (json!({"base": section(), "variants": [], }), "/variants"),
         (
+            json!({"base": section(), "variants": [{}], "grid": null}),
+            "/grid",
+        ),
+        (
             json!({"base": section(), "variants": vec![json!({}); 101]}),
             "/variants",
         ),
