@@ -14,7 +14,6 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use rotorflutter::aero::AeroModel;
-use rotorflutter::aero::strip::LoadComponents;
 use rotorflutter::aeroelastic::classification::neutral_bound;
 use rotorflutter::aeroelastic::eigen::eigen_upper_half;
 use rotorflutter::aeroelastic::reduced::{
@@ -40,18 +39,9 @@ fn problem(strips: usize) -> (BladeProblem, f64) {
         panic!("a flutter sweep")
     };
     let rotor = sweep.rotor.as_ref().expect("a rotor");
+    // The default system, lag aerodynamics on (the kernel's T(s) has its lag port).
     let problem = sweep.problem().expect("a blade problem");
-    (
-        BladeProblem {
-            // the kernel's T(s) has no lag aerodynamics yet (src/aeroelastic/reduced)
-            loads: LoadComponents {
-                lag: false,
-                ..problem.loads
-            },
-            ..problem
-        },
-        rotor.nominal_rotor_speed(),
-    )
+    (problem, rotor.nominal_rotor_speed())
 }
 
 /// The previous point's structural roots (participation ≥ 0.5) as starts.

@@ -20,8 +20,9 @@ use rotorflutter::aeroelastic::work::aerodynamic_force_matrix;
 use rotorflutter::analysis::AnalysisDocument;
 
 /// The example's blade problem with `strips` strips and (for a distributed blade) `modes`
-/// modes; the sweep value's scale (nominal rotor speed, or 1 m/s for an airstream).
-fn problem(name: &str, strips: usize, modes: Option<usize>) -> (BladeProblem, f64) {
+/// modes, with lag aerodynamics (issue 10) as `lag` says (on is the default system); the sweep
+/// value's scale (nominal rotor speed, or 1 m/s for an airstream).
+fn problem_with(name: &str, strips: usize, modes: Option<usize>, lag: bool) -> (BladeProblem, f64) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("examples")
         .join(name);
@@ -43,18 +44,22 @@ fn problem(name: &str, strips: usize, modes: Option<usize>) -> (BladeProblem, f6
         .as_ref()
         .map_or(1.0, |r| r.nominal_rotor_speed());
     let problem = sweep.problem().unwrap();
+    assert!(problem.loads.lag, "lag aerodynamics is on by default");
     (
         BladeProblem {
-            // The kernel's T(s) has the heave/pitch strip blocks only: lag aerodynamics
-            // (issue 10) is not in it yet.
             loads: LoadComponents {
-                lag: false,
+                lag,
                 ..problem.loads
             },
             ..problem
         },
         scale,
     )
+}
+
+/// The default system (lag aerodynamics on).
+fn problem(name: &str, strips: usize, modes: Option<usize>) -> (BladeProblem, f64) {
+    problem_with(name, strips, modes, true)
 }
 
 fn strips_at(setup: &PointSetup, model: AeroModel, p: f64) -> Vec<AeroStrip> {
@@ -197,12 +202,19 @@ fn assert_matches_dense(
     worst
 }
 
-/// T(s) is s²M + sG + K minus the aerodynamic transfer matrix H(s) that work.rs builds
-/// independently (per strip, through nalgebra LU), at complex s off the real axis, for every
-/// aerodynamic model; T'(s) equals the central difference of T (step 1e-5·|s|) to 1e-7.
+/// Without lag aerodynamics, T(s) is s²M + sG + K minus the aerodynamic transfer matrix H(s)
+/// that work.rs builds independently (per strip, through nalgebra LU; work.rs has no lag
+/// terms), at complex s off the real axis, for every aerodynamic model. With and without lag
+/// aerodynamics, T'(s) equals the central difference of T (step 1e-5·|s|) to 1e-7.
 #[test]
 fn operator_is_structure_minus_work_force_matrix_and_its_derivative_is_the_slope() {
-    let (problem, scale) = problem("erato-like.json", 8, Some(6));
+    for lag in [false, true] {
+        let (problem, scale) = problem_with("erato-like.json", 8, Some(6), lag);
+        operator_against_work_and_slope(&problem, scale, lag);
+    }
+}
+
+fn operator_against_work_and_slope(problem: &BladeProblem, scale: f64, lag: bool) {
     let setup = problem.setup_at(scale).unwrap();
     let st = &setup.structure;
     for (model, p) in [
@@ -215,22 +227,25 @@ fn operator_is_structure_minus_work_force_matrix_and_its_derivative_is_the_slope
         let sys = ReducedSystem::new(st, &strips, 1.0).unwrap();
         for s in [Complex64::new(-3.0, 40.0), Complex64::new(0.5, 250.0)] {
             let (t, dt) = sys.t_and_derivative(s).unwrap();
-            let h = aerodynamic_force_matrix(st, &strips, s).unwrap();
             let n = st.mode_count();
-            let mut diff: f64 = 0.0;
-            let mut size: f64 = 0.0;
-            for i in 0..n {
-                for j in 0..n {
-                    let e = s * s * st.mass[(i, j)] + s * st.damping[(i, j)] + st.stiffness[(i, j)]
-                        - h[(i, j)];
-                    diff = diff.max((t[(i, j)] - e).norm());
-                    size = size.max(e.norm());
+            if !lag {
+                let h = aerodynamic_force_matrix(st, &strips, s).unwrap();
+                let mut diff: f64 = 0.0;
+                let mut size: f64 = 0.0;
+                for i in 0..n {
+                    for j in 0..n {
+                        let e =
+                            s * s * st.mass[(i, j)] + s * st.damping[(i, j)] + st.stiffness[(i, j)]
+                                - h[(i, j)];
+                        diff = diff.max((t[(i, j)] - e).norm());
+                        size = size.max(e.norm());
+                    }
                 }
+                assert!(
+                    diff < 1e-12 * size,
+                    "{model:?} at {s}: T off by {diff:e} of {size:e}"
+                );
             }
-            assert!(
-                diff < 1e-12 * size,
-                "{model:?} at {s}: T off by {diff:e} of {size:e}"
-            );
             let step = 1e-5 * s.norm();
             let (tp, _) = sys.t_and_derivative(s + step).unwrap();
             let (tm, _) = sys.t_and_derivative(s - step).unwrap();
@@ -245,8 +260,57 @@ fn operator_is_structure_minus_work_force_matrix_and_its_derivative_is_the_slope
             }
             assert!(
                 ddiff < 1e-7 * dsize,
-                "{model:?} at {s}: T' off by {ddiff:e} of {dsize:e}"
+                "{model:?} lag {lag} at {s}: T' off by {ddiff:e} of {dsize:e}"
             );
+        }
+    }
+}
+
+/// σ_min(T(s)) / σ_max(T(s)).
+fn singularity(sys: &ReducedSystem, s: Complex64) -> f64 {
+    let (t, _) = sys.t_and_derivative(s).unwrap();
+    let sv = t.singular_values().unwrap();
+    sv.iter().copied().fold(f64::INFINITY, f64::min) / sv.iter().copied().fold(0.0, f64::max)
+}
+
+/// Issue 11 item 2 with issue 10's lag aerodynamics (in-plane force rows, lead-velocity
+/// columns): on erato-like and 7ad-like (8 strips, 6 modes, nominal rotor speed; Wagner and
+/// Wagner++ at P = 0.5) T(s) of the default system is singular (σ_min/σ_max < 1e-11) at every
+/// structural eigenvalue of the dense solve of the system assembled with lag aerodynamics,
+/// while T(s) without the lag terms is not singular there (σ_min/σ_max > 1e-4 at the
+/// lag-dominated roots: the lag terms move them; measured 1.9e-3 to 3.0e-3), so the test fails
+/// if the lag port is dropped. The other tests here run on the default system (lag on) too.
+#[test]
+fn lag_aerodynamics_singular_points_of_t_are_the_dense_eigenvalues() {
+    for name in ["erato-like.json", "7ad-like.json"] {
+        let (with_lag, scale) = problem_with(name, 8, Some(6), true);
+        let (without, _) = problem_with(name, 8, Some(6), false);
+        let setup = with_lag.setup_at(scale).unwrap();
+        let setup_off = without.setup_at(scale).unwrap();
+        for (model, p) in [
+            (AeroModel::Wagner, 1.0),
+            (AeroModel::WagnerInflowPeriodic, 0.5),
+        ] {
+            let strips = strips_at(&setup, model, p);
+            let sys = ReducedSystem::new(&setup.structure, &strips, 1.0).unwrap();
+            let sys_off =
+                ReducedSystem::new(&setup_off.structure, &strips_at(&setup_off, model, p), 1.0)
+                    .unwrap();
+            let mut moved = 0.0_f64;
+            for d in dense(&setup, &strips)
+                .iter()
+                .filter(|d| d.leading_participation > 0.5)
+            {
+                let on = singularity(&sys, d.value);
+                assert!(
+                    on < 1e-11,
+                    "{name} {model:?}: σ ratio {on:e} at {}",
+                    d.value
+                );
+                moved = moved.max(singularity(&sys_off, d.value));
+            }
+            println!("{name} {model:?}: largest σ ratio without lag terms {moved:e}");
+            assert!(moved > 1e-4, "{name} {model:?}: lag terms move no root");
         }
     }
 }

@@ -2,7 +2,7 @@
 //! the roots of ẋ = A·x (crate::aeroelastic::system) without a dense eigen-solve.
 //!
 //! The aerodynamic states are block-diagonal, at most 3 per strip, and enter the structure
-//! only through each strip's lift and moment. Eliminating them at a given s leaves the n × n
+//! only through each strip's flap force, moment and in-plane force. Eliminating them at a given s leaves the n × n
 //! matrix function
 //!
 //! ```text
@@ -16,10 +16,10 @@
 //! factors and the full-system residual come from the reduced vectors ([`vectors`]). Work per
 //! evaluation is O(S·n²): linear in the strip count S.
 //!
-//! Scope: the heave/pitch strip blocks of issue 9's system. The lag aerodynamics of issue 10
-//! (`LoadComponents::lag`, in-plane forces and the lag velocity's lift) are not in T(s) yet, so
-//! the kernel describes a system assembled with `lag: false` only; it is not wired into the
-//! sweep, whose fast path still makes one dense solve per point and model.
+//! Scope: the whole strip model of crate::aero::strip, lag aerodynamics of issue 10
+//! (`LoadComponents::lag`: the in-plane force rows and the lead-velocity columns) included:
+//! each strip acts through three ports (flap, pitch, lag; [`operator`]), read from the strip's
+//! state space as it stands, so T(s) is exact for the default system.
 //!
 //! What is guaranteed: every returned root passed a residual check on the full system; a
 //! point's [`aerodynamic::RootSet`] says [`aerodynamic::Coverage::Complete`] only when its roots,

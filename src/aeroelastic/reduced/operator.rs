@@ -1,24 +1,34 @@
 //! The reduced operator T(s) of the aeroelastic system and its derivative, assembled strip by
 //! strip without forming the first-order matrix A.
 //!
-//! Per strip s (width Δr, coupling factor c, modal shapes Φ = [flap, pitch], n × 2) the motion
-//! input is u = Π(s)·Φᵀq with Π(s) the 6 × 2 map (h, ḣ, ḧ) = -(1, s, s²)·flap·q and
-//! (α, α̇, α̈) = (1, s, s²)·pitch·q (h is positive down, flap positive up: crate::aeroelastic::system).
-//! Collecting the plunge and pitch columns of the strip's B and D (rows lift and moment):
+//! Per strip s (width Δr, coupling factor c, modal shapes Φ = [flap, pitch, lag], n × 3) the
+//! strip sees the generalised motion z = Φᵀq = [flap·q, pitch·q, lag·q] and acts on the
+//! structure through the generalised loads [F_z, M, F_v] (flap force, moment about the elastic
+//! axis, in-plane force positive leading), whose virtual work is F_z·δflap + M·δpitch + F_v·δlag
+//! (crate::aeroelastic::system). Its motion input is u = Π(s)·z with (h, ḣ, ḧ) = -(1, s, s²)·flap,
+//! (α, α̇, α̈) = (1, s, s²)·pitch (h is positive down, flap positive up) and, with lag
+//! aerodynamics (crate::aero::strip::LagBlock), the lead velocity v̇ = s·lag. Collecting the
+//! strip's B, C, D and its lag block by port (columns flap, pitch, lag; rows F_z, M, F_v):
 //!
 //! ```text
-//!     B(s) = B·Π(s) = B0 + s·B1 + s²·B2                   (n_s × 2)
-//!     D(s) = D·Π(s) = D0 + s·D1 + s²·D2                   (2 × 2)
-//!     Lr(s) = D(s) + C (sI - A_s)⁻¹ B(s)                  (2 × 2: loads per [flap·q, pitch·q])
+//!     B(s) = B0 + s·B1 + s²·B2        B_k = [-B_h_k, B_α_k, δ_k1·b_v]            (n_s × 3)
+//!     D(s) = D0 + s·D1 + s²·D2        rows F_z = L + ΔF_z, M, F_v               (3 × 3)
+//!     C    = [C_L + flap_c; C_M; lead_c]                                         (3 × n_s)
+//!     Lr(s) = D(s) + C (sI - A_s)⁻¹ B(s)                  (3 × 3: loads per unit port motion)
 //!     T(s)  = s²M + sG + K - Σ_s c·Δr·Φ_s·Lr_s(s)·Φ_sᵀ     (n × n)
 //!     T'(s) = 2sM + G - Σ_s c·Δr·Φ_s·Lr_s'(s)·Φ_sᵀ,
 //!     Lr'(s) = D1 + 2s·D2 + C R⁻¹ (B1 + 2s·B2 - R⁻¹ B(s)),   R = sI - A_s
 //! ```
 //!
+//! The blocks are read from the strip's state space as it stands (every entry of A, B, C, D
+//! and of the lag block), not re-derived, so a term added to the strip model flows into T(s).
+//! Without lag aerodynamics the lag port's row and column are zero and T(s) is the heave/pitch
+//! operator of issue 9.
+//!
 //! T(s)·q = 0 is exactly the eigenproblem of A (crate::aeroelastic::work derives the same
 //! H(s)): the aerodynamic states of a solution are x_s = R_s⁻¹ B_s(s) Φ_sᵀ q, so s is an
 //! eigenvalue of A that is not a pole of a strip iff T(s) is singular. The work per evaluation
-//! is one 3 × 3 LU and a rank-2 update per strip: linear in the strip count.
+//! is one 3 × 3 LU and a rank-3 update per strip: linear in the strip count.
 //!
 //! The **bordered** operator of strip k keeps that strip's states as unknowns instead of
 //! eliminating them, which stays regular at the strip's own poles (where T(s) has a pole):
@@ -43,10 +53,16 @@ use crate::aeroelastic::system::AeroStrip;
 use crate::error::AnalysisError;
 use crate::structure::ModalModel;
 
+/// Ports of a strip: generalised motions flap, pitch, lag and their loads F_z, M, F_v.
+pub const PORTS: usize = 3;
+
 pub(crate) type Mat3c = SMatrix<Complex64, MAX_STATES, MAX_STATES>;
-pub(crate) type Mat32c = SMatrix<Complex64, MAX_STATES, 2>;
-pub(crate) type Mat23c = SMatrix<Complex64, 2, MAX_STATES>;
-pub(crate) type Mat2c = SMatrix<Complex64, 2, 2>;
+/// States × ports.
+pub(crate) type MatXPc = SMatrix<Complex64, MAX_STATES, PORTS>;
+/// Ports × states.
+pub(crate) type MatPXc = SMatrix<Complex64, PORTS, MAX_STATES>;
+/// Ports × ports.
+pub(crate) type MatPc = SMatrix<Complex64, PORTS, PORTS>;
 pub(crate) type Vec3c = SVector<Complex64, MAX_STATES>;
 
 /// One strip reduced to what T(s) needs.
@@ -58,17 +74,19 @@ pub struct ReducedStrip {
     pub state_offset: usize,
     /// The strip's own state matrix A_s (padded with zeros beyond n_s).
     pub a: SMatrix<f64, MAX_STATES, MAX_STATES>,
-    /// B0, B1, B2: plunge and pitch columns of B per (1, s, s²) (n_s × 2, sign of h folded in).
-    pub b: [SMatrix<f64, MAX_STATES, 2>; 3],
-    /// D0, D1, D2: lift and moment rows per (1, s, s²).
-    pub d: [SMatrix<f64, 2, 2>; 3],
-    /// Rows lift and moment of C.
-    pub c: SMatrix<f64, 2, MAX_STATES>,
+    /// B0, B1, B2: the ports' columns of B per (1, s, s²) (n_s × 3, sign of h folded in; the
+    /// lag column is the lag block's b_v in B1).
+    pub b: [SMatrix<f64, MAX_STATES, PORTS>; 3],
+    /// D0, D1, D2: rows F_z, M, F_v per (1, s, s²), columns the ports.
+    pub d: [SMatrix<f64, PORTS, PORTS>; 3],
+    /// Rows F_z, M, F_v of C.
+    pub c: SMatrix<f64, PORTS, MAX_STATES>,
     /// c·Δr: the coupling factor times the strip width [m].
     pub weight_m: f64,
-    /// Modal flap [m] and pitch [rad] at the strip, per mode.
+    /// Modal flap [m], pitch [rad] and lag [m] at the strip, per mode.
     pub flap_m: Vec<f64>,
     pub pitch_rad: Vec<f64>,
+    pub lag_m: Vec<f64>,
 }
 
 impl ReducedStrip {
@@ -85,33 +103,68 @@ impl ReducedStrip {
                 "a strip's mode shapes do not match the mode count",
             ));
         }
+        let lag_m = match &block.lag {
+            Some(_) if strip.motion.lag_m.len() != n => {
+                return Err(AnalysisError::numerical(
+                    "a strip's lag shapes do not match the mode count",
+                ));
+            }
+            Some(_) => strip.motion.lag_m.clone(),
+            // Without lag aerodynamics the lag port carries nothing.
+            None => vec![0.0; n],
+        };
         let ns = block.n_states;
         let columns = [
             (input::H, input::ALPHA),
             (input::H_DOT, input::ALPHA_DOT),
             (input::H_DDOT, input::ALPHA_DDOT),
         ];
-        let mut b = [SMatrix::<f64, MAX_STATES, 2>::zeros(); 3];
-        let mut d = [SMatrix::<f64, 2, 2>::zeros(); 3];
+        let zero6 = SVector::<f64, 6>::zeros();
+        let (flap_d, lead_d) = block
+            .lag
+            .as_ref()
+            .map_or((zero6, zero6), |l| (l.flap_d, l.lead_d));
+        let mut b = [SMatrix::<f64, MAX_STATES, PORTS>::zeros(); 3];
+        let mut d = [SMatrix::<f64, PORTS, PORTS>::zeros(); 3];
         for (k, (h, a)) in columns.into_iter().enumerate() {
             for i in 0..ns {
                 // h = -flap·q: the plunge column enters with a minus sign.
                 b[k][(i, 0)] = -block.b[(i, h)];
                 b[k][(i, 1)] = block.b[(i, a)];
             }
-            for (r, row) in [output::LIFT, output::MOMENT].into_iter().enumerate() {
-                d[k][(r, 0)] = -block.d[(row, h)];
-                d[k][(r, 1)] = block.d[(row, a)];
+            // F_z = L + ΔF_z, M, F_v per input entry.
+            let rows = [
+                (
+                    block.d[(output::LIFT, h)] + flap_d[h],
+                    block.d[(output::LIFT, a)] + flap_d[a],
+                ),
+                (block.d[(output::MOMENT, h)], block.d[(output::MOMENT, a)]),
+                (lead_d[h], lead_d[a]),
+            ];
+            for (r, (dh, da)) in rows.into_iter().enumerate() {
+                d[k][(r, 0)] = -dh;
+                d[k][(r, 1)] = da;
             }
         }
         let mut a = SMatrix::<f64, MAX_STATES, MAX_STATES>::zeros();
-        let mut c = SMatrix::<f64, 2, MAX_STATES>::zeros();
+        let mut c = SMatrix::<f64, PORTS, MAX_STATES>::zeros();
         for j in 0..ns {
             for i in 0..ns {
                 a[(i, j)] = block.a[(i, j)];
             }
             c[(0, j)] = block.c[(output::LIFT, j)];
             c[(1, j)] = block.c[(output::MOMENT, j)];
+        }
+        if let Some(lag) = &block.lag {
+            // The lead velocity v̇ = s·lag·q: a column of B1 and D1.
+            for i in 0..ns {
+                b[1][(i, 2)] = lag.b[i];
+                c[(0, i)] += lag.flap_c[i];
+                c[(2, i)] = lag.lead_c[i];
+            }
+            d[1][(0, 2)] = lag.d[output::LIFT] + lag.flap_v;
+            d[1][(1, 2)] = lag.d[output::MOMENT];
+            d[1][(2, 2)] = lag.lead_v;
         }
         Ok(Self {
             n_states: ns,
@@ -123,7 +176,28 @@ impl ReducedStrip {
             weight_m: coupling * strip.width_m,
             flap_m: flap.clone(),
             pitch_rad: pitch.clone(),
+            lag_m,
         })
+    }
+
+    /// The modal shapes of port p (0 flap, 1 pitch, 2 lag).
+    pub(crate) fn shape(&self, port: usize) -> &[f64] {
+        match port {
+            0 => &self.flap_m,
+            1 => &self.pitch_rad,
+            _ => &self.lag_m,
+        }
+    }
+
+    /// Φᵀq: the ports' motion for a modal vector (plain bilinear product).
+    pub(crate) fn project(&self, q: &[Complex64]) -> SVector<Complex64, PORTS> {
+        let mut out = SVector::<Complex64, PORTS>::zeros();
+        for (p, o) in out.iter_mut().enumerate() {
+            for (qi, phi) in q.iter().zip(self.shape(p)) {
+                *o += qi * phi;
+            }
+        }
+        out
     }
 
     /// R(s) = sI - A_s, with the unused states padded by the identity so that it stays
@@ -144,29 +218,29 @@ impl ReducedStrip {
     }
 
     /// B(s) = B0 + s·B1 + s²·B2 and its derivative B1 + 2s·B2.
-    pub(crate) fn input(&self, s: Complex64) -> (Mat32c, Mat32c) {
+    pub(crate) fn input(&self, s: Complex64) -> (MatXPc, MatXPc) {
         let [b0, b1, b2] = &self.b;
-        let value = Mat32c::from_fn(|i, j| b0[(i, j)] + s * b1[(i, j)] + s * s * b2[(i, j)]);
-        let slope = Mat32c::from_fn(|i, j| b1[(i, j)] + 2.0 * s * b2[(i, j)]);
+        let value = MatXPc::from_fn(|i, j| b0[(i, j)] + s * b1[(i, j)] + s * s * b2[(i, j)]);
+        let slope = MatXPc::from_fn(|i, j| b1[(i, j)] + 2.0 * s * b2[(i, j)]);
         (value, slope)
     }
 
     /// D(s) and its derivative.
-    fn feedthrough(&self, s: Complex64) -> (Mat2c, Mat2c) {
+    fn feedthrough(&self, s: Complex64) -> (MatPc, MatPc) {
         let [d0, d1, d2] = &self.d;
-        let value = Mat2c::from_fn(|i, j| d0[(i, j)] + s * d1[(i, j)] + s * s * d2[(i, j)]);
-        let slope = Mat2c::from_fn(|i, j| d1[(i, j)] + 2.0 * s * d2[(i, j)]);
+        let value = MatPc::from_fn(|i, j| d0[(i, j)] + s * d1[(i, j)] + s * s * d2[(i, j)]);
+        let slope = MatPc::from_fn(|i, j| d1[(i, j)] + 2.0 * s * d2[(i, j)]);
         (value, slope)
     }
 
-    pub(crate) fn c_complex(&self) -> Mat23c {
+    pub(crate) fn c_complex(&self) -> MatPXc {
         self.c.map(|v| Complex64::new(v, 0.0))
     }
 
     /// Lr(s), Lr'(s) and tr(R⁻¹) over the strip's n_s states; with `states` false only the
     /// feed-through D(s) and a zero trace (the strip's states are then kept outside, as in the
     /// bordered operator). `None` at a pole of the strip.
-    fn reduced_loads(&self, s: Complex64, states: bool) -> Option<(Mat2c, Mat2c, Complex64)> {
+    fn reduced_loads(&self, s: Complex64, states: bool) -> Option<(MatPc, MatPc, Complex64)> {
         let (mut value, mut slope) = self.feedthrough(s);
         let mut trace = Complex64::new(0.0, 0.0);
         if states && self.n_states > 0 {
@@ -198,7 +272,7 @@ pub struct ReducedSystem {
     pub damping: Mat<f64>,
     pub stiffness: Mat<f64>,
     pub strips: Vec<ReducedStrip>,
-    /// Φ = [flap_1, pitch_1, …, flap_S, pitch_S] (n × 2S).
+    /// Φ = [flap_1, pitch_1, lag_1, …, flap_S, pitch_S, lag_S] (n × 3S).
     pub(crate) shapes: Mat<f64>,
     /// M̃, G̃, K̃: the structural matrices with the strips' feed-through (system.rs).
     pub(crate) mass_total: Mat<f64>,
@@ -241,23 +315,23 @@ impl ReducedSystem {
                 // M̃ = M - Σ c·Δr·Φ·D2·Φᵀ, G̃ with D1, K̃ with D0.
                 let d = &strip.d[2 - k];
                 for j in 0..n {
-                    let (fj, pj) = (strip.flap_m[j], strip.pitch_rad[j]);
-                    let l0 = (d[(0, 0)] * fj + d[(0, 1)] * pj) * strip.weight_m;
-                    let l1 = (d[(1, 0)] * fj + d[(1, 1)] * pj) * strip.weight_m;
+                    let mut load = [0.0; PORTS];
+                    for (r, l) in load.iter_mut().enumerate() {
+                        for p in 0..PORTS {
+                            *l += d[(r, p)] * strip.shape(p)[j];
+                        }
+                        *l *= strip.weight_m;
+                    }
                     for i in 0..n {
-                        total[(i, j)] -= l0 * strip.flap_m[i] + l1 * strip.pitch_rad[i];
+                        total[(i, j)] -=
+                            (0..PORTS).map(|r| load[r] * strip.shape(r)[i]).sum::<f64>();
                     }
                 }
             }
         }
         let [mass_total, damping_total, stiffness_total] = totals;
-        let shapes = Mat::from_fn(n, 2 * reduced.len(), |i, c| {
-            let st = &reduced[c / 2];
-            if c % 2 == 0 {
-                st.flap_m[i]
-            } else {
-                st.pitch_rad[i]
-            }
+        let shapes = Mat::from_fn(n, PORTS * reduced.len(), |i, c| {
+            reduced[c / PORTS].shape(c % PORTS)[i]
         });
         Ok(Self {
             mode_count: n,
@@ -291,7 +365,7 @@ impl ReducedSystem {
     }
 
     /// T(s) and T'(s), with strip `keep`'s states left out (T_¬k of the bordered operator).
-    /// The strips' rank-2 terms are gathered into Y = blockdiag(c·Δr·Lr_s)·Φᵀ (2S × n) and
+    /// The strips' rank-3 terms are gathered into Y = blockdiag(c·Δr·Lr_s)·Φᵀ (3S × n) and
     /// subtracted as one real product Φ·Y per part (real and imaginary), which is where the
     /// O(S·n²) work goes.
     /// Also returns Σ tr(R_s⁻¹) over the strips whose states were eliminated.
@@ -301,7 +375,7 @@ impl ReducedSystem {
         keep: Option<usize>,
     ) -> Result<(Mat<c64>, Mat<c64>, Complex64), AnalysisError> {
         let n = self.mode_count;
-        let rows = 2 * self.strips.len();
+        let rows = PORTS * self.strips.len();
         let mut y = [
             Mat::<f64>::zeros(rows, n),
             Mat::<f64>::zeros(rows, n),
@@ -316,14 +390,18 @@ impl ReducedSystem {
             trace += tr;
             let w = strip.weight_m;
             for j in 0..n {
-                let (fj, pj) = (strip.flap_m[j], strip.pitch_rad[j]);
-                for r in 0..2 {
-                    let v = (l[(r, 0)] * fj + l[(r, 1)] * pj) * w;
-                    let dv = (dl[(r, 0)] * fj + dl[(r, 1)] * pj) * w;
-                    y[0][(2 * k + r, j)] = v.re;
-                    y[1][(2 * k + r, j)] = v.im;
-                    y[2][(2 * k + r, j)] = dv.re;
-                    y[3][(2 * k + r, j)] = dv.im;
+                for r in 0..PORTS {
+                    let (mut v, mut dv) = (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0));
+                    for p in 0..PORTS {
+                        let phi = strip.shape(p)[j];
+                        v += l[(r, p)] * phi;
+                        dv += dl[(r, p)] * phi;
+                    }
+                    let row = PORTS * k + r;
+                    y[0][(row, j)] = v.re * w;
+                    y[1][(row, j)] = v.im * w;
+                    y[2][(row, j)] = dv.re * w;
+                    y[3][(row, j)] = dv.im * w;
                 }
             }
         }
@@ -370,14 +448,20 @@ impl ReducedSystem {
         for m in 0..nk {
             for i in 0..n {
                 // -E_k = -c·Δr·Φ·C.
-                let e =
-                    (st.flap_m[i] * st.c[(0, m)] + st.pitch_rad[i] * st.c[(1, m)]) * st.weight_m;
+                let e = (0..PORTS)
+                    .map(|p| st.shape(p)[i] * st.c[(p, m)])
+                    .sum::<f64>()
+                    * st.weight_m;
                 f[(i, n + m)] = c64::new(-e, 0.0);
             }
             for j in 0..n {
-                let (fj, pj) = (st.flap_m[j], st.pitch_rad[j]);
-                f[(n + m, j)] = -(bs[(m, 0)] * fj + bs[(m, 1)] * pj);
-                df[(n + m, j)] = -(bs_slope[(m, 0)] * fj + bs_slope[(m, 1)] * pj);
+                let (mut v, mut dv) = (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0));
+                for p in 0..PORTS {
+                    v += bs[(m, p)] * st.shape(p)[j];
+                    dv += bs_slope[(m, p)] * st.shape(p)[j];
+                }
+                f[(n + m, j)] = -v;
+                df[(n + m, j)] = -dv;
             }
             for l in 0..nk {
                 f[(n + m, n + l)] = r[(m, l)];

@@ -7,7 +7,9 @@
 //!     q̇ = v,    M̃v̇ = -K̃q - G̃v + Σ E_s x_s,    ẋ_s - B2_s Φ_sᵀ v̇ = A_s x_s + (B0_s q + B1_s v)Φ_sᵀ
 //! ```
 //!
-//! (B_k Φᵀ = B_s·P_k of system.rs; E_s = c·Δr·Φ_s·C_s), so A = 𝓔⁻¹𝓕.
+//! (B_k Φᵀ = B_s·P_k of system.rs, with the lag port's b_v·lagᵀ in B1; E_s = c·Δr·Φ_s·C_s,
+//! Φ_s = [flap, pitch, lag] and C_s's rows F_z, M, F_v: crate::aeroelastic::reduced::operator),
+//! so A = 𝓔⁻¹𝓕.
 //!
 //! **Right vector.** A root (s, q) of T(s)q = 0 is the eigenpair of A with
 //! x = [q, s·q, x_1, …, x_S], x_s = R_s⁻¹ B_s(s) Φ_sᵀ q (R_s = sI - A_s); a strip whose states
@@ -33,21 +35,11 @@ use faer::Mat;
 use faer::linalg::solvers::Solve;
 use num_complex::Complex64;
 
-use super::operator::{Mat3c, ReducedSystem, Vec3c};
+use super::operator::{Mat3c, PORTS, ReducedSystem, Vec3c};
 use crate::error::AnalysisError;
 
 fn zero() -> Complex64 {
     Complex64::new(0.0, 0.0)
-}
-
-/// Φᵀq as [flap·q, pitch·q].
-fn project(flap: &[f64], pitch: &[f64], q: &[Complex64]) -> [Complex64; 2] {
-    let mut out = [zero(); 2];
-    for i in 0..q.len() {
-        out[0] += q[i] * flap[i];
-        out[1] += q[i] * pitch[i];
-    }
-    out
 }
 
 /// M̃⁻¹ applied to a complex vector (real and imaginary parts through one real LU).
@@ -104,9 +96,8 @@ pub fn full_right_vector(
         match kept {
             Some((strip, states)) if strip == k => x.extend_from_slice(&states[..st.n_states]),
             _ if st.n_states > 0 => {
-                let u = project(&st.flap_m, &st.pitch_rad, q);
                 let (bs, _) = st.input(s);
-                let rhs = bs * nalgebra::Vector2::new(u[0], u[1]);
+                let rhs = bs * st.project(q);
                 let xs = st.resolvent_matrix(s).lu().solve(&rhs).ok_or_else(|| {
                     AnalysisError::numerical("a root coincides with a pole of a strip")
                 })?;
@@ -141,10 +132,11 @@ pub fn full_left_vector(
             _ if st.n_states > 0 => {
                 // E_sᵀw = c·Δr·Cᵀ·Φᵀw; Φᵀw uses the plain (bilinear) product: ψ's parts are
                 // conjugated only where ᴴ says so.
-                let u = project(&st.flap_m, &st.pitch_rad, w);
+                let u = st.project(w);
                 let mut rhs = Vec3c::zeros();
                 for m in 0..st.n_states {
-                    rhs[m] = (st.c[(0, m)] * u[0] + st.c[(1, m)] * u[1]) * st.weight_m;
+                    rhs[m] =
+                        (0..PORTS).map(|p| st.c[(p, m)] * u[p]).sum::<Complex64>() * st.weight_m;
                 }
                 let r: Mat3c = st.resolvent_matrix(s).adjoint();
                 y = r.lu().solve(&rhs).ok_or_else(|| {
@@ -165,18 +157,21 @@ pub fn full_left_vector(
     }
     for (st, y) in sys.strips.iter().zip(&chi3) {
         let [_, b1, b2] = &st.b;
-        // (B1 + s̄B2)ᵀχ3 and B2ᵀχ3 (2-vectors), spread by Φ.
-        let mut g1 = [zero(); 2];
-        let mut g2 = [zero(); 2];
+        // (B1 + s̄B2)ᵀχ3 and B2ᵀχ3 (port vectors), spread by Φ.
+        let mut g1 = [zero(); PORTS];
+        let mut g2 = [zero(); PORTS];
         for m in 0..st.n_states {
-            for c in 0..2 {
+            for c in 0..PORTS {
                 g1[c] += (b1[(m, c)] + sc * b2[(m, c)]) * y[m];
                 g2[c] += b2[(m, c)] * y[m];
             }
         }
         for i in 0..n {
-            chi1[i] -= g1[0] * st.flap_m[i] + g1[1] * st.pitch_rad[i];
-            psi2[i] -= g2[0] * st.flap_m[i] + g2[1] * st.pitch_rad[i];
+            for p in 0..PORTS {
+                let phi = st.shape(p)[i];
+                chi1[i] -= g1[p] * phi;
+                psi2[i] -= g2[p] * phi;
+            }
         }
     }
     let mut psi = chi1;
@@ -205,13 +200,17 @@ pub fn apply_system(sys: &ReducedSystem, x: &[Complex64]) -> Result<Vec<Complex6
     for st in &sys.strips {
         let xs = &x[2 * n + st.state_offset..2 * n + st.state_offset + st.n_states];
         // E_s x_s = c·Δr·Φ·C·x_s.
-        let mut load = [zero(); 2];
+        let mut load = [zero(); PORTS];
         for (m, xm) in xs.iter().enumerate() {
-            load[0] += st.c[(0, m)] * xm;
-            load[1] += st.c[(1, m)] * xm;
+            for (p, l) in load.iter_mut().enumerate() {
+                *l += st.c[(p, m)] * xm;
+            }
         }
         for (i, f) in force.iter_mut().enumerate() {
-            *f += (load[0] * st.flap_m[i] + load[1] * st.pitch_rad[i]) * st.weight_m;
+            *f += (0..PORTS)
+                .map(|p| load[p] * st.shape(p)[i])
+                .sum::<Complex64>()
+                * st.weight_m;
         }
     }
     let acc = solve_mass(sys, &force)?;
@@ -221,18 +220,16 @@ pub fn apply_system(sys: &ReducedSystem, x: &[Complex64]) -> Result<Vec<Complex6
     for st in &sys.strips {
         let off = 2 * n + st.state_offset;
         let xs = &x[off..off + st.n_states];
-        let u = [
-            project(&st.flap_m, &st.pitch_rad, q),
-            project(&st.flap_m, &st.pitch_rad, v),
-            project(&st.flap_m, &st.pitch_rad, &acc),
-        ];
+        let u = [st.project(q), st.project(v), st.project(&acc)];
         for m in 0..st.n_states {
             let mut z = zero();
             for (l, xl) in xs.iter().enumerate() {
                 z += st.a[(m, l)] * xl;
             }
             for (bk, uk) in st.b.iter().zip(&u) {
-                z += bk[(m, 0)] * uk[0] + bk[(m, 1)] * uk[1];
+                for p in 0..PORTS {
+                    z += bk[(m, p)] * uk[p];
+                }
             }
             y.push(z);
         }
@@ -252,7 +249,10 @@ pub fn system_norm_frobenius(sys: &ReducedSystem) -> Result<f64, AnalysisError> 
     let mut gram = Mat::<f64>::zeros(n, n);
     for st in &sys.strips {
         let e = Mat::<f64>::from_fn(n, st.n_states, |i, m| {
-            (st.flap_m[i] * st.c[(0, m)] + st.pitch_rad[i] * st.c[(1, m)]) * st.weight_m
+            (0..PORTS)
+                .map(|p| st.shape(p)[i] * st.c[(p, m)])
+                .sum::<f64>()
+                * st.weight_m
         });
         let ax = lu.solve(&e);
         gram += &ax * ax.transpose();
@@ -265,7 +265,7 @@ pub fn system_norm_frobenius(sys: &ReducedSystem) -> Result<f64, AnalysisError> 
         // X_k = B_k Φᵀ (n_s × n), k = 0, 1, 2.
         let x = |k: usize| {
             Mat::<f64>::from_fn(ns, n, |m, j| {
-                st.b[k][(m, 0)] * st.flap_m[j] + st.b[k][(m, 1)] * st.pitch_rad[j]
+                (0..PORTS).map(|p| st.b[k][(m, p)] * st.shape(p)[j]).sum()
             })
         };
         let (x0, x1, x2) = (x(0), x(1), x(2));
