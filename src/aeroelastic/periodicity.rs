@@ -11,26 +11,33 @@
 //! blade). The dense path ([`super::tracking::track`]) re-solves the whole eigenproblem of A(P)
 //! once per mode per periodicity iteration. Here each mode's iteration is the same fixed-point
 //! sequence `P_i = factor(ω_i)`, `ω_{i+1} = Im s(A(P_i))`, ended by the same relative test, but
-//! each eigenpair of A(P_i) is found by inverse iteration on the complex matrix A(P_i) - σI
-//! from the mode's current eigenpair:
+//! each eigenpair of A(P_i) is found by Newton on the reduced nonlinear eigenproblem
+//! T(s; P_i)·q = 0 (crate::aeroelastic::reduced: the structure plus each strip's Schur
+//! complement, P entering through the strips' inflow blocks), an n × n problem where A(P) is
+//! N × N (N = 2n + Σ n_s): one n × n complex LU and O(S·n²) work per Newton step, linear in the
+//! strip count, where inverse iteration on A(P) costs an N × N LU:
 //!
 //! ```text
-//!     y = (A - σ I)⁻¹ x,   x ← y/‖y‖,   s ← xᴴ A x
+//!     z = T(s_k)⁻¹ T'(s_k) q_k,    s_{k+1} = s_k - 1/(uᴴz),    q_{k+1} = z/(uᴴz)
 //! ```
 //!
-//! keeping the LU of A - σI while the residual falls at least 4x per back-substitution and
-//! refactoring at σ = s (a Rayleigh-quotient step) when it does not,
-//! started at the previous sweep point's eigenvalue and the mode's eigenvector in the system at
-//! P = 1, which the point solves densely anyway for its aerodynamic roots (their own frequency
-//! is zero, where P = 1). So every root of the coupled system stays accounted for exactly as on
-//! the dense path: the aerodynamic roots, and any unstable one among them, come from that dense
-//! solve; only the structural modes' P-iteration changes method.
+//! started at the previous sweep point's eigenvalue and the modal part of the mode's
+//! eigenvector in the system at P = 1, which the point solves densely anyway for its
+//! aerodynamic roots (their own frequency is zero, where P = 1). So every root of the coupled
+//! system stays accounted for exactly as on the dense path: the aerodynamic roots, and any
+//! unstable one among them, come from that dense solve; only the structural modes'
+//! P-iteration changes method. The full eigenvector [q, s·q, x_1 … x_S] is rebuilt from q
+//! (each strip's states x_s = R_s⁻¹B_s(s)Φ_sᵀq) and normalised as the dense solve's.
+//! [`rayleigh_quotient_iteration`] on A0 + P·ΔA, the method this replaced, stays as a public
+//! tool (tests/fast_periodicity.rs checks it against the dense solve).
 //!
-//! A converged pair is accepted only if (a) its residual ‖A x - s x‖ ≤ [`RESIDUAL_TOLERANCE`]·‖A‖_F
-//! (unit x), (b) its join to the previous point's mode has at least the tracking's
+//! A converged pair is accepted only if (a) the full system's residual of the rebuilt vector is
+//! ‖A x - s x‖ ≤ 1e-10·‖A‖_F (unit x; [`super::reduced::NewtonOptions`], computed without
+//! forming A), (b) its join to the previous point's mode has at least the tracking's
 //! [`super::tracking::LOW_CONFIDENCE`], and (c) no other mode converged onto the same root.
-//! A mode failing any check is re-done by the dense iteration, and counted as a fallback in the
-//! returned [`SolveCounts`].
+//! A mode failing any check, or whose Newton iteration fails (step cap, breakdown, residual),
+//! is re-done by the dense iteration, and counted as a fallback in the returned
+//! [`SolveCounts`]; the Newton solves and their steps (the n × n LUs) are counted there too.
 
 use faer::Mat;
 use faer::linalg::solvers::Solve;
@@ -38,6 +45,7 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use super::classification::Root;
+use super::reduced::{NewtonOptions, ReducedSystem, Start, newton_root, system_norm_frobenius};
 use super::setup::PointSetup;
 use super::system::assemble;
 pub use super::tracking::SolveCounts;
@@ -81,7 +89,7 @@ impl AffineSystem {
     }
 
     /// A(P), complex.
-    fn at(&self, p: f64) -> Mat<Complex64> {
+    pub fn at(&self, p: f64) -> Mat<Complex64> {
         let n = self.a0.nrows();
         Mat::from_fn(n, n, |i, j| {
             Complex64::new(self.a0[(i, j)] + p * self.delta[(i, j)], 0.0)
@@ -165,7 +173,7 @@ fn normalise(x: &mut Mat<Complex64>) -> Option<()> {
     Some(())
 }
 
-/// [`track`] with the periodicity iteration by inverse iteration on A0 + P·ΔA (module
+/// [`track`] with the periodicity iteration by Newton on the reduced problem T(s; P) (module
 /// documentation); the same result, and what it cost. Models without periodicity, and
 /// airstream problems, take the dense path's single solve, which is their floor.
 pub fn track_fast(
@@ -197,28 +205,46 @@ pub fn track_fast(
     counts.dense += 1;
     let joins_at_one = join(previous, &at_one, s_ref);
     let roots = all_roots(&at_one, &joins_at_one);
-    let affine = AffineSystem::assemble(setup, model)?;
-    let n = affine.mode_count;
+    let n = setup.structure.mode_count();
     let iterations = max_iterations.max(1);
+    // The reduced system at each P: the strips' blocks at that factor (cheap, O(S·n²)).
+    let reduced_at = |p: f64| -> Result<(ReducedSystem, f64), AnalysisError> {
+        let sys = ReducedSystem::new(&setup.structure, &setup.strips_for(model, p), 1.0)?;
+        let norm = system_norm_frobenius(&sys)?;
+        Ok((sys, norm))
+    };
 
     let mut modes: Vec<Option<TrackedMode>> = Vec::with_capacity(previous.len());
     for (k, prev) in previous.iter().enumerate() {
         control.checkpoint()?;
         let (j, _) = joins_at_one[k];
         let mut s = prev.eigenvalue;
+        // Newton on T(s)q = 0 starts from the modal part of the mode's P = 1 eigenvector.
+        let mut q = at_one.modal[j].clone();
         let mut x = at_one.pairs[j].vector.clone();
         let mut omega = prev.frequency_rad_s();
         let mut found = None;
         for iteration in 1..=iterations {
             let p = factor(omega);
-            let Some((value, vector)) =
-                rayleigh_quotient_iteration(&affine.at(p), s, &x, &mut counts.lu)
-            else {
-                found = None;
-                break;
+            let (sys, norm) = reduced_at(p)?;
+            let start = Start {
+                value: s,
+                vector: q.clone(),
             };
-            s = value;
-            x = vector;
+            counts.newton += 1;
+            match newton_root(&sys, &start, None, &NewtonOptions::default(), norm) {
+                Ok(root) => {
+                    counts.lu += root.steps;
+                    s = root.value;
+                    q = root.modal;
+                    x = root.vector;
+                }
+                Err(failure) => {
+                    counts.lu += failure.steps;
+                    found = None;
+                    break;
+                }
+            }
             let new_omega = s.im;
             let converged = (new_omega - omega).abs() <= tolerance * new_omega.abs().max(s_ref);
             omega = new_omega;

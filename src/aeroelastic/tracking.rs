@@ -87,9 +87,12 @@ pub struct Solution {
 pub struct SolveCounts {
     /// Dense eigen-solves (Hessenberg + Schur QR + vectors).
     pub dense: usize,
-    /// Complex LU factorisations of the fast path's inverse iteration.
+    /// Complex LU factorisations of the fast path: Newton steps on the reduced operator T(s)
+    /// (n × n, crate::aeroelastic::reduced) and inverse-iteration steps on A(P) (N × N).
     pub lu: usize,
-    /// Modes whose inverse iteration failed a check and were re-done densely.
+    /// Newton solves on the reduced problem (one per mode per periodicity iteration).
+    pub newton: usize,
+    /// Modes whose fast solve failed a check and were re-done densely.
     pub fallbacks: usize,
 }
 
@@ -107,6 +110,7 @@ impl std::ops::AddAssign for SolveCounts {
     fn add_assign(&mut self, other: Self) {
         self.dense += other.dense;
         self.lu += other.lu;
+        self.newton += other.newton;
         self.fallbacks += other.fallbacks;
     }
 }
