@@ -244,3 +244,97 @@ fn a_failed_check_falls_back_to_the_dense_iteration_and_is_counted() {
         (dense[2].eigenvalue - fast[2].eigenvalue).norm() <= 1e-12 * dense[2].eigenvalue.norm()
     );
 }
+
+/// The dense and fast tracking of Wagner++ from `start` at the second point of the erato-like
+/// sweep (20 strips).
+fn both_from(
+    start: &[TrackedMode],
+) -> (Vec<TrackedMode>, Vec<TrackedMode>, SolveCounts, PointSetup) {
+    let doc = document("erato-like.json", Some(20), 101);
+    let (problem, values) = problem(&doc);
+    let model = AeroModel::WagnerInflowPeriodic;
+    let (setup, basis) = setup_and_basis(&problem, values[1]);
+    let run = |fast: bool| {
+        with_silent_control(|c| {
+            let tracker = if fast { track_fast } else { track };
+            tracker(
+                &setup,
+                &basis,
+                model,
+                start,
+                PERIODICITY_TOLERANCE,
+                MAX_ITERATIONS,
+                c,
+            )
+        })
+        .expect("tracks")
+    };
+    let (dense, _, _) = run(false);
+    let (fast, _, counts) = run(true);
+    (dense, fast, counts, setup)
+}
+
+fn identified_start() -> Vec<TrackedMode> {
+    let doc = document("erato-like.json", Some(20), 101);
+    let (problem, values) = problem(&doc);
+    let (setup, basis) = setup_and_basis(&problem, values[0]);
+    let (start, _, _) =
+        with_silent_control(|c| identify(&setup, &basis, AeroModel::WagnerInflowPeriodic, 8, c))
+            .expect("identifies");
+    start
+}
+
+/// A Newton solve that fails its guard: mode 2's previous eigenvalue is moved 25 % off its
+/// root (its vector kept), so the root Newton converges to from there is further than the
+/// jump bound (0.153 of |s_prev|: the true root is 0.2 away) or is another mode's, which the
+/// join's confidence rejects. Either way the mode is re-done by the dense iteration, counted as
+/// a fallback, and equals the dense path's result from the same start; the other modes are
+/// Newton's.
+#[test]
+fn a_newton_solve_failing_its_guard_falls_back_to_the_dense_iteration() {
+    let mut start = identified_start();
+    start[2].eigenvalue *= 1.25;
+    let (dense, fast, counts, _) = both_from(&start);
+    eprintln!("{counts:?}");
+    assert!(counts.fallbacks >= 1, "{counts:?}");
+    assert!(counts.newton >= start.len() - 1, "{counts:?}");
+    for (d, f) in dense.iter().zip(&fast) {
+        assert!(
+            (d.eigenvalue - f.eigenvalue).norm() <= 1e-9 * d.eigenvalue.norm(),
+            "{}: {} (fast) vs {} (dense)",
+            d.name,
+            f.eigenvalue,
+            d.eigenvalue
+        );
+    }
+}
+
+/// The trap of a crossing or veering: mode 3's previous state is replaced by a copy of mode
+/// 2's (name kept), so its Newton start sits on mode 2's root. Whatever Newton finds from there
+/// fails a check (the join's confidence against the copied shape, or two modes on one root):
+/// the fast path re-does it by the dense iteration, whose one-to-one join separates the two,
+/// counts the fallback, and equals the dense path on every mode.
+#[test]
+fn a_mode_started_on_its_neighbours_root_falls_back_to_the_dense_join() {
+    let mut start = identified_start();
+    start[3] = TrackedMode {
+        name: start[3].name.clone(),
+        ..start[2].clone()
+    };
+    let (dense, fast, counts, _) = both_from(&start);
+    eprintln!("{counts:?}");
+    assert!(counts.fallbacks >= 1, "{counts:?}");
+    assert!(
+        (dense[2].eigenvalue - dense[3].eigenvalue).norm() > 1e-6 * dense[2].eigenvalue.norm(),
+        "the dense join gives the two modes different roots"
+    );
+    for (d, f) in dense.iter().zip(&fast) {
+        assert!(
+            (d.eigenvalue - f.eigenvalue).norm() <= 1e-9 * d.eigenvalue.norm(),
+            "{}: {} (fast) vs {} (dense)",
+            d.name,
+            f.eigenvalue,
+            d.eigenvalue
+        );
+    }
+}

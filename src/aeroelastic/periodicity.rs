@@ -31,7 +31,8 @@
 //! [`rayleigh_quotient_iteration`] on A0 + P·ΔA, the method this replaced, stays as a public
 //! tool (tests/fast_periodicity.rs checks it against the dense solve).
 //!
-//! A converged pair is accepted only if (a) the full system's residual of the rebuilt vector is
+//! A converged pair is accepted only if (o) it lies within [`JUMP_BOUND`] of the previous
+//! point's root (relative), (a) the full system's residual of the rebuilt vector is
 //! ‖A x - s x‖ ≤ 1e-10·‖A‖_F (unit x; [`super::reduced::NewtonOptions`], computed without
 //! forming A), (b) its join to the previous point's mode has at least the tracking's
 //! [`super::tracking::LOW_CONFIDENCE`], and (c) no other mode converged onto the same root.
@@ -60,6 +61,11 @@ use crate::error::AnalysisError;
 /// Relative residual ‖A x - s x‖ / ‖A‖_F (unit x) below which an inverse-iteration pair is
 /// accepted: a backward error a few hundred times the rounding of a dense solve.
 pub const RESIDUAL_TOLERANCE: f64 = 1e-12;
+
+/// Largest relative move |s - s_prev| / max(|s_prev|, s_ref) of a mode's root that Newton
+/// accepts: the jump at which the join's confidence MAC·exp(-jump/0.3) falls below
+/// [`LOW_CONFIDENCE`] with MAC = 1, 0.3·ln(1/0.6) = 0.153 (crate::aeroelastic::tracking).
+pub const JUMP_BOUND: f64 = 0.153;
 
 /// Factorisations (Rayleigh-quotient steps) per eigenpair before the pair is given up (they
 /// converge quadratically: 3-4 from the previous point's pair).
@@ -232,7 +238,13 @@ pub fn track_fast(
                 vector: q.clone(),
             };
             counts.newton += 1;
-            match newton_root(&sys, &start, None, &NewtonOptions::default(), norm) {
+            // A root further from the previous point's than JUMP_BOUND (relative) would fail
+            // the join's confidence even at MAC = 1: Newton rejects it as the wrong root.
+            let options = NewtonOptions {
+                max_distance: Some(JUMP_BOUND * prev.eigenvalue.norm().max(s_ref)),
+                ..NewtonOptions::default()
+            };
+            match newton_root(&sys, &start, None, &options, norm) {
                 Ok(root) => {
                     counts.lu += root.steps;
                     s = root.value;
