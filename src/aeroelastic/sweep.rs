@@ -52,8 +52,9 @@ const MAX_BISECTIONS: usize = 60;
 /// - `Dense`: every Wagner++ periodicity iteration of every mode re-solves the whole
 ///   eigenproblem of A(P) (Hessenberg, Schur QR, vectors): the reference path.
 /// - `Fast`: one dense solve per point and model (the system at P = 1, which gives every root
-///   and each mode's start vector); each mode's periodicity iteration by inverse iteration on
-///   A(P) = A0 + P·ΔA from its current eigenpair, checked by residual, join and uniqueness,
+///   and each mode's start vector); each mode's periodicity iteration by Newton on the
+///   reduced problem T(s; P)·q = 0 (n × n, crate::aeroelastic::reduced) from the previous
+///   point's root, checked by a jump bound, the full system's residual, join and uniqueness,
 ///   with a counted dense fallback ([`super::periodicity`]). Models without periodicity
 ///   are solved identically on both paths (one dense solve is their floor).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
