@@ -6,7 +6,8 @@
 //! counts (dense eigen-solves, LUs, fallbacks), what share of the sweep the dense
 //! eigen-solves take (count × time per solve ÷ sweep time), and the floor of a dense method:
 //! one dense solve with left and right vectors per point per model (points × Σ_models time
-//! per solve), timed in the same run.
+//! per solve, over the results that solve: reused inter-blade-phase results add nothing),
+//! timed in the same run.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -101,7 +102,12 @@ fn breakdown(doc: &AnalysisDocument, setup: &PointSetup, basis: &nalgebra::DMatr
         }
         let per_solve = t.elapsed().as_secs_f64() / reps as f64;
         eigen += per_solve * r.eigen_solves as f64;
-        floor += per_solve * r.points.len() as f64;
+        // The floor is one solve per point per model of the sweep: a result that reuses
+        // another's model-sweep (an inter-blade phase whose model is index-independent, 0
+        // solves) solves nothing and adds nothing to it.
+        if r.eigen_solves > 0 {
+            floor += per_solve * r.points.len() as f64;
+        }
         solves += r.eigen_solves;
         lus += r.lu_factorisations;
         fallbacks += r.periodicity_fallbacks;

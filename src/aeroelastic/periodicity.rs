@@ -213,11 +213,17 @@ pub fn track_fast(
     let roots = all_roots(&at_one, &joins_at_one);
     let n = setup.structure.mode_count();
     let iterations = max_iterations.max(1);
+    let reduced = |p: f64| ReducedSystem::new(&setup.structure, &setup.strips_for(model, p), 1.0);
+    // A(P) = A0 + P·ΔA, so ‖A(P)‖_F² = f0 + β·P + γ·P² exactly: three norms per point give
+    // the residual check's scale at every P (computing it per solve cost as much as Newton).
+    let squared =
+        |p: f64| -> Result<f64, AnalysisError> { Ok(system_norm_frobenius(&reduced(p)?)?.powi(2)) };
+    let (f0, f1, fm) = (squared(0.0)?, squared(1.0)?, squared(-1.0)?);
+    let (beta, gamma) = (0.5 * (f1 - fm), 0.5 * (f1 + fm) - f0);
     // The reduced system at each P: the strips' blocks at that factor (cheap, O(S·n²)).
     let reduced_at = |p: f64| -> Result<(ReducedSystem, f64), AnalysisError> {
-        let sys = ReducedSystem::new(&setup.structure, &setup.strips_for(model, p), 1.0)?;
-        let norm = system_norm_frobenius(&sys)?;
-        Ok((sys, norm))
+        let norm = (f0 + beta * p + gamma * p * p).max(0.0).sqrt();
+        Ok((reduced(p)?, norm))
     };
 
     let mut modes: Vec<Option<TrackedMode>> = Vec::with_capacity(previous.len());
