@@ -15,17 +15,30 @@
 //! - A typical section or wing in an airstream sees U = the sweep value everywhere; its pitch is
 //!   the collective plus twist and it has no inflow.
 //! - The rotor thrust coefficient is C_T = Σ N_b·L'·Δr / (ρπR²(ΩR)²).
+//!
+//! **Reuse over a sweep** ([`BladeProblem::prepared`], issue 11 item 4). What does not change
+//! with the sweep value is computed once: the structure's Ω-independent parts
+//! ([`crate::structure::PreparedStructure`]: the beam split as K0 + Ω²K1, G = ΩG1, M factored
+//! once), the strips' sections, and in hover (λ_c = 0) the trim itself. In hover the trim does
+//! not depend on Ω at a fixed collective: U = Ωr makes the strip's lift ½ρ(Ωr)²c·c_l(α) and
+//! ∂C_T,loc/∂L' = N_b/(2πrρΩ²R²), so C_T,loc(α) and λ(C_T,loc) are independent of Ω, and so is
+//! the inflow angle φ = λ·ΩR/(Ωr) = λR/r and with it the residual α − θ + φ of the trim. The
+//! prepared problem trims once at the nominal speed Ω_n and scales the one Ω-dependent result,
+//! L' ∝ Ω². In climb λ_c = V_c/(ΩR) changes with Ω and every point trims afresh; in an
+//! airstream the trim is α = θ (no iteration).
 
 use std::f64::consts::PI;
 
 use super::setup::{
     PeriodicityFrequency, PointSetup, RotorContext, SweepParameter, SweepProblem, TrimmedStrip,
 };
-use crate::aero::steady::{StripRotor, solve_steady_strip};
+use crate::aero::steady::{SteadyStrip, StripRotor, solve_steady_strip};
 use crate::aero::strip::LagAerodynamics;
 use crate::aero::{LoadComponents, StripInflow, StripSection};
 use crate::error::AnalysisError;
-use crate::structure::{BladeDefinition, StructuralConditions};
+use crate::structure::{
+    BladeDefinition, ModalModel, PreparedStructure, SectionGeometry, StructuralConditions,
+};
 
 /// How the blade flies.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -65,74 +78,119 @@ impl BladeProblem {
     }
 }
 
-impl SweepProblem for BladeProblem {
-    fn parameter(&self) -> SweepParameter {
-        match self.operation {
-            Operation::Rotor {
-                nominal_rotor_speed_rad_s,
-                ..
-            } => SweepParameter::RotorSpeed {
-                nominal_rad_s: nominal_rotor_speed_rad_s,
-            },
-            Operation::Airstream { .. } => SweepParameter::Airspeed,
-        }
+/// The trimmed strips' sections, shared by both paths.
+struct StripGeometry {
+    radius_m: f64,
+    width_m: f64,
+    section: SectionGeometry,
+}
+
+impl BladeProblem {
+    fn strip_geometry(&self) -> Vec<StripGeometry> {
+        self.strip_centres()
+            .into_iter()
+            .map(|(radius_m, width_m)| StripGeometry {
+                radius_m,
+                width_m,
+                section: self.blade.section_at(radius_m),
+            })
+            .collect()
     }
 
-    fn setup_at(&self, value: f64) -> Result<PointSetup, AnalysisError> {
-        let (rotor_speed, density, pitch0) = match self.operation {
+    fn conditions(&self) -> (f64, f64, StructuralConditions) {
+        let (density, pitch0) = match self.operation {
             Operation::Rotor {
                 collective_rad,
                 density_kg_m3,
                 ..
-            } => (value, density_kg_m3, collective_rad),
+            } => (density_kg_m3, collective_rad),
             Operation::Airstream {
                 density_kg_m3,
                 pitch_rad,
-            } => (0.0, density_kg_m3, pitch_rad),
+            } => (density_kg_m3, pitch_rad),
         };
         let conditions = StructuralConditions {
             collective_pitch_rad: pitch0,
             air_density_kg_m3: Some(density),
         };
-        let structure = self.blade.modal_model_with(rotor_speed, &conditions)?;
+        (density, pitch0, conditions)
+    }
+
+    /// The rotor speed at which the structure is evaluated at sweep value `value`.
+    fn rotor_speed_at(&self, value: f64) -> f64 {
+        match self.operation {
+            Operation::Rotor { .. } => value,
+            Operation::Airstream { .. } => 0.0,
+        }
+    }
+
+    /// The strip's rotor context at sweep value `value` (`None` in an airstream).
+    fn strip_rotor(&self, value: f64, radius_m: f64) -> Option<StripRotor> {
+        match self.operation {
+            Operation::Rotor {
+                blade_count,
+                climb_speed_m_s,
+                ..
+            } => {
+                let rotor_radius = self.blade.aerodynamic_span().tip_radius_m;
+                Some(StripRotor {
+                    blade_count,
+                    rotor_radius_m: rotor_radius,
+                    rotor_speed_rad_s: value,
+                    radius_m,
+                    climb_ratio: climb_speed_m_s / (value * rotor_radius),
+                })
+            }
+            Operation::Airstream { .. } => None,
+        }
+    }
+
+    /// The steady strip at sweep value `value` by its own trim.
+    fn trim_strip(&self, value: f64, strip: &StripGeometry) -> Result<SteadyStrip, AnalysisError> {
+        let (density, pitch0, _) = self.conditions();
+        let onset = self.onset_at(value, strip.radius_m)?;
+        solve_steady_strip(
+            pitch0 + strip.section.twist_rad,
+            onset,
+            strip.section.semichord_m,
+            &strip.section.airfoil,
+            density,
+            self.strip_rotor(value, strip.radius_m).as_ref(),
+        )
+        .map_err(AnalysisError::Numerical)
+    }
+
+    fn onset_at(&self, value: f64, radius_m: f64) -> Result<f64, AnalysisError> {
+        let onset = match self.operation {
+            Operation::Rotor { .. } => value * radius_m,
+            Operation::Airstream { .. } => value,
+        };
+        if onset.is_nan() || onset <= 0.0 {
+            return Err(AnalysisError::numerical(format!(
+                "the strip at r = {radius_m} m has no onset flow (U = {onset} m/s)"
+            )));
+        }
+        Ok(onset)
+    }
+
+    /// The point setup from the structure at the point and each strip's steady state.
+    fn assemble_setup(
+        &self,
+        value: f64,
+        structure: ModalModel,
+        strips_geometry: &[StripGeometry],
+        steady_of: impl Fn(usize, &StripGeometry) -> Result<SteadyStrip, AnalysisError>,
+    ) -> Result<PointSetup, AnalysisError> {
+        let (density, _, _) = self.conditions();
         let rotor_radius = self.blade.aerodynamic_span().tip_radius_m;
-        let mut strips = Vec::with_capacity(self.strip_count);
+        let mut strips = Vec::with_capacity(strips_geometry.len());
         let mut thrust = 0.0;
         let mut semichord_sum = 0.0;
-        for (radius, width) in self.strip_centres() {
-            let section = self.blade.section_at(radius);
-            let pitch = pitch0 + section.twist_rad;
-            let (onset, strip_rotor) = match self.operation {
-                Operation::Rotor {
-                    blade_count,
-                    climb_speed_m_s,
-                    ..
-                } => (
-                    value * radius,
-                    Some(StripRotor {
-                        blade_count,
-                        rotor_radius_m: rotor_radius,
-                        rotor_speed_rad_s: value,
-                        radius_m: radius,
-                        climb_ratio: climb_speed_m_s / (value * rotor_radius),
-                    }),
-                ),
-                Operation::Airstream { .. } => (value, None),
-            };
-            if onset.is_nan() || onset <= 0.0 {
-                return Err(AnalysisError::numerical(format!(
-                    "the strip at r = {radius} m has no onset flow (U = {onset} m/s)"
-                )));
-            }
-            let steady = solve_steady_strip(
-                pitch,
-                onset,
-                section.semichord_m,
-                &section.airfoil,
-                density,
-                strip_rotor.as_ref(),
-            )
-            .map_err(AnalysisError::Numerical)?;
+        for (index, strip) in strips_geometry.iter().enumerate() {
+            let (radius, width, section) = (strip.radius_m, strip.width_m, &strip.section);
+            let onset = self.onset_at(value, radius)?;
+            let strip_rotor = self.strip_rotor(value, radius);
+            let steady = steady_of(index, strip)?;
             if let Operation::Rotor { blade_count, .. } = self.operation {
                 thrust += blade_count as f64 * steady.lift_per_span_n_m * width;
             }
@@ -192,5 +250,113 @@ impl SweepProblem for BladeProblem {
             loads: self.loads,
             thrust_coefficient,
         })
+    }
+
+    /// The problem with what does not change over a sweep computed once (module doc, "Reuse
+    /// over a sweep"); its points agree with [`SweepProblem::setup_at`] of `self` to round-off.
+    pub fn prepared(&self) -> Result<PreparedBladeProblem, AnalysisError> {
+        let (_, _, conditions) = self.conditions();
+        let structure = self.blade.prepare(&conditions)?;
+        let strips = self.strip_geometry();
+        let hover_trim = match self.operation {
+            Operation::Rotor {
+                nominal_rotor_speed_rad_s,
+                climb_speed_m_s,
+                ..
+            } if climb_speed_m_s == 0.0 && nominal_rotor_speed_rad_s > 0.0 => Some(HoverTrim {
+                reference_rotor_speed_rad_s: nominal_rotor_speed_rad_s,
+                strips: strips
+                    .iter()
+                    .map(|s| self.trim_strip(nominal_rotor_speed_rad_s, s))
+                    .collect::<Result<_, _>>()?,
+            }),
+            _ => None,
+        };
+        Ok(PreparedBladeProblem {
+            problem: self.clone(),
+            structure,
+            strips,
+            hover_trim,
+        })
+    }
+}
+
+impl SweepProblem for BladeProblem {
+    fn parameter(&self) -> SweepParameter {
+        match self.operation {
+            Operation::Rotor {
+                nominal_rotor_speed_rad_s,
+                ..
+            } => SweepParameter::RotorSpeed {
+                nominal_rad_s: nominal_rotor_speed_rad_s,
+            },
+            Operation::Airstream { .. } => SweepParameter::Airspeed,
+        }
+    }
+
+    /// The direct path: assembles the structure and trims every strip at `value`.
+    fn setup_at(&self, value: f64) -> Result<PointSetup, AnalysisError> {
+        let (_, _, conditions) = self.conditions();
+        let structure = self
+            .blade
+            .modal_model_with(self.rotor_speed_at(value), &conditions)?;
+        self.assemble_setup(value, structure, &self.strip_geometry(), |_, s| {
+            self.trim_strip(value, s)
+        })
+    }
+}
+
+/// The hover trim at one rotor speed; only the lift scales with Ω² (module doc).
+struct HoverTrim {
+    reference_rotor_speed_rad_s: f64,
+    strips: Vec<SteadyStrip>,
+}
+
+/// A [`BladeProblem`] prepared for a sweep ([`BladeProblem::prepared`]).
+pub struct PreparedBladeProblem {
+    problem: BladeProblem,
+    structure: PreparedStructure,
+    strips: Vec<StripGeometry>,
+    hover_trim: Option<HoverTrim>,
+}
+
+impl PreparedBladeProblem {
+    pub fn problem(&self) -> &BladeProblem {
+        &self.problem
+    }
+}
+
+impl SweepProblem for PreparedBladeProblem {
+    fn parameter(&self) -> SweepParameter {
+        self.problem.parameter()
+    }
+
+    fn setup_at(&self, value: f64) -> Result<PointSetup, AnalysisError> {
+        let p = &self.problem;
+        let rotor_speed = p.rotor_speed_at(value);
+        if !rotor_speed.is_finite() {
+            return Err(AnalysisError::numerical(
+                "rotor speed and collective pitch must be finite",
+            ));
+        }
+        let structure = self.structure.modal_model(rotor_speed)?;
+        match &self.hover_trim {
+            Some(trim) => {
+                let scale = (value / trim.reference_rotor_speed_rad_s).powi(2);
+                p.assemble_setup(value, structure, &self.strips, |index, _| {
+                    // One reference trim per strip, built from the same list.
+                    let reference = trim.strips.get(index).copied().ok_or_else(|| {
+                        AnalysisError::numerical("a strip without its hover trim")
+                    })?;
+                    Ok(SteadyStrip {
+                        lift_per_span_n_m: reference.lift_per_span_n_m * scale,
+                        ..reference
+                    })
+                })
+            }
+            None => p.assemble_setup(value, structure, &self.strips, |_, s| {
+                p.trim_strip(value, s)
+            }),
+        }
     }
 }

@@ -656,7 +656,7 @@ impl Analysis for FlutterSweep {
                 let offset = done;
                 let progress = move |d: u64, _: u64| control.progress(offset + d, total);
                 let sub = control.with_progress(&progress);
-                let result = run_sweep(&problem, &settings, &sub)?;
+                let result = run_sweep(&problem.prepared()?, &settings, &sub)?;
                 done += (settings.values.len() * solved.len()) as u64;
                 let mut checks = Vec::with_capacity(result.crossings.len());
                 for c in &result.crossings {

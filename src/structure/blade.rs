@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::AnalysisError;
 use crate::structure::beam::beam_modal_model;
+use crate::structure::beam::rotating::RotatingBeam;
 use crate::structure::distributed::DistributedBlade;
 use crate::structure::modal_input::ModalBlade;
 use crate::structure::modal_model::ModalModel;
@@ -88,6 +89,27 @@ impl BladeDefinition {
         self.modal_model_with(rotor_speed_rad_s, &StructuralConditions::default())
     }
 
+    /// What a sweep over the rotor speed under fixed `conditions` can prepare once: a
+    /// distributed blade's beam assembled and split as K0 + Ω²K1, G = ΩG1 with its mass matrix
+    /// factored ([`RotatingBeam`]), a typical section's model (it does not depend on Ω). Checks
+    /// the definition once, as [`Self::modal_model_with`] does per call.
+    pub fn prepare(
+        &self,
+        conditions: &StructuralConditions,
+    ) -> Result<PreparedStructure, AnalysisError> {
+        self.validated()?;
+        Ok(match self {
+            Self::Distributed(b) => PreparedStructure::Beam(Box::new(RotatingBeam::new(
+                b,
+                conditions.collective_pitch_rad,
+            )?)),
+            Self::Modal(b) => PreparedStructure::Modal(b.clone()),
+            Self::TypicalSection(b) => PreparedStructure::Fixed(Box::new(
+                b.modal_model(conditions.air_density_kg_m3.unwrap_or(0.0))?,
+            )),
+        })
+    }
+
     /// Modal model at `rotor_speed_rad_s` under `conditions`. An invalid definition is
     /// [`AnalysisError::Invalid`] (checked here too, so that no input can make the numerics
     /// index out of range); numerical failures are [`AnalysisError::Numerical`].
@@ -103,6 +125,28 @@ impl BladeDefinition {
             }
             Self::Modal(b) => b.modal_model(rotor_speed_rad_s),
             Self::TypicalSection(b) => b.modal_model(conditions.air_density_kg_m3.unwrap_or(0.0)),
+        }
+    }
+}
+
+/// A blade definition prepared for many rotor speeds ([`BladeDefinition::prepare`]).
+#[derive(Debug, Clone)]
+pub enum PreparedStructure {
+    Beam(Box<RotatingBeam>),
+    /// The user's modes are interpolated in Ω per call (no assembly to reuse).
+    Modal(ModalBlade),
+    /// Independent of the rotor speed.
+    Fixed(Box<ModalModel>),
+}
+
+impl PreparedStructure {
+    /// The modal model at `rotor_speed_rad_s`; agrees with
+    /// [`BladeDefinition::modal_model_with`] under the prepared conditions to round-off.
+    pub fn modal_model(&self, rotor_speed_rad_s: f64) -> Result<ModalModel, AnalysisError> {
+        match self {
+            Self::Beam(b) => b.modal_model(rotor_speed_rad_s),
+            Self::Modal(b) => b.modal_model(rotor_speed_rad_s),
+            Self::Fixed(m) => Ok((**m).clone()),
         }
     }
 }

@@ -73,7 +73,7 @@ pub mod section;
 pub mod solve;
 pub mod typical_section;
 
-pub use blade::{BladeDefinition, StructuralConditions};
+pub use blade::{BladeDefinition, PreparedStructure, StructuralConditions};
 pub use distributed::{
     ArticulatedRoot, BladeRoot, DistributedBlade, DistributedStation, HingelessRoot,
 };
@@ -81,3 +81,18 @@ pub use modal_input::{FrequencyPoint, InputMode, ModalBlade, ModalStation};
 pub use modal_model::{ModalModel, ModeContent, ModeFamily, ModeInfo, StationMotion};
 pub use section::{AerodynamicSpan, SectionGeometry};
 pub use typical_section::TypicalSection;
+
+use faer::MatRef;
+use nalgebra::DMatrix;
+
+/// The boundary between the structure's matrices (faer) and the [`ModalModel`] contract, whose
+/// small modal matrices the aeroelastic assembly reads as nalgebra's.
+pub(crate) fn to_nalgebra(a: MatRef<'_, f64>) -> DMatrix<f64> {
+    DMatrix::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)])
+}
+
+/// The other direction of [`to_nalgebra`].
+#[cfg(test)]
+pub(crate) fn to_faer(a: &DMatrix<f64>) -> faer::Mat<f64> {
+    faer::Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)])
+}

@@ -7,6 +7,11 @@
 //! M = L Lᵀ the problem becomes the standard self-adjoint one C y = λ y with C = L⁻¹ K L⁻ᵀ, and
 //! φ = L⁻ᵀ y. Because the y are orthonormal, the φ are mass-normalised: φᵢᵀ M φⱼ = δᵢⱼ.
 //!
+//! The three steps are separate ([`MassFactor`]: factor M, reduce K to C, recover φ from y;
+//! [`standard_lowest`]: the self-adjoint solve) because on a rotating beam M does not depend on
+//! the rotor speed and K = K0 + Ω²K1: a sweep factors M and reduces K0 and K1 once, and each
+//! point only adds C = C0 + Ω²C1 and solves (`crate::structure::beam::rotating`).
+//!
 //! A dense self-adjoint solver resolves eigenvalues to a small multiple of ε·|λ|_max in absolute
 //! terms, so a rigid-body mode (a free hinge at Ω = 0) comes out as ±(round-off), about
 //! 0.05·ε·|λ|_max on the example blades. Eigenvalues within 4·ε·|λ|_max,
@@ -21,8 +26,7 @@ use faer::linalg::evd::{ComputeEigenvectors, self_adjoint_evd, self_adjoint_evd_
 use faer::linalg::triangular_solve::{
     solve_lower_triangular_in_place, solve_upper_triangular_in_place,
 };
-use faer::{Mat, Par};
-use nalgebra::{DMatrix, DVector};
+use faer::{Mat, MatRef, Par};
 
 use crate::error::AnalysisError;
 
@@ -30,45 +34,46 @@ use crate::error::AnalysisError;
 #[derive(Debug, Clone)]
 pub struct EigenPairs {
     /// λ = ω² [rad²/s²].
-    pub eigenvalues: DVector<f64>,
-    pub vectors: DMatrix<f64>,
+    pub eigenvalues: Vec<f64>,
+    pub vectors: Mat<f64>,
     /// Eigenvalues this close to zero are reported as zero: 4·ε·|λ|_max [rad²/s²].
     pub resolution: f64,
 }
 
-fn to_faer(a: &DMatrix<f64>) -> Mat<f64> {
-    Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)])
+const PAR: Par = Par::Seq;
+
+fn all_finite(a: MatRef<'_, f64>) -> bool {
+    (0..a.ncols()).all(|j| (0..a.nrows()).all(|i| a[(i, j)].is_finite()))
 }
 
-/// Solves K φ = λ M φ for the `count` lowest eigenpairs.
-pub fn lowest_modes(
-    mass: &DMatrix<f64>,
-    stiffness: &DMatrix<f64>,
-    count: usize,
-) -> Result<EigenPairs, AnalysisError> {
-    let n = mass.nrows();
-    if n == 0 || mass.ncols() != n || stiffness.shape() != (n, n) {
-        return Err(AnalysisError::numerical(
-            "eigenproblem: mass and stiffness must be square and of equal size",
-        ));
-    }
-    if mass.iter().chain(stiffness.iter()).any(|x| !x.is_finite()) {
-        return Err(AnalysisError::numerical(
-            "eigenproblem: non-finite entry in the mass or stiffness matrix",
-        ));
-    }
-    let count = count.min(n);
-    let par = Par::Seq;
+/// The Cholesky factor L of a symmetric positive definite mass matrix, M = L Lᵀ.
+#[derive(Debug, Clone)]
+pub struct MassFactor {
+    /// Lower triangular (the strict upper triangle is zero).
+    lower: Mat<f64>,
+}
 
-    // M = L Lᵀ (lower triangle of `l`; the strict upper triangle is ignored below).
-    let mut l = to_faer(mass);
-    {
+impl MassFactor {
+    /// Factors M (only its lower triangle is read).
+    pub fn new(mass: MatRef<'_, f64>) -> Result<Self, AnalysisError> {
+        let n = mass.nrows();
+        if n == 0 || mass.ncols() != n {
+            return Err(AnalysisError::numerical(
+                "eigenproblem: the mass matrix must be square and not empty",
+            ));
+        }
+        if !all_finite(mass) {
+            return Err(AnalysisError::numerical(
+                "eigenproblem: non-finite entry in the mass or stiffness matrix",
+            ));
+        }
+        let mut l = mass.to_owned();
         let mut buffer =
-            MemBuffer::new(cholesky_in_place_scratch::<f64>(n, par, Default::default()));
+            MemBuffer::new(cholesky_in_place_scratch::<f64>(n, PAR, Default::default()));
         cholesky_in_place(
             l.as_mut(),
             LltRegularization::default(),
-            par,
+            PAR,
             MemStack::new(&mut buffer),
             Default::default(),
         )
@@ -77,60 +82,77 @@ pub fn lowest_modes(
                 "the mass matrix is not positive definite ({e}); check mass and inertia data"
             ))
         })?;
-    }
-    for j in 0..n {
-        for i in 0..j {
-            l[(i, j)] = 0.0;
+        for j in 0..n {
+            for i in 0..j {
+                l[(i, j)] = 0.0;
+            }
         }
+        Ok(Self { lower: l })
     }
 
-    // C = L⁻¹ K L⁻ᵀ = L⁻¹ (L⁻¹ K)ᵀ since K is symmetric.
-    let mut x = to_faer(stiffness);
-    solve_lower_triangular_in_place(l.as_ref(), x.as_mut(), par);
-    let mut c = x.transpose().to_owned();
-    solve_lower_triangular_in_place(l.as_ref(), c.as_mut(), par);
-    // Symmetrise against round-off before the self-adjoint solver reads one triangle.
-    let c = Mat::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
+    pub fn dimension(&self) -> usize {
+        self.lower.nrows()
+    }
 
+    /// C = L⁻¹ K L⁻ᵀ = L⁻¹ (L⁻¹ K)ᵀ for a symmetric K, symmetrised against round-off (the
+    /// self-adjoint solver reads one triangle).
+    pub fn reduce(&self, stiffness: MatRef<'_, f64>) -> Result<Mat<f64>, AnalysisError> {
+        let n = self.dimension();
+        if stiffness.nrows() != n || stiffness.ncols() != n {
+            return Err(AnalysisError::numerical(
+                "eigenproblem: mass and stiffness must be square and of equal size",
+            ));
+        }
+        if !all_finite(stiffness) {
+            return Err(AnalysisError::numerical(
+                "eigenproblem: non-finite entry in the mass or stiffness matrix",
+            ));
+        }
+        let mut x = stiffness.to_owned();
+        solve_lower_triangular_in_place(self.lower.as_ref(), x.as_mut(), PAR);
+        let mut c = x.transpose().to_owned();
+        solve_lower_triangular_in_place(self.lower.as_ref(), c.as_mut(), PAR);
+        Ok(Mat::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)])))
+    }
+
+    /// φ = L⁻ᵀ y, column by column.
+    pub fn recover(&self, mut y: Mat<f64>) -> Mat<f64> {
+        solve_upper_triangular_in_place(self.lower.transpose(), y.as_mut(), PAR);
+        y
+    }
+}
+
+/// The `count` lowest eigenpairs of the symmetric C (only its lower triangle is read), with
+/// orthonormal vectors; eigenvalues within [`EigenPairs::resolution`] of zero are set to zero.
+pub fn standard_lowest(c: MatRef<'_, f64>, count: usize) -> Result<EigenPairs, AnalysisError> {
+    let n = c.nrows();
+    let count = count.min(n);
     let mut s = Diag::<f64>::zeros(n);
     let mut u = Mat::<f64>::zeros(n, n);
     {
         let mut buffer = MemBuffer::new(self_adjoint_evd_scratch::<f64>(
             n,
             ComputeEigenvectors::Yes,
-            par,
+            PAR,
             Default::default(),
         ));
         self_adjoint_evd(
-            c.as_ref(),
+            c,
             s.as_mut(),
             Some(u.as_mut()),
-            par,
+            PAR,
             MemStack::new(&mut buffer),
             Default::default(),
         )
         .map_err(|_| AnalysisError::numerical("the structural eigen-solver did not converge"))?;
     }
-
-    // φ = L⁻ᵀ y for the lowest `count` eigenvectors (faer sorts eigenvalues ascending).
-    let mut y = Mat::from_fn(n, count, |i, j| u[(i, j)]);
-    solve_upper_triangular_in_place(l.transpose(), y.as_mut(), par);
+    // faer sorts eigenvalues ascending.
     let largest = (0..n).map(|j| s[j].abs()).fold(0.0, f64::max);
     let resolution = 4.0 * f64::EPSILON * largest;
-    let eigenvalues = DVector::from_fn(
-        count,
-        |j, _| if s[j].abs() <= resolution { 0.0 } else { s[j] },
-    );
-    let vectors = DMatrix::from_fn(n, count, |i, j| y[(i, j)]);
-    if eigenvalues
-        .iter()
-        .chain(vectors.iter())
-        .any(|x| !x.is_finite())
-    {
-        return Err(AnalysisError::numerical(
-            "the structural eigen-solution is not finite",
-        ));
-    }
+    let eigenvalues: Vec<f64> = (0..count)
+        .map(|j| if s[j].abs() <= resolution { 0.0 } else { s[j] })
+        .collect();
+    let vectors = u.subcols(0, count).to_owned();
     Ok(EigenPairs {
         eigenvalues,
         vectors,
@@ -138,32 +160,65 @@ pub fn lowest_modes(
     })
 }
 
+/// Solves K φ = λ M φ for the `count` lowest eigenpairs.
+pub fn lowest_modes(
+    mass: MatRef<'_, f64>,
+    stiffness: MatRef<'_, f64>,
+    count: usize,
+) -> Result<EigenPairs, AnalysisError> {
+    let factor = MassFactor::new(mass)?;
+    let c = factor.reduce(stiffness)?;
+    let standard = standard_lowest(c.as_ref(), count)?;
+    finish(&factor, standard)
+}
+
+/// Mass-normalised vectors from the standard problem's, checked finite.
+pub fn finish(factor: &MassFactor, standard: EigenPairs) -> Result<EigenPairs, AnalysisError> {
+    let vectors = factor.recover(standard.vectors);
+    if standard.eigenvalues.iter().any(|x| !x.is_finite()) || !all_finite(vectors.as_ref()) {
+        return Err(AnalysisError::numerical(
+            "the structural eigen-solution is not finite",
+        ));
+    }
+    Ok(EigenPairs {
+        vectors,
+        ..standard
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn mat(rows: usize, data: &[f64]) -> Mat<f64> {
+        Mat::from_fn(rows, data.len() / rows, |i, j| {
+            data[i * (data.len() / rows) + j]
+        })
+    }
 
     #[test]
     fn two_mass_chain_matches_closed_form_and_is_mass_normalised() {
         // m1 = 1, m2 = 2 on springs k1 = 3 (to ground), k2 = 1 between them:
         // det(K - λM) = (4 - λ)(1 - 2λ) - 1 = 2λ² - 9λ + 3 = 0.
-        let m = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, 2.0]);
-        let k = DMatrix::from_row_slice(2, 2, &[4.0, -1.0, -1.0, 1.0]);
-        let e = lowest_modes(&m, &k, 2).unwrap();
+        let m = mat(2, &[1.0, 0.0, 0.0, 2.0]);
+        let k = mat(2, &[4.0, -1.0, -1.0, 1.0]);
+        let e = lowest_modes(m.as_ref(), k.as_ref(), 2).unwrap();
         let disc = (81.0f64 - 24.0).sqrt();
         assert!((e.eigenvalues[0] - (9.0 - disc) / 4.0).abs() < 1e-12);
         assert!((e.eigenvalues[1] - (9.0 + disc) / 4.0).abs() < 1e-12);
         let modal_mass = e.vectors.transpose() * &m * &e.vectors;
-        assert!((modal_mass - DMatrix::<f64>::identity(2, 2)).norm() < 1e-12);
-        let residual = &k * &e.vectors - &m * &e.vectors * DMatrix::from_diagonal(&e.eigenvalues);
-        assert!(residual.norm() < 1e-12);
+        assert!((modal_mass - Mat::<f64>::identity(2, 2)).norm_l2() < 1e-12);
+        let lambda = Mat::from_fn(2, 2, |i, j| if i == j { e.eigenvalues[i] } else { 0.0 });
+        let residual = &k * &e.vectors - &m * &e.vectors * lambda;
+        assert!(residual.norm_l2() < 1e-12);
     }
 
     #[test]
     fn indefinite_mass_is_a_numerical_error_not_a_panic() {
-        let m = DMatrix::from_row_slice(2, 2, &[1.0, 0.0, 0.0, -1.0]);
-        let k = DMatrix::identity(2, 2);
+        let m = mat(2, &[1.0, 0.0, 0.0, -1.0]);
+        let k = Mat::<f64>::identity(2, 2);
         assert!(matches!(
-            lowest_modes(&m, &k, 2),
+            lowest_modes(m.as_ref(), k.as_ref(), 2),
             Err(AnalysisError::Numerical(_))
         ));
     }

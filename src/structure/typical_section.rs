@@ -233,7 +233,11 @@ mod tests {
         // (r_α² − x_α²) λ² − r_α² (1 + σ²) λ + r_α² σ² = 0, against the eigen-solver.
         let s = hodges_pierce();
         let model = s.modal_model(1.0).unwrap();
-        let e = crate::structure::solve::lowest_modes(&model.mass, &model.stiffness, 2).unwrap();
+        let (m, k) = (
+            crate::structure::to_faer(&model.mass),
+            crate::structure::to_faer(&model.stiffness),
+        );
+        let e = crate::structure::solve::lowest_modes(m.as_ref(), k.as_ref(), 2).unwrap();
         let (x, r2, sigma) = (0.1f64, 0.24f64, 0.4f64);
         let (a, b, c) = (r2 - x * x, -r2 * (1.0 + sigma * sigma), r2 * sigma * sigma);
         let disc = (b * b - 4.0 * a * c).sqrt();

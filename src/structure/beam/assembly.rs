@@ -2,8 +2,18 @@
 //! M q̈ + (G + D) q̇ + K q = Tᵀ f, with G the Coriolis matrix, D the lag damper, and
 //! K = elastic + geometric (tension) + centrifugal section terms + root springs + the tension
 //! acting on the rigid hinge links.
+//!
+//! **Dependence on the rotor speed.** The tension, the section's centrifugal terms and the
+//! links' tension are all proportional to Ω², the Coriolis matrix to Ω, and nothing else
+//! depends on Ω, so K(Ω) = K0 + Ω²K1 and G(Ω) = ΩG1 exactly. The stiffness is therefore
+//! assembled in two parts, [`BeamMatrices::elastic_stiffness`] (K0: elastic and root springs)
+//! and [`BeamMatrices::rotating_stiffness`] (Ω²K1 at the assembly's rate): assembled once at
+//! Ω = 1 they give K1 and G1 for a whole sweep (`beam/rotating.rs`).
+//!
+//! Element algebra is nalgebra's fixed-size (12×12, 6×6); the assembled matrices are faer's.
 
-use nalgebra::{DMatrix, Matrix3, SMatrix, Vector3};
+use faer::Mat;
+use nalgebra::{Matrix3, SMatrix, Vector3};
 
 use crate::structure::beam::constraints::{Reduction, RootRotation, reduction};
 use crate::structure::beam::element::{
@@ -32,11 +42,36 @@ pub(crate) struct NodeInertia {
 pub(crate) struct BeamMatrices {
     pub geometry: BeamGeometry,
     pub reduction: Reduction,
-    pub mass: DMatrix<f64>,
-    pub gyroscopic: DMatrix<f64>,
-    pub damping: DMatrix<f64>,
-    pub stiffness: DMatrix<f64>,
+    pub mass: Mat<f64>,
+    /// Coriolis matrix at the assembly's rotor speed (skew-symmetric, ∝ Ω).
+    pub gyroscopic: Mat<f64>,
+    /// The lag damper (constant).
+    pub damping: Mat<f64>,
+    /// K0: elastic stiffness and root springs (independent of Ω).
+    pub elastic_stiffness: Mat<f64>,
+    /// Ω²K1 at the assembly's rotor speed: tension, section centrifugal terms, link tension.
+    pub rotating_stiffness: Mat<f64>,
     pub nodes: Vec<NodeInertia>,
+}
+
+impl BeamMatrices {
+    /// K = K0 + Ω²K1 at the assembly's rotor speed.
+    pub fn stiffness(&self) -> Mat<f64> {
+        &self.elastic_stiffness + &self.rotating_stiffness
+    }
+}
+
+/// Tᵀ A T (the reduction to the independent coordinates).
+fn reduce(t: &Mat<f64>, a: &Mat<f64>) -> Mat<f64> {
+    t.transpose() * (a * t)
+}
+
+/// ½(A + Aᵀ) and ½(A − Aᵀ): removes the round-off asymmetry of Tᵀ A T.
+fn symmetric(a: Mat<f64>) -> Mat<f64> {
+    Mat::from_fn(a.nrows(), a.ncols(), |i, j| 0.5 * (a[(i, j)] + a[(j, i)]))
+}
+fn skew_symmetric(a: Mat<f64>) -> Mat<f64> {
+    Mat::from_fn(a.nrows(), a.ncols(), |i, j| 0.5 * (a[(i, j)] - a[(j, i)]))
 }
 
 /// Unit rotation axis in the blade frame: the blade is tilted up by the precone β_p, so the
@@ -116,9 +151,10 @@ pub(crate) fn assemble(
         outboard[i] = outboard[i + 1] + element_force[i];
     }
 
-    let mut mass = DMatrix::<f64>::zeros(n_full, n_full);
-    let mut gyroscopic = DMatrix::<f64>::zeros(n_full, n_full);
-    let mut stiffness = DMatrix::<f64>::zeros(n_full, n_full);
+    let mut mass = Mat::<f64>::zeros(n_full, n_full);
+    let mut gyroscopic = Mat::<f64>::zeros(n_full, n_full);
+    let mut elastic = Mat::<f64>::zeros(n_full, n_full);
+    let mut rotating = Mat::<f64>::zeros(n_full, n_full);
     let mut nodes = vec![
         NodeInertia {
             mass_kg: 0.0,
@@ -143,7 +179,8 @@ pub(crate) fn assemble(
         let k_geometric = geometric_stiffness(l, |xi| {
             tangent.dot(&(outboard[index + 1] + integrate_force(blade, element, xi, &rotation)))
         });
-        let mut k_e: Matrix12 = te.transpose() * (k_elastic + k_geometric) * te;
+        let k_el: Matrix12 = te.transpose() * k_elastic * te;
+        let mut k_e: Matrix12 = te.transpose() * k_geometric * te;
         let mut m_e = Matrix12::zeros();
         let mut g_e = Matrix12::zeros();
         // Section motion in B: a_B = diag(Λᵀ, Λᵀ) · N(ξ) · Tₑ · q_B.
@@ -165,7 +202,8 @@ pub(crate) fn assemble(
             for c in 0..12 {
                 mass[(offset + r, offset + c)] += m_e[(r, c)];
                 gyroscopic[(offset + r, offset + c)] += g_e[(r, c)];
-                stiffness[(offset + r, offset + c)] += k_e[(r, c)];
+                elastic[(offset + r, offset + c)] += k_el[(r, c)];
+                rotating[(offset + r, offset + c)] += k_e[(r, c)];
             }
         }
         for (node, xi) in [(index, 0.0), (index + 1, 1.0)] {
@@ -181,27 +219,27 @@ pub(crate) fn assemble(
 
     let reduction = reduction(&geometry, &blade.root);
     let t = &reduction.transform;
-    let tt = t.transpose();
-    let mass_r = &tt * &mass * t;
-    let gyro_r = &tt * &gyroscopic * t;
-    let mut stiff_r = &tt * &stiffness * t;
+    let mass_r = reduce(t, &mass);
+    let gyro_r = reduce(t, &gyroscopic);
+    let mut elastic_r = reduce(t, &elastic);
+    let mut rotating_r = reduce(t, &rotating);
     let n = mass_r.nrows();
-    let mut damping_r = DMatrix::<f64>::zeros(n, n);
+    let mut damping_r = Mat::<f64>::zeros(n, n);
 
     let root_force = outboard[0];
     for &(kind, q) in &reduction.root {
         match &blade.root {
             BladeRoot::Articulated(a) => match kind {
-                RootRotation::Pitch => stiff_r[(q, q)] += a.pitch_link_stiffness_n_m_rad,
+                RootRotation::Pitch => elastic_r[(q, q)] += a.pitch_link_stiffness_n_m_rad,
                 RootRotation::Flap => {
                     let arm = reduction.flap_link_m;
-                    stiff_r[(q, q)] +=
-                        a.flap_hinge_spring_n_m_rad + root_force.dot(&arm) - root_force.y * arm.y;
+                    elastic_r[(q, q)] += a.flap_hinge_spring_n_m_rad;
+                    rotating_r[(q, q)] += root_force.dot(&arm) - root_force.y * arm.y;
                 }
                 RootRotation::Lag => {
                     let arm = reduction.lag_link_m;
-                    stiff_r[(q, q)] +=
-                        a.lag_hinge_spring_n_m_rad + root_force.dot(&arm) - root_force.z * arm.z;
+                    elastic_r[(q, q)] += a.lag_hinge_spring_n_m_rad;
+                    rotating_r[(q, q)] += root_force.dot(&arm) - root_force.z * arm.z;
                     damping_r[(q, q)] += a.lag_damper_n_m_s_rad;
                 }
             },
@@ -211,18 +249,18 @@ pub(crate) fn assemble(
                     RootRotation::Flap => h.flap_spring_n_m_rad,
                     RootRotation::Lag => h.lag_spring_n_m_rad,
                 };
-                stiff_r[(q, q)] += k.unwrap_or(0.0);
+                elastic_r[(q, q)] += k.unwrap_or(0.0);
             }
         }
     }
-    let symmetrise = |a: DMatrix<f64>| 0.5 * (&a + a.transpose());
     BeamMatrices {
         geometry,
         reduction,
-        mass: symmetrise(mass_r),
-        gyroscopic: 0.5 * (&gyro_r - gyro_r.transpose()),
+        mass: symmetric(mass_r),
+        gyroscopic: skew_symmetric(gyro_r),
         damping: damping_r,
-        stiffness: symmetrise(stiff_r),
+        elastic_stiffness: symmetric(elastic_r),
+        rotating_stiffness: symmetric(rotating_r),
         nodes,
     }
 }

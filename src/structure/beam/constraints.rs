@@ -14,7 +14,8 @@
 //! The user gives no axial stiffness: blades are axially stiff far beyond the frequencies of
 //! interest, and this elimination is the exact inextensible limit (not a penalty).
 
-use nalgebra::{DMatrix, Vector3};
+use faer::Mat;
+use nalgebra::Vector3;
 
 use crate::structure::beam::geometry::BeamGeometry;
 use crate::structure::distributed::BladeRoot;
@@ -33,7 +34,7 @@ pub(crate) enum RootRotation {
 #[derive(Debug, Clone)]
 pub(crate) struct Reduction {
     /// Full (6 per node) × independent.
-    pub transform: DMatrix<f64>,
+    pub transform: Mat<f64>,
     /// Independent index of each free root rotation.
     pub root: Vec<(RootRotation, usize)>,
     /// Arms of the rigid links, root node minus hinge point (articulated only).
@@ -67,7 +68,7 @@ pub(crate) fn reduction(geometry: &BeamGeometry, root: &BladeRoot) -> Reduction 
     let nodes = geometry.nodes_m.len();
     let n_root = free.len();
     let n = n_root + 5 * (nodes - 1);
-    let mut t = DMatrix::<f64>::zeros(6 * nodes, n);
+    let mut t = Mat::<f64>::zeros(6 * nodes, n);
     let root: Vec<(RootRotation, usize)> = free.iter().copied().zip(0..).collect();
     for &(kind, q) in &root {
         match kind {

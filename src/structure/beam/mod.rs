@@ -7,13 +7,15 @@ pub(crate) mod constraints;
 pub(crate) mod element;
 pub(crate) mod geometry;
 pub mod modes;
+pub mod rotating;
 pub(crate) mod section_inertia;
 
 pub use modes::beam_modal_model;
 
 #[cfg(test)]
 mod tests {
-    use nalgebra::{DMatrix, DVector};
+    use faer::Mat;
+    use faer::linalg::solvers::Solve;
 
     use super::assembly::assemble;
     use crate::structure::distributed::{
@@ -76,12 +78,11 @@ mod tests {
         let beam = assemble(blade, 0.0, 0.0);
         let t = &beam.reduction.transform;
         let tip = beam.geometry.nodes_m.len() - 1;
-        let mut f = DVector::<f64>::zeros(t.nrows());
-        f[6 * tip + axis] = force_n;
-        let k: DMatrix<f64> = beam.stiffness.clone();
-        let q = k.lu().solve(&(t.transpose() * f)).unwrap();
+        let mut f = Mat::<f64>::zeros(t.nrows(), 1);
+        f[(6 * tip + axis, 0)] = force_n;
+        let q = beam.stiffness().partial_piv_lu().solve(t.transpose() * f);
         let x = t * q;
-        (x[6 * tip + axis], x[6 * tip + 3])
+        (x[(6 * tip + axis, 0)], x[(6 * tip + 3, 0)])
     }
 
     /// Unit-load (virtual work) solution of the kinked cantilever frame, axially rigid:
