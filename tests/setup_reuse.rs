@@ -18,10 +18,10 @@
 use rotorflutter::aero::AeroModel;
 use rotorflutter::aeroelastic::setup::SweepProblem;
 use rotorflutter::aeroelastic::sweep::{Solver, SweepResult, SweepSettings, run_sweep};
-use rotorflutter::aeroelastic::trim::BladeProblem;
+use rotorflutter::aeroelastic::trim::{BladeProblem, Operation};
 use rotorflutter::analysis::AnalysisDocument;
 use rotorflutter::analysis::with_silent_control;
-use rotorflutter::structure::beam::beam_modal_model;
+use rotorflutter::structure::beam::modes::direct_modal_model;
 use rotorflutter::structure::beam::rotating::{BeamMatricesAt, RotatingBeam, direct_matrices};
 use rotorflutter::structure::solve::lowest_modes;
 use rotorflutter::structure::{BladeDefinition, DistributedBlade, ModalModel};
@@ -211,7 +211,7 @@ fn prepared_modes_equal_the_direct_eigen_solution_on_every_example_blade() {
         let split = RotatingBeam::new(&blade, COLLECTIVE_RAD).expect("assembles");
         for omega in SPEEDS_RAD_S {
             let reuse = split.modal_model(omega).expect("solves");
-            let direct = beam_modal_model(&blade, omega, COLLECTIVE_RAD).expect("solves");
+            let direct = direct_modal_model(&blade, omega, COLLECTIVE_RAD).expect("solves");
             let lambda_max = largest_eigenvalue(&direct_matrices(&blade, omega, COLLECTIVE_RAD));
             let what = format!("{name} at Ω = {omega}");
             assert_same_modes(&what, &reuse, &direct, lambda_max, &mut worst);
@@ -244,6 +244,36 @@ fn sweep_of(mut doc: Value) -> (BladeProblem, SweepSettings) {
         solver: Solver::Fast,
     };
     (sweep.problem().expect("a blade problem"), settings)
+}
+
+/// The problem with every point's structure from the direct assembly at that point (the
+/// reference): `BladeProblem::setup_at` itself uses the split beam, rebuilt per point.
+struct DirectAssembly(BladeProblem);
+
+impl SweepProblem for DirectAssembly {
+    fn parameter(&self) -> rotorflutter::aeroelastic::setup::SweepParameter {
+        self.0.parameter()
+    }
+
+    fn setup_at(
+        &self,
+        value: f64,
+    ) -> Result<rotorflutter::aeroelastic::setup::PointSetup, rotorflutter::error::AnalysisError>
+    {
+        let mut setup = self.0.setup_at(value)?;
+        let BladeDefinition::Distributed(blade) = &self.0.blade else {
+            return Ok(setup);
+        };
+        let (omega, collective) = match self.0.operation {
+            Operation::Rotor { collective_rad, .. } => (value, collective_rad),
+            Operation::Airstream { pitch_rad, .. } => (0.0, pitch_rad),
+        };
+        setup.structure = direct_modal_model(blade, omega, collective)?;
+        for strip in &mut setup.strips {
+            strip.motion = setup.structure.motion_at(strip.radius_m);
+        }
+        Ok(setup)
+    }
 }
 
 fn run(problem: &dyn SweepProblem, settings: &SweepSettings) -> SweepResult {
@@ -319,7 +349,7 @@ fn sweeps_on_the_reused_setup_equal_the_direct_setup_on_every_flutter_example() 
         let start = std::time::Instant::now();
         let reuse = run(&prepared, &settings);
         let mid = std::time::Instant::now();
-        let direct = run(&problem, &settings);
+        let direct = run(&DirectAssembly(problem.clone()), &settings);
         println!(
             "{name}: reuse {:.2} s, direct {:.2} s",
             (mid - start).as_secs_f64(),
@@ -327,7 +357,8 @@ fn sweeps_on_the_reused_setup_equal_the_direct_setup_on_every_flutter_example() 
         );
         assert_same_sweep(name, &reuse, &direct);
         crossings += direct.crossings.len();
-        // The point setups themselves, including the trim of every strip.
+        // The point setups themselves, including the trim of every strip, against a fresh
+        // trim at the point.
         let value = settings.values[settings.values.len() / 2];
         let (a, b) = (
             prepared.setup_at(value).expect("setup"),
@@ -371,6 +402,6 @@ fn a_climbing_rotor_trims_at_every_point_and_still_matches() {
     assert_same_sweep(
         "7ad-like in climb",
         &run(&prepared, &settings),
-        &run(&problem, &settings),
+        &run(&DirectAssembly(problem.clone()), &settings),
     );
 }

@@ -8,6 +8,7 @@ use crate::error::AnalysisError;
 use crate::structure::beam::assembly::{NodeInertia, assemble};
 use crate::structure::beam::constraints::Reduction;
 use crate::structure::beam::geometry::BeamGeometry;
+use crate::structure::beam::rotating::RotatingBeam;
 use crate::structure::distributed::DistributedBlade;
 use crate::structure::modal_model::{ModalModel, ModeContent, ModeFamily, StationMotion};
 use crate::structure::naming::{content_from_energies, dominant_family, name_modes};
@@ -119,10 +120,29 @@ pub(crate) fn modal_model_from(
 }
 
 /// Modal model of a distributed-property blade at `rotor_speed_rad_s` with the sections
-/// pitched by `collective_rad` on top of their twist: the direct path, one assembly and one
-/// generalized eigen-solve (a sweep uses [`crate::structure::beam::rotating::RotatingBeam`],
-/// which assembles once and agrees with this to round-off).
+/// pitched by `collective_rad` on top of their twist. One code path with a sweep's: the beam
+/// split as K0 + Ω²K1 ([`RotatingBeam`]), evaluated once.
 pub fn beam_modal_model(
+    blade: &DistributedBlade,
+    rotor_speed_rad_s: f64,
+    collective_rad: f64,
+) -> Result<ModalModel, AnalysisError> {
+    if !rotor_speed_rad_s.is_finite() || !collective_rad.is_finite() {
+        return Err(AnalysisError::numerical(
+            "rotor speed and collective pitch must be finite",
+        ));
+    }
+    RotatingBeam::new(blade, collective_rad)?.modal_model(rotor_speed_rad_s)
+}
+
+/// The reference the split is tested against: one assembly at Ω (K = K0 + Ω²K1 summed per
+/// element) and one generalized eigen-solve with M factored at this point.
+///
+/// The two paths differ by round-off in the matrices, which a dense eigen-solver magnifies
+/// to a few ε·λ_max in absolute terms in every eigenvalue: negligible for most modes, up to
+/// ~1e-4 relative for the rigid lag mode of a very stiff articulated blade (λ_max/λ_L1 ≈ 2e13
+/// in tests/structure_beam.rs's hinge-offset check).
+pub fn direct_modal_model(
     blade: &DistributedBlade,
     rotor_speed_rad_s: f64,
     collective_rad: f64,

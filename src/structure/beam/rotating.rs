@@ -9,8 +9,10 @@
 //! C(Ω) = C0 + Ω²C1, one self-adjoint eigen-solve, the back-substitution φ = L⁻ᵀy of the
 //! retained vectors and the projection Φᵀ(ΩG1 + D)Φ; the per-point assembly (element loops,
 //! the triple products TᵀAT, the Cholesky factor of M and the two triangular solves with C)
-//! is gone. The direct path, [`crate::structure::beam::beam_modal_model`], assembles at Ω;
-//! both agree to round-off (tests/setup_reuse.rs).
+//! is gone. Every modal model of a distributed blade is computed this way
+//! ([`crate::structure::beam::beam_modal_model`] builds one for a single Ω); the direct path,
+//! [`crate::structure::beam::modes::direct_modal_model`], assembles at Ω and is the reference
+//! the split is tested against (tests/setup_reuse.rs).
 
 use faer::Mat;
 
@@ -100,7 +102,7 @@ impl RotatingBeam {
     }
 
     /// The modal model at `rotor_speed_rad_s` (the same contract and sign rule as
-    /// [`crate::structure::beam::beam_modal_model`]).
+    /// [`crate::structure::beam::modes::direct_modal_model`]).
     pub fn modal_model(&self, rotor_speed_rad_s: f64) -> Result<ModalModel, AnalysisError> {
         if !rotor_speed_rad_s.is_finite() {
             return Err(AnalysisError::numerical(
