@@ -6,6 +6,9 @@
 //!   a single-Ω call does (`beam_modal_model`);
 //! - `structure_reused`: one point of the split beam built once per sweep (C0 + Ω²C1, one
 //!   self-adjoint solve, back-substitution, Coriolis projection);
+//! - `standard_solve_all_vectors` / `…_retained_vectors`: the point's self-adjoint solve
+//!   C y = λ y alone (n = 163), faer's complete solve against the one that back-transforms
+//!   only the 10 retained vectors;
 //! - `setup_direct` / `setup_prepared`: the whole point setup (structure, trim of every strip,
 //!   strip motions) of `BladeProblem::setup_at` and of `BladeProblem::prepared()`'s.
 //!
@@ -27,6 +30,7 @@ use rotorflutter::structure::BladeDefinition;
 use rotorflutter::structure::beam::beam_modal_model;
 use rotorflutter::structure::beam::modes::direct_modal_model;
 use rotorflutter::structure::beam::rotating::RotatingBeam;
+use rotorflutter::structure::solve::{full_standard_lowest, standard_lowest};
 
 fn sweep_document(points: usize) -> rotorflutter::analysis::flutter_sweep::FlutterSweep {
     let path = format!("{}/examples/erato-like.json", env!("CARGO_MANIFEST_DIR"));
@@ -126,6 +130,14 @@ fn point_setup(c: &mut Criterion) {
     });
     group.bench_function("structure_reused", |b| {
         b.iter(|| black_box(&split).modal_model(omega).expect("solves"))
+    });
+    // The self-adjoint solve alone, faer's complete one against the retained-vector one.
+    let c = split.standard_form_at(omega);
+    group.bench_function("standard_solve_all_vectors", |b| {
+        b.iter(|| full_standard_lowest(black_box(c.as_ref()), 10).expect("solves"))
+    });
+    group.bench_function("standard_solve_retained_vectors", |b| {
+        b.iter(|| standard_lowest(black_box(c.as_ref()), 10).expect("solves"))
     });
     group.bench_function("prepare_once", |b| {
         b.iter(|| black_box(&problem).prepared().expect("prepares"))

@@ -56,8 +56,13 @@
 //! stiffening of tension (which needs area moments that the input does not carry); the
 //! tension centre and the shear centre are the elastic axis.
 //!
+//! **Rotor speed.** K(Ω) = K0 + Ω²K1 and G(Ω) = ΩG1 exactly (tension, section centrifugal
+//! terms and link tension ∝ Ω², Coriolis ∝ Ω; M, D and the reduction independent of Ω), so
+//! the beam is assembled once per blade and collective ([`beam::rotating::RotatingBeam`]) and a
+//! rotor speed costs one sum and one self-adjoint eigen-solve.
+//!
 //! **Modes.** K φ = ω² M φ without Coriolis and damping (faer, Cholesky reduction to a
-//! self-adjoint problem), mass-normalised, named F/L/T by the kinetic-energy split of
+//! self-adjoint problem, M factored once per blade), mass-normalised, named F/L/T by the kinetic-energy split of
 //! out-of-plane translation, in-plane translation and twist ([`naming`]), signed so that the
 //! dominant component is positive at the tip. Reported shapes per node: flap = u_z, lag = u_y,
 //! pitch = θ_x (the rotation about the radial axis, which includes the bending rotation of a

@@ -22,11 +22,19 @@ use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::{
     LltRegularization, cholesky_in_place, cholesky_in_place_scratch,
 };
-use faer::linalg::evd::{ComputeEigenvectors, self_adjoint_evd, self_adjoint_evd_scratch};
+use faer::linalg::evd::tridiag::{tridiag_in_place, tridiag_in_place_scratch};
+use faer::linalg::evd::{
+    ComputeEigenvectors, self_adjoint_evd, self_adjoint_evd_scratch, tridiagonal_self_adjoint_evd,
+};
+use faer::linalg::householder::{
+    apply_block_householder_sequence_on_the_left_in_place_scratch,
+    apply_block_householder_sequence_on_the_left_in_place_with_conj,
+};
+use faer::linalg::qr::no_pivoting::factor::recommended_block_size;
 use faer::linalg::triangular_solve::{
     solve_lower_triangular_in_place, solve_upper_triangular_in_place,
 };
-use faer::{Mat, MatRef, Par};
+use faer::{Conj, Mat, MatRef, Par};
 
 use crate::error::AnalysisError;
 
@@ -124,7 +132,98 @@ impl MassFactor {
 
 /// The `count` lowest eigenpairs of the symmetric C (only its lower triangle is read), with
 /// orthonormal vectors; eigenvalues within [`EigenPairs::resolution`] of zero are set to zero.
+///
+/// The steps of faer's `self_adjoint_evd` (Householder tridiagonalisation C = Q T Qᵀ, the
+/// tridiagonal problem T = W S Wᵀ, y = Q w), with the back-transformation y = Q w applied to
+/// the `count` retained columns only: it is the largest single cost of a full solve (2n³ of
+/// about 6n³ flops here) and is column by column, so the retained vectors are the same.
 pub fn standard_lowest(c: MatRef<'_, f64>, count: usize) -> Result<EigenPairs, AnalysisError> {
+    let n = c.nrows();
+    let count = count.min(n);
+    if n < 2 {
+        return full_standard_lowest(c, count);
+    }
+    let mut trid = Mat::<f64>::zeros(n, n);
+    trid.copy_from_triangular_lower(c);
+    let block = recommended_block_size::<f64>(n, n);
+    let mut householder = Mat::<f64>::zeros(block, n - 1);
+    {
+        let mut buffer =
+            MemBuffer::new(tridiag_in_place_scratch::<f64>(n, PAR, Default::default()));
+        tridiag_in_place(
+            trid.as_mut(),
+            householder.as_mut(),
+            PAR,
+            MemStack::new(&mut buffer),
+            Default::default(),
+        );
+    }
+    let mut diagonal = Diag::<f64>::zeros(n);
+    let mut subdiagonal = Diag::<f64>::zeros(n);
+    for i in 0..n {
+        diagonal[i] = trid[(i, i)];
+        if i + 1 < n {
+            subdiagonal[i] = trid[(i + 1, i)];
+        }
+    }
+    let mut s = Diag::<f64>::zeros(n);
+    let mut w = Mat::<f64>::zeros(n, n);
+    {
+        let mut buffer = MemBuffer::new(self_adjoint_evd_scratch::<f64>(
+            n,
+            ComputeEigenvectors::Yes,
+            PAR,
+            Default::default(),
+        ));
+        tridiagonal_self_adjoint_evd(
+            diagonal.as_ref(),
+            subdiagonal.as_ref(),
+            s.as_mut(),
+            Some(w.as_mut()),
+            PAR,
+            MemStack::new(&mut buffer),
+            Default::default(),
+        )
+        .map_err(|_| AnalysisError::numerical("the structural eigen-solver did not converge"))?;
+    }
+    let mut vectors = w.subcols(0, count).to_owned();
+    {
+        let mut buffer = MemBuffer::new(
+            apply_block_householder_sequence_on_the_left_in_place_scratch::<f64>(
+                n - 1,
+                block,
+                count,
+            ),
+        );
+        apply_block_householder_sequence_on_the_left_in_place_with_conj(
+            trid.as_ref().submatrix(1, 0, n - 1, n - 1),
+            householder.as_ref(),
+            Conj::No,
+            vectors.as_mut().subrows_mut(1, n - 1),
+            PAR,
+            MemStack::new(&mut buffer),
+        );
+    }
+    Ok(lowest_of(&s, vectors, count))
+}
+
+/// Eigenvalues ascending (faer sorts them) with the resolution rule of the module doc.
+fn lowest_of(s: &Diag<f64>, vectors: Mat<f64>, count: usize) -> EigenPairs {
+    let n = s.dim();
+    let largest = (0..n).map(|j| s[j].abs()).fold(0.0, f64::max);
+    let resolution = 4.0 * f64::EPSILON * largest;
+    let eigenvalues: Vec<f64> = (0..count)
+        .map(|j| if s[j].abs() <= resolution { 0.0 } else { s[j] })
+        .collect();
+    EigenPairs {
+        eigenvalues,
+        vectors,
+        resolution,
+    }
+}
+
+/// [`standard_lowest`] by faer's complete self-adjoint solve (every vector back-transformed).
+pub fn full_standard_lowest(c: MatRef<'_, f64>, count: usize) -> Result<EigenPairs, AnalysisError> {
     let n = c.nrows();
     let count = count.min(n);
     let mut s = Diag::<f64>::zeros(n);
@@ -146,18 +245,7 @@ pub fn standard_lowest(c: MatRef<'_, f64>, count: usize) -> Result<EigenPairs, A
         )
         .map_err(|_| AnalysisError::numerical("the structural eigen-solver did not converge"))?;
     }
-    // faer sorts eigenvalues ascending.
-    let largest = (0..n).map(|j| s[j].abs()).fold(0.0, f64::max);
-    let resolution = 4.0 * f64::EPSILON * largest;
-    let eigenvalues: Vec<f64> = (0..count)
-        .map(|j| if s[j].abs() <= resolution { 0.0 } else { s[j] })
-        .collect();
-    let vectors = u.subcols(0, count).to_owned();
-    Ok(EigenPairs {
-        eigenvalues,
-        vectors,
-        resolution,
-    })
+    Ok(lowest_of(&s, u.subcols(0, count).to_owned(), count))
 }
 
 /// Solves K φ = λ M φ for the `count` lowest eigenpairs.
@@ -211,6 +299,37 @@ mod tests {
         let lambda = Mat::from_fn(2, 2, |i, j| if i == j { e.eigenvalues[i] } else { 0.0 });
         let residual = &k * &e.vectors - &m * &e.vectors * lambda;
         assert!(residual.norm_l2() < 1e-12);
+    }
+
+    #[test]
+    fn truncated_back_transformation_equals_the_full_self_adjoint_solve() {
+        // A symmetric indefinite 40×40 matrix with a spread of scales, and its 7 lowest pairs.
+        let n = 40;
+        let c = Mat::from_fn(n, n, |i, j| {
+            let (a, b) = (i.min(j) as f64, i.max(j) as f64);
+            if i == j {
+                (a - 12.0) * 3.0 + 1e3 * (a / 39.0).powi(4)
+            } else {
+                ((a + 1.0) * (b + 2.0)).sin() / (1.0 + b - a)
+            }
+        });
+        let fast = standard_lowest(c.as_ref(), 7).unwrap();
+        let full = full_standard_lowest(c.as_ref(), 7).unwrap();
+        for j in 0..7 {
+            let scale = full.eigenvalues[n.min(7) - 1].abs().max(1.0);
+            assert!((fast.eigenvalues[j] - full.eigenvalues[j]).abs() < 1e-12 * scale);
+            let dot: f64 = (0..n)
+                .map(|i| fast.vectors[(i, j)] * full.vectors[(i, j)])
+                .sum();
+            assert!(
+                (dot.abs() - 1.0).abs() < 1e-12,
+                "vector {j}: |y·y'| = {dot}"
+            );
+            // The residual of the pair itself.
+            let y = fast.vectors.col(j);
+            let r = &c * y - fast.eigenvalues[j] * y;
+            assert!(r.norm_l2() < 1e-10, "vector {j}: residual {}", r.norm_l2());
+        }
     }
 
     #[test]

@@ -6,7 +6,8 @@
 //! reduces once (two element passes: K0 and M from the elastic terms, K1 and G1 at Ω = 1),
 //! factors M = L Lᵀ once and reduces both stiffness parts to the standard form once,
 //! C0 = L⁻¹K0L⁻ᵀ and C1 = L⁻¹K1L⁻ᵀ (`crate::structure::solve`). A point then costs the sum
-//! C(Ω) = C0 + Ω²C1, one self-adjoint eigen-solve, the back-substitution φ = L⁻ᵀy of the
+//! C(Ω) = C0 + Ω²C1, one self-adjoint eigen-solve (its vectors back-transformed for the
+//! retained modes only, `crate::structure::solve::standard_lowest`), the back-substitution φ = L⁻ᵀy of the
 //! retained vectors and the projection Φᵀ(ΩG1 + D)Φ; the per-point assembly (element loops,
 //! the triple products TᵀAT, the Cholesky factor of M and the two triangular solves with C)
 //! is gone. Every modal model of a distributed blade is computed this way
@@ -101,6 +102,12 @@ impl RotatingBeam {
         }
     }
 
+    /// C(Ω) = C0 + Ω²C1 = L⁻¹K(Ω)L⁻ᵀ, the standard self-adjoint form of the point's problem.
+    pub fn standard_form_at(&self, rotor_speed_rad_s: f64) -> Mat<f64> {
+        let omega = rotor_speed_rad_s;
+        &self.reduced_elastic + (omega * omega) * &self.reduced_per_rad2_s2
+    }
+
     /// The modal model at `rotor_speed_rad_s` (the same contract and sign rule as
     /// [`crate::structure::beam::modes::direct_modal_model`]).
     pub fn modal_model(&self, rotor_speed_rad_s: f64) -> Result<ModalModel, AnalysisError> {
@@ -110,7 +117,7 @@ impl RotatingBeam {
             ));
         }
         let omega = rotor_speed_rad_s;
-        let c = &self.reduced_elastic + (omega * omega) * &self.reduced_per_rad2_s2;
+        let c = self.standard_form_at(omega);
         let standard = standard_lowest(c.as_ref(), self.mode_count)?;
         let eig = finish(&self.factor, standard)?;
         let layout = BeamLayout {
