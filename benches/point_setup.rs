@@ -23,7 +23,7 @@ use std::time::{Duration, Instant};
 use criterion::{Criterion, criterion_group, criterion_main};
 use rotorflutter::aeroelastic::setup::{PointSetup, SweepParameter, SweepProblem};
 use rotorflutter::aeroelastic::sweep::{SweepSettings, run_sweep};
-use rotorflutter::aeroelastic::trim::{BladeProblem, Operation};
+use rotorflutter::aeroelastic::trim::Operation;
 use rotorflutter::analysis::{AnalysisDocument, with_silent_control};
 use rotorflutter::error::AnalysisError;
 use rotorflutter::structure::BladeDefinition;
@@ -44,7 +44,7 @@ fn sweep_document(points: usize) -> rotorflutter::analysis::flutter_sweep::Flutt
     else {
         panic!("a flutter sweep")
     };
-    sweep
+    *sweep
 }
 
 /// Times every setup the sweep asks for.
