@@ -56,8 +56,13 @@
 //! stiffening of tension (which needs area moments that the input does not carry); the
 //! tension centre and the shear centre are the elastic axis.
 //!
+//! **Rotor speed.** K(Ω) = K0 + Ω²K1 and G(Ω) = ΩG1 exactly (tension, section centrifugal
+//! terms and link tension ∝ Ω², Coriolis ∝ Ω; M, D and the reduction independent of Ω), so
+//! the beam is assembled once per blade and collective ([`beam::rotating::RotatingBeam`]) and a
+//! rotor speed costs one sum and one self-adjoint eigen-solve.
+//!
 //! **Modes.** K φ = ω² M φ without Coriolis and damping (faer, Cholesky reduction to a
-//! self-adjoint problem), mass-normalised, named F/L/T by the kinetic-energy split of
+//! self-adjoint problem, M factored once per blade), mass-normalised, named F/L/T by the kinetic-energy split of
 //! out-of-plane translation, in-plane translation and twist ([`naming`]), signed so that the
 //! dominant component is positive at the tip. Reported shapes per node: flap = u_z, lag = u_y,
 //! pitch = θ_x (the rotation about the radial axis, which includes the bending rotation of a
@@ -73,7 +78,7 @@ pub mod section;
 pub mod solve;
 pub mod typical_section;
 
-pub use blade::{BladeDefinition, StructuralConditions};
+pub use blade::{BladeDefinition, PreparedStructure, StructuralConditions};
 pub use distributed::{
     ArticulatedRoot, BladeRoot, DistributedBlade, DistributedStation, HingelessRoot,
 };
@@ -81,3 +86,18 @@ pub use modal_input::{FrequencyPoint, InputMode, ModalBlade, ModalStation};
 pub use modal_model::{ModalModel, ModeContent, ModeFamily, ModeInfo, StationMotion};
 pub use section::{AerodynamicSpan, SectionGeometry};
 pub use typical_section::TypicalSection;
+
+use faer::MatRef;
+use nalgebra::DMatrix;
+
+/// The boundary between the structure's matrices (faer) and the [`ModalModel`] contract, whose
+/// small modal matrices the aeroelastic assembly reads as nalgebra's.
+pub(crate) fn to_nalgebra(a: MatRef<'_, f64>) -> DMatrix<f64> {
+    DMatrix::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)])
+}
+
+/// The other direction of [`to_nalgebra`].
+#[cfg(test)]
+pub(crate) fn to_faer(a: &DMatrix<f64>) -> faer::Mat<f64> {
+    faer::Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)])
+}
