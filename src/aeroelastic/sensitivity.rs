@@ -15,7 +15,11 @@
 //!
 //! **∂A/∂p** is the central difference of the **assembly** only: the point setup (modal
 //! model at the point's rotor speed and trim) is built again with p ± h, and the two systems
-//! are assembled and differenced, (A(p+h) − A(p−h))/(2h); no eigenproblem is differenced.
+//! are assembled and differenced, (A(p+h) − A(p−h))/(2h). The aeroelastic eigenproblem is
+//! never differenced. The in-vacuo modal solve of the blade is (the modes at p ± h are part
+//! of the assembly, which is why [`align`] exists): that is the derivative of the truncated
+//! system the sweep solves, and what whole-sweep differences measure, where holding the base
+//! modes fixed would not be.
 //!
 //! **The modal basis.** A design variable changes the modes themselves (EI changes the mode
 //! shapes), so A(p ± h) are in the bases of their own modal solves. Any basis gives the same
@@ -78,8 +82,18 @@ use crate::aero::AeroModel;
 use crate::error::AnalysisError;
 
 /// Smallest modal assurance criterion accepted between a base mode and the perturbed mode it
-/// is aligned with.
-pub const MIN_ALIGNMENT_MAC: f64 = 0.9;
+/// is aligned with. A basis that is smooth in p moves by 1 − MAC ≈ (θ′h)² ≈ 1e-8 over the
+/// step h = 1e-4; 1 − MAC = 1e-4 is already a 0.6° rotation within the step, where the
+/// central difference of A in a fast-rotating basis (a veering) carries an error of order
+/// θ′θ″h²‖A‖ that no longer is negligible (an independent review's estimate: about 1 % at
+/// MAC = 0.99). Beyond it the derivative is refused rather than given wrong.
+pub const MIN_ALIGNMENT_MAC: f64 = 1.0 - 1e-4;
+
+/// Relative distance |λ − λ̃|/|λ̃| within which the eigentriplet must lie of the sweep's
+/// eigenvalue λ̃: further away, inverse iteration converged to another root (e.g. the P = 1
+/// sibling of a Wagner++ root), whose derivative is not the one asked for. The sweep's own
+/// periodicity tolerance (1e-6 by default) moves λ̃ by far less.
+pub const SAME_ROOT_TOLERANCE: f64 = 1e-4;
 
 /// Largest condition number 1/|yᴴx| of an eigenvalue whose derivative is given.
 pub const MAX_CONDITION: f64 = 1e8;
@@ -368,6 +382,12 @@ pub fn eigenvalue_derivatives(
         Periodicity::Own(rotor) => factor_and_slope(&rotor, eigenvalue.im),
     };
     let t = eigentriplet(&base.at(p), eigenvalue)?;
+    if (t.value - eigenvalue).norm() > SAME_ROOT_TOLERANCE * eigenvalue.norm().max(1e-6) {
+        return Err(AnalysisError::numerical(format!(
+            "the eigenvalue found near {:.6}{:+.6}i is another root ({:.6}{:+.6}i)",
+            eigenvalue.re, eigenvalue.im, t.value.re, t.value.im
+        )));
+    }
     // h = yᴴΔAx/(yᴴx): how the eigenvalue moves with P.
     let h = match (&base.delta, periodicity) {
         (Some(d), Periodicity::Own(_)) => first_order(&t, d),
@@ -575,5 +595,26 @@ mod tests {
     fn a_defective_eigenvalue_is_refused() {
         let a = Mat::from_fn(2, 2, |i, j| if (i, j) == (0, 1) { 1.0 } else { 0.0 });
         assert!(eigentriplet(&a, Complex64::new(1e-3, 0.0)).is_err());
+    }
+
+    /// The sweep's eigenvalue names the root: a guess that inverse iteration carries to
+    /// another root (the oscillator's roots lie at −0.1 ± 1.997i, the guess 25 % away) is
+    /// refused rather than given that root's derivative.
+    #[test]
+    fn a_guess_that_converges_to_another_root_is_refused() {
+        let base = Affine {
+            a0: Mat::from_fn(2, 2, |i, j| match (i, j) {
+                (0, 1) => 1.0,
+                (1, 0) => -4.0,
+                (1, 1) => -0.2,
+                _ => 0.0,
+            }),
+            delta: None,
+        };
+        let exact = Complex64::new(-0.1, (4.0f64 - 0.01).sqrt());
+        assert!(eigenvalue_derivatives(&base, exact, Periodicity::Fixed(1.0), &[]).is_ok());
+        let far = exact + Complex64::new(0.0, -0.5);
+        let refused = eigenvalue_derivatives(&base, far, Periodicity::Fixed(1.0), &[]);
+        assert!(refused.is_err_and(|e| e.to_string().contains("another root")));
     }
 }

@@ -214,8 +214,15 @@ pub fn run_sensitivities(
                     }
                     _ => Periodicity::Fixed(1.0),
                 };
+                let unconverged = m.periodicity.is_some_and(|p| !p.converged);
                 let found = if tied {
                     Err(format!("{} is tied with another mode", m.name))
+                } else if unconverged {
+                    // The derivative of a fixed point the sweep did not reach means nothing.
+                    Err(format!(
+                        "{}'s periodicity iteration did not converge",
+                        m.name
+                    ))
                 } else {
                     eigenvalue_derivatives(&base_system, m.eigenvalue, periodicity, &dv_refs)
                         .map_err(|e| e.to_string())
