@@ -144,7 +144,7 @@ pub struct FlutterSweep {
     #[serde(default)]
     pub periodicity: PeriodicitySettings,
     /// `"fast"` (default): one dense eigen-solve per point and model, Wagner++'s periodicity
-    /// iteration by checked inverse iteration; `"dense"`: every iteration re-solves the whole
+    /// iteration by checked Newton on the reduced problem T(s; P); `"dense"`: every iteration re-solves the whole
     /// eigenproblem (the reference path). See [`Solver`].
     #[serde(default)]
     pub solver: Solver,
