@@ -1,6 +1,11 @@
 #!/usr/bin/env bash
 # schemathesis against the live server and openapi/openapi.yaml: every documented operation is
-# fuzzed (examples, coverage, fuzzing and stateful phases) with every check, bounded in time.
+# fuzzed (examples, coverage, fuzzing and stateful phases) with positive data (conforming
+# requests, which must be accepted) and negative data (which must be refused) and every check,
+# bounded in time. Conforming analysis documents are accepted and queued: the server runs one
+# worker, a short queue (a full queue answers the documented 503 with Retry-After), a low
+# admission bound on the estimated cost (a bigger document is a 422) and a short long-poll, so
+# that the analyses it computes meanwhile stay small.
 # Every check is on by default in schemathesis 4; `--checks all` is not given because it would
 # override the per-operation settings of .ci/schemathesis.toml (which explains each one).
 # Traffic goes to 127.0.0.1 only; the server runs on a free port with a temporary database.
@@ -29,6 +34,7 @@ port="$(python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0))
 url="http://127.0.0.1:${port}"
 env -u ROTORFLUTTER_AUTH_TOKEN -u ROTORFLUTTER_AUTH_TOKEN_FILE RUST_LOG=warn \
     "$bin" serve --bind "127.0.0.1:${port}" --database "${work}/schemathesis.db" \
+    --workers 1 --queue-capacity 16 --max-estimated-s 2 --max-wait-s 2 --time-limit-s 60 \
     2>"${work}/server.log" &
 pid=$!
 
@@ -42,6 +48,7 @@ curl --silent --fail --max-time 1 "${url}/readyz" >/dev/null
 status=0
 timeout 600 schemathesis --config-file .ci/schemathesis.toml run openapi/openapi.yaml \
     --url "$url" \
+    --mode all \
     --max-examples 30 \
     --workers 1 \
     --request-timeout 30 \

@@ -1,8 +1,2699 @@
-openapi: 3.1.0
+# Generated from the code by `rotorflutter openapi` (src/service/openapi): do not edit.
+# Regenerate: cargo run --bin rotorflutter -- openapi > openapi/openapi.yaml
+components:
+  headers:
+    RetryAfter:
+      description: Seconds to wait before retrying.
+      schema:
+        minimum: 0
+        type: integer
+    WwwAuthenticate:
+      description: '`Bearer realm="rotorflutter"`'
+      schema:
+        type: string
+  responses:
+    BadRequest:
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+      description: Malformed JSON (`malformed-json`, with line and column), an object with a key twice (`duplicate-key`, naming it by JSON pointer, with line and column) or bad parameters (`bad-request`).
+    Conflict:
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+      description: 'The analysis is not in a state that allows this (`conflict`): no results before it has succeeded (a failed analysis''s detail gives the reason).'
+    DamagedResult:
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+      description: The stored result failed its checksum or cannot be read (`damaged-result`); the detail names the analysis. Submitting the analysis again computes it anew.
+    Internal:
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+      description: An error of the service itself (`internal`); the detail and the log say what failed.
+    NotAcceptable:
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+      description: Neither JSON nor CSV is acceptable (`not-acceptable`).
+    NotFound:
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+      description: No resource with this id (`not-found`).
+    PayloadTooLarge:
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+      description: The body exceeds the configured limit (`payload-too-large`; 1 MiB by default).
+    QueueFull:
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+      description: The queue is full (`queue-full`), the service is shutting down (`unavailable`) or the database cannot be written now (`storage-unavailable`).
+      headers:
+        Retry-After:
+          $ref: '#/components/headers/RetryAfter'
+    StorageFull:
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+      description: 'No room for new work (`storage-full`): the database''s file system is full or has less than the configured free space, or the database is above its size quota with nothing finished left to evict.'
+      headers:
+        Retry-After:
+          $ref: '#/components/headers/RetryAfter'
+    StorageUnavailable:
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+      description: 'The database cannot be written now (`storage-unavailable`): its file system is read-only or failing, it is locked for too long, or its file was deleted or replaced under the running server.'
+      headers:
+        Retry-After:
+          $ref: '#/components/headers/RetryAfter'
+    Unauthorized:
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+      description: A token is configured and the request did not carry it (`unauthorized`).
+      headers:
+        WWW-Authenticate:
+          $ref: '#/components/headers/WwwAuthenticate'
+    Unavailable:
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+      description: Not ready (`unavailable`); the detail says why.
+      headers:
+        Retry-After:
+          $ref: '#/components/headers/RetryAfter'
+    UnsupportedMediaType:
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+      description: The body was sent with a media type other than JSON (`unsupported-media-type`).
+    ValidationFailed:
+      content:
+        application/problem+json:
+          example:
+            detail: '2 fields of the document are not acceptable: /section/semichord_m: must be greater than zero (got -0.05); /airspeed_m_s: must be a finite number'
+            error_count: 2
+            errors:
+            - message: must be greater than zero (got -0.05)
+              pointer: /section/semichord_m
+            - message: must be a finite number
+              pointer: /airspeed_m_s
+            status: 422
+            title: The document is not acceptable
+            type: urn:rotorflutter:problem:validation
+          schema:
+            $ref: '#/components/schemas/Problem'
+      description: 'The document is not acceptable (`validation`): `errors` lists the offending fields by JSON pointer (the first 100) and `error_count` counts them all. Also an Idempotency-Key reused with a different body (`idempotency-key-reused`).'
+  schemas:
+    AeroModel:
+      description: Which unsteady contributions a strip carries (the paper's cases 1-3).
+      enum:
+      - quasi_steady
+      - wagner
+      - wagner_inflow
+      - wagner_inflow_periodic
+      type: string
+    Airfoil:
+      additionalProperties: false
+      description: 'Steady airfoil data. The default is the thin airfoil: c_lα = 2π, α0 = 0, c_m0 = 0.'
+      properties:
+        lift_slope_per_rad:
+          default: 6.283185307179586
+          description: c_lα of the linear airfoil [1/rad]; ignored when a polar is given.
+          exclusiveMinimum: 0
+          format: double
+          type: number
+        moment_coefficient_zero_lift:
+          default: 0.0
+          description: c_m0 about the quarter chord of the linear airfoil, positive nose-up.
+          format: double
+          type: number
+        polar:
+          default: null
+          description: Tabulated polar, angles strictly increasing; outside its range the end slopes continue.
+          items:
+            $ref: '#/components/schemas/PolarPoint'
+          minItems: 2
+          type:
+          - array
+          - 'null'
+        profile_drag_coefficient:
+          default: 0.01
+          description: |-
+            Profile drag coefficient c_d0, taken constant (lag aerodynamics, crate::aero::strip).
+            Default [`DEFAULT_PROFILE_DRAG`].
+          format: double
+          maximum: 0.2
+          minimum: 0.0
+          type: number
+        zero_lift_angle_deg:
+          default: 0.0
+          description: Zero-lift angle of attack α0 of the linear airfoil [deg].
+          format: double
+          maximum: 30.0
+          minimum: -30.0
+          type: number
+      type: object
+    Analysis:
+      description: 'An analysis: its status, progress, timestamps and error.'
+      properties:
+        cancel_requested:
+          type: boolean
+        created_at:
+          format: date-time
+          type: string
+        error:
+          description: Why a `failed` analysis failed (a numerical failure names its cause).
+          type:
+          - string
+          - 'null'
+        finished_at:
+          format: date-time
+          type:
+          - string
+          - 'null'
+        id:
+          format: uuid
+          type: string
+        kind:
+          description: The document's `analysis` field.
+          examples:
+          - pitch_step
+          type: string
+        links:
+          $ref: '#/components/schemas/AnalysisLinks'
+        progress:
+          $ref: '#/components/schemas/Progress'
+        reused_result:
+          description: The result is one stored for an identical earlier submission.
+          type: boolean
+        started_at:
+          format: date-time
+          type:
+          - string
+          - 'null'
+        status:
+          $ref: '#/components/schemas/AnalysisStatus'
+      required:
+      - id
+      - kind
+      - status
+      - progress
+      - created_at
+      - cancel_requested
+      - reused_result
+      - links
+      type: object
+    AnalysisDocument:
+      description: Every analysis kind, tagged by the document's `analysis` field.
+      discriminator:
+        mapping:
+          flutter_sweep: '#/components/schemas/FlutterSweep'
+          frequency_response: '#/components/schemas/FrequencyResponse'
+          modes: '#/components/schemas/Modes'
+          pitch_step: '#/components/schemas/PitchStep'
+        propertyName: analysis
+      oneOf:
+      - $ref: '#/components/schemas/PitchStep'
+      - $ref: '#/components/schemas/FrequencyResponse'
+      - $ref: '#/components/schemas/Modes'
+      - $ref: '#/components/schemas/FlutterSweep'
+    AnalysisLinks:
+      description: |-
+        Links of an analysis; the result links appear once it has succeeded (`onsets` only for
+        kinds that have flutter onsets).
+      properties:
+        onsets:
+          type:
+          - string
+          - 'null'
+        plot_svg:
+          type:
+          - string
+          - 'null'
+        results:
+          type:
+          - string
+          - 'null'
+        results_csv:
+          type:
+          - string
+          - 'null'
+        self:
+          type: string
+      required:
+      - self
+      type: object
+    AnalysisOutput:
+      description: The result of any analysis kind.
+      oneOf:
+      - $ref: '#/components/schemas/PitchStepOutput'
+      - $ref: '#/components/schemas/FrequencyResponseOutput'
+      - $ref: '#/components/schemas/ModesOutput'
+      - $ref: '#/components/schemas/FlutterSweepOutput'
+    AnalysisPage:
+      properties:
+        items:
+          items:
+            $ref: '#/components/schemas/Analysis'
+          type: array
+        next:
+          description: The next page, when this one was full.
+          type:
+          - string
+          - 'null'
+      required:
+      - items
+      type: object
+    AnalysisStatus:
+      description: Where an analysis is in its life.
+      enum:
+      - queued
+      - running
+      - succeeded
+      - failed
+      - cancelled
+      type: string
+    ArticulatedRoot:
+      additionalProperties: false
+      description: |-
+        Articulated root: flap and lag hinges between the rotation axis and the blade root, then a
+        pitch bearing restrained by the pitch link. The hinges are joined to the blade root (the
+        first station) by rigid massless links.
+      properties:
+        flap_hinge_offset_m:
+          description: Flap hinge distance from the rotation axis (0 ≤ e ≤ first station radius).
+          format: double
+          minimum: 0
+          type: number
+        flap_hinge_spring_n_m_rad:
+          description: 'Optional flap hinge spring (default 0: a free hinge).'
+          format: double
+          minimum: 0
+          type: number
+        lag_damper_n_m_s_rad:
+          description: Viscous lag damper, moment per lag rate about the lag hinge.
+          format: double
+          minimum: 0
+          type: number
+        lag_hinge_offset_m:
+          description: Lag hinge distance from the rotation axis (0 ≤ e ≤ first station radius).
+          format: double
+          minimum: 0
+          type: number
+        lag_hinge_spring_n_m_rad:
+          description: Optional lag hinge spring (default 0).
+          format: double
+          minimum: 0
+          type: number
+        pitch_link_stiffness_n_m_rad:
+          description: Torsional stiffness of the pitch link about the pitch bearing.
+          exclusiveMinimum: 0
+          format: double
+          type: number
+        type:
+          const: articulated
+          type: string
+      required:
+      - type
+      - flap_hinge_offset_m
+      - lag_hinge_offset_m
+      - pitch_link_stiffness_n_m_rad
+      type: object
+    BladeDefinition:
+      discriminator:
+        mapping:
+          distributed: '#/components/schemas/DistributedBlade'
+          modal: '#/components/schemas/ModalBlade'
+          typical_section: '#/components/schemas/TypicalSection'
+        propertyName: type
+      oneOf:
+      - $ref: '#/components/schemas/DistributedBlade'
+      - $ref: '#/components/schemas/ModalBlade'
+      - $ref: '#/components/schemas/TypicalSection'
+    BladeOrId:
+      description: A blade definition inline, or the id of a stored blade.
+      oneOf:
+      - format: uuid
+        type: string
+      - $ref: '#/components/schemas/BladeDefinition'
+    BladePhase:
+      description: An inter-blade phase index and its name.
+      properties:
+        index:
+          format: int32
+          minimum: 0
+          type: integer
+        name:
+          description: '`collective`, `cyclic`, `differential` or `n = k`.'
+          type: string
+      required:
+      - index
+      - name
+      type: object
+    BladeRoot:
+      discriminator:
+        mapping:
+          articulated: '#/components/schemas/ArticulatedRoot'
+          hingeless: '#/components/schemas/HingelessRoot'
+        propertyName: type
+      oneOf:
+      - $ref: '#/components/schemas/ArticulatedRoot'
+      - $ref: '#/components/schemas/HingelessRoot'
+    CheckStatus:
+      description: Whether a discretisation check was done.
+      enum:
+      - checked
+      - lost
+      - skipped
+      type: string
+    CheckUnit:
+      description: Unit of a discretisation check's differences.
+      enum:
+      - percent_nominal
+      - m_s
+      type: string
+    DefinitionLinks:
+      properties:
+        self:
+          type: string
+      required:
+      - self
+      type: object
+    DefinitionPage:
+      properties:
+        items:
+          items:
+            $ref: '#/components/schemas/StoredDefinition'
+          type: array
+        next:
+          type:
+          - string
+          - 'null'
+      required:
+      - items
+      type: object
+    DiscretisationCheck:
+      description: |-
+        The onset solved again with twice the strips and with more modes (differences are
+        variant minus nominal).
+      properties:
+        doubled_strip_count:
+          minimum: 0
+          type: integer
+        doubled_strips_value:
+          description: The onset with twice the strips, in the onset's `value` unit (rad/s or m/s).
+          format: double
+          type:
+          - number
+          - 'null'
+        mode_count:
+          minimum: 0
+          type: integer
+        mode_difference:
+          format: double
+          type:
+          - number
+          - 'null'
+        more_modes_count:
+          description: |-
+            A typical section or a user's modal blade has all its modes: then this equals
+            `mode_count`, `more_modes_value` the onset and the difference 0.
+          minimum: 0
+          type: integer
+        more_modes_value:
+          format: double
+          type:
+          - number
+          - 'null'
+        reason:
+          description: Why the check is lost or skipped.
+          type:
+          - string
+          - 'null'
+        status:
+          $ref: '#/components/schemas/CheckStatus'
+        strip_count:
+          minimum: 0
+          type: integer
+        strip_difference:
+          description: 'In `unit`: points of nominal speed for a rotor, m/s for an airstream.'
+          format: double
+          type:
+          - number
+          - 'null'
+        unit:
+          $ref: '#/components/schemas/CheckUnit'
+        warning:
+          description: Either difference exceeds `warning_limit`, or the check lost the event.
+          type: boolean
+        warning_limit:
+          description: |-
+            The difference above which the check warns, in `unit`: 0.5 points of nominal for a
+            rotor; 0.5 % of the onset airspeed for an airstream.
+          format: double
+          type: number
+      required:
+      - status
+      - strip_count
+      - doubled_strip_count
+      - mode_count
+      - more_modes_count
+      - unit
+      - warning_limit
+      - warning
+      type: object
+    DistributedBlade:
+      additionalProperties: false
+      description: A blade described by distributed properties.
+      properties:
+        element_count:
+          maximum: 400
+          minimum: 1
+          type: integer
+        mode_count:
+          minimum: 1
+          type: integer
+        precone_deg:
+          description: 'Precone: the blade axis is tilted up out of the rotor plane by this angle.'
+          format: double
+          maximum: 20.0
+          minimum: -20.0
+          type: number
+        root:
+          $ref: '#/components/schemas/BladeRoot'
+        root_cutout_m:
+          description: Inboard end of the aerodynamic surface; default the first station.
+          format: double
+          type:
+          - number
+          - 'null'
+        stations:
+          description: At least two, radius strictly increasing; the first is the blade root, the last the tip.
+          items:
+            $ref: '#/components/schemas/DistributedStation'
+          minItems: 2
+          type: array
+        structural_damping_ratio:
+          description: 'Viscous modal damping ratio added to every mode (ζ_s: 2·ζ_s·ω on the modal diagonal).'
+          format: double
+          maximum: 0.999
+          minimum: 0.0
+          type: number
+        type:
+          const: distributed
+          type: string
+      required:
+      - type
+      - stations
+      - root
+      type: object
+    DistributedStation:
+      additionalProperties: false
+      description: One spanwise station of sectional properties.
+      properties:
+        airfoil:
+          oneOf:
+          - $ref: '#/components/schemas/Airfoil'
+            description: Steady airfoil data; default the thin airfoil.
+          - type: 'null'
+        center_of_gravity_chord_fraction:
+          description: Sectional centre of gravity from the leading edge.
+          format: double
+          maximum: 1.0
+          minimum: 0.0
+          type: number
+        chord_m:
+          exclusiveMinimum: 0
+          format: double
+          type: number
+        droop_offset_m:
+          description: Out-of-plane offset of the elastic axis, positive up (thrust direction).
+          format: double
+          type: number
+        elastic_axis_chord_fraction:
+          description: Elastic axis (shear centre, also taken as the tension centre) from the leading edge.
+          format: double
+          maximum: 1.0
+          minimum: 0.0
+          type: number
+        flap_stiffness_n_m2:
+          description: 'EI for out-of-plane (flapwise) bending: about the chordwise principal axis.'
+          exclusiveMinimum: 0
+          format: double
+          type: number
+        flapwise_inertia_kg_m:
+          description: |-
+            The part of `torsional_inertia_kg_m` that comes from mass spread through the thickness,
+            Σ m ζ² (ζ normal to the chord). Default 0: the thin-section limit, in which the whole
+            inertia is chordwise and the propeller moment stiffens torsion by Ω²·I.
+          format: double
+          minimum: 0
+          type: number
+        lag_stiffness_n_m2:
+          description: 'EI for in-plane (chordwise, lag) bending: about the principal axis normal to the chord.'
+          exclusiveMinimum: 0
+          format: double
+          type: number
+        mass_per_length_kg_m:
+          exclusiveMinimum: 0
+          format: double
+          type: number
+        radius_m:
+          description: Distance from the rotation axis, measured along the undeformed (preconed) blade axis.
+          format: double
+          minimum: 0
+          type: number
+        sweep_offset_m:
+          description: |-
+            In-plane offset of the elastic axis from the radial line, positive toward the leading
+            edge (direction of rotation).
+          format: double
+          type: number
+        torsion_stiffness_n_m2:
+          description: GJ.
+          exclusiveMinimum: 0
+          format: double
+          type: number
+        torsional_inertia_kg_m:
+          description: Polar mass moment of inertia per length about the elastic axis, Σ m (η² + ζ²).
+          exclusiveMinimum: 0
+          format: double
+          type: number
+        twist_deg:
+          description: Built-in twist, positive nose-up.
+          format: double
+          maximum: 90.0
+          minimum: -90.0
+          type: number
+      required:
+      - radius_m
+      - chord_m
+      - elastic_axis_chord_fraction
+      - center_of_gravity_chord_fraction
+      - mass_per_length_kg_m
+      - flap_stiffness_n_m2
+      - lag_stiffness_n_m2
+      - torsion_stiffness_n_m2
+      - torsional_inertia_kg_m
+      type: object
+    FieldError:
+      description: One offending field.
+      properties:
+        message:
+          type: string
+        pointer:
+          description: JSON pointer into the submitted document, e.g. `/blade/stations/3/chord_m`.
+          type: string
+      required:
+      - pointer
+      - message
+      type: object
+    FlutterSweep:
+      additionalProperties: false
+      description: |-
+        The `flutter_sweep` document: a `rotor` (rotor-speed sweep) or a `blade` in an airstream
+        (a typical section or a clamped wing: airspeed sweep).
+      oneOf:
+      - properties:
+          blade: false
+          density_kg_m3: false
+          pitch_deg: false
+          sweep:
+            properties:
+              unit:
+                enum:
+                - percent_nominal
+                - rad_s
+                - rpm
+        required:
+        - rotor
+      - properties:
+          aero_models:
+            items:
+              enum:
+              - quasi_steady
+              - wagner
+          blade_phases: false
+          rotor: false
+          sweep:
+            properties:
+              unit:
+                const: m_s
+        required:
+        - blade
+      properties:
+        aero_models:
+          description: 'Default: wagner, wagner_inflow and wagner_inflow_periodic for a rotor; wagner otherwise.'
+          items:
+            $ref: '#/components/schemas/AeroModel'
+          minItems: 1
+          type:
+          - array
+          - 'null'
+          uniqueItems: true
+        analysis:
+          const: flutter_sweep
+          type: string
+        blade:
+          $ref: '#/components/schemas/BladeOrId'
+        blade_phases:
+          description: |-
+            Inter-blade phase indices n a rotor sweep analyses (default all, 0 … N_b−1;
+            crate::aeroelastic::blade_phase). Not for an airstream.
+          items:
+            format: int32
+            maximum: 63
+            minimum: 0
+            type: integer
+          minItems: 1
+          type:
+          - array
+          - 'null'
+          uniqueItems: true
+        damping_threshold:
+          description: Flutter is where a mode's damping ratio falls below this (default 0).
+          format: double
+          maximum: 0.5
+          minimum: -0.5
+          type: number
+        density_kg_m3:
+          description: Air density of an airstream sweep [kg/m³] (a rotor has its own).
+          exclusiveMinimum: 0
+          format: double
+          type:
+          - number
+          - 'null'
+        discretisation_check:
+          description: |-
+            Solve every onset's bracket again with twice the strips and with 4 more modes
+            (default on).
+          type: boolean
+        loads:
+          $ref: '#/components/schemas/LoadComponents'
+        periodicity:
+          $ref: '#/components/schemas/PeriodicitySettings'
+        pitch_deg:
+          description: Angle of attack of an airstream sweep at the blade's zero-twist reference [deg].
+          format: double
+          maximum: 20.0
+          minimum: -20.0
+          type:
+          - number
+          - 'null'
+        rotor:
+          $ref: '#/components/schemas/RotorOrId'
+        solver:
+          $ref: '#/components/schemas/Solver'
+          description: |-
+            `"fast"` (default): one dense eigen-solve per point and model, Wagner++'s periodicity
+            iteration by checked inverse iteration; `"dense"`: every iteration re-solves the whole
+            eigenproblem (the reference path). See [`Solver`].
+        strip_count:
+          description: |-
+            Number of aerodynamic strips along the span; default [`DEFAULT_STRIP_COUNT`] (1 for a
+            typical section).
+          maximum: 200
+          minimum: 1
+          type:
+          - integer
+          - 'null'
+        sweep:
+          $ref: '#/components/schemas/SweepRange'
+      required:
+      - analysis
+      - sweep
+      type: object
+    FlutterSweepOutput:
+      description: The result of a `flutter_sweep` analysis.
+      properties:
+        aero_models:
+          items:
+            $ref: '#/components/schemas/AeroModel'
+          type: array
+        analysis:
+          const: flutter_sweep
+          type: string
+        blade_phases:
+          description: The inter-blade phase indices analysed (empty off a rotor).
+          items:
+            $ref: '#/components/schemas/BladePhase'
+          type: array
+        first_onsets:
+          description: |-
+            Each model's first onset of any kind over every inter-blade phase index (the rotor's
+            flutter boundary is the lowest over all indices), in the order of `aero_models`
+            (models without an onset are left out).
+          items:
+            $ref: '#/components/schemas/OnsetRecord'
+          type: array
+        nominal_rotor_speed_rad_s:
+          format: double
+          type:
+          - number
+          - 'null'
+        offsets:
+          description: Where it rises above it again.
+          items:
+            $ref: '#/components/schemas/OnsetRecord'
+          type: array
+        onsets:
+          description: |-
+            Every onset of every kind, model and inter-blade phase index, in increasing parameter
+            order: a mode's damping falls below the threshold, a real root crosses zero, an
+            aerodynamic root goes unstable.
+          items:
+            $ref: '#/components/schemas/OnsetRecord'
+          type: array
+        parameter:
+          type: string
+        parameter_unit:
+          type: string
+        results:
+          items:
+            $ref: '#/components/schemas/ModelResult'
+          type: array
+        solver:
+          $ref: '#/components/schemas/Solver'
+          description: The solver the points were solved with.
+        warnings:
+          items:
+            type: string
+          type: array
+      required:
+      - analysis
+      - parameter
+      - parameter_unit
+      - aero_models
+      - blade_phases
+      - onsets
+      - first_onsets
+      - offsets
+      - results
+      - warnings
+      - solver
+      type: object
+    Frequencies:
+      additionalProperties: false
+      description: 'The frequencies of the sweep: `values`, or `count` evenly spaced points from `from` to `to`.'
+      properties:
+        axis:
+          $ref: '#/components/schemas/FrequencyAxis'
+        count:
+          maximum: 10000
+          minimum: 1
+          type:
+          - integer
+          - 'null'
+        from:
+          exclusiveMinimum: 0
+          format: double
+          type:
+          - number
+          - 'null'
+        to:
+          exclusiveMinimum: 0
+          format: double
+          type:
+          - number
+          - 'null'
+        values:
+          items:
+            exclusiveMinimum: 0
+            format: double
+            type: number
+          maxItems: 10000
+          minItems: 1
+          type:
+          - array
+          - 'null'
+      required:
+      - axis
+      type: object
+    FrequencyAxis:
+      description: The frequency axis in which the sweep is given.
+      enum:
+      - reduced_frequency
+      - per_rev
+      - hz
+      type: string
+    FrequencyPoint:
+      additionalProperties: false
+      properties:
+        frequency_rad_s:
+          format: double
+          minimum: 0
+          type: number
+        rotor_speed_rad_s:
+          format: double
+          minimum: 0
+          type: number
+      required:
+      - rotor_speed_rad_s
+      - frequency_rad_s
+      type: object
+    FrequencyResponse:
+      additionalProperties: false
+      description: The `frequency_response` document.
+      properties:
+        aero_models:
+          description: 'Default: wagner, wagner_inflow and wagner_inflow_periodic on a rotor; wagner on a wing.'
+          items:
+            $ref: '#/components/schemas/AeroModel'
+          minItems: 1
+          type:
+          - array
+          - 'null'
+        airspeed_m_s:
+          exclusiveMinimum: 0
+          format: double
+          type:
+          - number
+          - 'null'
+        analysis:
+          const: frequency_response
+          type: string
+        density_kg_m3:
+          exclusiveMinimum: 0
+          format: double
+          type: number
+        frequencies:
+          $ref: '#/components/schemas/Frequencies'
+        loads:
+          $ref: '#/components/schemas/LoadComponents'
+        motion:
+          $ref: '#/components/schemas/HarmonicMotion'
+        rotor_strip:
+          oneOf:
+          - $ref: '#/components/schemas/RotorStrip'
+          - type: 'null'
+        section:
+          $ref: '#/components/schemas/Section'
+        trim:
+          oneOf:
+          - $ref: '#/components/schemas/StripTrim'
+            description: Needed on a rotor strip.
+          - type: 'null'
+      required:
+      - analysis
+      - section
+      - motion
+      - frequencies
+      type: object
+    FrequencyResponseOutput:
+      description: The result of a `frequency_response` analysis.
+      properties:
+        analysis:
+          const: frequency_response
+          type: string
+        curves:
+          items:
+            $ref: '#/components/schemas/ResponseCurve'
+          type: array
+        frequency_hz:
+          items:
+            format: double
+            type: number
+          type: array
+        frequency_per_rev:
+          items:
+            format: double
+            type: number
+          type:
+          - array
+          - 'null'
+        inflow_ratio:
+          format: double
+          type:
+          - number
+          - 'null'
+        motion:
+          $ref: '#/components/schemas/HarmonicMotion'
+        onset_speed_m_s:
+          format: double
+          type: number
+        reduced_frequency:
+          items:
+            format: double
+            type: number
+          type: array
+        thrust_coefficient:
+          description: Strip trim (rotor only).
+          format: double
+          type:
+          - number
+          - 'null'
+        wake_spacing_semichords:
+          description: Loewy's wake spacing h in semichords (rotor only).
+          format: double
+          type:
+          - number
+          - 'null'
+      required:
+      - analysis
+      - motion
+      - onset_speed_m_s
+      - reduced_frequency
+      - frequency_hz
+      - curves
+      type: object
+    HarmonicMotion:
+      description: Which motion oscillates.
+      enum:
+      - pitch
+      - plunge
+      type: string
+    Health:
+      description: '`/healthz`: the process serves HTTP.'
+      properties:
+        status:
+          pattern: ^ok$
+          type: string
+      required:
+      - status
+      type: object
+    HingelessRoot:
+      additionalProperties: false
+      description: |-
+        Hingeless root: the first station is clamped, unless a root spring is given for a rotation,
+        which then becomes a spring-restrained degree of freedom.
+      properties:
+        flap_spring_n_m_rad:
+          exclusiveMinimum: 0
+          format: double
+          type:
+          - number
+          - 'null'
+        lag_spring_n_m_rad:
+          exclusiveMinimum: 0
+          format: double
+          type:
+          - number
+          - 'null'
+        torsion_spring_n_m_rad:
+          description: Torsional root spring, e.g. a pitch link on a hingeless hub.
+          exclusiveMinimum: 0
+          format: double
+          type:
+          - number
+          - 'null'
+        type:
+          const: hingeless
+          type: string
+      required:
+      - type
+      type: object
+    InputMode:
+      additionalProperties: false
+      properties:
+        damping_ratio:
+          format: double
+          maximum: 0.999
+          minimum: 0.0
+          type: number
+        family:
+          oneOf:
+          - $ref: '#/components/schemas/ModeFamily'
+          - type: 'null'
+        flap_m:
+          description: Shape at the stations, one value per station.
+          items:
+            format: double
+            type: number
+          type: array
+        frequencies:
+          description: Frequencies at several rotor speeds (rotor speed strictly increasing).
+          items:
+            $ref: '#/components/schemas/FrequencyPoint'
+          minItems: 1
+          type:
+          - array
+          - 'null'
+        generalized_mass_kg:
+          description: Generalized mass φᵀMφ of the shape as given.
+          exclusiveMinimum: 0
+          format: double
+          type: number
+        lag_m:
+          description: Optional (default zero).
+          items:
+            format: double
+            type: number
+          type: array
+        name:
+          type:
+          - string
+          - 'null'
+        nonrotating_frequency_rad_s:
+          description: ω₀ at Ω = 0 (with `southwell_coefficient`), or give `frequencies`.
+          format: double
+          minimum: 0
+          type:
+          - number
+          - 'null'
+        pitch_rad:
+          items:
+            format: double
+            type: number
+          type: array
+        southwell_coefficient:
+          description: K_s in ω² = ω₀² + K_s Ω² (default 0).
+          format: double
+          type:
+          - number
+          - 'null'
+      required:
+      - generalized_mass_kg
+      - flap_m
+      - pitch_rad
+      type: object
+    InstabilityKind:
+      description: The kind of an instability.
+      enum:
+      - flutter
+      - divergence
+      - aerodynamic
+      type: string
+    LeastDampedRoot:
+      description: |-
+        The root with the lowest damping ratio ζ = -Re s/|s| at a point (ties: the larger real
+        part), among the tracked modes and the untracked roots. Tracked modes are structural; an
+        untracked root is structural only when it is a real root with the structural
+        participation of divergence, otherwise aerodynamic.
+      properties:
+        damping_ratio:
+          format: double
+          type: number
+        eigenvalue_imag:
+          format: double
+          type: number
+        eigenvalue_real:
+          format: double
+          type: number
+        kind:
+          $ref: '#/components/schemas/RootKind'
+        mode:
+          description: The tracked mode, for a structural root.
+          type:
+          - string
+          - 'null'
+      required:
+      - eigenvalue_real
+      - eigenvalue_imag
+      - damping_ratio
+      - kind
+      type: object
+    LoadComponents:
+      additionalProperties: false
+      description: Which load components the strip applies (the paper's Figure 9 switches 16-19).
+      properties:
+        l1:
+          default: true
+          description: L1, circulatory lift (Eq. 1).
+          type: boolean
+        l2:
+          default: true
+          description: L2, apparent-mass lift from ḧ and α̈ (Eq. 4).
+          type: boolean
+        l3:
+          default: true
+          description: L3, apparent-mass lift from α̇ (Eq. 5).
+          type: boolean
+        lag:
+          default: true
+          description: |-
+            Lag aerodynamics (issue 10 item 2): the lift and profile-drag perturbations of the lag
+            velocity and the in-plane force of every perturbation ([`LagAerodynamics`]).
+          type: boolean
+        ma:
+          default: true
+          description: Ma, apparent moment of inertia (Eq. 6).
+          type: boolean
+      type: object
+    ModalBlade:
+      additionalProperties: false
+      description: Modes from the user's own finite-element program.
+      properties:
+        coriolis_matrix_per_rad_s:
+          description: C with G_Coriolis = Ω·C in modal coordinates; n×n, skew-symmetric.
+          items:
+            items:
+              format: double
+              type: number
+            type: array
+          type:
+          - array
+          - 'null'
+        modes:
+          items:
+            $ref: '#/components/schemas/InputMode'
+          minItems: 1
+          type: array
+        root_cutout_m:
+          format: double
+          type:
+          - number
+          - 'null'
+        stations:
+          description: At least two, radius strictly increasing.
+          items:
+            $ref: '#/components/schemas/ModalStation'
+          minItems: 2
+          type: array
+        type:
+          const: modal
+          type: string
+      required:
+      - type
+      - stations
+      - modes
+      type: object
+    ModalStation:
+      additionalProperties: false
+      description: Aerodynamic data of one station.
+      properties:
+        airfoil:
+          oneOf:
+          - $ref: '#/components/schemas/Airfoil'
+          - type: 'null'
+        chord_m:
+          exclusiveMinimum: 0
+          format: double
+          type: number
+        elastic_axis_chord_fraction:
+          format: double
+          maximum: 1.0
+          minimum: 0.0
+          type: number
+        radius_m:
+          format: double
+          minimum: 0
+          type: number
+        twist_deg:
+          format: double
+          maximum: 90.0
+          minimum: -90.0
+          type: number
+      required:
+      - radius_m
+      - chord_m
+      - elastic_axis_chord_fraction
+      type: object
+    ModeContent:
+      description: The dominant content of a mode, as fractions of its modal kinetic energy (they sum to 1).
+      properties:
+        flap:
+          format: double
+          type: number
+        lag:
+          format: double
+          type: number
+        torsion:
+          format: double
+          type: number
+      required:
+      - flap
+      - lag
+      - torsion
+      type: object
+    ModeFamily:
+      description: Family of a mode by its dominant content.
+      enum:
+      - flap
+      - lag
+      - torsion
+      - other
+      type: string
+    ModeRecord:
+      description: One structural mode at one sweep point.
+      properties:
+        damping_ratio:
+          format: double
+          type: number
+        eigenvalue_imag:
+          format: double
+          type: number
+        eigenvalue_real:
+          format: double
+          type: number
+        frequency_hz:
+          format: double
+          type: number
+        frequency_per_rev:
+          format: double
+          type:
+          - number
+          - 'null'
+        low_confidence:
+          description: 'The join is below the confidence threshold: inspect this mode here.'
+          type: boolean
+        name:
+          type: string
+        periodicity_converged:
+          type:
+          - boolean
+          - 'null'
+        periodicity_factor:
+          description: 'Wagner++ only: the self-consistent periodicity factor and whether it converged.'
+          format: double
+          type:
+          - number
+          - 'null'
+        periodicity_iterations:
+          minimum: 0
+          type:
+          - integer
+          - 'null'
+        tracking_confidence:
+          description: Confidence of the join to the previous point, in [0, 1] (1 at the first point).
+          format: double
+          type: number
+      required:
+      - name
+      - frequency_hz
+      - damping_ratio
+      - eigenvalue_real
+      - eigenvalue_imag
+      - tracking_confidence
+      - low_confidence
+      type: object
+    ModeResult:
+      properties:
+        content:
+          $ref: '#/components/schemas/ModeContent'
+        description:
+          description: E.g. "F2 (78 % flap, 20 % torsion)".
+          type: string
+        family:
+          $ref: '#/components/schemas/ModeFamily'
+        frequency_hz:
+          format: double
+          type: number
+        frequency_per_rev:
+          description: ω/Ω; absent at Ω = 0.
+          format: double
+          type:
+          - number
+          - 'null'
+        frequency_rad_s:
+          format: double
+          type: number
+        name:
+          type: string
+        shape:
+          items:
+            $ref: '#/components/schemas/ShapePoint'
+          type:
+          - array
+          - 'null'
+      required:
+      - name
+      - family
+      - description
+      - frequency_rad_s
+      - frequency_hz
+      - content
+      type: object
+    ModelResult:
+      description: All points of one aerodynamic model.
+      properties:
+        aero_model:
+          $ref: '#/components/schemas/AeroModel'
+        blade_phase:
+          oneOf:
+          - $ref: '#/components/schemas/BladePhase'
+            description: |-
+              The rotor's inter-blade phase index of these points (null off a rotor): a rotor has one
+              result per model and index, in the order of `blade_phases`.
+          - type: 'null'
+        eigen_solves:
+          minimum: 0
+          type: integer
+        label:
+          type: string
+        lu_factorisations:
+          description: |-
+            The fast solver's complex LU factorisations and its modes re-done densely because a
+            check failed (both 0 under `"dense"`).
+          minimum: 0
+          type: integer
+        periodicity_fallbacks:
+          minimum: 0
+          type: integer
+        points:
+          items:
+            $ref: '#/components/schemas/PointRecord'
+          type: array
+        system_dimension:
+          description: Size of the first-order system and the dense eigen-solves this model cost.
+          minimum: 0
+          type: integer
+      required:
+      - aero_model
+      - label
+      - system_dimension
+      - eigen_solves
+      - lu_factorisations
+      - periodicity_fallbacks
+      - points
+      type: object
+    Modes:
+      additionalProperties: false
+      description: The `modes` document.
+      properties:
+        air_density_kg_m3:
+          description: Air density, needed only by a typical section given by its mass ratio.
+          exclusiveMinimum: 0
+          format: double
+          type:
+          - number
+          - 'null'
+        analysis:
+          const: modes
+          type: string
+        blade:
+          $ref: '#/components/schemas/BladeOrId'
+        collective_deg:
+          description: Collective pitch added to the blade's twist, degrees (turns the principal axes).
+          format: double
+          maximum: 45.0
+          minimum: -45.0
+          type: number
+        mode_shapes:
+          description: Report every mode's shape at the model's stations.
+          type: boolean
+        rotor_speeds:
+          $ref: '#/components/schemas/RotorSpeeds'
+      required:
+      - analysis
+      - blade
+      - rotor_speeds
+      type: object
+    ModesOutput:
+      not:
+        required:
+        - analysis
+      properties:
+        nominal_rotor_speed_rad_s:
+          format: double
+          type:
+          - number
+          - 'null'
+        points:
+          items:
+            $ref: '#/components/schemas/ModesPoint'
+          type: array
+      required:
+      - points
+      type: object
+    ModesPoint:
+      properties:
+        modes:
+          items:
+            $ref: '#/components/schemas/ModeResult'
+          type: array
+        percent_nominal:
+          format: double
+          type:
+          - number
+          - 'null'
+        rotor_speed_rad_s:
+          format: double
+          type: number
+        rotor_speed_rpm:
+          format: double
+          type: number
+      required:
+      - rotor_speed_rad_s
+      - rotor_speed_rpm
+      - modes
+      type: object
+    NamedBlade:
+      description: |-
+        A blade definition to store (`POST /v1/blades`): one of the blade kinds of
+        `BladeDefinition` with an optional `name` shown in listings.
+      discriminator:
+        propertyName: type
+      oneOf:
+      - additionalProperties: false
+        description: A blade described by distributed properties.
+        properties:
+          element_count:
+            maximum: 400
+            minimum: 1
+            type: integer
+          mode_count:
+            minimum: 1
+            type: integer
+          name:
+            description: Shown in listings.
+            type: string
+          precone_deg:
+            description: 'Precone: the blade axis is tilted up out of the rotor plane by this angle.'
+            format: double
+            maximum: 20.0
+            minimum: -20.0
+            type: number
+          root:
+            $ref: '#/components/schemas/BladeRoot'
+          root_cutout_m:
+            description: Inboard end of the aerodynamic surface; default the first station.
+            format: double
+            type:
+            - number
+            - 'null'
+          stations:
+            description: At least two, radius strictly increasing; the first is the blade root, the last the tip.
+            items:
+              $ref: '#/components/schemas/DistributedStation'
+            minItems: 2
+            type: array
+          structural_damping_ratio:
+            description: 'Viscous modal damping ratio added to every mode (ζ_s: 2·ζ_s·ω on the modal diagonal).'
+            format: double
+            maximum: 0.999
+            minimum: 0.0
+            type: number
+          type:
+            const: distributed
+            type: string
+        required:
+        - type
+        - stations
+        - root
+        type: object
+      - additionalProperties: false
+        description: Modes from the user's own finite-element program.
+        properties:
+          coriolis_matrix_per_rad_s:
+            description: C with G_Coriolis = Ω·C in modal coordinates; n×n, skew-symmetric.
+            items:
+              items:
+                format: double
+                type: number
+              type: array
+            type:
+            - array
+            - 'null'
+          modes:
+            items:
+              $ref: '#/components/schemas/InputMode'
+            minItems: 1
+            type: array
+          name:
+            description: Shown in listings.
+            type: string
+          root_cutout_m:
+            format: double
+            type:
+            - number
+            - 'null'
+          stations:
+            description: At least two, radius strictly increasing.
+            items:
+              $ref: '#/components/schemas/ModalStation'
+            minItems: 2
+            type: array
+          type:
+            const: modal
+            type: string
+        required:
+        - type
+        - stations
+        - modes
+        type: object
+      - additionalProperties: false
+        description: Two-degree-of-freedom heave-pitch section.
+        properties:
+          airfoil:
+            oneOf:
+            - $ref: '#/components/schemas/Airfoil'
+            - type: 'null'
+          elastic_axis_a_h:
+            description: 'a_h: elastic axis aft of mid-chord in semichords.'
+            format: double
+            maximum: 1.0
+            minimum: -1.0
+            type: number
+          mass_per_length_kg_m:
+            exclusiveMinimum: 0
+            format: double
+            type:
+            - number
+            - 'null'
+          mass_ratio:
+            description: μ = m / (π ρ b²); give this or `mass_per_length_kg_m`.
+            exclusiveMinimum: 0
+            format: double
+            type:
+            - number
+            - 'null'
+          name:
+            description: Shown in listings.
+            type: string
+          pitch_frequency_rad_s:
+            description: ω_α, uncoupled pitch frequency about the EA.
+            exclusiveMinimum: 0
+            format: double
+            type: number
+          plunge_frequency_rad_s:
+            description: ω_h, uncoupled plunge frequency.
+            exclusiveMinimum: 0
+            format: double
+            type: number
+          radius_of_gyration_squared:
+            description: 'r_α²: squared radius of gyration about the EA in semichords².'
+            exclusiveMinimum: 0
+            format: double
+            type: number
+          semichord_m:
+            exclusiveMinimum: 0
+            format: double
+            type: number
+          static_unbalance_x_alpha:
+            description: 'x_α: CG aft of the EA in semichords.'
+            format: double
+            type: number
+          structural_damping_ratio:
+            description: Viscous damping ratio of each uncoupled spring (default 0).
+            format: double
+            maximum: 0.999
+            minimum: 0.0
+            type: number
+          type:
+            const: typical_section
+            type: string
+        required:
+        - type
+        - semichord_m
+        - elastic_axis_a_h
+        - static_unbalance_x_alpha
+        - radius_of_gyration_squared
+        - plunge_frequency_rad_s
+        - pitch_frequency_rad_s
+        type: object
+    OnsetRecord:
+      description: 'A refined onset (or offset: re-stabilisation) of any kind.'
+      properties:
+        aero_model:
+          $ref: '#/components/schemas/AeroModel'
+        bisections:
+          minimum: 0
+          type: integer
+        blade_phase:
+          oneOf:
+          - $ref: '#/components/schemas/BladePhase'
+            description: The rotor's inter-blade phase index that has this onset (null off a rotor).
+          - type: 'null'
+        bracket_width:
+          description: Width of the final bisection bracket and the bisections taken.
+          format: double
+          type: number
+        content:
+          $ref: '#/components/schemas/ModeContent'
+          description: Flap, lag and torsion shares of the eigenvector's kinetic energy (sum 1).
+        coupled_with:
+          type: string
+        damping_threshold:
+          description: |-
+            The damping ratio this onset crosses: the document's threshold, or 0 for a mode that
+            grows (Re s beyond the neutral bound) under a negative threshold, which is reported
+            whatever the threshold.
+          format: double
+          type: number
+        discretisation_check:
+          oneOf:
+          - $ref: '#/components/schemas/DiscretisationCheck'
+          - type: 'null'
+        eigenvalue_real:
+          format: double
+          type: number
+        frequency_hz:
+          format: double
+          type: number
+        frequency_per_rev:
+          format: double
+          type:
+          - number
+          - 'null'
+        from_sweep_start:
+          description: 'The first sweep point is already unstable: the onset lies at or below it.'
+          type: boolean
+        kind:
+          $ref: '#/components/schemas/InstabilityKind'
+          description: '`flutter`, `divergence` or `aerodynamic` (crate::aeroelastic::classification).'
+        mode:
+          type: string
+        parameter:
+          description: '`rotor_speed` or `airspeed`.'
+          type: string
+        participation:
+          description: By share of modal energy (kinetic plus strain).
+          items:
+            $ref: '#/components/schemas/Participation'
+          type: array
+        participation_modal_amplitude:
+          description: By mass-normalised modal amplitude |q_i|·√M_ii.
+          items:
+            $ref: '#/components/schemas/Participation'
+          type: array
+        percent_nominal:
+          format: double
+          type:
+          - number
+          - 'null'
+        periodicity_converged:
+          type:
+          - boolean
+          - 'null'
+        rotor_speed_rpm:
+          format: double
+          type:
+          - number
+          - 'null'
+        structural_participation:
+          description: Structural participation of the crossing root.
+          format: double
+          type: number
+        tip_pitch_deg_per_tip_flap_percent_r:
+          description: 'Rotor blades: tip pitch [deg] per tip flap displacement [% R]; null for sections.'
+          format: double
+          type:
+          - number
+          - 'null'
+        value:
+          description: Rotor speed [rad/s] or airspeed [m/s].
+          format: double
+          type: number
+        work_pairs:
+          description: |-
+            The aerodynamic work per cycle by pairs of modes, largest destabilising first; the
+            first pair is `coupled_with`.
+          items:
+            $ref: '#/components/schemas/WorkPair'
+          type: array
+      required:
+      - aero_model
+      - kind
+      - mode
+      - coupled_with
+      - parameter
+      - value
+      - frequency_hz
+      - damping_threshold
+      - participation
+      - participation_modal_amplitude
+      - work_pairs
+      - content
+      - structural_participation
+      - eigenvalue_real
+      - bracket_width
+      - bisections
+      - from_sweep_start
+      type: object
+    Onsets:
+      description: The flutter onsets of a sweep (`onsets` of its output), in increasing parameter order.
+      items:
+        $ref: '#/components/schemas/OnsetRecord'
+      type: array
+    Participation:
+      description: A mode's share in the unstable eigenvector.
+      properties:
+        mode:
+          type: string
+        share:
+          format: double
+          type: number
+      required:
+      - mode
+      - share
+      type: object
+    PeriodicityFrequency:
+      description: The two readings of the paper's periodicity factor (issue 10 item 3).
+      enum:
+      - mode
+      - trim
+      type: string
+    PeriodicitySettings:
+      additionalProperties: false
+      description: Wagner++ periodicity-factor iteration (MODEL.md §3).
+      properties:
+        frequency:
+          $ref: '#/components/schemas/PeriodicityFrequency'
+          default: mode
+          description: |-
+            `mode` (default): P_n at each mode's own damped frequency, iterated; `trim`: P_n at
+            ω = 0, cos(2πn/N_b), one factor for every mode (issue 10 item 3).
+        max_iterations:
+          default: 25
+          maximum: 200
+          minimum: 1
+          type: integer
+        tolerance:
+          default: 1e-6
+          description: Relative change of the mode's frequency that ends the iteration.
+          format: double
+          maximum: 0.01
+          minimum: 1e-12
+          type: number
+      type: object
+    Phasor:
+      description: Amplitude and phase of one normalised complex load.
+      properties:
+        amplitude:
+          format: double
+          type: number
+        imag:
+          format: double
+          type: number
+        phase_deg:
+          format: double
+          type: number
+        real:
+          format: double
+          type: number
+      required:
+      - amplitude
+      - phase_deg
+      - real
+      - imag
+      type: object
+    PitchStep:
+      additionalProperties: false
+      description: The `pitch_step` document.
+      properties:
+        aero_model:
+          oneOf:
+          - $ref: '#/components/schemas/AeroModel'
+            description: 'Default: `wagner_inflow` on a rotor, `wagner` on a wing.'
+          - type: 'null'
+        airspeed_m_s:
+          description: Onset speed of a wing section [m/s] (give this or `rotor_strip`).
+          exclusiveMinimum: 0
+          format: double
+          type:
+          - number
+          - 'null'
+        analysis:
+          const: pitch_step
+          type: string
+        density_kg_m3:
+          exclusiveMinimum: 0
+          format: double
+          type: number
+        duration_s:
+          description: 'Simulated time; default: long enough for both the Wagner and the inflow transient [s].'
+          exclusiveMinimum: 0
+          format: double
+          maximum: 600.0
+          type:
+          - number
+          - 'null'
+        initial_pitch_deg:
+          description: 'Pitch before the step [deg]; default: the airfoil''s zero-lift angle (a step from zero lift).'
+          format: double
+          maximum: 30.0
+          minimum: -30.0
+          type:
+          - number
+          - 'null'
+        loads:
+          $ref: '#/components/schemas/LoadComponents'
+        output_samples:
+          description: Number of evenly spaced samples in the time histories.
+          maximum: 100000
+          minimum: 2
+          type: integer
+        pitch_step_deg:
+          description: Size of the step Δθ [deg].
+          format: double
+          maximum: 30.0
+          minimum: -30.0
+          not:
+            const: 0
+          type: number
+        ramp_time_s:
+          description: Duration of a smooth (cosine) ramp; 0 is an ideal step [s].
+          format: double
+          minimum: 0
+          type: number
+        rotor_strip:
+          oneOf:
+          - $ref: '#/components/schemas/RotorStrip'
+            description: The strip's rotor (give this or `airspeed_m_s`).
+          - type: 'null'
+        section:
+          $ref: '#/components/schemas/Section'
+      required:
+      - analysis
+      - section
+      - pitch_step_deg
+      type: object
+    PitchStepHistory:
+      description: Time histories, one array per quantity.
+      properties:
+        circulatory_lift_n_m:
+          items:
+            format: double
+            type: number
+          type: array
+        effective_angle_of_attack_deg:
+          items:
+            format: double
+            type: number
+          type: array
+        inflow_ratio:
+          items:
+            format: double
+            type: number
+          type: array
+        moment_n:
+          items:
+            format: double
+            type: number
+          type: array
+        pitch_deg:
+          items:
+            format: double
+            type: number
+          type: array
+        thrust_coefficient:
+          items:
+            format: double
+            type: number
+          type: array
+        time_s:
+          items:
+            format: double
+            type: number
+          type: array
+        total_lift_n_m:
+          items:
+            format: double
+            type: number
+          type: array
+      required:
+      - time_s
+      - pitch_deg
+      - effective_angle_of_attack_deg
+      - circulatory_lift_n_m
+      - total_lift_n_m
+      - moment_n
+      - inflow_ratio
+      - thrust_coefficient
+      type: object
+    PitchStepOutput:
+      description: The result of a `pitch_step` analysis.
+      properties:
+        aero_model:
+          $ref: '#/components/schemas/AeroModel'
+        analysis:
+          const: pitch_step
+          type: string
+        duration_s:
+          format: double
+          type: number
+        history:
+          $ref: '#/components/schemas/PitchStepHistory'
+        onset_speed_m_s:
+          format: double
+          type: number
+        steady:
+          $ref: '#/components/schemas/PitchStepSteady'
+        time_step_s:
+          format: double
+          type: number
+      required:
+      - analysis
+      - aero_model
+      - onset_speed_m_s
+      - time_step_s
+      - duration_s
+      - steady
+      - history
+      type: object
+    PitchStepSteady:
+      description: Steady results.
+      properties:
+        effective_angle_of_attack_deg:
+          format: double
+          type: number
+        history_settled:
+          description: Whether the end of the time history lies within 0.1 % of the steady state.
+          type: boolean
+        incremental_lift_deficiency:
+          description: dα_eff/dθ about the final steady state (linearised inflow); null on a wing.
+          format: double
+          type:
+          - number
+          - 'null'
+        inflow_ratio:
+          format: double
+          type:
+          - number
+          - 'null'
+        lift_deficiency:
+          description: Secant ratio Δα_eff/Δθ between the steady states before and after the step.
+          format: double
+          type: number
+        miller_lift_deficiency:
+          description: Miller's C = 1/(1 + N_b·b/(R·√(2C_T,0))) at `thrust_coefficient_mean` (hover only).
+          format: double
+          type:
+          - number
+          - 'null'
+        pitch_deg:
+          format: double
+          type: number
+        thrust_coefficient_mean:
+          description: Local (annulus) thrust coefficient C_T,0 after the step; null on a wing.
+          format: double
+          type:
+          - number
+          - 'null'
+      required:
+      - lift_deficiency
+      - effective_angle_of_attack_deg
+      - pitch_deg
+      - history_settled
+      type: object
+    PointRecord:
+      description: One sweep point for one aerodynamic model.
+      properties:
+        aerodynamic_roots:
+          items:
+            $ref: '#/components/schemas/RootRecord'
+          type: array
+        all_stable:
+          description: |-
+            No tracked mode below the damping threshold and no root with Re s above the neutral
+            bound.
+          type: boolean
+        blade_phase:
+          oneOf:
+          - $ref: '#/components/schemas/BladePhase'
+            description: The rotor's inter-blade phase index of this point (null off a rotor).
+          - type: 'null'
+        least_damped_root:
+          oneOf:
+          - $ref: '#/components/schemas/LeastDampedRoot'
+          - type: 'null'
+        modes:
+          items:
+            $ref: '#/components/schemas/ModeRecord'
+          type: array
+        percent_nominal:
+          format: double
+          type:
+          - number
+          - 'null'
+        rotor_speed_rpm:
+          format: double
+          type:
+          - number
+          - 'null'
+        value:
+          description: 'Sweep value: rotor speed [rad/s] or airspeed [m/s].'
+          format: double
+          type: number
+      required:
+      - value
+      - modes
+      - aerodynamic_roots
+      - all_stable
+      type: object
+    PolarPoint:
+      additionalProperties: false
+      description: One row of a tabulated polar.
+      properties:
+        alpha_deg:
+          format: double
+          maximum: 180.0
+          minimum: -180.0
+          type: number
+        lift_coefficient:
+          format: double
+          type: number
+        moment_coefficient:
+          description: Moment coefficient about the quarter chord, positive nose-up.
+          format: double
+          type: number
+      required:
+      - alpha_deg
+      - lift_coefficient
+      type: object
+    Problem:
+      description: RFC 9457 problem details.
+      properties:
+        detail:
+          type: string
+        error_count:
+          description: For `validation`, how many fields are offending in all.
+          format: int64
+          minimum: 1
+          type:
+          - integer
+          - 'null'
+        errors:
+          description: For `validation`, the offending fields (the first 100).
+          items:
+            $ref: '#/components/schemas/FieldError'
+          maxItems: 100
+          type:
+          - array
+          - 'null'
+        status:
+          format: int32
+          minimum: 0
+          type: integer
+        title:
+          type: string
+        type:
+          description: |-
+            `urn:rotorflutter:problem:` followed by one of malformed-json, bad-request, unauthorized,
+            unsupported-media-type, not-acceptable, validation, not-found, method-not-allowed,
+            conflict, idempotency-key-reused, payload-too-large, timeout, queue-full, unavailable,
+            internal, storage-full, storage-unavailable, damaged-result, duplicate-key.
+          type: string
+      required:
+      - type
+      - title
+      - status
+      - detail
+      type: object
+    Progress:
+      properties:
+        points_done:
+          format: int64
+          minimum: 0
+          type: integer
+        points_total:
+          format: int64
+          minimum: 0
+          type: integer
+      required:
+      - points_done
+      - points_total
+      type: object
+    QueueReadiness:
+      properties:
+        capacity:
+          format: int64
+          minimum: 0
+          type: integer
+        queued:
+          format: int64
+          minimum: 0
+          type: integer
+        running:
+          format: int64
+          minimum: 0
+          type: integer
+      required:
+      - queued
+      - running
+      - capacity
+      type: object
+    Readiness:
+      description: '`/readyz`: ready to take work.'
+      properties:
+        queue:
+          $ref: '#/components/schemas/QueueReadiness'
+        status:
+          pattern: ^ready$
+          type: string
+        storage:
+          $ref: '#/components/schemas/StorageReadiness'
+        workers:
+          format: int32
+          maximum: 2
+          minimum: 1
+          type: integer
+      required:
+      - status
+      - workers
+      - storage
+      - queue
+      type: object
+    ResponseCurve:
+      description: 'One curve: a model or a reference, at every frequency.'
+      properties:
+        label:
+          type: string
+        name:
+          description: '`quasi_steady`, `wagner`, `wagner_inflow`, `wagner_inflow_periodic`, `theodorsen`, `loewy`.'
+          type: string
+        points:
+          items:
+            $ref: '#/components/schemas/ResponsePoint'
+          type: array
+      required:
+      - name
+      - label
+      - points
+      type: object
+    ResponsePoint:
+      description: The loads of one curve at one frequency.
+      properties:
+        circulatory_lift:
+          $ref: '#/components/schemas/Phasor'
+          description: 'Circulatory lift over its quasi-steady value: the lift deficiency function.'
+        lift:
+          $ref: '#/components/schemas/Phasor'
+          description: Total lift over the quasi-steady circulatory lift of the motion (q·U·α̂ or q·ω·ĥ).
+        moment:
+          $ref: '#/components/schemas/Phasor'
+          description: Moment about the elastic axis over that lift scale times b.
+        periodicity_factor:
+          description: The wake periodicity factor P used (Wagner++ only).
+          format: double
+          type:
+          - number
+          - 'null'
+      required:
+      - circulatory_lift
+      - lift
+      - moment
+      type: object
+    RootKind:
+      description: Whether a root is a structural mode or an aerodynamic lag root.
+      enum:
+      - structural
+      - aerodynamic
+      type: string
+    RootRecord:
+      description: An aerodynamic lag root (not a structural mode).
+      properties:
+        eigenvalue_imag:
+          format: double
+          type: number
+        eigenvalue_real:
+          format: double
+          type: number
+        structural_participation:
+          description: Share of the root's participation factors in the structural states, in [0, 1].
+          format: double
+          type: number
+        unstable:
+          description: Re s above the neutral bound (crate::aeroelastic::classification).
+          type: boolean
+      required:
+      - eigenvalue_real
+      - eigenvalue_imag
+      - structural_participation
+      - unstable
+      type: object
+    Rotor:
+      additionalProperties: false
+      description: A rotor in hover or axial climb.
+      oneOf:
+      - properties:
+          nominal_rotor_speed_rad_s:
+            type: number
+          nominal_rotor_speed_rpm:
+            type: 'null'
+        required:
+        - nominal_rotor_speed_rad_s
+      - properties:
+          nominal_rotor_speed_rad_s:
+            type: 'null'
+          nominal_rotor_speed_rpm:
+            type: number
+        required:
+        - nominal_rotor_speed_rpm
+      properties:
+        blade:
+          $ref: '#/components/schemas/BladeOrId'
+        blade_count:
+          format: int32
+          maximum: 64
+          minimum: 1
+          type: integer
+        climb_speed_m_s:
+          description: Axial climb speed V_c, 0 in hover [m/s].
+          format: double
+          minimum: 0
+          type: number
+        collective_deg:
+          description: Collective pitch θ0 at the blade's zero-twist reference [deg].
+          format: double
+          maximum: 30.0
+          minimum: -20.0
+          type: number
+        density_kg_m3:
+          exclusiveMinimum: 0
+          format: double
+          type: number
+        nominal_rotor_speed_rad_s:
+          description: Nominal rotor speed Ω_nom [rad/s] (give this or `nominal_rotor_speed_rpm`).
+          exclusiveMinimum: 0
+          format: double
+          type:
+          - number
+          - 'null'
+        nominal_rotor_speed_rpm:
+          description: Nominal rotor speed [rpm].
+          exclusiveMinimum: 0
+          format: double
+          type:
+          - number
+          - 'null'
+      required:
+      - blade
+      - blade_count
+      type: object
+    RotorDefinition:
+      additionalProperties: false
+      description: |-
+        A rotor definition to store (`POST /v1/rotors`): a `Rotor` (its blade inline or by id)
+        with an optional `name` shown in listings. The nominal rotor speed is given once, in rad/s
+        or in rpm; the radius is the blade's tip radius.
+      oneOf:
+      - properties:
+          nominal_rotor_speed_rad_s:
+            type: number
+          nominal_rotor_speed_rpm:
+            type: 'null'
+        required:
+        - nominal_rotor_speed_rad_s
+      - properties:
+          nominal_rotor_speed_rad_s:
+            type: 'null'
+          nominal_rotor_speed_rpm:
+            type: number
+        required:
+        - nominal_rotor_speed_rpm
+      properties:
+        blade:
+          $ref: '#/components/schemas/BladeOrId'
+        blade_count:
+          format: int32
+          maximum: 64
+          minimum: 1
+          type: integer
+        climb_speed_m_s:
+          description: Axial climb speed V_c, 0 in hover [m/s].
+          format: double
+          minimum: 0
+          type: number
+        collective_deg:
+          description: Collective pitch θ0 at the blade's zero-twist reference [deg].
+          format: double
+          maximum: 30.0
+          minimum: -20.0
+          type: number
+        density_kg_m3:
+          exclusiveMinimum: 0
+          format: double
+          type: number
+        name:
+          description: Shown in listings.
+          type: string
+        nominal_rotor_speed_rad_s:
+          description: Nominal rotor speed Ω_nom [rad/s] (give this or `nominal_rotor_speed_rpm`).
+          exclusiveMinimum: 0
+          format: double
+          type:
+          - number
+          - 'null'
+        nominal_rotor_speed_rpm:
+          description: Nominal rotor speed [rpm].
+          exclusiveMinimum: 0
+          format: double
+          type:
+          - number
+          - 'null'
+      required:
+      - blade
+      - blade_count
+      type: object
+    RotorOrId:
+      description: A rotor definition inline, or the id of a stored rotor.
+      oneOf:
+      - format: uuid
+        type: string
+      - $ref: '#/components/schemas/Rotor'
+    RotorSpeedUnit:
+      enum:
+      - rad_s
+      - rpm
+      - percent_nominal
+      type: string
+    RotorSpeeds:
+      additionalProperties: false
+      description: 'The rotor speeds: `values`, or `count` evenly spaced from `from` to `to`, in `unit`.'
+      properties:
+        count:
+          maximum: 2000
+          minimum: 1
+          type:
+          - integer
+          - 'null'
+        from:
+          format: double
+          minimum: 0
+          type:
+          - number
+          - 'null'
+        nominal_rad_s:
+          exclusiveMinimum: 0
+          format: double
+          type:
+          - number
+          - 'null'
+        nominal_rpm:
+          exclusiveMinimum: 0
+          format: double
+          type:
+          - number
+          - 'null'
+        to:
+          format: double
+          minimum: 0
+          type:
+          - number
+          - 'null'
+        unit:
+          $ref: '#/components/schemas/RotorSpeedUnit'
+        values:
+          items:
+            format: double
+            minimum: 0
+            type: number
+          maxItems: 2000
+          minItems: 1
+          type:
+          - array
+          - 'null'
+      required:
+      - unit
+      type: object
+    RotorStrip:
+      additionalProperties: false
+      description: The strip's place on a rotor in hover or axial climb.
+      properties:
+        blade_count:
+          format: int32
+          maximum: 64
+          minimum: 1
+          type: integer
+        climb_speed_m_s:
+          description: Axial climb speed V_c (0 is hover) [m/s].
+          format: double
+          minimum: 0
+          type: number
+        radial_station_m:
+          description: 'Radius r of the strip; the onset speed is U = Ω·r. Default: the tip (r = R).'
+          exclusiveMinimum: 0
+          format: double
+          type:
+          - number
+          - 'null'
+        rotor_radius_m:
+          exclusiveMinimum: 0
+          format: double
+          type: number
+        rotor_speed_rad_s:
+          exclusiveMinimum: 0
+          format: double
+          type: number
+      required:
+      - blade_count
+      - rotor_radius_m
+      - rotor_speed_rad_s
+      type: object
+    Section:
+      additionalProperties: false
+      description: The airfoil section.
+      properties:
+        airfoil:
+          $ref: '#/components/schemas/Airfoil'
+        elastic_axis_a_h:
+          description: 'a_h: elastic axis (pitch axis) aft of mid-chord in semichords; default -0.5 (quarter chord).'
+          format: double
+          maximum: 1.0
+          minimum: -1.0
+          type: number
+        semichord_m:
+          exclusiveMinimum: 0
+          format: double
+          type: number
+      required:
+      - semichord_m
+      type: object
+    ShapePoint:
+      description: |-
+        A mode's shape at one station, normalised so that the dominant component's largest
+        magnitude along the span is 1 (flap and lag in metres, pitch in radians per unit).
+      properties:
+        flap_m:
+          format: double
+          type: number
+        lag_m:
+          format: double
+          type: number
+        pitch_rad:
+          format: double
+          type: number
+        radius_m:
+          format: double
+          type: number
+      required:
+      - radius_m
+      - flap_m
+      - pitch_rad
+      - lag_m
+      type: object
+    Solver:
+      description: |-
+        How each point's structural modes are solved (issue 11).
+
+        - `Dense`: every Wagner++ periodicity iteration of every mode re-solves the whole
+          eigenproblem of A(P) (Hessenberg, Schur QR, vectors): the reference path.
+        - `Fast`: one dense solve per point and model (the system at P = 1, which gives every root
+          and each mode's start vector); each mode's periodicity iteration by inverse iteration on
+          A(P) = A0 + P·ΔA from its current eigenpair, checked by residual, join and uniqueness,
+          with a counted dense fallback ([`super::periodicity`]). Models without periodicity
+          are solved identically on both paths (one dense solve is their floor).
+      enum:
+      - dense
+      - fast
+      type: string
+    StorageReadiness:
+      properties:
+        free_bytes:
+          description: Free space on the database's file system (null when it cannot be read).
+          format: int64
+          minimum: 0
+          type:
+          - integer
+          - 'null'
+        min_free_bytes:
+          description: Below this free space new work is refused.
+          format: int64
+          minimum: 0
+          type: integer
+        quota_bytes:
+          description: The size quota of the database's content.
+          format: int64
+          minimum: 0
+          type: integer
+      required:
+      - min_free_bytes
+      - quota_bytes
+      type: object
+    StoredDefinition:
+      description: |-
+        A stored blade or rotor, its definition as submitted (a rotor's blade reference stays a
+        reference).
+      properties:
+        created_at:
+          format: date-time
+          type: string
+        definition:
+          type: object
+        id:
+          format: uuid
+          type: string
+        links:
+          $ref: '#/components/schemas/DefinitionLinks'
+        name:
+          type:
+          - string
+          - 'null'
+      required:
+      - id
+      - created_at
+      - definition
+      - links
+      type: object
+    StripTrim:
+      additionalProperties: false
+      description: 'The trim of a rotor strip: its mean thrust coefficient, or its pitch.'
+      properties:
+        pitch_deg:
+          description: Pitch of the strip [deg]; the steady inflow then follows from momentum theory.
+          format: double
+          maximum: 30.0
+          minimum: -30.0
+          type:
+          - number
+          - 'null'
+        thrust_coefficient:
+          description: Annulus thrust coefficient C_T,0 of the strip (the paper's Figure 12 gives 0.008263).
+          format: double
+          maximum: 0.1
+          minimum: 1e-6
+          type:
+          - number
+          - 'null'
+      type: object
+    SweepRange:
+      additionalProperties: false
+      description: '`count` evenly spaced values from `from` to `to` in `unit`.'
+      properties:
+        count:
+          maximum: 2001
+          minimum: 2
+          type: integer
+        from:
+          exclusiveMinimum: 0
+          format: double
+          type: number
+        to:
+          exclusiveMinimum: 0
+          format: double
+          type: number
+        unit:
+          $ref: '#/components/schemas/SweepUnit'
+      required:
+      - unit
+      - from
+      - to
+      - count
+      type: object
+    SweepUnit:
+      description: Unit of the sweep range.
+      enum:
+      - percent_nominal
+      - rad_s
+      - rpm
+      - m_s
+      type: string
+    TypicalSection:
+      additionalProperties: false
+      description: Two-degree-of-freedom heave-pitch section.
+      properties:
+        airfoil:
+          oneOf:
+          - $ref: '#/components/schemas/Airfoil'
+          - type: 'null'
+        elastic_axis_a_h:
+          description: 'a_h: elastic axis aft of mid-chord in semichords.'
+          format: double
+          maximum: 1.0
+          minimum: -1.0
+          type: number
+        mass_per_length_kg_m:
+          exclusiveMinimum: 0
+          format: double
+          type:
+          - number
+          - 'null'
+        mass_ratio:
+          description: μ = m / (π ρ b²); give this or `mass_per_length_kg_m`.
+          exclusiveMinimum: 0
+          format: double
+          type:
+          - number
+          - 'null'
+        pitch_frequency_rad_s:
+          description: ω_α, uncoupled pitch frequency about the EA.
+          exclusiveMinimum: 0
+          format: double
+          type: number
+        plunge_frequency_rad_s:
+          description: ω_h, uncoupled plunge frequency.
+          exclusiveMinimum: 0
+          format: double
+          type: number
+        radius_of_gyration_squared:
+          description: 'r_α²: squared radius of gyration about the EA in semichords².'
+          exclusiveMinimum: 0
+          format: double
+          type: number
+        semichord_m:
+          exclusiveMinimum: 0
+          format: double
+          type: number
+        static_unbalance_x_alpha:
+          description: 'x_α: CG aft of the EA in semichords.'
+          format: double
+          type: number
+        structural_damping_ratio:
+          description: Viscous damping ratio of each uncoupled spring (default 0).
+          format: double
+          maximum: 0.999
+          minimum: 0.0
+          type: number
+        type:
+          const: typical_section
+          type: string
+      required:
+      - type
+      - semichord_m
+      - elastic_axis_a_h
+      - static_unbalance_x_alpha
+      - radius_of_gyration_squared
+      - plunge_frequency_rad_s
+      - pitch_frequency_rad_s
+      type: object
+    WorkPair:
+      description: |-
+        The aerodynamic work per cycle of one pair of modes in the unstable eigenvector
+        (crate::aeroelastic::work): destabilising positive; `share` of the sum of the positive
+        (destabilising) pair works, 0 for a stabilising pair. The same mode twice is that mode's
+        own aerodynamic damping.
+      properties:
+        modes:
+          items:
+            type: string
+          type: array
+        share:
+          format: double
+          type: number
+        work:
+          format: double
+          type: number
+      required:
+      - modes
+      - work
+      - share
+      type: object
+  securitySchemes:
+    bearerAuth:
+      description: The token the server was started with; required only when one is configured.
+      scheme: bearer
+      type: http
 info:
-  title: rotorflutter
-  version: 0.1.0
-  summary: Rotor-blade flutter assessment with indicial aerodynamics, as a web service.
   description: |
     Submit analysis documents (the same JSON that `rotorflutter run` takes), poll or long-poll
     their status, and fetch results as JSON or CSV. Analyses run on a pool of at most two worker
@@ -32,1045 +2723,724 @@ info:
     are deleted after the configured retention (30 days by default); above the size quota the
     oldest finished analyses are evicted first. A body whose objects repeat a key is a `400`
     (`duplicate-key`); a validation answer lists the first 100 problems and counts them all.
-  license:
-    name: MIT OR Apache-2.0
-    identifier: MIT OR Apache-2.0
-servers:
-  - url: http://127.0.0.1:8080
-    description: the default of `rotorflutter serve`
-security:
-  - {}
-  - bearerAuth: []
-tags:
-  - name: analyses
-  - name: definitions
-  - name: operation
 
+    The request schemas carry the bounds the service enforces (generated from the validators'
+    own constants). Rules between fields that JSON Schema cannot state (stations in increasing
+    radius, a hinge inside the blade root, `from` below `to`, an inter-blade phase below the
+    blade count, the admission bound on an analysis's estimated cost, a reference to a stored
+    definition that exists) are checked by the service, which answers `422` naming the fields.
+  license:
+    identifier: MIT OR Apache-2.0
+    name: MIT OR Apache-2.0
+  summary: Rotor-blade flutter assessment with indicial aerodynamics, as a web service.
+  title: rotorflutter
+  version: 0.1.0
+openapi: 3.1.0
 paths:
   /healthz:
     get:
-      tags: [operation]
-      operationId: healthz
-      security: []
-      summary: Liveness
       description: Answers while the process serves HTTP.
+      operationId: healthz
       responses:
         '200':
-          description: The process is alive.
           content:
             application/json:
               schema:
-                type: object
-                required: [status]
-                properties:
-                  status: { const: ok }
-  /readyz:
-    get:
-      tags: [operation]
-      operationId: readyz
-      security: []
-      summary: Readiness
-      description: |
-        Ready when the database answers and can be written, its file is still the one the service
-        opened, its file system keeps the configured free space, no write failed in the last few
-        seconds, every worker thread runs and the service is not shutting down. Otherwise `503`
-        (`unavailable`) whose detail says why, with `Retry-After`.
-      responses:
-        '200':
-          description: Ready to take work.
-          content:
-            application/json:
-              schema: { $ref: '#/components/schemas/Readiness' }
-        '503': { $ref: '#/components/responses/Unavailable' }
+                $ref: '#/components/schemas/Health'
+          description: The process is alive.
+      security:
+      - {}
+      summary: Liveness
+      tags:
+      - operation
   /openapi.yaml:
     get:
-      tags: [operation]
       operationId: openapi
-      summary: This document
       responses:
-        '401': { $ref: '#/components/responses/Unauthorized' }
         '200':
-          description: The OpenAPI description of the API (this file, as YAML).
           content:
             application/yaml:
-              schema: { type: object, required: [openapi, info, paths] }
-
-  /v1/blades:
+              schema:
+                type: string
+          description: The OpenAPI description of the API (this file, as YAML).
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '500':
+          $ref: '#/components/responses/Internal'
+      summary: This document
+      tags:
+      - operation
+  /readyz:
+    get:
+      description: Ready when the database answers and can be written, its file is still the one the service opened, its file system keeps the configured free space, no write failed in the last few seconds, every worker thread runs and the service is not shutting down. Otherwise `503` (`unavailable`) whose detail says why, with `Retry-After`.
+      operationId: readyz
+      responses:
+        '200':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Readiness'
+          description: Ready to take work.
+        '503':
+          $ref: '#/components/responses/Unavailable'
+      security:
+      - {}
+      summary: Readiness
+      tags:
+      - operation
+  /v1/analyses:
+    get:
+      operationId: listAnalyses
+      parameters:
+      - description: Items per page (default 20).
+        in: query
+        name: limit
+        required: false
+        schema:
+          format: int64
+          maximum: 100
+          minimum: 1
+          type: integer
+      - description: The id of the last item of the previous page (see `next`).
+        in: query
+        name: before
+        required: false
+        schema:
+          type: string
+      responses:
+        '200':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/AnalysisPage'
+          description: One page.
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+      summary: List analyses, newest first
+      tags:
+      - analyses
     post:
-      tags: [definitions]
-      operationId: createBlade
-      summary: Store a blade definition
-      description: |
-        Validated on the way in; analyses and rotors then reference it by id
-        (`"blade": "<id>"`). An optional string `name` in the definition is shown in listings.
+      description: |-
+        The body is an analysis document, the same that `rotorflutter run` takes; a blade or rotor may be inline or referenced by the id of a stored definition. The document is validated before it is queued (every offending field is reported at once).
+
+        `202` means the submission is committed to the database. A submission whose canonical input (keys sorted, references resolved) equals that of an analysis that already succeeded reuses the stored result: it is answered `succeeded` at once with `reused_result: true`. With an `Idempotency-Key`, a retry of the same request answers the analysis of the first (header `Idempotent-Replayed: true`); the same key with a different body is a `422`.
+      operationId: submitAnalysis
+      parameters:
+      - description: A client-chosen key (1-255 visible ASCII characters) that makes retries safe.
+        in: header
+        name: Idempotency-Key
+        required: false
+        schema:
+          pattern: ^[!-~]{1,255}$
+          type:
+          - string
+          - 'null'
       requestBody:
-        required: true
         content:
           application/json:
-            schema: { $ref: '#/components/schemas/NamedBlade' }
+            examples:
+              flutter-sweep-hp1:
+                summary: Flutter sweep of the HP-1 typical section over airspeed (examples/typical-section-hp1.json)
+                value:
+                  aero_models:
+                  - quasi_steady
+                  - wagner
+                  analysis: flutter_sweep
+                  blade:
+                    elastic_axis_a_h: -0.2
+                    mass_ratio: 20.0
+                    pitch_frequency_rad_s: 1.0
+                    plunge_frequency_rad_s: 0.4
+                    radius_of_gyration_squared: 0.24
+                    semichord_m: 1.0
+                    static_unbalance_x_alpha: 0.1
+                    type: typical_section
+                  density_kg_m3: 1.225
+                  sweep:
+                    count: 51
+                    from: 0.5
+                    to: 3.0
+                    unit: m_s
+              frequency-response:
+                summary: Harmonic pitch oscillation against reduced frequency (paper Figure 5)
+                value:
+                  aero_models:
+                  - quasi_steady
+                  - wagner
+                  airspeed_m_s: 50.0
+                  analysis: frequency_response
+                  frequencies:
+                    axis: reduced_frequency
+                    count: 100
+                    from: 0.01
+                    to: 1.0
+                  motion: pitch
+                  section:
+                    elastic_axis_a_h: -0.5
+                    semichord_m: 0.5
+              modes-fan-plot:
+                summary: Fan plot of a uniform hingeless beam (examples/uniform-rotating-beam.json)
+                value:
+                  analysis: modes
+                  blade:
+                    element_count: 24
+                    mode_count: 6
+                    root:
+                      type: hingeless
+                    stations:
+                    - center_of_gravity_chord_fraction: 0.25
+                      chord_m: 0.05
+                      elastic_axis_chord_fraction: 0.25
+                      flap_stiffness_n_m2: 1.0
+                      lag_stiffness_n_m2: 10.0
+                      mass_per_length_kg_m: 1.0
+                      radius_m: 0.0
+                      torsion_stiffness_n_m2: 100.0
+                      torsional_inertia_kg_m: 0.00001
+                      twist_deg: 0.0
+                    - center_of_gravity_chord_fraction: 0.25
+                      chord_m: 0.05
+                      elastic_axis_chord_fraction: 0.25
+                      flap_stiffness_n_m2: 1.0
+                      lag_stiffness_n_m2: 10.0
+                      mass_per_length_kg_m: 1.0
+                      radius_m: 1.0
+                      torsion_stiffness_n_m2: 100.0
+                      torsional_inertia_kg_m: 0.00001
+                      twist_deg: 0.0
+                    type: distributed
+                  rotor_speeds:
+                    count: 13
+                    from: 0.0
+                    to: 12.0
+                    unit: rad_s
+              pitch-step-rotor:
+                summary: Pitch step of a four-bladed rotor's tip strip, Wagner++ (paper Table 3)
+                value:
+                  aero_model: wagner_inflow_periodic
+                  analysis: pitch_step
+                  density_kg_m3: 1.225
+                  pitch_step_deg: 6.0
+                  rotor_strip:
+                    blade_count: 4
+                    radial_station_m: 1.0
+                    rotor_radius_m: 1.0
+                    rotor_speed_rad_s: 62.83
+                  section:
+                    elastic_axis_a_h: -0.5
+                    semichord_m: 0.05
+              pitch-step-wing:
+                summary: Pitch step of a wing section, Wagner aerodynamics (paper Figure 11)
+                value:
+                  aero_model: wagner
+                  airspeed_m_s: 62.83
+                  analysis: pitch_step
+                  duration_s: 0.5
+                  pitch_step_deg: 6.0
+                  section:
+                    elastic_axis_a_h: -0.5
+                    semichord_m: 0.05
+            schema:
+              $ref: '#/components/schemas/AnalysisDocument'
+        required: true
+      responses:
+        '202':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Analysis'
+          description: Accepted (committed); poll the `Location`.
+          headers:
+            Idempotent-Replayed:
+              description: Present (`true`) when this answers a retry with a known Idempotency-Key.
+              schema:
+                type: string
+            Location:
+              description: The path of the created resource.
+              schema:
+                type: string
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          $ref: '#/components/responses/ValidationFailed'
+        '503':
+          $ref: '#/components/responses/QueueFull'
+        '507':
+          $ref: '#/components/responses/StorageFull'
+      summary: Submit an analysis
+      tags:
+      - analyses
+  /v1/analyses/{id}:
+    delete:
+      description: 'A queued analysis is cancelled at once (`200`, status `cancelled`). A running one stops at its next point (`202`, `cancel_requested: true`; poll until `cancelled`). Cancelling a cancelled analysis again answers `200`. A succeeded or failed analysis is deleted with its stored results (`204`; afterwards the analysis is `404`; a result that another analysis of the same input refers to stays for that analysis).'
+      operationId: cancelAnalysis
+      parameters:
+      - description: A UUID as the service issued it.
+        in: path
+        name: id
+        required: true
+        schema:
+          type: string
+      responses:
+        '200':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Analysis'
+          description: Cancelled.
+        '202':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Analysis'
+          description: Cancellation requested; the worker stops at its next point.
+        '204':
+          description: The finished analysis and its stored results were deleted.
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '503':
+          $ref: '#/components/responses/StorageUnavailable'
+        '507':
+          $ref: '#/components/responses/StorageFull'
+      summary: Cancel an analysis
+      tags:
+      - analyses
+    get:
+      description: 'With `wait`, a long-poll: answers as soon as the analysis reaches a terminal status (`succeeded`, `failed`, `cancelled`), or when `wait` seconds have passed, with its status then. `wait` is capped by the server''s configured maximum (60 s by default).'
+      operationId: getAnalysis
+      parameters:
+      - description: A UUID as the service issued it.
+        in: path
+        name: id
+        required: true
+        schema:
+          type: string
+      - description: Seconds to wait for a terminal status (a non-negative number).
+        in: query
+        name: wait
+        required: false
+        schema:
+          format: double
+          minimum: 0
+          type: number
+      responses:
+        '200':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Analysis'
+          description: The analysis.
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '500':
+          $ref: '#/components/responses/DamagedResult'
+      summary: Status, progress, timestamps and error of an analysis
+      tags:
+      - analyses
+  /v1/analyses/{id}/onsets:
+    get:
+      description: For the kinds that find flutter onsets (`flutter_sweep`; an empty list when no mode crosses the threshold). Other kinds answer `404` with a detail that says so.
+      operationId: getOnsets
+      parameters:
+      - description: A UUID as the service issued it.
+        in: path
+        name: id
+        required: true
+        schema:
+          type: string
+      responses:
+        '200':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Onsets'
+          description: The onsets.
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/Conflict'
+        '500':
+          $ref: '#/components/responses/DamagedResult'
+      summary: The flutter onsets of a sweep
+      tags:
+      - analyses
+  /v1/analyses/{id}/plot.svg:
+    get:
+      description: 'A flutter sweep: frequency and damping ratio against the sweep parameter, one line per tracked mode, one panel pair per aerodynamic model, flutter onsets marked, the zero damping line and (rotors) the nominal speed and n/rev lines. A fan plot: the Campbell diagram. A section response: amplitude and phase, or the pitch-step history. Rendered once when the analysis succeeds.'
+      operationId: getPlotSvg
+      parameters:
+      - description: A UUID as the service issued it.
+        in: path
+        name: id
+        required: true
+        schema:
+          type: string
+      responses:
+        '200':
+          content:
+            image/svg+xml:
+              schema:
+                type: string
+          description: The picture.
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/Conflict'
+        '500':
+          $ref: '#/components/responses/DamagedResult'
+      summary: The result as an SVG picture
+      tags:
+      - analyses
+  /v1/analyses/{id}/results:
+    get:
+      description: Content negotiation by `Accept` (q-values honoured; JSON when absent). The CSV is the table of the output contract, header line first, stored at completion.
+      operationId: getResults
+      parameters:
+      - description: A UUID as the service issued it.
+        in: path
+        name: id
+        required: true
+        schema:
+          type: string
+      responses:
+        '200':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/AnalysisOutput'
+            text/csv:
+              schema:
+                type: string
+          description: The results.
+          headers:
+            Vary:
+              description: '`accept`: the representation depends on it.'
+              schema:
+                type: string
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
+        '409':
+          $ref: '#/components/responses/Conflict'
+        '500':
+          $ref: '#/components/responses/DamagedResult'
+      summary: 'The results, as JSON or (with Accept: text/csv) CSV'
+      tags:
+      - analyses
+  /v1/analyses/{id}/results.csv:
+    get:
+      operationId: getResultsCsv
+      parameters:
+      - description: A UUID as the service issued it.
+        in: path
+        name: id
+        required: true
+        schema:
+          type: string
+      responses:
+        '200':
+          content:
+            text/csv:
+              schema:
+                type: string
+          description: The CSV table, header line first.
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/Conflict'
+        '500':
+          $ref: '#/components/responses/DamagedResult'
+      summary: The results as CSV
+      tags:
+      - analyses
+  /v1/blades:
+    get:
+      operationId: listBlades
+      parameters:
+      - description: Items per page (default 20).
+        in: query
+        name: limit
+        required: false
+        schema:
+          format: int64
+          maximum: 100
+          minimum: 1
+          type: integer
+      - description: The id of the last item of the previous page (see `next`).
+        in: query
+        name: before
+        required: false
+        schema:
+          type: string
+      responses:
+        '200':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/DefinitionPage'
+          description: One page.
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+      summary: List stored blades, newest first
+      tags:
+      - definitions
+    post:
+      description: 'Validated on the way in; analyses and rotors then reference it by id (`"blade": "<id>"`). An optional string `name` in the definition is shown in listings.'
+      operationId: createBlade
+      requestBody:
+        content:
+          application/json:
             examples:
               uniform-hingeless:
                 summary: A uniform hingeless beam by distributed properties (examples/uniform-rotating-beam.json)
                 value:
-                  name: "uniform-hingeless"
-                  type: "distributed"
-                  stations: [{"radius_m": 0.0, "chord_m": 0.05, "twist_deg": 0.0, "elastic_axis_chord_fraction": 0.25, "center_of_gravity_chord_fraction": 0.25, "mass_per_length_kg_m": 1.0, "flap_stiffness_n_m2": 1.0, "lag_stiffness_n_m2": 10.0, "torsion_stiffness_n_m2": 100.0, "torsional_inertia_kg_m": 1e-05}, {"radius_m": 1.0, "chord_m": 0.05, "twist_deg": 0.0, "elastic_axis_chord_fraction": 0.25, "center_of_gravity_chord_fraction": 0.25, "mass_per_length_kg_m": 1.0, "flap_stiffness_n_m2": 1.0, "lag_stiffness_n_m2": 10.0, "torsion_stiffness_n_m2": 100.0, "torsional_inertia_kg_m": 1e-05}]
-                  root: {"type": "hingeless"}
                   element_count: 24
                   mode_count: 6
+                  name: uniform-hingeless
+                  root:
+                    type: hingeless
+                  stations:
+                  - center_of_gravity_chord_fraction: 0.25
+                    chord_m: 0.05
+                    elastic_axis_chord_fraction: 0.25
+                    flap_stiffness_n_m2: 1.0
+                    lag_stiffness_n_m2: 10.0
+                    mass_per_length_kg_m: 1.0
+                    radius_m: 0.0
+                    torsion_stiffness_n_m2: 100.0
+                    torsional_inertia_kg_m: 0.00001
+                    twist_deg: 0.0
+                  - center_of_gravity_chord_fraction: 0.25
+                    chord_m: 0.05
+                    elastic_axis_chord_fraction: 0.25
+                    flap_stiffness_n_m2: 1.0
+                    lag_stiffness_n_m2: 10.0
+                    mass_per_length_kg_m: 1.0
+                    radius_m: 1.0
+                    torsion_stiffness_n_m2: 100.0
+                    torsional_inertia_kg_m: 0.00001
+                    twist_deg: 0.0
+                  type: distributed
+            schema:
+              $ref: '#/components/schemas/NamedBlade'
+        required: true
       responses:
-        '401': { $ref: '#/components/responses/Unauthorized' }
         '201':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/StoredDefinition'
           description: Stored.
           headers:
-            Location: { $ref: '#/components/headers/Location' }
-          content:
-            application/json:
-              schema: { $ref: '#/components/schemas/StoredDefinition' }
-        '400': { $ref: '#/components/responses/BadRequest' }
-        '413': { $ref: '#/components/responses/PayloadTooLarge' }
-        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
-        '422': { $ref: '#/components/responses/ValidationFailed' }
-        '503': { $ref: '#/components/responses/StorageUnavailable' }
-        '507': { $ref: '#/components/responses/StorageFull' }
-    get:
-      tags: [definitions]
-      operationId: listBlades
-      summary: List stored blades, newest first
-      parameters:
-        - $ref: '#/components/parameters/Limit'
-        - $ref: '#/components/parameters/Before'
-      responses:
-        '401': { $ref: '#/components/responses/Unauthorized' }
-        '200':
-          description: One page.
-          content:
-            application/json:
-              schema: { $ref: '#/components/schemas/DefinitionPage' }
-        '400': { $ref: '#/components/responses/BadRequest' }
+            Location:
+              description: The path of the created resource.
+              schema:
+                type: string
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          $ref: '#/components/responses/ValidationFailed'
+        '503':
+          $ref: '#/components/responses/StorageUnavailable'
+        '507':
+          $ref: '#/components/responses/StorageFull'
+      summary: Store a blade definition
+      tags:
+      - definitions
   /v1/blades/{id}:
-    parameters:
-      - $ref: '#/components/parameters/Id'
     get:
-      tags: [definitions]
       operationId: getBlade
-      summary: A stored blade
+      parameters:
+      - description: A UUID as the service issued it.
+        in: path
+        name: id
+        required: true
+        schema:
+          type: string
       responses:
-        '401': { $ref: '#/components/responses/Unauthorized' }
         '200':
-          description: The blade.
           content:
             application/json:
-              schema: { $ref: '#/components/schemas/StoredDefinition' }
-        '404': { $ref: '#/components/responses/NotFound' }
-
+              schema:
+                $ref: '#/components/schemas/StoredDefinition'
+          description: The blade.
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '404':
+          $ref: '#/components/responses/NotFound'
+      summary: A stored blade
+      tags:
+      - definitions
   /v1/rotors:
+    get:
+      operationId: listRotors
+      parameters:
+      - description: Items per page (default 20).
+        in: query
+        name: limit
+        required: false
+        schema:
+          format: int64
+          maximum: 100
+          minimum: 1
+          type: integer
+      - description: The id of the last item of the previous page (see `next`).
+        in: query
+        name: before
+        required: false
+        schema:
+          type: string
+      responses:
+        '200':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/DefinitionPage'
+          description: One page.
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+      summary: List stored rotors, newest first
+      tags:
+      - definitions
     post:
-      tags: [definitions]
+      description: 'A blade (inline or `"blade": "<id>"`) with blade count, radius, nominal rotor speed, collective, density and climb speed. Analyses reference it by id (`"rotor": "<id>"`).'
       operationId: createRotor
-      summary: Store a rotor definition
-      description: |
-        A blade (inline or `"blade": "<id>"`) with blade count, radius, nominal rotor speed,
-        collective, density and climb speed. Analyses reference it by id (`"rotor": "<id>"`).
       requestBody:
-        required: true
         content:
           application/json:
-            schema: { $ref: '#/components/schemas/RotorDefinition' }
             examples:
               four-bladed:
                 summary: A four-bladed rotor with its blade inline (or the id of a stored blade)
                 value:
-                  name: "demo-rotor"
-                  blade: {"type": "distributed", "stations": [{"radius_m": 0.0, "chord_m": 0.05, "twist_deg": 0.0, "elastic_axis_chord_fraction": 0.25, "center_of_gravity_chord_fraction": 0.25, "mass_per_length_kg_m": 1.0, "flap_stiffness_n_m2": 1.0, "lag_stiffness_n_m2": 10.0, "torsion_stiffness_n_m2": 100.0, "torsional_inertia_kg_m": 1e-05}, {"radius_m": 1.0, "chord_m": 0.05, "twist_deg": 0.0, "elastic_axis_chord_fraction": 0.25, "center_of_gravity_chord_fraction": 0.25, "mass_per_length_kg_m": 1.0, "flap_stiffness_n_m2": 1.0, "lag_stiffness_n_m2": 10.0, "torsion_stiffness_n_m2": 100.0, "torsional_inertia_kg_m": 1e-05}], "root": {"type": "hingeless"}, "element_count": 24, "mode_count": 6}
+                  blade:
+                    element_count: 24
+                    mode_count: 6
+                    root:
+                      type: hingeless
+                    stations:
+                    - center_of_gravity_chord_fraction: 0.25
+                      chord_m: 0.05
+                      elastic_axis_chord_fraction: 0.25
+                      flap_stiffness_n_m2: 1.0
+                      lag_stiffness_n_m2: 10.0
+                      mass_per_length_kg_m: 1.0
+                      radius_m: 0.0
+                      torsion_stiffness_n_m2: 100.0
+                      torsional_inertia_kg_m: 0.00001
+                      twist_deg: 0.0
+                    - center_of_gravity_chord_fraction: 0.25
+                      chord_m: 0.05
+                      elastic_axis_chord_fraction: 0.25
+                      flap_stiffness_n_m2: 1.0
+                      lag_stiffness_n_m2: 10.0
+                      mass_per_length_kg_m: 1.0
+                      radius_m: 1.0
+                      torsion_stiffness_n_m2: 100.0
+                      torsional_inertia_kg_m: 0.00001
+                      twist_deg: 0.0
+                    type: distributed
                   blade_count: 4
-                  nominal_rotor_speed_rad_s: 40.0
+                  climb_speed_m_s: 0.0
                   collective_deg: 8.0
                   density_kg_m3: 1.225
-                  climb_speed_m_s: 0.0
+                  name: demo-rotor
+                  nominal_rotor_speed_rad_s: 40.0
+            schema:
+              $ref: '#/components/schemas/RotorDefinition'
+        required: true
       responses:
-        '401': { $ref: '#/components/responses/Unauthorized' }
         '201':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/StoredDefinition'
           description: Stored.
           headers:
-            Location: { $ref: '#/components/headers/Location' }
-          content:
-            application/json:
-              schema: { $ref: '#/components/schemas/StoredDefinition' }
-        '400': { $ref: '#/components/responses/BadRequest' }
-        '413': { $ref: '#/components/responses/PayloadTooLarge' }
-        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
-        '422': { $ref: '#/components/responses/ValidationFailed' }
-        '503': { $ref: '#/components/responses/StorageUnavailable' }
-        '507': { $ref: '#/components/responses/StorageFull' }
-    get:
-      tags: [definitions]
-      operationId: listRotors
-      summary: List stored rotors, newest first
-      parameters:
-        - $ref: '#/components/parameters/Limit'
-        - $ref: '#/components/parameters/Before'
-      responses:
-        '401': { $ref: '#/components/responses/Unauthorized' }
-        '200':
-          description: One page.
-          content:
-            application/json:
-              schema: { $ref: '#/components/schemas/DefinitionPage' }
-        '400': { $ref: '#/components/responses/BadRequest' }
+            Location:
+              description: The path of the created resource.
+              schema:
+                type: string
+        '400':
+          $ref: '#/components/responses/BadRequest'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '413':
+          $ref: '#/components/responses/PayloadTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          $ref: '#/components/responses/ValidationFailed'
+        '503':
+          $ref: '#/components/responses/StorageUnavailable'
+        '507':
+          $ref: '#/components/responses/StorageFull'
+      summary: Store a rotor definition
+      tags:
+      - definitions
   /v1/rotors/{id}:
-    parameters:
-      - $ref: '#/components/parameters/Id'
     get:
-      tags: [definitions]
       operationId: getRotor
-      summary: A stored rotor
-      responses:
-        '401': { $ref: '#/components/responses/Unauthorized' }
-        '200':
-          description: The rotor.
-          content:
-            application/json:
-              schema: { $ref: '#/components/schemas/StoredDefinition' }
-        '404': { $ref: '#/components/responses/NotFound' }
-
-  /v1/analyses:
-    post:
-      tags: [analyses]
-      operationId: submitAnalysis
-      summary: Submit an analysis
-      description: |
-        The body is an analysis document, the same that `rotorflutter run` takes; a blade or rotor
-        may be inline or referenced by the id of a stored definition. The document is validated
-        before it is queued (every offending field is reported at once).
-
-        `202` means the submission is committed to the database. A submission whose canonical
-        input (keys sorted, references resolved) equals that of an analysis that already
-        succeeded reuses the stored result: it is answered `succeeded` at once with
-        `reused_result: true`. With an `Idempotency-Key`, a retry of the same request answers the
-        analysis of the first (header `Idempotent-Replayed: true`); the same key with a different
-        body is a `422`.
       parameters:
-        - $ref: '#/components/parameters/IdempotencyKey'
-      requestBody:
+      - description: A UUID as the service issued it.
+        in: path
+        name: id
         required: true
-        content:
-          application/json:
-            schema: { $ref: '#/components/schemas/AnalysisDocument' }
-            examples:
-              pitch-step-wing:
-                summary: Pitch step of a wing section, Wagner aerodynamics (paper Figure 11)
-                value:
-                  analysis: pitch_step
-                  section: { semichord_m: 0.05, elastic_axis_a_h: -0.5 }
-                  airspeed_m_s: 62.83
-                  aero_model: wagner
-                  pitch_step_deg: 6.0
-                  duration_s: 0.5
-              pitch-step-rotor:
-                summary: Pitch step of a four-bladed rotor's tip strip, Wagner++ (paper Table 3)
-                value:
-                  analysis: pitch_step
-                  section: { semichord_m: 0.05, elastic_axis_a_h: -0.5 }
-                  rotor_strip:
-                    blade_count: 4
-                    rotor_radius_m: 1.0
-                    rotor_speed_rad_s: 62.83
-                    radial_station_m: 1.0
-                  density_kg_m3: 1.225
-                  aero_model: wagner_inflow_periodic
-                  pitch_step_deg: 6.0
-              flutter-sweep-hp1:
-                summary: Flutter sweep of the HP-1 typical section over airspeed (examples/typical-section-hp1.json)
-                value:
-                  analysis: "flutter_sweep"
-                  blade: {"type": "typical_section", "semichord_m": 1.0, "elastic_axis_a_h": -0.2, "static_unbalance_x_alpha": 0.1, "radius_of_gyration_squared": 0.24, "mass_ratio": 20.0, "plunge_frequency_rad_s": 0.4, "pitch_frequency_rad_s": 1.0}
-                  density_kg_m3: 1.225
-                  sweep: {"unit": "m_s", "from": 0.5, "to": 3.0, "count": 51}
-                  aero_models: ["quasi_steady", "wagner"]
-              modes-fan-plot:
-                summary: Fan plot of a uniform hingeless beam (examples/uniform-rotating-beam.json)
-                value:
-                  analysis: "modes"
-                  blade: {"type": "distributed", "stations": [{"radius_m": 0.0, "chord_m": 0.05, "twist_deg": 0.0, "elastic_axis_chord_fraction": 0.25, "center_of_gravity_chord_fraction": 0.25, "mass_per_length_kg_m": 1.0, "flap_stiffness_n_m2": 1.0, "lag_stiffness_n_m2": 10.0, "torsion_stiffness_n_m2": 100.0, "torsional_inertia_kg_m": 1e-05}, {"radius_m": 1.0, "chord_m": 0.05, "twist_deg": 0.0, "elastic_axis_chord_fraction": 0.25, "center_of_gravity_chord_fraction": 0.25, "mass_per_length_kg_m": 1.0, "flap_stiffness_n_m2": 1.0, "lag_stiffness_n_m2": 10.0, "torsion_stiffness_n_m2": 100.0, "torsional_inertia_kg_m": 1e-05}], "root": {"type": "hingeless"}, "element_count": 24, "mode_count": 6}
-                  rotor_speeds: {"unit": "rad_s", "from": 0.0, "to": 12.0, "count": 13}
-              frequency-response:
-                summary: Harmonic pitch oscillation against reduced frequency (paper Figure 5)
-                value:
-                  analysis: frequency_response
-                  section: { semichord_m: 0.5, elastic_axis_a_h: -0.5 }
-                  airspeed_m_s: 50.0
-                  motion: pitch
-                  aero_models: [quasi_steady, wagner]
-                  frequencies: { axis: reduced_frequency, from: 0.01, to: 1.0, count: 100 }
-      responses:
-        '401': { $ref: '#/components/responses/Unauthorized' }
-        '202':
-          description: Accepted (committed); poll the `Location`.
-          headers:
-            Location: { $ref: '#/components/headers/Location' }
-            Idempotent-Replayed:
-              description: Present (`true`) when this answers a retry with a known Idempotency-Key.
-              schema: { type: string, const: 'true' }
-          content:
-            application/json:
-              schema: { $ref: '#/components/schemas/Analysis' }
-        '400': { $ref: '#/components/responses/BadRequest' }
-        '413': { $ref: '#/components/responses/PayloadTooLarge' }
-        '415': { $ref: '#/components/responses/UnsupportedMediaType' }
-        '422': { $ref: '#/components/responses/ValidationFailed' }
-        '503': { $ref: '#/components/responses/QueueFull' }
-        '507': { $ref: '#/components/responses/StorageFull' }
-    get:
-      tags: [analyses]
-      operationId: listAnalyses
-      summary: List analyses, newest first
-      parameters:
-        - $ref: '#/components/parameters/Limit'
-        - $ref: '#/components/parameters/Before'
-      responses:
-        '401': { $ref: '#/components/responses/Unauthorized' }
-        '200':
-          description: One page.
-          content:
-            application/json:
-              schema: { $ref: '#/components/schemas/AnalysisPage' }
-        '400': { $ref: '#/components/responses/BadRequest' }
-  /v1/analyses/{id}:
-    parameters:
-      - $ref: '#/components/parameters/Id'
-    get:
-      tags: [analyses]
-      operationId: getAnalysis
-      summary: Status, progress, timestamps and error of an analysis
-      description: |
-        With `wait`, a long-poll: answers as soon as the analysis reaches a terminal status
-        (`succeeded`, `failed`, `cancelled`), or when `wait` seconds have passed, with its status
-        then. `wait` is capped by the server's configured maximum (60 s by default).
-      parameters:
-        - name: wait
-          in: query
-          required: false
-          description: Seconds to wait for a terminal status (a non-negative number).
-          schema: { type: number, minimum: 0 }
-      responses:
-        '401': { $ref: '#/components/responses/Unauthorized' }
-        '200':
-          description: The analysis.
-          content:
-            application/json:
-              schema: { $ref: '#/components/schemas/Analysis' }
-        '400': { $ref: '#/components/responses/BadRequest' }
-        '404': { $ref: '#/components/responses/NotFound' }
-        '500': { $ref: '#/components/responses/DamagedResult' }
-    delete:
-      tags: [analyses]
-      operationId: cancelAnalysis
-      summary: Cancel an analysis
-      description: |
-        A queued analysis is cancelled at once (`200`, status `cancelled`). A running one stops at
-        its next point (`202`, `cancel_requested: true`; poll until `cancelled`). Cancelling a
-        cancelled analysis again answers `200`. A succeeded or failed analysis is deleted with its
-        stored results (`204`; afterwards the analysis is `404`; a result that another analysis of
-        the same input refers to stays for that analysis).
-      responses:
-        '401': { $ref: '#/components/responses/Unauthorized' }
-        '200':
-          description: Cancelled.
-          content:
-            application/json:
-              schema: { $ref: '#/components/schemas/Analysis' }
-        '202':
-          description: Cancellation requested; the worker stops at its next point.
-          content:
-            application/json:
-              schema: { $ref: '#/components/schemas/Analysis' }
-        '204':
-          description: The finished analysis and its stored results were deleted.
-        '404': { $ref: '#/components/responses/NotFound' }
-        '503': { $ref: '#/components/responses/StorageUnavailable' }
-        '507': { $ref: '#/components/responses/StorageFull' }
-  /v1/analyses/{id}/results:
-    parameters:
-      - $ref: '#/components/parameters/Id'
-    get:
-      tags: [analyses]
-      operationId: getResults
-      summary: 'The results, as JSON or (with Accept: text/csv) CSV'
-      description: |
-        Content negotiation by `Accept` (q-values honoured; JSON when absent). The CSV is the
-        table of the output contract, header line first, stored at completion.
-      responses:
-        '401': { $ref: '#/components/responses/Unauthorized' }
-        '200':
-          description: The results.
-          headers:
-            Vary: { schema: { type: string, const: accept } }
-          content:
-            application/json:
-              schema: { $ref: '#/components/schemas/AnalysisOutput' }
-            text/csv:
-              schema: { type: string }
-        '404': { $ref: '#/components/responses/NotFound' }
-        '406': { $ref: '#/components/responses/NotAcceptable' }
-        '409': { $ref: '#/components/responses/Conflict' }
-        '500': { $ref: '#/components/responses/DamagedResult' }
-  /v1/analyses/{id}/results.csv:
-    parameters:
-      - $ref: '#/components/parameters/Id'
-    get:
-      tags: [analyses]
-      operationId: getResultsCsv
-      summary: The results as CSV
-      responses:
-        '401': { $ref: '#/components/responses/Unauthorized' }
-        '200':
-          description: The CSV table, header line first.
-          content:
-            text/csv:
-              schema: { type: string }
-        '404': { $ref: '#/components/responses/NotFound' }
-        '409': { $ref: '#/components/responses/Conflict' }
-        '500': { $ref: '#/components/responses/DamagedResult' }
-  /v1/analyses/{id}/onsets:
-    parameters:
-      - $ref: '#/components/parameters/Id'
-    get:
-      tags: [analyses]
-      operationId: getOnsets
-      summary: The flutter onsets of a sweep
-      description: |
-        For the kinds that find flutter onsets (`flutter_sweep`; an empty list when no mode
-        crosses the threshold). Other kinds answer `404` with a detail that says so.
-      responses:
-        '401': { $ref: '#/components/responses/Unauthorized' }
-        '200':
-          description: The onsets.
-          content:
-            application/json:
-              schema: { $ref: '#/components/schemas/Onsets' }
-        '404': { $ref: '#/components/responses/NotFound' }
-        '409': { $ref: '#/components/responses/Conflict' }
-        '500': { $ref: '#/components/responses/DamagedResult' }
-  /v1/analyses/{id}/plot.svg:
-    parameters:
-      - $ref: '#/components/parameters/Id'
-    get:
-      tags: [analyses]
-      operationId: getPlotSvg
-      summary: The result as an SVG picture
-      description: |
-        A flutter sweep: frequency and damping ratio against the sweep parameter, one line per
-        tracked mode, one panel pair per aerodynamic model, flutter onsets marked, the zero
-        damping line and (rotors) the nominal speed and n/rev lines. A fan plot: the Campbell
-        diagram. A section response: amplitude and phase, or the pitch-step history. Rendered
-        once when the analysis succeeds.
-      responses:
-        '401': { $ref: '#/components/responses/Unauthorized' }
-        '200':
-          description: The picture.
-          content:
-            image/svg+xml:
-              schema: { type: string }
-        '404': { $ref: '#/components/responses/NotFound' }
-        '409': { $ref: '#/components/responses/Conflict' }
-        '500': { $ref: '#/components/responses/DamagedResult' }
-
-components:
-  parameters:
-    Id:
-      name: id
-      in: path
-      required: true
-      description: A UUID as the service issued it.
-      schema: { type: string, format: uuid }
-    Limit:
-      name: limit
-      in: query
-      required: false
-      description: Items per page.
-      schema: { type: integer, minimum: 1, maximum: 100, default: 20 }
-    Before:
-      name: before
-      in: query
-      required: false
-      description: The id of the last item of the previous page (see `next`).
-      schema: { type: string }
-    IdempotencyKey:
-      name: Idempotency-Key
-      in: header
-      required: false
-      description: A client-chosen key (1-255 visible ASCII characters) that makes retries safe.
-      schema: { type: string, pattern: '^[!-~]{1,255}$' }
-
-  headers:
-    Location:
-      description: The path of the created resource.
-      schema: { type: string }
-    RetryAfter:
-      description: Seconds to wait before retrying.
-      schema: { type: integer, minimum: 0 }
-
-  securitySchemes:
-    bearerAuth:
-      type: http
-      scheme: bearer
-      description: The token the server was started with; required only when one is configured.
-
-  responses:
-    Unauthorized:
-      description: |
-        A token is configured and the request did not carry it (`unauthorized`).
-      headers:
-        WWW-Authenticate:
-          description: '`Bearer realm="rotorflutter"`'
-          schema: { type: string }
-      content:
-        application/problem+json:
-          schema: { $ref: '#/components/schemas/Problem' }
-    BadRequest:
-      description: |
-        Malformed JSON (`malformed-json`, with line and column), an object with a key twice
-        (`duplicate-key`, naming it by JSON pointer, with line and column) or bad parameters
-        (`bad-request`).
-      content:
-        application/problem+json:
-          schema: { $ref: '#/components/schemas/Problem' }
-    NotFound:
-      description: No resource with this id (`not-found`).
-      content:
-        application/problem+json:
-          schema: { $ref: '#/components/schemas/Problem' }
-    NotAcceptable:
-      description: Neither JSON nor CSV is acceptable (`not-acceptable`).
-      content:
-        application/problem+json:
-          schema: { $ref: '#/components/schemas/Problem' }
-    Conflict:
-      description: |
-        The analysis is not in a state that allows this (`conflict`): no results before it has
-        succeeded (a failed analysis's detail gives the reason).
-      content:
-        application/problem+json:
-          schema: { $ref: '#/components/schemas/Problem' }
-    PayloadTooLarge:
-      description: The body exceeds the configured limit (`payload-too-large`; 1 MiB by default).
-      content:
-        application/problem+json:
-          schema: { $ref: '#/components/schemas/Problem' }
-    UnsupportedMediaType:
-      description: The body was sent with a media type other than JSON (`unsupported-media-type`).
-      content:
-        application/problem+json:
-          schema: { $ref: '#/components/schemas/Problem' }
-    ValidationFailed:
-      description: |
-        The document is not acceptable (`validation`): `errors` lists the offending fields by
-        JSON pointer (the first 100) and `error_count` counts them all. Also an Idempotency-Key
-        reused with a different body (`idempotency-key-reused`).
-      content:
-        application/problem+json:
-          schema: { $ref: '#/components/schemas/Problem' }
-          example:
-            type: urn:rotorflutter:problem:validation
-            title: The document is not acceptable
-            status: 422
-            detail: '2 fields of the document are not acceptable: /section/semichord_m: must be greater than zero (got -0.05); /airspeed_m_s: must be a finite number'
-            errors:
-              - { pointer: /section/semichord_m, message: must be greater than zero (got -0.05) }
-              - { pointer: /airspeed_m_s, message: must be a finite number }
-            error_count: 2
-    QueueFull:
-      description: |
-        The queue is full (`queue-full`), the service is shutting down (`unavailable`) or the
-        database cannot be written now (`storage-unavailable`).
-      headers:
-        Retry-After: { $ref: '#/components/headers/RetryAfter' }
-      content:
-        application/problem+json:
-          schema: { $ref: '#/components/schemas/Problem' }
-    Unavailable:
-      description: Not ready (`unavailable`); the detail says why.
-      headers:
-        Retry-After: { $ref: '#/components/headers/RetryAfter' }
-      content:
-        application/problem+json:
-          schema: { $ref: '#/components/schemas/Problem' }
-    StorageUnavailable:
-      description: |
-        The database cannot be written now (`storage-unavailable`): its file system is read-only
-        or failing, it is locked for too long, or its file was deleted or replaced under the
-        running server.
-      headers:
-        Retry-After: { $ref: '#/components/headers/RetryAfter' }
-      content:
-        application/problem+json:
-          schema: { $ref: '#/components/schemas/Problem' }
-    StorageFull:
-      description: |
-        No room for new work (`storage-full`): the database's file system is full or has less
-        than the configured free space, or the database is above its size quota with nothing
-        finished left to evict.
-      headers:
-        Retry-After: { $ref: '#/components/headers/RetryAfter' }
-      content:
-        application/problem+json:
-          schema: { $ref: '#/components/schemas/Problem' }
-    DamagedResult:
-      description: |
-        The stored result failed its checksum or cannot be read (`damaged-result`); the detail
-        names the analysis. Submitting the analysis again computes it anew.
-      content:
-        application/problem+json:
-          schema: { $ref: '#/components/schemas/Problem' }
-
-  schemas:
-    Problem:
-      type: object
-      description: RFC 9457 problem details.
-      required: [type, title, status, detail]
-      properties:
-        type:
+        schema:
           type: string
-          format: uri
-          description: |
-            `urn:rotorflutter:problem:` followed by one of malformed-json, bad-request, unauthorized,
-            unsupported-media-type, not-acceptable, validation, not-found, method-not-allowed,
-            conflict, idempotency-key-reused, payload-too-large, timeout, queue-full,
-            unavailable, internal, storage-full, storage-unavailable, damaged-result,
-            duplicate-key.
-        title: { type: string }
-        status: { type: integer }
-        detail: { type: string }
-        errors:
-          type: array
-          description: For `validation`, the offending fields (the first 100).
-          maxItems: 100
-          items: { $ref: '#/components/schemas/FieldError' }
-        error_count:
-          type: integer
-          minimum: 1
-          description: For `validation`, how many fields are offending in all.
-    FieldError:
-      type: object
-      required: [pointer, message]
-      properties:
-        pointer:
-          type: string
-          description: JSON pointer (RFC 6901) into the submitted document; empty for the root.
-          examples: [/section/semichord_m]
-        message: { type: string }
-
-    AnalysisStatus:
-      type: string
-      enum: [queued, running, succeeded, failed, cancelled]
-    Analysis:
-      type: object
-      required: [id, kind, status, progress, created_at, started_at, finished_at, error, cancel_requested, reused_result, links]
-      properties:
-        id: { type: string, format: uuid }
-        kind:
-          type: string
-          description: The document's `analysis` field.
-          examples: [pitch_step]
-        status: { $ref: '#/components/schemas/AnalysisStatus' }
-        progress:
-          type: object
-          required: [points_done, points_total]
-          properties:
-            points_done: { type: integer, minimum: 0 }
-            points_total: { type: integer, minimum: 0 }
-        created_at: { type: string, format: date-time }
-        started_at: { type: [string, 'null'], format: date-time }
-        finished_at: { type: [string, 'null'], format: date-time }
-        error:
-          type: [string, 'null']
-          description: Why a `failed` analysis failed (a numerical failure names its cause).
-        cancel_requested: { type: boolean }
-        reused_result:
-          type: boolean
-          description: The result is one stored for an identical earlier submission.
-        links:
-          type: object
-          required: [self]
-          properties:
-            self: { type: string }
-            results: { type: string }
-            results_csv: { type: string }
-            plot_svg: { type: string }
-            onsets: { type: string }
-    AnalysisPage:
-      type: object
-      required: [items, next]
-      properties:
-        items:
-          type: array
-          items: { $ref: '#/components/schemas/Analysis' }
-        next:
-          type: [string, 'null']
-          description: The next page, when this one was full.
-
-    AnalysisDocument:
-      description: |
-        An analysis document, tagged by `analysis`. The kinds' fields are defined by the numerical
-        core (see `examples/` and the design note MODEL.md); the service validates them field by
-        field and answers `422` with JSON pointers.
-      oneOf:
-        - $ref: '#/components/schemas/FlutterSweepDocument'
-        - $ref: '#/components/schemas/ModesDocument'
-        - $ref: '#/components/schemas/PitchStepDocument'
-        - $ref: '#/components/schemas/FrequencyResponseDocument'
-      discriminator:
-        propertyName: analysis
-        mapping:
-          flutter_sweep: '#/components/schemas/FlutterSweepDocument'
-          modes: '#/components/schemas/ModesDocument'
-          pitch_step: '#/components/schemas/PitchStepDocument'
-          frequency_response: '#/components/schemas/FrequencyResponseDocument'
-    BladeOrId:
-      description: A blade definition inline, or the id of a stored blade.
-      oneOf:
-        - type: string
-          format: uuid
-        - $ref: '#/components/schemas/BladeDefinition'
-    RotorOrId:
-      description: A rotor definition inline, or the id of a stored rotor.
-      oneOf:
-        - type: string
-          format: uuid
-        - $ref: '#/components/schemas/RotorDefinition'
-    FlutterSweepDocument:
-      type: object
-      required: [analysis, sweep]
-      description: |
-        The eigen-sweep (flutter assessment): a rotor swept over rotor speed, or a blade or typical
-        section in an airstream swept over airspeed. Results: frequency and damping of every
-        tracked mode at every point; onsets where a mode's damping falls below the threshold.
-      properties:
-        analysis: { const: flutter_sweep }
-        rotor: { $ref: '#/components/schemas/RotorOrId' }
-        blade: { $ref: '#/components/schemas/BladeOrId' }
-        density_kg_m3: { type: number, exclusiveMinimum: 0 }
-        pitch_deg: { type: number }
-        sweep:
-          type: object
-          required: [unit, from, to, count]
-          properties:
-            unit: { type: string, enum: [percent_nominal, rad_s, rpm, m_s] }
-            from: { type: number }
-            to: { type: number }
-            count: { type: integer, minimum: 1 }
-        aero_models:
-          type: array
-          items: { type: string, enum: [quasi_steady, wagner, wagner_inflow, wagner_inflow_periodic] }
-        strip_count: { type: integer, minimum: 1, maximum: 200, description: 'Default 40.' }
-        discretisation_check:
-          type: boolean
-          default: true
-          description: |
-            Solve each onset's bracket again with twice the strips and with 4 more modes and
-            report both differences (`discretisation_check` of the onset). It about doubles a
-            sweep's run time; false skips it.
-        damping_threshold:
-          type: number
-          minimum: -0.5
-          maximum: 0.5
-          description: |
-            A mode is unstable below this damping ratio (default 0). Under a negative threshold
-            a mode whose damping crosses zero is reported too (its onset has damping_threshold 0).
-        loads:
-          type: object
-          description: |
-            Load switches l1, l2, l3, ma (the paper's Figure 9) and lag (lag aerodynamics: the
-            lag velocity's lift and profile drag and the in-plane force; default true).
-        periodicity:
-          type: object
-          properties:
-            tolerance: { type: number }
-            max_iterations: { type: integer }
-            frequency:
-              type: string
-              enum: [mode, trim]
-              default: mode
-              description: |
-                Where Wagner++ reads P_n = cos(2π(ν − n)/N_b): at each mode's own frequency,
-                iterated (mode), or at the trim, ν = 0 (trim).
-        solver:
-          type: string
-          enum: [fast, dense]
-          default: fast
-          description: |
-            fast: one dense eigen-solve per point and model, Wagner++'s periodicity iteration by
-            checked inverse iteration (counted dense fallback); dense: every iteration re-solves
-            the whole eigenproblem. Both agree to 1e-6; each model's result reports
-            eigen_solves, lu_factorisations and periodicity_fallbacks.
-        blade_phases:
-          type: array
-          items: { type: integer, minimum: 0 }
-          description: |
-            Inter-blade phase indices n of a rotor sweep (default all, 0 … N_b−1). Every onset,
-            result and point carries blade_phase {index, name}; first_onsets are the lowest
-            over all indices.
-    ModesDocument:
-      type: object
-      required: [analysis, blade, rotor_speeds]
-      description: The structural fan plot (modes against rotor speed, without aerodynamics).
-      properties:
-        analysis: { const: modes }
-        blade: { $ref: '#/components/schemas/BladeOrId' }
-        rotor_speeds:
-          type: object
-          required: [unit, from, to, count]
-          properties:
-            unit: { type: string }
-            from: { type: number }
-            to: { type: number }
-            count: { type: integer, minimum: 1 }
-        mode_shapes: { type: boolean }
-    Section:
-      type: object
-      required: [semichord_m, elastic_axis_a_h]
-      properties:
-        semichord_m: { type: number, exclusiveMinimum: 0 }
-        elastic_axis_a_h:
-          type: number
-          description: Elastic axis aft of mid-chord in semichords (-0.5 is the quarter chord).
-        airfoil: { type: object }
-    RotorStrip:
-      type: object
-      required: [blade_count, rotor_radius_m, rotor_speed_rad_s]
-      properties:
-        blade_count: { type: integer, minimum: 1 }
-        rotor_radius_m: { type: number, exclusiveMinimum: 0 }
-        rotor_speed_rad_s: { type: number, exclusiveMinimum: 0 }
-        radial_station_m: { type: number, exclusiveMinimum: 0 }
-        climb_speed_m_s: { type: number }
-    PitchStepDocument:
-      type: object
-      required: [analysis, section, pitch_step_deg]
-      description: Pitch step of a wing section (`airspeed_m_s`) or rotor blade strip (`rotor_strip`).
-      properties:
-        analysis: { const: pitch_step }
-        section: { $ref: '#/components/schemas/Section' }
-        airspeed_m_s: { type: number }
-        rotor_strip: { $ref: '#/components/schemas/RotorStrip' }
-        density_kg_m3: { type: number }
-        aero_model:
-          type: string
-          enum: [quasi_steady, wagner, wagner_inflow, wagner_inflow_periodic]
-        initial_pitch_deg: { type: number }
-        pitch_step_deg: { type: number }
-        ramp_time_s: { type: number }
-        duration_s: { type: number }
-        output_samples: { type: integer }
-    FrequencyResponseDocument:
-      type: object
-      required: [analysis, section, motion, frequencies]
-      description: Harmonic pitch or plunge oscillation, exact from the linear state space.
-      properties:
-        analysis: { const: frequency_response }
-        section: { $ref: '#/components/schemas/Section' }
-        airspeed_m_s: { type: number }
-        rotor_strip: { $ref: '#/components/schemas/RotorStrip' }
-        trim: { type: object }
-        motion: { type: string, enum: [pitch, plunge] }
-        aero_models:
-          type: array
-          items: { type: string }
-        frequencies:
-          type: object
-          required: [axis]
-          description: Either explicit `values`, or a range of `count` points `from` ... `to`.
-          oneOf:
-            - required: [values]
-              not: { anyOf: [{ required: [from] }, { required: [to] }, { required: [count] }] }
-            - required: [from, to, count]
-              not: { required: [values] }
-          properties:
-            axis: { type: string, enum: [reduced_frequency, per_rev, hz] }
-            from: { type: number }
-            to: { type: number }
-            count: { type: integer, minimum: 1 }
-            values:
-              type: array
-              minItems: 1
-              items: { type: number }
-    AnalysisOutput:
-      type: object
-      description: |
-        The output of the document's kind, as `rotorflutter run` prints it. The section responses
-        and the sweep name their kind in `analysis`; the fan plot (`modes`) answers its `points`.
-      properties:
-        analysis: { type: string }
-    Onsets:
-      type: array
-      description: |
-        The onsets of every kind of a sweep, in increasing parameter order (`first_onsets` holds
-        each model's first, `offsets` the re-stabilisations, with the same fields).
-      items:
-        type: object
-        properties:
-          aero_model: { type: string }
-          kind:
-            type: string
-            enum: [flutter, divergence, aerodynamic]
-            description: |
-              flutter: a structural root (tracked, or untracked with structural participation
-              >= 0.05) oscillating; divergence: a real root with structural participation;
-              aerodynamic: a root with (almost) no structural part.
-          mode: { type: string, description: 'The unstable mode (e.g. F2, T1).' }
-          coupled_with:
-            type: string
-            description: 'The pair doing most destabilising aerodynamic work (e.g. F2-T1), or one mode.'
-          work_pairs:
-            type: array
-            description: |
-              Aerodynamic work per cycle by pairs of modes, largest destabilising first (for a
-              divergence root, the left-eigenvector sensitivity).
-            items:
-              type: object
-              properties:
-                modes: { type: array, items: { type: string }, minItems: 2, maxItems: 2 }
-                work: { type: number }
-                share: { type: number }
-          participation_modal_amplitude:
-            type: array
-            items:
-              type: object
-              properties:
-                mode: { type: string }
-                share: { type: number }
+      responses:
+        '200':
           content:
-            type: object
-            properties:
-              flap: { type: number }
-              lag: { type: number }
-              torsion: { type: number }
-          tip_pitch_deg_per_tip_flap_percent_r: { type: [number, 'null'] }
-          structural_participation: { type: number }
-          eigenvalue_real: { type: number }
-          from_sweep_start: { type: boolean }
-          periodicity_converged: { type: [boolean, 'null'] }
-          discretisation_check:
-            type: [object, 'null']
-            description: Null when the document's discretisation_check is false.
-            properties:
-              status: { type: string, enum: [checked, lost, skipped] }
-              reason: { type: [string, 'null'] }
-              strip_count: { type: integer }
-              doubled_strip_count: { type: integer }
-              doubled_strips_value: { type: [number, 'null'] }
-              strip_difference: { type: [number, 'null'] }
-              mode_count: { type: integer }
-              more_modes_count: { type: integer }
-              more_modes_value: { type: [number, 'null'] }
-              mode_difference: { type: [number, 'null'] }
-              unit: { type: string, enum: [percent_nominal, m_s] }
-              warning_limit: { type: number }
-              warning: { type: boolean }
-          parameter: { type: string, enum: [rotor_speed, airspeed] }
-          value: { type: number, description: The onset in the sweep's unit. }
-          frequency_hz: { type: number }
-          frequency_per_rev: { type: [number, 'null'] }
-          rotor_speed_rpm: { type: [number, 'null'] }
-          percent_nominal: { type: [number, 'null'] }
-          damping_threshold: { type: number }
-          participation:
-            type: array
-            items:
-              type: object
-              properties:
-                mode: { type: string }
-                share: { type: number }
-          bracket_width: { type: number }
-          bisections: { type: integer }
-
-    BladeDefinition:
-      type: object
-      required: [type]
-      description: |
-        A blade, tagged by `type`: `distributed` (stations along the span with chord, twist,
-        elastic axis and CG positions, mass, stiffnesses, torsional inertia; a hingeless or
-        articulated root; a rotating finite-element beam gives the modes), `modal` (modes from
-        the user's own FE program) or `typical_section` (the 2-DOF heave-pitch section). The
-        fields of each are those of the examples in `examples/` (design note MODEL.md §4).
-        Only a blade stored through `POST /v1/blades` may carry a `name` (see `NamedBlade`); an
-        inline blade has none.
-      properties:
-        type: { type: string, enum: [distributed, modal, typical_section] }
-    NamedBlade:
-      description: A blade definition to store, with an optional name shown in listings.
-      allOf:
-        - $ref: '#/components/schemas/BladeDefinition'
-        - type: object
-          properties:
-            name: { type: string }
-    RotorDefinition:
-      type: object
-      required: [blade, blade_count]
-      description: |
-        A blade (inline or by id) with blade count, nominal rotor speed, collective, density and
-        climb speed; the radius is the blade's tip radius.
-        The nominal rotor speed is given once, in rad/s or in rpm (a `null` counts as absent).
-      oneOf:
-        - required: [nominal_rotor_speed_rad_s]
-          properties:
-            nominal_rotor_speed_rad_s: { type: number }
-            nominal_rotor_speed_rpm: { type: 'null' }
-        - required: [nominal_rotor_speed_rpm]
-          properties:
-            nominal_rotor_speed_rpm: { type: number }
-            nominal_rotor_speed_rad_s: { type: 'null' }
-      properties:
-        name: { type: string }
-        blade: { $ref: '#/components/schemas/BladeOrId' }
-        blade_count: { type: integer, minimum: 1, maximum: 64 }
-        nominal_rotor_speed_rad_s: { type: [number, 'null'], exclusiveMinimum: 0 }
-        nominal_rotor_speed_rpm: { type: [number, 'null'], exclusiveMinimum: 0 }
-        collective_deg: { type: number, minimum: -20, maximum: 30, default: 0 }
-        density_kg_m3: { type: number, exclusiveMinimum: 0, default: 1.225 }
-        climb_speed_m_s: { type: number, minimum: 0, default: 0 }
-    StoredDefinition:
-      type: object
-      required: [id, name, created_at, definition, links]
-      properties:
-        id: { type: string, format: uuid }
-        name: { type: [string, 'null'] }
-        created_at: { type: string, format: date-time }
-        definition: { type: object }
-        links:
-          type: object
-          required: [self]
-          properties:
-            self: { type: string }
-    DefinitionPage:
-      type: object
-      required: [items, next]
-      properties:
-        items:
-          type: array
-          items: { $ref: '#/components/schemas/StoredDefinition' }
-        next: { type: [string, 'null'] }
-
-    Readiness:
-      type: object
-      required: [status, workers, storage, queue]
-      properties:
-        status: { const: ready }
-        workers: { type: integer, minimum: 1, maximum: 2 }
-        storage:
-          type: object
-          required: [free_bytes, min_free_bytes, quota_bytes]
-          properties:
-            free_bytes:
-              type: [integer, 'null']
-              description: Free space on the database's file system (null when it cannot be read).
-            min_free_bytes: { type: integer, description: Below this free space new work is refused. }
-            quota_bytes: { type: integer, description: The size quota of the database's content. }
-        queue:
-          type: object
-          required: [queued, running, capacity]
-          properties:
-            queued: { type: integer }
-            running: { type: integer }
-            capacity: { type: integer }
+            application/json:
+              schema:
+                $ref: '#/components/schemas/StoredDefinition'
+          description: The rotor.
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '404':
+          $ref: '#/components/responses/NotFound'
+      summary: A stored rotor
+      tags:
+      - definitions
+security:
+- {}
+- bearerAuth: []
+servers:
+- description: the default of `rotorflutter serve`
+  url: http://127.0.0.1:8080
+tags:
+- name: analyses
+- name: definitions
+- name: operation

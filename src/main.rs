@@ -34,6 +34,9 @@ enum Command {
     },
     /// Serve the HTTP API (see /openapi.yaml) until SIGTERM or Ctrl-C.
     Serve(rotorflutter::service::config::ServeArgs),
+    /// Print the OpenAPI document that the code generates (the text of openapi/openapi.yaml:
+    /// `rotorflutter openapi > openapi/openapi.yaml`).
+    Openapi,
 }
 
 fn main() -> ExitCode {
@@ -46,6 +49,16 @@ fn main() -> ExitCode {
             ExitCode::SUCCESS
         }
         Some(Command::Run { file, csv, svg }) => rotorflutter_cli::run(&file, csv, svg.as_deref()),
+        Some(Command::Openapi) => match rotorflutter::service::openapi::yaml() {
+            Ok(text) => {
+                print!("{text}");
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::FAILURE
+            }
+        },
         Some(Command::Serve(args)) => match rotorflutter::service::serve(args) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {

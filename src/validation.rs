@@ -13,7 +13,7 @@ pub const MAX_LISTED_ERRORS: usize = 100;
 pub const MAX_DISPLAYED_ERRORS: usize = 10;
 
 /// One offending field.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
 pub struct FieldError {
     /// JSON pointer into the submitted document, e.g. `/blade/stations/3/chord_m`.
     pub pointer: String,

@@ -6,13 +6,14 @@
 //! interpolated linearly, slope by central difference of the interpolant).
 
 use std::f64::consts::PI;
+use std::ops::RangeInclusive;
 
 use serde::{Deserialize, Serialize};
 
 use crate::validation::Validator;
 
 /// One row of a tabulated polar.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PolarPoint {
     pub alpha_deg: f64,
@@ -23,7 +24,7 @@ pub struct PolarPoint {
 }
 
 /// Steady airfoil data. The default is the thin airfoil: c_lα = 2π, α0 = 0, c_m0 = 0.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Airfoil {
     /// c_lα of the linear airfoil [1/rad]; ignored when a polar is given.
@@ -42,6 +43,17 @@ pub struct Airfoil {
 /// The default c_d0: 0.01, the customary mean profile drag of a rotor section in hover
 /// performance estimates (Johnson, Helicopter Theory, 1980, ch. 2, uses c_d ≈ 0.008-0.012).
 pub const DEFAULT_PROFILE_DRAG: f64 = 0.01;
+
+// The bounds the validator enforces; the OpenAPI schema states the same constants
+// (src/service/openapi/bounds.rs).
+/// Angle of zero lift [deg].
+pub const ZERO_LIFT_ANGLE_DEG: RangeInclusive<f64> = -30.0..=30.0;
+/// Profile drag coefficient.
+pub const PROFILE_DRAG: RangeInclusive<f64> = 0.0..=0.2;
+/// Angle of attack of a polar point [deg].
+pub const POLAR_ALPHA_DEG: RangeInclusive<f64> = -180.0..=180.0;
+/// Points of a polar.
+pub const MIN_POLAR_POINTS: usize = 2;
 
 impl Default for Airfoil {
     fn default() -> Self {
@@ -62,7 +74,12 @@ impl Airfoil {
 
     pub fn validate(&self, v: &mut Validator) {
         v.positive("lift_slope_per_rad", self.lift_slope_per_rad);
-        v.in_range("zero_lift_angle_deg", self.zero_lift_angle_deg, -30.0, 30.0);
+        v.in_range(
+            "zero_lift_angle_deg",
+            self.zero_lift_angle_deg,
+            *ZERO_LIFT_ANGLE_DEG.start(),
+            *ZERO_LIFT_ANGLE_DEG.end(),
+        );
         v.finite(
             "moment_coefficient_zero_lift",
             self.moment_coefficient_zero_lift,
@@ -70,17 +87,22 @@ impl Airfoil {
         v.in_range(
             "profile_drag_coefficient",
             self.profile_drag_coefficient,
-            0.0,
-            0.2,
+            *PROFILE_DRAG.start(),
+            *PROFILE_DRAG.end(),
         );
         if let Some(polar) = &self.polar {
             v.at("polar", |v| {
-                if polar.len() < 2 {
-                    v.error("", "needs at least two points");
+                if polar.len() < MIN_POLAR_POINTS {
+                    v.error("", format!("needs at least {MIN_POLAR_POINTS} points"));
                 }
                 for (i, p) in polar.iter().enumerate() {
                     v.at(i, |v| {
-                        v.in_range("alpha_deg", p.alpha_deg, -180.0, 180.0);
+                        v.in_range(
+                            "alpha_deg",
+                            p.alpha_deg,
+                            *POLAR_ALPHA_DEG.start(),
+                            *POLAR_ALPHA_DEG.end(),
+                        );
                         v.finite("lift_coefficient", p.lift_coefficient);
                         v.finite("moment_coefficient", p.moment_coefficient);
                     });

@@ -26,7 +26,7 @@ use serde::{Deserialize, Serialize};
 use super::strip::{LoadComponents, StripModel, input, output};
 
 /// Which motion oscillates.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum HarmonicMotion {
     /// α = α̂·e^(iωt) about the elastic axis.

@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use super::strip::Circulation;
 
 /// Which unsteady contributions a strip carries (the paper's cases 1-3).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum AeroModel {
     /// w_eff = w, no states, no inflow dynamics: the baseline.

@@ -96,7 +96,7 @@ pub type MatC = SMatrix<f64, 3, MAX_STATES>;
 pub type MatD = SMatrix<f64, 3, 6>;
 
 /// How the circulatory lift lags the downwash.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Circulation {
     /// w_eff = w: no lag (the quasi-steady baseline).
@@ -106,7 +106,7 @@ pub enum Circulation {
 }
 
 /// Which load components the strip applies (the paper's Figure 9 switches 16-19).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct LoadComponents {
     /// L1, circulatory lift (Eq. 1).

@@ -68,7 +68,7 @@ use super::tracking::PeriodicityIteration;
 use crate::aero::AeroModel;
 
 /// An inter-blade phase index and its name.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, utoipa::ToSchema)]
 pub struct BladePhase {
     pub index: u32,
     /// `collective`, `cyclic`, `differential` or `n = k`.

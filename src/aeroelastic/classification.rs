@@ -54,7 +54,7 @@ pub struct Root {
 }
 
 /// The kind of an instability.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum InstabilityKind {
     /// A structural mode's damping falls below the threshold at a non-zero frequency.

@@ -60,7 +60,7 @@ pub struct RotorContext {
 }
 
 /// The two readings of the paper's periodicity factor (issue 10 item 3).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum PeriodicityFrequency {
     /// At each mode's own damped frequency, iterated to self-consistency (the default).

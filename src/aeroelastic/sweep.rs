@@ -56,7 +56,17 @@ const MAX_BISECTIONS: usize = 60;
 ///   A(P) = A0 + P·ΔA from its current eigenpair, checked by residual, join and uniqueness,
 ///   with a counted dense fallback ([`super::periodicity`]). Models without periodicity
 ///   are solved identically on both paths (one dense solve is their floor).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    utoipa::ToSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Solver {
     Dense,

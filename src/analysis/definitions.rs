@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
+use std::ops::RangeInclusive;
 
 use super::section_input::SEA_LEVEL_DENSITY_KG_M3;
 use crate::structure::BladeDefinition;
@@ -13,8 +14,15 @@ fn default_density() -> f64 {
     SEA_LEVEL_DENSITY_KG_M3
 }
 
+// The bounds the validator enforces; the OpenAPI schema states the same constants
+// (src/service/openapi/bounds.rs).
+/// Blades of a rotor (also of a rotor strip).
+pub const BLADE_COUNT: RangeInclusive<u32> = 1..=64;
+/// Collective pitch [deg].
+pub const COLLECTIVE_DEG: RangeInclusive<f64> = -20.0..=30.0;
+
 /// A rotor in hover or axial climb.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Rotor {
     pub blade: BladeDefinition,
@@ -54,10 +62,16 @@ impl Rotor {
                 "a rotor needs a distributed or modal blade, not a typical section",
             );
         }
-        if self.blade_count == 0 {
-            v.error("blade_count", "must be at least 1");
-        } else if self.blade_count > 64 {
-            v.error("blade_count", "must be at most 64");
+        if self.blade_count < *BLADE_COUNT.start() {
+            v.error(
+                "blade_count",
+                format!("must be at least {}", BLADE_COUNT.start()),
+            );
+        } else if self.blade_count > *BLADE_COUNT.end() {
+            v.error(
+                "blade_count",
+                format!("must be at most {}", BLADE_COUNT.end()),
+            );
         }
         match (self.nominal_rotor_speed_rad_s, self.nominal_rotor_speed_rpm) {
             (Some(w), None) => v.positive("nominal_rotor_speed_rad_s", w),
@@ -71,7 +85,12 @@ impl Rotor {
                 "is required (or nominal_rotor_speed_rpm)",
             ),
         }
-        v.in_range("collective_deg", self.collective_deg, -20.0, 30.0);
+        v.in_range(
+            "collective_deg",
+            self.collective_deg,
+            *COLLECTIVE_DEG.start(),
+            *COLLECTIVE_DEG.end(),
+        );
         v.positive("density_kg_m3", self.density_kg_m3);
         v.finite("climb_speed_m_s", self.climb_speed_m_s);
         if self.climb_speed_m_s < 0.0 {

@@ -14,6 +14,7 @@
 //! `lost` check with its reason and a warning.
 
 use std::f64::consts::PI;
+use std::ops::RangeInclusive;
 
 use serde::{Deserialize, Serialize};
 
@@ -38,7 +39,7 @@ use crate::structure::{BladeDefinition, ModeContent};
 use crate::validation::Validator;
 
 /// Unit of the sweep range.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum SweepUnit {
     /// Per cent of the rotor's nominal speed.
@@ -50,7 +51,7 @@ pub enum SweepUnit {
 }
 
 /// `count` evenly spaced values from `from` to `to` in `unit`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SweepRange {
     pub unit: SweepUnit,
@@ -60,7 +61,7 @@ pub struct SweepRange {
 }
 
 /// Wagner++ periodicity-factor iteration (MODEL.md §3).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct PeriodicitySettings {
     /// Relative change of the mode's frequency that ends the iteration.
@@ -110,9 +111,24 @@ pub const DISCRETISATION_WARNING_AIRSPEED_FRACTION: f64 = 0.005;
 /// Modes added by the mode-count check.
 pub const EXTRA_MODES: usize = 4;
 
+// The bounds the validator enforces; the OpenAPI schema states the same constants
+// (src/service/openapi/bounds.rs).
+/// Angle of attack of an airstream sweep [deg].
+pub const AIRSTREAM_PITCH_DEG: RangeInclusive<f64> = -20.0..=20.0;
+/// Points of a sweep.
+pub const SWEEP_COUNT: RangeInclusive<usize> = 2..=2001;
+/// Aerodynamic strips along the span.
+pub const STRIP_COUNT: RangeInclusive<usize> = 1..=200;
+/// The damping ratio below which a mode is unstable.
+pub const DAMPING_THRESHOLD: RangeInclusive<f64> = -0.5..=0.5;
+/// Tolerance of Wagner++'s periodicity iteration.
+pub const PERIODICITY_TOLERANCE: RangeInclusive<f64> = 1e-12..=1e-2;
+/// Iterations of Wagner++'s periodicity iteration.
+pub const PERIODICITY_ITERATIONS: RangeInclusive<usize> = 1..=200;
+
 /// The `flutter_sweep` document: a `rotor` (rotor-speed sweep) or a `blade` in an airstream
 /// (a typical section or a clamped wing: airspeed sweep).
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FlutterSweep {
     pub rotor: Option<Rotor>,
@@ -149,7 +165,7 @@ pub struct FlutterSweep {
 }
 
 /// One structural mode at one sweep point.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, utoipa::ToSchema)]
 pub struct ModeRecord {
     pub name: String,
     pub frequency_hz: f64,
@@ -171,7 +187,7 @@ pub struct ModeRecord {
 }
 
 /// An aerodynamic lag root (not a structural mode).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, utoipa::ToSchema)]
 pub struct RootRecord {
     pub eigenvalue_real: f64,
     pub eigenvalue_imag: f64,
@@ -182,7 +198,7 @@ pub struct RootRecord {
 }
 
 /// Whether a root is a structural mode or an aerodynamic lag root.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum RootKind {
     Structural,
@@ -193,7 +209,7 @@ pub enum RootKind {
 /// part), among the tracked modes and the untracked roots. Tracked modes are structural; an
 /// untracked root is structural only when it is a real root with the structural
 /// participation of divergence, otherwise aerodynamic.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, utoipa::ToSchema)]
 pub struct LeastDampedRoot {
     pub eigenvalue_real: f64,
     pub eigenvalue_imag: f64,
@@ -204,7 +220,7 @@ pub struct LeastDampedRoot {
 }
 
 /// One sweep point for one aerodynamic model.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, utoipa::ToSchema)]
 pub struct PointRecord {
     /// Sweep value: rotor speed [rad/s] or airspeed [m/s].
     pub value: f64,
@@ -221,7 +237,7 @@ pub struct PointRecord {
 }
 
 /// All points of one aerodynamic model.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, utoipa::ToSchema)]
 pub struct ModelResult {
     pub aero_model: AeroModel,
     pub label: &'static str,
@@ -239,7 +255,7 @@ pub struct ModelResult {
 }
 
 /// A mode's share in the unstable eigenvector.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, utoipa::ToSchema)]
 pub struct Participation {
     pub mode: String,
     pub share: f64,
@@ -249,7 +265,7 @@ pub struct Participation {
 /// (crate::aeroelastic::work): destabilising positive; `share` of the sum of the positive
 /// (destabilising) pair works, 0 for a stabilising pair. The same mode twice is that mode's
 /// own aerodynamic damping.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, utoipa::ToSchema)]
 pub struct WorkPair {
     pub modes: [String; 2],
     pub work: f64,
@@ -257,7 +273,7 @@ pub struct WorkPair {
 }
 
 /// Unit of a discretisation check's differences.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum CheckUnit {
     PercentNominal,
@@ -265,7 +281,7 @@ pub enum CheckUnit {
 }
 
 /// Whether a discretisation check was done.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum CheckStatus {
     /// Both variants found the onset (the values and differences are set).
@@ -280,7 +296,7 @@ pub enum CheckStatus {
 
 /// The onset solved again with twice the strips and with more modes (differences are
 /// variant minus nominal).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, utoipa::ToSchema)]
 pub struct DiscretisationCheck {
     pub status: CheckStatus,
     /// Why the check is lost or skipped.
@@ -306,7 +322,7 @@ pub struct DiscretisationCheck {
 }
 
 /// A refined onset (or offset: re-stabilisation) of any kind.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, utoipa::ToSchema)]
 pub struct OnsetRecord {
     pub aero_model: AeroModel,
     /// `flutter`, `divergence` or `aerodynamic` (crate::aeroelastic::classification).
@@ -352,7 +368,7 @@ pub struct OnsetRecord {
 }
 
 /// The result of a `flutter_sweep` analysis.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, utoipa::ToSchema)]
 pub struct FlutterSweepOutput {
     pub analysis: &'static str,
     pub parameter: &'static str,
@@ -511,7 +527,12 @@ impl Analysis for FlutterSweep {
                     v.positive("density_kg_m3", d);
                 }
                 if let Some(p) = self.pitch_deg {
-                    v.in_range("pitch_deg", p, -20.0, 20.0);
+                    v.in_range(
+                        "pitch_deg",
+                        p,
+                        *AIRSTREAM_PITCH_DEG.start(),
+                        *AIRSTREAM_PITCH_DEG.end(),
+                    );
                 }
             }
             (Some(_), Some(_)) => v.error(
@@ -542,8 +563,15 @@ impl Analysis for FlutterSweep {
             if r.from.is_finite() && r.to.is_finite() && r.to <= r.from && r.count > 1 {
                 v.error("to", "must be greater than from");
             }
-            if !(2..=2001).contains(&r.count) {
-                v.error("count", "must lie in [2, 2001]");
+            if !SWEEP_COUNT.contains(&r.count) {
+                v.error(
+                    "count",
+                    format!(
+                        "must lie in [{}, {}]",
+                        SWEEP_COUNT.start(),
+                        SWEEP_COUNT.end()
+                    ),
+                );
             }
         });
         if let Some(models) = &self.aero_models {
@@ -568,9 +596,16 @@ impl Analysis for FlutterSweep {
             });
         }
         if let Some(n) = self.strip_count
-            && !(1..=200).contains(&n)
+            && !STRIP_COUNT.contains(&n)
         {
-            v.error("strip_count", "must lie in [1, 200]");
+            v.error(
+                "strip_count",
+                format!(
+                    "must lie in [{}, {}]",
+                    STRIP_COUNT.start(),
+                    STRIP_COUNT.end()
+                ),
+            );
         }
         if let Some(phases) = &self.blade_phases {
             v.at("blade_phases", |v| match &self.rotor {
@@ -599,11 +634,28 @@ impl Analysis for FlutterSweep {
                 }
             });
         }
-        v.in_range("damping_threshold", self.damping_threshold, -0.5, 0.5);
+        v.in_range(
+            "damping_threshold",
+            self.damping_threshold,
+            *DAMPING_THRESHOLD.start(),
+            *DAMPING_THRESHOLD.end(),
+        );
         v.at("periodicity", |v| {
-            v.in_range("tolerance", self.periodicity.tolerance, 1e-12, 1e-2);
-            if !(1..=200).contains(&self.periodicity.max_iterations) {
-                v.error("max_iterations", "must lie in [1, 200]");
+            v.in_range(
+                "tolerance",
+                self.periodicity.tolerance,
+                *PERIODICITY_TOLERANCE.start(),
+                *PERIODICITY_TOLERANCE.end(),
+            );
+            if !PERIODICITY_ITERATIONS.contains(&self.periodicity.max_iterations) {
+                v.error(
+                    "max_iterations",
+                    format!(
+                        "must lie in [{}, {}]",
+                        PERIODICITY_ITERATIONS.start(),
+                        PERIODICITY_ITERATIONS.end()
+                    ),
+                );
             }
         });
     }

@@ -3,6 +3,7 @@
 //! aerodynamic model beside Theodorsen (wing and rotor) and Loewy (rotor) as references.
 
 use std::f64::consts::PI;
+use std::ops::RangeInclusive;
 
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
@@ -19,8 +20,17 @@ use crate::aero::{AeroModel, LoadComponents};
 use crate::error::AnalysisError;
 use crate::validation::Validator;
 
+// The bounds the validator enforces; the OpenAPI schema states the same constants
+// (src/service/openapi/bounds.rs).
+/// A rotor strip's trim thrust coefficient.
+pub const THRUST_COEFFICIENT: RangeInclusive<f64> = 1e-6..=0.1;
+/// A rotor strip's trim pitch [deg].
+pub const TRIM_PITCH_DEG: RangeInclusive<f64> = -30.0..=30.0;
+/// Frequencies of one response.
+pub const MAX_FREQUENCIES: usize = 10_000;
+
 /// The frequency axis in which the sweep is given.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum FrequencyAxis {
     /// Reduced frequency k = ωb/U.
@@ -32,7 +42,7 @@ pub enum FrequencyAxis {
 }
 
 /// The frequencies of the sweep: `values`, or `count` evenly spaced points from `from` to `to`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Frequencies {
     pub axis: FrequencyAxis,
@@ -43,7 +53,7 @@ pub struct Frequencies {
 }
 
 /// The trim of a rotor strip: its mean thrust coefficient, or its pitch.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct StripTrim {
     /// Annulus thrust coefficient C_T,0 of the strip (the paper's Figure 12 gives 0.008263).
@@ -53,7 +63,7 @@ pub struct StripTrim {
 }
 
 /// The `frequency_response` document.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FrequencyResponse {
     pub section: Section,
@@ -72,7 +82,7 @@ pub struct FrequencyResponse {
 }
 
 /// Amplitude and phase of one normalised complex load.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, utoipa::ToSchema)]
 pub struct Phasor {
     pub amplitude: f64,
     pub phase_deg: f64,
@@ -92,7 +102,7 @@ impl From<Complex64> for Phasor {
 }
 
 /// The loads of one curve at one frequency.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, utoipa::ToSchema)]
 pub struct ResponsePoint {
     /// Circulatory lift over its quasi-steady value: the lift deficiency function.
     pub circulatory_lift: Phasor,
@@ -106,7 +116,7 @@ pub struct ResponsePoint {
 }
 
 /// One curve: a model or a reference, at every frequency.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, utoipa::ToSchema)]
 pub struct ResponseCurve {
     /// `quasi_steady`, `wagner`, `wagner_inflow`, `wagner_inflow_periodic`, `theodorsen`, `loewy`.
     pub name: String,
@@ -115,7 +125,7 @@ pub struct ResponseCurve {
 }
 
 /// The result of a `frequency_response` analysis.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, utoipa::ToSchema)]
 pub struct FrequencyResponseOutput {
     pub analysis: &'static str,
     pub motion: HarmonicMotion,
@@ -277,8 +287,18 @@ impl Analysis for FrequencyResponse {
                     "a rotor strip needs a trim: thrust_coefficient or pitch_deg",
                 ),
                 Some(t) => v.at("trim", |v| match (t.thrust_coefficient, t.pitch_deg) {
-                    (Some(ct), None) => v.in_range("thrust_coefficient", ct, 1e-6, 0.1),
-                    (None, Some(p)) => v.in_range("pitch_deg", p, -30.0, 30.0),
+                    (Some(ct), None) => v.in_range(
+                        "thrust_coefficient",
+                        ct,
+                        *THRUST_COEFFICIENT.start(),
+                        *THRUST_COEFFICIENT.end(),
+                    ),
+                    (None, Some(p)) => v.in_range(
+                        "pitch_deg",
+                        p,
+                        *TRIM_PITCH_DEG.start(),
+                        *TRIM_PITCH_DEG.end(),
+                    ),
                     _ => v.error("", "give exactly one of thrust_coefficient and pitch_deg"),
                 }),
             }
@@ -292,8 +312,11 @@ impl Analysis for FrequencyResponse {
             }
             match (&f.values, f.from, f.to, f.count) {
                 (Some(values), None, None, None) => {
-                    if values.is_empty() || values.len() > 10_000 {
-                        v.error("values", "needs between 1 and 10000 frequencies");
+                    if values.is_empty() || values.len() > MAX_FREQUENCIES {
+                        v.error(
+                            "values",
+                            format!("needs between 1 and {MAX_FREQUENCIES} frequencies"),
+                        );
                     }
                     for (i, x) in values.iter().enumerate() {
                         v.at("values", |v| v.positive(&i.to_string(), *x));
@@ -305,8 +328,8 @@ impl Analysis for FrequencyResponse {
                     if from.is_finite() && to.is_finite() && to < from {
                         v.error("to", "must not be below from");
                     }
-                    if count == 0 || count > 10_000 {
-                        v.error("count", "must lie in [1, 10000]");
+                    if count == 0 || count > MAX_FREQUENCIES {
+                        v.error("count", format!("must lie in [1, {MAX_FREQUENCIES}]"));
                     }
                 }
                 _ => v.error("", "give either values, or from, to and count"),

@@ -38,7 +38,7 @@ pub trait Analysis {
 }
 
 /// Every analysis kind, tagged by the document's `analysis` field.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, utoipa::ToSchema)]
 #[serde(tag = "analysis", rename_all = "snake_case")]
 pub enum AnalysisDocument {
     /// Pitch step of a wing section or rotor blade strip (paper §3.1, Figure 11, Table 3).
@@ -52,7 +52,7 @@ pub enum AnalysisDocument {
 }
 
 /// The result of any analysis kind.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, utoipa::ToSchema)]
 #[serde(untagged)]
 pub enum AnalysisOutput {
     PitchStep(pitch_step::PitchStepOutput),

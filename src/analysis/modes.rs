@@ -10,6 +10,7 @@
 //! tracking error).
 
 use std::f64::consts::PI;
+use std::ops::RangeInclusive;
 
 use serde::{Deserialize, Serialize};
 
@@ -22,8 +23,11 @@ use crate::validation::Validator;
 
 /// Largest number of rotor speeds in one document.
 pub const MAX_ROTOR_SPEEDS: usize = 2000;
+/// Collective pitch of a fan plot [deg] (the validator and the OpenAPI schema,
+/// src/service/openapi/bounds.rs, state this constant).
+pub const COLLECTIVE_DEG: RangeInclusive<f64> = -45.0..=45.0;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum RotorSpeedUnit {
     RadS,
@@ -33,7 +37,7 @@ pub enum RotorSpeedUnit {
 }
 
 /// The rotor speeds: `values`, or `count` evenly spaced from `from` to `to`, in `unit`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RotorSpeeds {
     pub unit: RotorSpeedUnit,
@@ -127,7 +131,7 @@ impl RotorSpeeds {
 }
 
 /// The `modes` document.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Modes {
     pub blade: BladeDefinition,
@@ -145,7 +149,7 @@ pub struct Modes {
 
 /// A mode's shape at one station, normalised so that the dominant component's largest
 /// magnitude along the span is 1 (flap and lag in metres, pitch in radians per unit).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
 pub struct ShapePoint {
     pub radius_m: f64,
     pub flap_m: f64,
@@ -153,7 +157,7 @@ pub struct ShapePoint {
     pub lag_m: f64,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
 pub struct ModeResult {
     pub name: String,
     pub family: ModeFamily,
@@ -168,7 +172,7 @@ pub struct ModeResult {
     pub shape: Option<Vec<ShapePoint>>,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
 pub struct ModesPoint {
     pub rotor_speed_rad_s: f64,
     pub rotor_speed_rpm: f64,
@@ -176,7 +180,7 @@ pub struct ModesPoint {
     pub modes: Vec<ModeResult>,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
 pub struct ModesOutput {
     pub nominal_rotor_speed_rad_s: Option<f64>,
     pub points: Vec<ModesPoint>,
@@ -227,7 +231,12 @@ impl Analysis for Modes {
     fn validate(&self, v: &mut Validator) {
         v.at("blade", |v| self.blade.validate(v));
         v.at("rotor_speeds", |v| self.rotor_speeds.validate(v));
-        v.in_range("collective_deg", self.collective_deg, -45.0, 45.0);
+        v.in_range(
+            "collective_deg",
+            self.collective_deg,
+            *COLLECTIVE_DEG.start(),
+            *COLLECTIVE_DEG.end(),
+        );
         if let Some(rho) = self.air_density_kg_m3 {
             v.positive("air_density_kg_m3", rho);
         }

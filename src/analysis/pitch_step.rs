@@ -10,6 +10,7 @@
 //!   trim, from the linearised inflow; what an aeroelastic perturbation sees.
 
 use serde::{Deserialize, Serialize};
+use std::ops::RangeInclusive;
 
 use super::csv::{CsvTable, number};
 use super::section_input::{Flow, RotorStrip, Section, default_density_kg_m3};
@@ -25,8 +26,17 @@ fn default_samples() -> usize {
     401
 }
 
+// The bounds the validator enforces; the OpenAPI schema states the same constants
+// (src/service/openapi/bounds.rs).
+/// Pitch before the step and size of the step [deg].
+pub const PITCH_DEG: RangeInclusive<f64> = -30.0..=30.0;
+/// Longest simulated time [s].
+pub const MAX_DURATION_S: f64 = 600.0;
+/// Samples of the time histories.
+pub const OUTPUT_SAMPLES: RangeInclusive<usize> = 2..=100_000;
+
 /// The `pitch_step` document.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PitchStep {
     pub section: Section,
@@ -55,7 +65,7 @@ pub struct PitchStep {
 }
 
 /// Steady results.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, utoipa::ToSchema)]
 pub struct PitchStepSteady {
     /// Secant ratio Δα_eff/Δθ between the steady states before and after the step.
     pub lift_deficiency: f64,
@@ -73,7 +83,7 @@ pub struct PitchStepSteady {
 }
 
 /// Time histories, one array per quantity.
-#[derive(Debug, Clone, Serialize, Default)]
+#[derive(Debug, Clone, Serialize, Default, utoipa::ToSchema)]
 pub struct PitchStepHistory {
     pub time_s: Vec<f64>,
     pub pitch_deg: Vec<f64>,
@@ -86,7 +96,7 @@ pub struct PitchStepHistory {
 }
 
 /// The result of a `pitch_step` analysis.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, utoipa::ToSchema)]
 pub struct PitchStepOutput {
     pub analysis: &'static str,
     pub aero_model: AeroModel,
@@ -157,21 +167,33 @@ impl Analysis for PitchStep {
             flow.validate_model(v, "aero_model", m);
         }
         if let Some(p) = self.initial_pitch_deg {
-            v.in_range("initial_pitch_deg", p, -30.0, 30.0);
+            v.in_range("initial_pitch_deg", p, *PITCH_DEG.start(), *PITCH_DEG.end());
         }
-        v.in_range("pitch_step_deg", self.pitch_step_deg, -30.0, 30.0);
+        v.in_range(
+            "pitch_step_deg",
+            self.pitch_step_deg,
+            *PITCH_DEG.start(),
+            *PITCH_DEG.end(),
+        );
         if self.pitch_step_deg == 0.0 {
             v.error("pitch_step_deg", "must not be zero");
         }
         v.non_negative("ramp_time_s", self.ramp_time_s);
         if let Some(d) = self.duration_s {
             v.positive("duration_s", d);
-            if d.is_finite() && d > 600.0 {
-                v.error("duration_s", "must be at most 600 s");
+            if d.is_finite() && d > MAX_DURATION_S {
+                v.error("duration_s", format!("must be at most {MAX_DURATION_S} s"));
             }
         }
-        if !(2..=100_000).contains(&self.output_samples) {
-            v.error("output_samples", "must lie in [2, 100000]");
+        if !OUTPUT_SAMPLES.contains(&self.output_samples) {
+            v.error(
+                "output_samples",
+                format!(
+                    "must lie in [{}, {}]",
+                    OUTPUT_SAMPLES.start(),
+                    OUTPUT_SAMPLES.end()
+                ),
+            );
         }
     }
 

@@ -19,7 +19,7 @@ fn default_a_h() -> f64 {
 }
 
 /// The airfoil section.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Section {
     pub semichord_m: f64,
@@ -31,7 +31,7 @@ pub struct Section {
 }
 
 /// The strip's place on a rotor in hover or axial climb.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RotorStrip {
     pub blade_count: u32,
@@ -65,10 +65,17 @@ impl RotorStrip {
     }
 
     pub fn validate(&self, v: &mut Validator) {
-        if self.blade_count == 0 {
-            v.error("blade_count", "must be at least 1");
-        } else if self.blade_count > 64 {
-            v.error("blade_count", "must be at most 64");
+        let blade_count = &crate::analysis::definitions::BLADE_COUNT;
+        if self.blade_count < *blade_count.start() {
+            v.error(
+                "blade_count",
+                format!("must be at least {}", blade_count.start()),
+            );
+        } else if self.blade_count > *blade_count.end() {
+            v.error(
+                "blade_count",
+                format!("must be at most {}", blade_count.end()),
+            );
         }
         v.positive("rotor_radius_m", self.rotor_radius_m);
         v.positive("rotor_speed_rad_s", self.rotor_speed_rad_s);
@@ -105,7 +112,13 @@ pub fn default_density_kg_m3() -> f64 {
 impl Section {
     pub fn validate(&self, v: &mut Validator) {
         v.positive("semichord_m", self.semichord_m);
-        v.in_range("elastic_axis_a_h", self.elastic_axis_a_h, -1.0, 1.0);
+        let a_h = &crate::structure::typical_section::ELASTIC_AXIS_A_H;
+        v.in_range(
+            "elastic_axis_a_h",
+            self.elastic_axis_a_h,
+            *a_h.start(),
+            *a_h.end(),
+        );
         v.at("airfoil", |v| self.airfoil.validate(v));
     }
 }

@@ -6,7 +6,6 @@ use axum::Router;
 use axum::extract::DefaultBodyLimit;
 use axum::http::{HeaderName, Method, Request, StatusCode, header};
 use axum::middleware::{from_fn_with_state, map_response};
-use axum::routing::get;
 use tower::ServiceBuilder;
 use tower_http::compression::CompressionLayer;
 use tower_http::cors::{Any, CorsLayer};
@@ -15,42 +14,60 @@ use tower_http::request_id::{MakeRequestUuid, PropagateRequestIdLayer, SetReques
 use tower_http::timeout::TimeoutLayer;
 use tower_http::trace::{DefaultOnResponse, TraceLayer};
 use tracing::Level;
+use utoipa::OpenApi;
+use utoipa_axum::router::OpenApiRouter;
+use utoipa_axum::routes;
 
 use super::auth;
 use super::problem::{StorageFailed, ensure_problem_json};
 use super::routes::{analyses, blades, health, openapi, rotors};
 use super::state::Shared;
 
-/// The API's router; `openapi/openapi.yaml` describes every route (a test checks both ways).
+/// The operations whose time limit starts after the long-poll's `max_wait`.
+fn long_poll_routes() -> OpenApiRouter<Arc<Shared>> {
+    OpenApiRouter::new().routes(routes!(analyses::get, analyses::cancel))
+}
+
+/// Every other operation.
+fn other_routes() -> OpenApiRouter<Arc<Shared>> {
+    OpenApiRouter::new()
+        .routes(routes!(health::healthz))
+        .routes(routes!(health::readyz))
+        .routes(routes!(openapi::openapi_yaml))
+        .routes(routes!(blades::list, blades::create))
+        .routes(routes!(blades::get))
+        .routes(routes!(rotors::list, rotors::create))
+        .routes(routes!(rotors::get))
+        .routes(routes!(analyses::list, analyses::submit))
+        .routes(routes!(analyses::results))
+        .routes(routes!(analyses::results_csv))
+        .routes(routes!(analyses::onsets))
+        .routes(routes!(analyses::plot_svg))
+}
+
+/// Every operation with its documentation (each handler's `#[utoipa::path]`, collected by
+/// utoipa-axum as the route is added: a route cannot be served undocumented). The OpenAPI
+/// document is this router's (crate::service::openapi).
+pub fn api_routes() -> OpenApiRouter<Arc<Shared>> {
+    OpenApiRouter::with_openapi(crate::service::openapi::ApiDoc::openapi())
+        .merge(other_routes())
+        .merge(long_poll_routes())
+}
+
+/// The API's router: the routes of [`api_routes`] with their time limits and the layers.
 pub fn router(shared: Arc<Shared>) -> Router {
     let config = &shared.config;
     // the long-poll may take up to `max_wait`; its time limit starts after that
-    let long_poll = Router::new()
-        .route(
-            "/v1/analyses/{id}",
-            get(analyses::get).delete(analyses::cancel),
-        )
-        .layer(TimeoutLayer::with_status_code(
-            StatusCode::REQUEST_TIMEOUT,
-            config.max_wait + config.request_timeout,
-        ));
-    let api = Router::new()
-        .route("/healthz", get(health::healthz))
-        .route("/readyz", get(health::readyz))
-        .route("/openapi.yaml", get(openapi::openapi_yaml))
-        .route("/v1/blades", get(blades::list).post(blades::create))
-        .route("/v1/blades/{id}", get(blades::get))
-        .route("/v1/rotors", get(rotors::list).post(rotors::create))
-        .route("/v1/rotors/{id}", get(rotors::get))
-        .route("/v1/analyses", get(analyses::list).post(analyses::submit))
-        .route("/v1/analyses/{id}/results", get(analyses::results))
-        .route("/v1/analyses/{id}/results.csv", get(analyses::results_csv))
-        .route("/v1/analyses/{id}/onsets", get(analyses::onsets))
-        .route("/v1/analyses/{id}/plot.svg", get(analyses::plot_svg))
-        .layer(TimeoutLayer::with_status_code(
-            StatusCode::REQUEST_TIMEOUT,
-            config.request_timeout,
-        ));
+    let (long_poll, _) = long_poll_routes().split_for_parts();
+    let long_poll = long_poll.layer(TimeoutLayer::with_status_code(
+        StatusCode::REQUEST_TIMEOUT,
+        config.max_wait + config.request_timeout,
+    ));
+    let (api, _) = other_routes().split_for_parts();
+    let api = api.layer(TimeoutLayer::with_status_code(
+        StatusCode::REQUEST_TIMEOUT,
+        config.request_timeout,
+    ));
     let cors = CorsLayer::new()
         .allow_origin(Any)
         .allow_methods([Method::GET, Method::POST, Method::DELETE])

@@ -13,7 +13,7 @@ use crate::structure::section::{AerodynamicSpan, SectionGeometry};
 use crate::structure::typical_section::TypicalSection;
 use crate::validation::{ValidationErrors, Validator};
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum BladeDefinition {
     /// Distributed sectional properties, rotating finite-element beam.

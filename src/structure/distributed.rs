@@ -11,6 +11,7 @@
 //! linearly with radius.
 
 use serde::{Deserialize, Serialize};
+use std::ops::RangeInclusive;
 
 use crate::aero::Airfoil;
 use crate::structure::section::{AerodynamicSpan, SectionGeometry, interpolate, nearest};
@@ -24,8 +25,19 @@ pub const DEFAULT_MODE_COUNT: usize = 8;
 /// Largest element count accepted (cost of one modal solve grows with its cube).
 pub const MAX_ELEMENT_COUNT: usize = 400;
 
+// The bounds the validator enforces; the OpenAPI schema states the same constants
+// (src/service/openapi/bounds.rs).
+/// Precone [deg].
+pub const PRECONE_DEG: RangeInclusive<f64> = -20.0..=20.0;
+/// Built-in twist of a station [deg] (also of a modal blade's station).
+pub const TWIST_DEG: RangeInclusive<f64> = -90.0..=90.0;
+/// A position on the chord from the leading edge (elastic axis, CG).
+pub const CHORD_FRACTION: RangeInclusive<f64> = 0.0..=1.0;
+/// A viscous damping ratio (structural, modal, of a typical section's springs).
+pub const DAMPING_RATIO: RangeInclusive<f64> = 0.0..=0.999;
+
 /// One spanwise station of sectional properties.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DistributedStation {
     /// Distance from the rotation axis, measured along the undeformed (preconed) blade axis.
@@ -67,7 +79,7 @@ pub struct DistributedStation {
 /// Articulated root: flap and lag hinges between the rotation axis and the blade root, then a
 /// pitch bearing restrained by the pitch link. The hinges are joined to the blade root (the
 /// first station) by rigid massless links.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ArticulatedRoot {
     /// Flap hinge distance from the rotation axis (0 ≤ e ≤ first station radius).
@@ -89,7 +101,7 @@ pub struct ArticulatedRoot {
 
 /// Hingeless root: the first station is clamped, unless a root spring is given for a rotation,
 /// which then becomes a spring-restrained degree of freedom.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct HingelessRoot {
     #[serde(default)]
@@ -101,7 +113,7 @@ pub struct HingelessRoot {
     pub torsion_spring_n_m_rad: Option<f64>,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum BladeRoot {
     Articulated(ArticulatedRoot),
@@ -109,7 +121,7 @@ pub enum BladeRoot {
 }
 
 /// A blade described by distributed properties.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DistributedBlade {
     /// At least two, radius strictly increasing; the first is the blade root, the last the tip.
@@ -318,7 +330,12 @@ impl DistributedBlade {
                 }
             }
         });
-        v.in_range("precone_deg", self.precone_deg, -20.0, 20.0);
+        v.in_range(
+            "precone_deg",
+            self.precone_deg,
+            *PRECONE_DEG.start(),
+            *PRECONE_DEG.end(),
+        );
         if self.element_count == 0 || self.element_count > MAX_ELEMENT_COUNT {
             v.error(
                 "element_count",
@@ -344,8 +361,8 @@ impl DistributedBlade {
         v.in_range(
             "structural_damping_ratio",
             self.structural_damping_ratio,
-            0.0,
-            0.999,
+            *DAMPING_RATIO.start(),
+            *DAMPING_RATIO.end(),
         );
         if let Some(rc) = self.root_cutout_m {
             let (r0, tip) = (root_r, self.tip_radius_m());
@@ -362,18 +379,23 @@ impl DistributedBlade {
 fn validate_station(s: &DistributedStation, v: &mut Validator) {
     v.non_negative("radius_m", s.radius_m);
     v.positive("chord_m", s.chord_m);
-    v.in_range("twist_deg", s.twist_deg, -90.0, 90.0);
+    v.in_range(
+        "twist_deg",
+        s.twist_deg,
+        *TWIST_DEG.start(),
+        *TWIST_DEG.end(),
+    );
     v.in_range(
         "elastic_axis_chord_fraction",
         s.elastic_axis_chord_fraction,
-        0.0,
-        1.0,
+        *CHORD_FRACTION.start(),
+        *CHORD_FRACTION.end(),
     );
     v.in_range(
         "center_of_gravity_chord_fraction",
         s.center_of_gravity_chord_fraction,
-        0.0,
-        1.0,
+        *CHORD_FRACTION.start(),
+        *CHORD_FRACTION.end(),
     );
     v.positive("mass_per_length_kg_m", s.mass_per_length_kg_m);
     v.positive("flap_stiffness_n_m2", s.flap_stiffness_n_m2);

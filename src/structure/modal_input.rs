@@ -25,7 +25,7 @@ use crate::structure::section::{AerodynamicSpan, SectionGeometry, interpolate, n
 use crate::validation::Validator;
 
 /// Aerodynamic data of one station.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ModalStation {
     pub radius_m: f64,
@@ -37,14 +37,14 @@ pub struct ModalStation {
     pub airfoil: Option<Airfoil>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FrequencyPoint {
     pub rotor_speed_rad_s: f64,
     pub frequency_rad_s: f64,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct InputMode {
     #[serde(default)]
@@ -72,7 +72,7 @@ pub struct InputMode {
     pub lag_m: Vec<f64>,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ModalBlade {
     /// At least two, radius strictly increasing.
@@ -152,12 +152,14 @@ impl ModalBlade {
                 v.at(i, |v| {
                     v.non_negative("radius_m", s.radius_m);
                     v.positive("chord_m", s.chord_m);
-                    v.in_range("twist_deg", s.twist_deg, -90.0, 90.0);
+                    let twist = &crate::structure::distributed::TWIST_DEG;
+                    let chord = &crate::structure::distributed::CHORD_FRACTION;
+                    v.in_range("twist_deg", s.twist_deg, *twist.start(), *twist.end());
                     v.in_range(
                         "elastic_axis_chord_fraction",
                         s.elastic_axis_chord_fraction,
-                        0.0,
-                        1.0,
+                        *chord.start(),
+                        *chord.end(),
                     );
                     if let Some(a) = &s.airfoil {
                         v.at("airfoil", |v| a.validate(v));
@@ -313,7 +315,13 @@ fn tributary(r: &[f64], i: usize) -> f64 {
 
 fn validate_mode(m: &InputMode, stations: usize, v: &mut Validator) {
     v.positive("generalized_mass_kg", m.generalized_mass_kg);
-    v.in_range("damping_ratio", m.damping_ratio, 0.0, 0.999);
+    let damping = &crate::structure::distributed::DAMPING_RATIO;
+    v.in_range(
+        "damping_ratio",
+        m.damping_ratio,
+        *damping.start(),
+        *damping.end(),
+    );
     match (&m.frequencies, m.nonrotating_frequency_rad_s) {
         (Some(_), Some(_)) => v.error(
             "frequencies",

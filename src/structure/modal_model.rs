@@ -25,7 +25,7 @@ use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
 /// The dominant content of a mode, as fractions of its modal kinetic energy (they sum to 1).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, utoipa::ToSchema)]
 pub struct ModeContent {
     pub flap: f64,
     pub lag: f64,
@@ -33,7 +33,7 @@ pub struct ModeContent {
 }
 
 /// Family of a mode by its dominant content.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum ModeFamily {
     Flap,
@@ -44,7 +44,7 @@ pub enum ModeFamily {
 }
 
 /// One retained mode.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
 pub struct ModeInfo {
     /// F1, F2, … L1, … T1, … by dominant content (numbered in frequency order per family);
     /// for a typical section "h" and "alpha".
@@ -56,7 +56,7 @@ pub struct ModeInfo {
 }
 
 /// Motion of every mode at one spanwise station, per unit modal coordinate.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
 pub struct StationMotion {
     pub radius_m: f64,
     pub flap_m: Vec<f64>,

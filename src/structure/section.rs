@@ -6,7 +6,7 @@ use serde::Serialize;
 use crate::aero::Airfoil;
 
 /// Spanwise extent of the aerodynamic surface [m from the rotation axis].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, utoipa::ToSchema)]
 pub struct AerodynamicSpan {
     /// Root cut-out: the inboard end of the lifting surface.
     pub root_radius_m: f64,
@@ -21,7 +21,7 @@ impl AerodynamicSpan {
 }
 
 /// Aerodynamic section at one radius (MODEL.md §1 conventions).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
 pub struct SectionGeometry {
     pub radius_m: f64,
     pub chord_m: f64,

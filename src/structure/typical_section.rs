@@ -13,6 +13,7 @@
 //! either given, or follows from the mass ratio μ = m / (π ρ b²) and the air density.
 
 use std::f64::consts::PI;
+use std::ops::RangeInclusive;
 
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
@@ -23,7 +24,11 @@ use crate::structure::modal_model::{ModalModel, ModeContent, ModeFamily, ModeInf
 use crate::structure::section::{AerodynamicSpan, SectionGeometry};
 use crate::validation::{ValidationErrors, Validator};
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// a_h, the elastic axis aft of mid-chord in semichords: on the chord (also of a `Section`).
+/// The validator and the OpenAPI schema (src/service/openapi/bounds.rs) state this constant.
+pub const ELASTIC_AXIS_A_H: RangeInclusive<f64> = -1.0..=1.0;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TypicalSection {
     pub semichord_m: f64,
@@ -52,7 +57,12 @@ pub struct TypicalSection {
 impl TypicalSection {
     pub fn validate(&self, v: &mut Validator) {
         v.positive("semichord_m", self.semichord_m);
-        v.in_range("elastic_axis_a_h", self.elastic_axis_a_h, -1.0, 1.0);
+        v.in_range(
+            "elastic_axis_a_h",
+            self.elastic_axis_a_h,
+            *ELASTIC_AXIS_A_H.start(),
+            *ELASTIC_AXIS_A_H.end(),
+        );
         v.finite("static_unbalance_x_alpha", self.static_unbalance_x_alpha);
         if self.elastic_axis_a_h.is_finite() && self.static_unbalance_x_alpha.is_finite() {
             // CG position aft of mid-chord in semichords must stay on the chord.
@@ -93,11 +103,12 @@ impl TypicalSection {
         }
         v.positive("plunge_frequency_rad_s", self.plunge_frequency_rad_s);
         v.positive("pitch_frequency_rad_s", self.pitch_frequency_rad_s);
+        let damping = &crate::structure::distributed::DAMPING_RATIO;
         v.in_range(
             "structural_damping_ratio",
             self.structural_damping_ratio,
-            0.0,
-            0.999,
+            *damping.start(),
+            *damping.end(),
         );
         if let Some(a) = &self.airfoil {
             v.at("airfoil", |v| a.validate(v));

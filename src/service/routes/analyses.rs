@@ -124,17 +124,28 @@ fn write_canonical(value: &Value, out: &mut String) {
 }
 
 /// The `Idempotency-Key` header, if any: 1 to 255 visible ASCII characters.
+/// Length of an `Idempotency-Key` (visible ASCII characters); the OpenAPI schema states the
+/// same constant (src/service/openapi/bounds.rs).
+pub const IDEMPOTENCY_KEY_LEN: std::ops::RangeInclusive<usize> = 1..=255;
+
 fn idempotency_key(headers: &HeaderMap) -> Result<Option<String>, Problem> {
     let Some(raw) = headers.get("idempotency-key") else {
         return Ok(None);
     };
     match raw.to_str() {
-        Ok(s) if (1..=255).contains(&s.len()) && s.bytes().all(|b| b.is_ascii_graphic()) => {
+        Ok(s)
+            if IDEMPOTENCY_KEY_LEN.contains(&s.len())
+                && s.bytes().all(|b| b.is_ascii_graphic()) =>
+        {
             Ok(Some(s.to_string()))
         }
         _ => Err(Problem::new(
             Kind::BadRequest,
-            "Idempotency-Key must be 1 to 255 visible ASCII characters",
+            format!(
+                "Idempotency-Key must be {} to {} visible ASCII characters",
+                IDEMPOTENCY_KEY_LEN.start(),
+                IDEMPOTENCY_KEY_LEN.end()
+            ),
         )),
     }
 }
@@ -217,6 +228,29 @@ fn respond(shared: &Shared, outcome: SubmitOutcome) -> Result<Response, Problem>
 }
 
 /// `POST /v1/analyses`
+#[utoipa::path(
+    post,
+    path = "/v1/analyses",
+    tag = "analyses",
+    operation_id = "submitAnalysis",
+    summary = "Submit an analysis",
+    description = "The body is an analysis document, the same that `rotorflutter run` takes; a blade or rotor may be inline or referenced by the id of a stored definition. The document is validated before it is queued (every offending field is reported at once).\n\n`202` means the submission is committed to the database. A submission whose canonical input (keys sorted, references resolved) equals that of an analysis that already succeeded reuses the stored result: it is answered `succeeded` at once with `reused_result: true`. With an `Idempotency-Key`, a retry of the same request answers the analysis of the first (header `Idempotent-Replayed: true`); the same key with a different body is a `422`.",
+    params(("Idempotency-Key" = Option<String>, Header, description = "A client-chosen key (1-255 visible ASCII characters) that makes retries safe.")),
+    request_body(content = crate::analysis::AnalysisDocument, content_type = "application/json"),
+    responses(
+        (status = 401, response = crate::service::openapi::responses::Unauthorized),
+        (status = 202, description = "Accepted (committed); poll the `Location`.", body = crate::service::openapi::schemas::Analysis, headers(
+            ("Location" = String, description = "The path of the created resource."),
+            ("Idempotent-Replayed" = String, description = "Present (`true`) when this answers a retry with a known Idempotency-Key.")
+        )),
+        (status = 400, response = crate::service::openapi::responses::BadRequest),
+        (status = 413, response = crate::service::openapi::responses::PayloadTooLarge),
+        (status = 415, response = crate::service::openapi::responses::UnsupportedMediaType),
+        (status = 422, response = crate::service::openapi::responses::ValidationFailed),
+        (status = 503, response = crate::service::openapi::responses::QueueFull),
+        (status = 507, response = crate::service::openapi::responses::StorageFull)
+    )
+)]
 pub async fn submit(
     State(shared): State<Arc<Shared>>,
     headers: HeaderMap,
@@ -270,6 +304,22 @@ async fn row_or_404(shared: &Shared, id: &str) -> Result<AnalysisRow, Problem> {
 }
 
 /// `GET /v1/analyses/{id}[?wait=SECONDS]`
+#[utoipa::path(
+    get,
+    path = "/v1/analyses/{id}",
+    tag = "analyses",
+    operation_id = "getAnalysis",
+    summary = "Status, progress, timestamps and error of an analysis",
+    description = "With `wait`, a long-poll: answers as soon as the analysis reaches a terminal status (`succeeded`, `failed`, `cancelled`), or when `wait` seconds have passed, with its status then. `wait` is capped by the server's configured maximum (60 s by default).",
+    params(("id" = String, Path, description = "A UUID as the service issued it."), ("wait" = Option<f64>, Query, description = "Seconds to wait for a terminal status (a non-negative number).")),
+    responses(
+        (status = 401, response = crate::service::openapi::responses::Unauthorized),
+        (status = 200, description = "The analysis.", body = crate::service::openapi::schemas::Analysis),
+        (status = 400, response = crate::service::openapi::responses::BadRequest),
+        (status = 404, response = crate::service::openapi::responses::NotFound),
+        (status = 500, response = crate::service::openapi::responses::DamagedResult)
+    )
+)]
 pub async fn get(
     State(shared): State<Arc<Shared>>,
     Path(id): Path<String>,
@@ -312,6 +362,24 @@ pub async fn get(
 /// at its next point (202); a succeeded or failed one is deleted with its stored results (204;
 /// a result another analysis of the same input refers to stays for that one); a cancelled one
 /// stays cancelled (200).
+#[utoipa::path(
+    delete,
+    path = "/v1/analyses/{id}",
+    tag = "analyses",
+    operation_id = "cancelAnalysis",
+    summary = "Cancel an analysis",
+    description = "A queued analysis is cancelled at once (`200`, status `cancelled`). A running one stops at its next point (`202`, `cancel_requested: true`; poll until `cancelled`). Cancelling a cancelled analysis again answers `200`. A succeeded or failed analysis is deleted with its stored results (`204`; afterwards the analysis is `404`; a result that another analysis of the same input refers to stays for that analysis).",
+    params(("id" = String, Path, description = "A UUID as the service issued it.")),
+    responses(
+        (status = 401, response = crate::service::openapi::responses::Unauthorized),
+        (status = 200, description = "Cancelled.", body = crate::service::openapi::schemas::Analysis),
+        (status = 202, description = "Cancellation requested; the worker stops at its next point.", body = crate::service::openapi::schemas::Analysis),
+        (status = 204, description = "The finished analysis and its stored results were deleted."),
+        (status = 404, response = crate::service::openapi::responses::NotFound),
+        (status = 503, response = crate::service::openapi::responses::StorageUnavailable),
+        (status = 507, response = crate::service::openapi::responses::StorageFull)
+    )
+)]
 pub async fn cancel(
     State(shared): State<Arc<Shared>>,
     Path(id): Path<String>,
@@ -343,6 +411,19 @@ pub async fn cancel(
 }
 
 /// `GET /v1/analyses?limit=&before=`: newest first.
+#[utoipa::path(
+    get,
+    path = "/v1/analyses",
+    tag = "analyses",
+    operation_id = "listAnalyses",
+    summary = "List analyses, newest first",
+    params(("limit" = Option<i64>, Query, description = "Items per page (default 20)."), ("before" = Option<String>, Query, description = "The id of the last item of the previous page (see `next`).")),
+    responses(
+        (status = 401, response = crate::service::openapi::responses::Unauthorized),
+        (status = 200, description = "One page.", body = crate::service::openapi::schemas::AnalysisPage),
+        (status = 400, response = crate::service::openapi::responses::BadRequest)
+    )
+)]
 pub async fn list(
     State(shared): State<Arc<Shared>>,
     QueryParams(page): QueryParams<PageParams>,
@@ -448,6 +529,26 @@ fn csv_text(id: &str, body: String) -> Response {
 }
 
 /// `GET /v1/analyses/{id}/results`: JSON, or CSV with `Accept: text/csv`.
+#[utoipa::path(
+    get,
+    path = "/v1/analyses/{id}/results",
+    tag = "analyses",
+    operation_id = "getResults",
+    summary = "The results, as JSON or (with Accept: text/csv) CSV",
+    description = "Content negotiation by `Accept` (q-values honoured; JSON when absent). The CSV is the table of the output contract, header line first, stored at completion.",
+    params(("id" = String, Path, description = "A UUID as the service issued it.")),
+    responses(
+        (status = 401, response = crate::service::openapi::responses::Unauthorized),
+        (status = 200, description = "The results.", content(
+            (crate::analysis::AnalysisOutput = "application/json"),
+            (String = "text/csv")
+        ), headers(("Vary" = String, description = "`accept`: the representation depends on it."))),
+        (status = 404, response = crate::service::openapi::responses::NotFound),
+        (status = 406, response = crate::service::openapi::responses::NotAcceptable),
+        (status = 409, response = crate::service::openapi::responses::Conflict),
+        (status = 500, response = crate::service::openapi::responses::DamagedResult)
+    )
+)]
 pub async fn results(
     State(shared): State<Arc<Shared>>,
     Path(id): Path<String>,
@@ -471,6 +572,21 @@ pub async fn results(
 }
 
 /// `GET /v1/analyses/{id}/results.csv`
+#[utoipa::path(
+    get,
+    path = "/v1/analyses/{id}/results.csv",
+    tag = "analyses",
+    operation_id = "getResultsCsv",
+    summary = "The results as CSV",
+    params(("id" = String, Path, description = "A UUID as the service issued it.")),
+    responses(
+        (status = 401, response = crate::service::openapi::responses::Unauthorized),
+        (status = 200, description = "The CSV table, header line first.", content_type = "text/csv", body = String),
+        (status = 404, response = crate::service::openapi::responses::NotFound),
+        (status = 409, response = crate::service::openapi::responses::Conflict),
+        (status = 500, response = crate::service::openapi::responses::DamagedResult)
+    )
+)]
 pub async fn results_csv(
     State(shared): State<Arc<Shared>>,
     Path(id): Path<String>,
@@ -480,6 +596,22 @@ pub async fn results_csv(
 }
 
 /// `GET /v1/analyses/{id}/onsets`: the flutter onsets of a sweep.
+#[utoipa::path(
+    get,
+    path = "/v1/analyses/{id}/onsets",
+    tag = "analyses",
+    operation_id = "getOnsets",
+    summary = "The flutter onsets of a sweep",
+    description = "For the kinds that find flutter onsets (`flutter_sweep`; an empty list when no mode crosses the threshold). Other kinds answer `404` with a detail that says so.",
+    params(("id" = String, Path, description = "A UUID as the service issued it.")),
+    responses(
+        (status = 401, response = crate::service::openapi::responses::Unauthorized),
+        (status = 200, description = "The onsets.", body = crate::service::openapi::schemas::Onsets),
+        (status = 404, response = crate::service::openapi::responses::NotFound),
+        (status = 409, response = crate::service::openapi::responses::Conflict),
+        (status = 500, response = crate::service::openapi::responses::DamagedResult)
+    )
+)]
 pub async fn onsets(
     State(shared): State<Arc<Shared>>,
     Path(id): Path<String>,
@@ -495,6 +627,22 @@ pub async fn onsets(
 
 /// `GET /v1/analyses/{id}/plot.svg`: frequency and damping against the sweep parameter with
 /// the onsets marked (a sweep), the Campbell diagram (a fan plot), or the section response.
+#[utoipa::path(
+    get,
+    path = "/v1/analyses/{id}/plot.svg",
+    tag = "analyses",
+    operation_id = "getPlotSvg",
+    summary = "The result as an SVG picture",
+    description = "A flutter sweep: frequency and damping ratio against the sweep parameter, one line per tracked mode, one panel pair per aerodynamic model, flutter onsets marked, the zero damping line and (rotors) the nominal speed and n/rev lines. A fan plot: the Campbell diagram. A section response: amplitude and phase, or the pitch-step history. Rendered once when the analysis succeeds.",
+    params(("id" = String, Path, description = "A UUID as the service issued it.")),
+    responses(
+        (status = 401, response = crate::service::openapi::responses::Unauthorized),
+        (status = 200, description = "The picture.", content_type = "image/svg+xml", body = String),
+        (status = 404, response = crate::service::openapi::responses::NotFound),
+        (status = 409, response = crate::service::openapi::responses::Conflict),
+        (status = 500, response = crate::service::openapi::responses::DamagedResult)
+    )
+)]
 pub async fn plot_svg(
     State(shared): State<Arc<Shared>>,
     Path(id): Path<String>,

@@ -16,10 +16,33 @@ use crate::service::state::Shared;
 use crate::service::storage::STORAGE_RETRY_AFTER_S;
 use crate::service::time::now_ms;
 
+#[utoipa::path(
+    get,
+    path = "/healthz",
+    tag = "operation",
+    operation_id = "healthz",
+    summary = "Liveness",
+    description = "Answers while the process serves HTTP.",
+    security(()),
+    responses((status = 200, description = "The process is alive.", body = crate::service::openapi::schemas::Health))
+)]
 pub async fn healthz() -> Json<Value> {
     Json(json!({ "status": "ok" }))
 }
 
+#[utoipa::path(
+    get,
+    path = "/readyz",
+    tag = "operation",
+    operation_id = "readyz",
+    summary = "Readiness",
+    description = "Ready when the database answers and can be written, its file is still the one the service opened, its file system keeps the configured free space, no write failed in the last few seconds, every worker thread runs and the service is not shutting down. Otherwise `503` (`unavailable`) whose detail says why, with `Retry-After`.",
+    security(()),
+    responses(
+        (status = 200, description = "Ready to take work.", body = crate::service::openapi::schemas::Readiness),
+        (status = 503, response = crate::service::openapi::responses::Unavailable)
+    )
+)]
 pub async fn readyz(State(shared): State<Arc<Shared>>) -> Result<Json<Value>, Problem> {
     if shared.is_stopping() {
         return Err(Problem::new(
