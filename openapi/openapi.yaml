@@ -1734,6 +1734,20 @@ components:
       items:
         $ref: '#/components/schemas/OnsetRecord'
       type: array
+    OpenApiDocument:
+      description: '`/openapi.yaml`: this document (as YAML).'
+      properties:
+        info:
+          type: object
+        openapi:
+          type: string
+        paths:
+          type: object
+      required:
+      - openapi
+      - info
+      - paths
+      type: object
     Participation:
       description: A mode's share in the unstable eigenvector.
       properties:
@@ -2761,7 +2775,7 @@ paths:
           content:
             application/yaml:
               schema:
-                type: string
+                $ref: '#/components/schemas/OpenApiDocument'
           description: The OpenAPI description of the API (this file, as YAML).
         '401':
           $ref: '#/components/responses/Unauthorized'
@@ -2988,6 +3002,7 @@ paths:
         name: id
         required: true
         schema:
+          format: uuid
           type: string
       responses:
         '200':
@@ -3024,6 +3039,7 @@ paths:
         name: id
         required: true
         schema:
+          format: uuid
           type: string
       - description: Seconds to wait for a terminal status (a non-negative number).
         in: query
@@ -3061,6 +3077,7 @@ paths:
         name: id
         required: true
         schema:
+          format: uuid
           type: string
       responses:
         '200':
@@ -3090,6 +3107,7 @@ paths:
         name: id
         required: true
         schema:
+          format: uuid
           type: string
       responses:
         '200':
@@ -3119,6 +3137,7 @@ paths:
         name: id
         required: true
         schema:
+          format: uuid
           type: string
       responses:
         '200':
@@ -3157,6 +3176,7 @@ paths:
         name: id
         required: true
         schema:
+          format: uuid
           type: string
       responses:
         '200':
@@ -3287,6 +3307,7 @@ paths:
         name: id
         required: true
         schema:
+          format: uuid
           type: string
       responses:
         '200':
@@ -3419,6 +3440,7 @@ paths:
         name: id
         required: true
         schema:
+          format: uuid
           type: string
       responses:
         '200':

@@ -350,3 +350,16 @@ fn every_bound_of_the_schemas_is_the_validators() {
     }
     assert!(checked > 90, "{checked} rules checked");
 }
+
+/// The schemas name each kind by a string; serde alone would also take a variant's index
+/// (`"type": 0`, found by schemathesis' negative data once the schema was complete).
+#[test]
+fn a_kind_is_named_by_a_string_not_by_its_index() {
+    let mut doc = rotor_sweep(("nominal_rotor_speed_rad_s", 40.0));
+    assert!(!names(&error_pointers(&doc), "/rotor/blade/root/type"));
+    doc["rotor"]["blade"]["root"]["type"] = json!(0);
+    assert!(names(&error_pointers(&doc), "/rotor/blade/root/type"));
+    let mut doc = typical_section(("mass_ratio", 20.0));
+    doc["blade"]["type"] = json!(2);
+    assert!(names(&error_pointers(&doc), "/blade/type"));
+}

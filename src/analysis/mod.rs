@@ -229,6 +229,14 @@ pub fn resolve_references(
 pub(crate) fn parse_body<T: serde::de::DeserializeOwned>(
     value: Value,
 ) -> Result<T, ValidationErrors> {
+    // serde takes an internally tagged enum's tag as a variant index too (`"type": 0` is the
+    // first kind): the documents' tags (`type` of a blade and of its root) are names only.
+    if let Some(pointer) = non_string_tag(&value, "") {
+        return Err(ValidationErrors::single(
+            pointer,
+            "must be a string: the kind's name",
+        ));
+    }
     serde_path_to_error::deserialize(value).map_err(|e| {
         let mut pointer = crate::validation::pointer_of(e.path());
         let message = e.into_inner().to_string();
@@ -243,4 +251,23 @@ pub(crate) fn parse_body<T: serde::de::DeserializeOwned>(
         }
         ValidationErrors::single(pointer, message)
     })
+}
+
+/// Where a tag of an internally tagged enum (a `type` field) is not a string.
+fn non_string_tag(value: &Value, at: &str) -> Option<String> {
+    match value {
+        Value::Object(map) => map.iter().find_map(|(key, v)| {
+            let pointer = format!("{at}/{}", crate::validation::escape_token(key));
+            if key == "type" && !v.is_string() {
+                Some(pointer)
+            } else {
+                non_string_tag(v, &pointer)
+            }
+        }),
+        Value::Array(items) => items
+            .iter()
+            .enumerate()
+            .find_map(|(i, v)| non_string_tag(v, &format!("{at}/{i}"))),
+        _ => None,
+    }
 }

@@ -178,3 +178,13 @@ pub struct NamedBlade {
 pub struct RotorDefinition {
     pub name: Option<String>,
 }
+
+/// `/openapi.yaml`: this document (as YAML).
+#[derive(Serialize, ToSchema)]
+pub struct OpenApiDocument {
+    pub openapi: String,
+    #[schema(value_type = Object)]
+    pub info: serde_json::Value,
+    #[schema(value_type = Object)]
+    pub paths: serde_json::Value,
+}

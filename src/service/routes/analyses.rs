@@ -311,7 +311,7 @@ async fn row_or_404(shared: &Shared, id: &str) -> Result<AnalysisRow, Problem> {
     operation_id = "getAnalysis",
     summary = "Status, progress, timestamps and error of an analysis",
     description = "With `wait`, a long-poll: answers as soon as the analysis reaches a terminal status (`succeeded`, `failed`, `cancelled`), or when `wait` seconds have passed, with its status then. `wait` is capped by the server's configured maximum (60 s by default).",
-    params(("id" = String, Path, description = "A UUID as the service issued it."), ("wait" = Option<f64>, Query, description = "Seconds to wait for a terminal status (a non-negative number).")),
+    params(("id" = uuid::Uuid, Path, description = "A UUID as the service issued it."), ("wait" = Option<f64>, Query, description = "Seconds to wait for a terminal status (a non-negative number).")),
     responses(
         (status = 401, response = crate::service::openapi::responses::Unauthorized),
         (status = 200, description = "The analysis.", body = crate::service::openapi::schemas::Analysis),
@@ -369,7 +369,7 @@ pub async fn get(
     operation_id = "cancelAnalysis",
     summary = "Cancel an analysis",
     description = "A queued analysis is cancelled at once (`200`, status `cancelled`). A running one stops at its next point (`202`, `cancel_requested: true`; poll until `cancelled`). Cancelling a cancelled analysis again answers `200`. A succeeded or failed analysis is deleted with its stored results (`204`; afterwards the analysis is `404`; a result that another analysis of the same input refers to stays for that analysis).",
-    params(("id" = String, Path, description = "A UUID as the service issued it.")),
+    params(("id" = uuid::Uuid, Path, description = "A UUID as the service issued it.")),
     responses(
         (status = 401, response = crate::service::openapi::responses::Unauthorized),
         (status = 200, description = "Cancelled.", body = crate::service::openapi::schemas::Analysis),
@@ -536,7 +536,7 @@ fn csv_text(id: &str, body: String) -> Response {
     operation_id = "getResults",
     summary = "The results, as JSON or (with Accept: text/csv) CSV",
     description = "Content negotiation by `Accept` (q-values honoured; JSON when absent). The CSV is the table of the output contract, header line first, stored at completion.",
-    params(("id" = String, Path, description = "A UUID as the service issued it.")),
+    params(("id" = uuid::Uuid, Path, description = "A UUID as the service issued it.")),
     responses(
         (status = 401, response = crate::service::openapi::responses::Unauthorized),
         (status = 200, description = "The results.", content(
@@ -578,7 +578,7 @@ pub async fn results(
     tag = "analyses",
     operation_id = "getResultsCsv",
     summary = "The results as CSV",
-    params(("id" = String, Path, description = "A UUID as the service issued it.")),
+    params(("id" = uuid::Uuid, Path, description = "A UUID as the service issued it.")),
     responses(
         (status = 401, response = crate::service::openapi::responses::Unauthorized),
         (status = 200, description = "The CSV table, header line first.", content_type = "text/csv", body = String),
@@ -603,7 +603,7 @@ pub async fn results_csv(
     operation_id = "getOnsets",
     summary = "The flutter onsets of a sweep",
     description = "For the kinds that find flutter onsets (`flutter_sweep`; an empty list when no mode crosses the threshold). Other kinds answer `404` with a detail that says so.",
-    params(("id" = String, Path, description = "A UUID as the service issued it.")),
+    params(("id" = uuid::Uuid, Path, description = "A UUID as the service issued it.")),
     responses(
         (status = 401, response = crate::service::openapi::responses::Unauthorized),
         (status = 200, description = "The onsets.", body = crate::service::openapi::schemas::Onsets),
@@ -634,7 +634,7 @@ pub async fn onsets(
     operation_id = "getPlotSvg",
     summary = "The result as an SVG picture",
     description = "A flutter sweep: frequency and damping ratio against the sweep parameter, one line per tracked mode, one panel pair per aerodynamic model, flutter onsets marked, the zero damping line and (rotors) the nominal speed and n/rev lines. A fan plot: the Campbell diagram. A section response: amplitude and phase, or the pitch-step history. Rendered once when the analysis succeeds.",
-    params(("id" = String, Path, description = "A UUID as the service issued it.")),
+    params(("id" = uuid::Uuid, Path, description = "A UUID as the service issued it.")),
     responses(
         (status = 401, response = crate::service::openapi::responses::Unauthorized),
         (status = 200, description = "The picture.", content_type = "image/svg+xml", body = String),

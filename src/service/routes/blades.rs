@@ -45,7 +45,7 @@ pub async fn create(
     tag = "definitions",
     operation_id = "getBlade",
     summary = "A stored blade",
-    params(("id" = String, Path, description = "A UUID as the service issued it.")),
+    params(("id" = uuid::Uuid, Path, description = "A UUID as the service issued it.")),
     responses(
         (status = 401, response = crate::service::openapi::responses::Unauthorized),
         (status = 200, description = "The blade.", body = crate::service::openapi::schemas::StoredDefinition),

@@ -22,7 +22,7 @@ fn text() -> &'static Result<String, String> {
     summary = "This document",
     responses(
         (status = 401, response = crate::service::openapi::responses::Unauthorized),
-        (status = 200, description = "The OpenAPI description of the API (this file, as YAML).", content_type = "application/yaml", body = String),
+        (status = 200, description = "The OpenAPI description of the API (this file, as YAML).", content_type = "application/yaml", body = crate::service::openapi::schemas::OpenApiDocument),
         (status = 500, response = crate::service::openapi::responses::Internal)
     )
 )]
