@@ -2762,8 +2762,7 @@ paths:
               schema:
                 $ref: '#/components/schemas/Health'
           description: The process is alive.
-      security:
-      - {}
+      security: []
       summary: Liveness
       tags:
       - operation
@@ -2797,8 +2796,7 @@ paths:
           description: Ready to take work.
         '503':
           $ref: '#/components/responses/Unavailable'
-      security:
-      - {}
+      security: []
       summary: Readiness
       tags:
       - operation

@@ -166,6 +166,19 @@ fn top_level(doc: &mut Value) {
     doc["security"] = json!([{}, { "bearerAuth": [] }]);
     doc["tags"] =
         json!([{ "name": "analyses" }, { "name": "definitions" }, { "name": "operation" }]);
+    // an operation open to everyone (`security(())` of its annotation, `[{}]`) is written as
+    // OpenAPI's plain "no security": `[]`
+    if let Some(paths) = doc["paths"].as_object_mut() {
+        for operation in paths
+            .values_mut()
+            .filter_map(Value::as_object_mut)
+            .flat_map(|i| i.values_mut())
+        {
+            if operation.get("security") == Some(&json!([{}])) {
+                operation["security"] = json!([]);
+            }
+        }
+    }
     let components = &mut doc["components"];
     components["headers"] = json!({
         "RetryAfter": {
