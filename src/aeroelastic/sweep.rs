@@ -57,7 +57,17 @@ const MAX_BISECTIONS: usize = 60;
 ///   point's root, checked by a jump bound, the full system's residual, join and uniqueness,
 ///   with a counted dense fallback ([`super::periodicity`]). Models without periodicity
 ///   are solved identically on both paths (one dense solve is their floor).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    utoipa::ToSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum Solver {
     Dense,

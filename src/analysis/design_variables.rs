@@ -35,7 +35,7 @@ use crate::structure::distributed::{BladeRoot, DistributedBlade};
 use crate::validation::Validator;
 
 /// The property a design variable changes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Property {
     FlapStiffness,
@@ -78,7 +78,7 @@ impl Property {
 }
 
 /// How `value` changes the property.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum DesignOperation {
     /// Multiply by `value` (default 1).
@@ -89,10 +89,11 @@ pub enum DesignOperation {
 }
 
 /// One design variable of the document.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DesignVariable {
     /// The user's identifier, `[A-Za-z0-9_.-]{1,64}`, unique: the key of the sensitivities.
+    #[schema(pattern = "^[A-Za-z0-9_.-]{1,64}$")]
     pub name: String,
     pub property: Property,
     pub operation: DesignOperation,

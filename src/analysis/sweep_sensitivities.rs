@@ -34,7 +34,7 @@ pub const PARAMETER_STEP: f64 = 1e-4;
 /// A mode's derivatives at one point with respect to one variable (null where the
 /// derivative does not exist: a tied mode, a basis that is not continuous; a warning says
 /// why).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
 pub struct ModeSensitivity {
     pub design_variable: String,
     /// dζ/d(value).
@@ -44,7 +44,7 @@ pub struct ModeSensitivity {
 }
 
 /// An onset's derivatives with respect to one variable.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
 pub struct OnsetSensitivity {
     pub design_variable: String,
     /// d(onset value [rad/s or m/s])/d(value).

@@ -38,21 +38,25 @@ pub const MAX_AXES: usize = 8;
 pub const STUDY_WORK_MULTIPLE: f64 = 10.0;
 
 /// `POST /v1/studies`: a base document and its variants (exactly one of `variants`, `grid`).
-#[derive(Debug, Clone, Deserialize, Serialize)]
+#[derive(Debug, Clone, Deserialize, Serialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct StudyRequest {
-    /// The analysis document every member starts from (as `POST /v1/analyses` takes it).
+    /// The analysis document every member starts from (as `POST /v1/analyses` takes it; a
+    /// patch may supply what it leaves out, so it is validated per member).
+    #[schema(value_type = Object)]
     pub base: Value,
     /// JSON Merge Patches (RFC 7396), one member each.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<Vec<Object>>, min_items = 1, max_items = 100)]
     pub variants: Option<Vec<Value>>,
     /// A cartesian grid over design variables.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schema(min_items = 1, max_items = 8)]
     pub grid: Option<Vec<GridAxis>>,
 }
 
 /// One axis of a grid: a design variable and the values it takes.
-#[derive(Debug, Clone, Deserialize, Serialize)]
+#[derive(Debug, Clone, Deserialize, Serialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct GridAxis {
     /// The design variable's `name` (the base's, or a new one with `property`).

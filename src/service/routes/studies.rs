@@ -35,7 +35,7 @@ fn location(id: &str) -> String {
 }
 
 /// The members' states, counted.
-#[derive(Debug, Default, Serialize)]
+#[derive(Debug, Default, Serialize, utoipa::ToSchema)]
 pub struct StudyCounts {
     pub queued: usize,
     pub running: usize,
@@ -79,10 +79,11 @@ fn status_name(m: &MemberRow) -> &'static str {
 }
 
 /// A member as the study shows it.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Serialize, utoipa::ToSchema)]
 pub struct StudyMemberView {
     pub variant_index: i64,
     /// The merge patch, or the grid values by design-variable name.
+    #[schema(value_type = Object)]
     pub variant: Value,
     pub analysis_id: String,
     /// The analysis's status, or `deleted`.
@@ -90,12 +91,12 @@ pub struct StudyMemberView {
     pub links: MemberLinks,
 }
 
-#[derive(Debug, Serialize)]
+#[derive(Debug, Serialize, utoipa::ToSchema)]
 pub struct MemberLinks {
     pub analysis: String,
 }
 
-#[derive(Debug, Serialize)]
+#[derive(Debug, Serialize, utoipa::ToSchema)]
 pub struct StudyLinks {
     #[serde(rename = "self")]
     pub self_: String,
@@ -105,7 +106,7 @@ pub struct StudyLinks {
 
 /// The representation of a study (`GET /v1/studies/{id}`, and the list's items without
 /// `members`).
-#[derive(Debug, Serialize)]
+#[derive(Debug, Serialize, utoipa::ToSchema)]
 pub struct StudyView {
     pub id: String,
     /// `patches` or `grid`.
@@ -125,7 +126,7 @@ pub struct StudyView {
 }
 
 /// `GET /v1/studies`: one page, newest first.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Serialize, utoipa::ToSchema)]
 pub struct StudyPage {
     pub items: Vec<StudyView>,
     /// The next page, when this one was full.
@@ -133,12 +134,13 @@ pub struct StudyPage {
 }
 
 /// `GET /v1/studies/{id}/results`: the table, one row per variant and onset.
-#[derive(Debug, Serialize)]
+#[derive(Debug, Serialize, utoipa::ToSchema)]
 pub struct StudyResults {
     pub id: String,
     pub done: bool,
     pub columns: Vec<String>,
     /// One object per row, keyed by `columns` (null when empty).
+    #[schema(value_type = Vec<Object>)]
     pub rows: Vec<serde_json::Map<String, Value>>,
 }
 
@@ -328,6 +330,29 @@ async fn respond(shared: &Shared, outcome: StudyOutcome) -> Result<Response, Pro
 }
 
 /// `POST /v1/studies`
+#[utoipa::path(
+    post,
+    path = "/v1/studies",
+    tag = "studies",
+    operation_id = "submitStudy",
+    summary = "Submit a design study (a base document and its variants)",
+    description = "One request queues a set of variants of a base analysis document, each as an ordinary analysis: `variants`, a list of JSON Merge Patches (RFC 7396) applied to `base` one member each, or `grid`, axes over the base's `design_variables` (a `flutter_sweep`'s), whose cartesian product (last axis fastest) gives the members. An axis naming a design variable the base does not define gives its `property` (and `operation`, `span_range`).\n\nEvery member is validated, cost-bounded and reused exactly as a `POST /v1/analyses` submission; at most 100 members, no more than the queue holds, and an estimated computing time of at most ten times the per-analysis limit. The study is committed whole or not at all (`503` when the queue cannot take its members now). A problem is named by JSON pointer into the study request: `/variants/3/sweep/count` for a patch that makes member 3 invalid; `/base/...`, with the grid member's values in the message, for a grid member. `Idempotency-Key` works as for analyses.",
+    params(("Idempotency-Key" = Option<String>, Header, description = "A client-chosen key (1-255 visible ASCII characters) that makes retries safe.")),
+    request_body(content = crate::service::study::StudyRequest, content_type = "application/json"),
+    responses(
+        (status = 401, response = crate::service::openapi::responses::Unauthorized),
+        (status = 202, description = "Accepted (every member committed); poll the `Location`.", body = StudyView, headers(
+            ("Location" = String, description = "The path of the created resource."),
+            ("Idempotent-Replayed" = String, description = "Present (`true`) when this answers a retry with a known Idempotency-Key.")
+        )),
+        (status = 400, response = crate::service::openapi::responses::BadRequest),
+        (status = 413, response = crate::service::openapi::responses::PayloadTooLarge),
+        (status = 415, response = crate::service::openapi::responses::UnsupportedMediaType),
+        (status = 422, response = crate::service::openapi::responses::ValidationFailed),
+        (status = 503, response = crate::service::openapi::responses::QueueFull),
+        (status = 507, response = crate::service::openapi::responses::StorageFull)
+    )
+)]
 pub async fn submit(
     State(shared): State<Arc<Shared>>,
     headers: HeaderMap,
@@ -361,6 +386,19 @@ pub async fn submit(
 }
 
 /// `GET /v1/studies/{id}`
+#[utoipa::path(
+    get,
+    path = "/v1/studies/{id}",
+    tag = "studies",
+    operation_id = "getStudy",
+    summary = "A study's status, counts per state and members",
+    params(("id" = uuid::Uuid, Path, description = "A UUID as the service issued it.")),
+    responses(
+        (status = 401, response = crate::service::openapi::responses::Unauthorized),
+        (status = 200, description = "The study; `done` when every member is finished.", body = StudyView),
+        (status = 404, response = crate::service::openapi::responses::NotFound)
+    )
+)]
 pub async fn get(
     State(shared): State<Arc<Shared>>,
     Path(id): Path<String>,
@@ -372,6 +410,23 @@ pub async fn get(
 /// `DELETE /v1/studies/{id}`: cancels every unfinished member (queued ones at once, running ones
 /// at their next point); finished members and their results stay. `202` when a running member
 /// was asked to stop, else `200`.
+#[utoipa::path(
+    delete,
+    path = "/v1/studies/{id}",
+    tag = "studies",
+    operation_id = "cancelStudy",
+    summary = "Cancel every unfinished member",
+    description = "Queued members are cancelled at once, running ones stop at their next point; finished members and their results stay. `202` when a running member was asked to stop.",
+    params(("id" = uuid::Uuid, Path, description = "A UUID as the service issued it.")),
+    responses(
+        (status = 401, response = crate::service::openapi::responses::Unauthorized),
+        (status = 200, description = "Every unfinished member is cancelled.", body = StudyView),
+        (status = 202, description = "Running members were asked to stop.", body = StudyView),
+        (status = 404, response = crate::service::openapi::responses::NotFound),
+        (status = 503, response = crate::service::openapi::responses::StorageUnavailable),
+        (status = 507, response = crate::service::openapi::responses::StorageFull)
+    )
+)]
 pub async fn cancel(
     State(shared): State<Arc<Shared>>,
     Path(id): Path<String>,
@@ -405,6 +460,19 @@ pub async fn cancel(
 }
 
 /// `GET /v1/studies?limit=&before=`: newest first, without their member lists.
+#[utoipa::path(
+    get,
+    path = "/v1/studies",
+    tag = "studies",
+    operation_id = "listStudies",
+    summary = "List studies, newest first (without their member lists)",
+    params(("limit" = Option<i64>, Query, description = "Items per page (default 20)."), ("before" = Option<String>, Query, description = "The id of the last item of the previous page (see `next`).")),
+    responses(
+        (status = 401, response = crate::service::openapi::responses::Unauthorized),
+        (status = 200, description = "One page.", body = StudyPage),
+        (status = 400, response = crate::service::openapi::responses::BadRequest)
+    )
+)]
 pub async fn list(
     State(shared): State<Arc<Shared>>,
     QueryParams(page): QueryParams<PageParams>,
@@ -467,6 +535,21 @@ async fn member_results(
 
 /// `GET /v1/studies/{id}/results`: `{"columns": [...], "rows": [{column: value}]}`, one row
 /// per variant and onset (as far as the members have finished; `status` tells).
+#[utoipa::path(
+    get,
+    path = "/v1/studies/{id}/results",
+    tag = "studies",
+    operation_id = "getStudyResults",
+    summary = "Every variant's onsets and sensitivities, as JSON rows",
+    description = "One row per variant and onset (one row with empty onset fields for a member without onsets, or not finished yet: `status` tells), keyed by `columns`: `variant_index`, the variant (`patch`, or `value[<name>]` per grid axis), `analysis_id`, `status`, `aero_model`, `blade_phase`, `kind`, `mode`, `parameter`, `onset_value`, `percent_nominal`, `frequency_hz`, then `d_value[<name>]` and `d_percent_nominal[<name>]` for every design variable with sensitivities.",
+    params(("id" = uuid::Uuid, Path, description = "A UUID as the service issued it.")),
+    responses(
+        (status = 401, response = crate::service::openapi::responses::Unauthorized),
+        (status = 200, description = "The table.", body = StudyResults),
+        (status = 404, response = crate::service::openapi::responses::NotFound),
+        (status = 500, response = crate::service::openapi::responses::DamagedResult)
+    )
+)]
 pub async fn results(
     State(shared): State<Arc<Shared>>,
     Path(id): Path<String>,
@@ -482,6 +565,20 @@ pub async fn results(
 }
 
 /// `GET /v1/studies/{id}/results.csv`: the same table as CSV.
+#[utoipa::path(
+    get,
+    path = "/v1/studies/{id}/results.csv",
+    tag = "studies",
+    operation_id = "getStudyResultsCsv",
+    summary = "Every variant's onsets and sensitivities, as CSV",
+    params(("id" = uuid::Uuid, Path, description = "A UUID as the service issued it.")),
+    responses(
+        (status = 401, response = crate::service::openapi::responses::Unauthorized),
+        (status = 200, description = "The table of `/v1/studies/{id}/results`, header line first.", body = String, content_type = "text/csv"),
+        (status = 404, response = crate::service::openapi::responses::NotFound),
+        (status = 500, response = crate::service::openapi::responses::DamagedResult)
+    )
+)]
 pub async fn results_csv(
     State(shared): State<Arc<Shared>>,
     Path(id): Path<String>,
