@@ -257,7 +257,8 @@ fn a_four_bladed_sweep_reports_every_index_and_its_lowest_onset() {
             .find(|o| o.aero_model == model)
             .unwrap();
         assert_eq!(first.value, lowest);
-        // Off the collective every Wagner model is Wagner's system.
+        // Off the collective Wagner+ is Wagner's system; Wagner++ adds the returning wake
+        // (crate::aeroelastic::blade_phase), so it differs from Wagner's at every n ≠ 0.
         let wagner_at = |n: u32| {
             out.onsets
                 .iter()
@@ -268,7 +269,16 @@ fn a_four_bladed_sweep_reports_every_index_and_its_lowest_onset() {
                 .collect::<Vec<f64>>()
         };
         for n in 1..4 {
-            assert_eq!(of(n), wagner_at(n), "{model:?} at n = {n}");
+            if model == AeroModel::WagnerInflowPeriodic {
+                assert!(
+                    (of(n)[0] / wagner_at(n)[0] - 1.0).abs() > 1e-3,
+                    "{model:?} at n = {n}: {:?} vs {:?}",
+                    of(n),
+                    wagner_at(n)
+                );
+            } else {
+                assert_eq!(of(n), wagner_at(n), "{model:?} at n = {n}");
+            }
         }
     }
     // Wagner++ at the collective differs from its value off it (P_0 acts through the inflow).
@@ -291,7 +301,8 @@ fn a_four_bladed_sweep_reports_every_index_and_its_lowest_onset() {
         .unwrap()
         .value;
     assert!((plus_plus_0 / plus_plus_1 - 1.0).abs() > 1e-3);
-    // Off the collective Wagner++ reports P_n = cos(2π(ν − n)/4) beside each mode.
+    // Off the collective Wagner++ reports P_n = cos(2π(ν − n)/4) beside each mode, at the
+    // frequency of its last wake iteration (converged to the relative tolerance 1e-6).
     let r = out
         .results
         .iter()
@@ -304,7 +315,8 @@ fn a_four_bladed_sweep_reports_every_index_and_its_lowest_onset() {
         for m in &p.modes {
             let nu = m.frequency_per_rev.unwrap();
             let expected = (2.0 * PI * (nu - 1.0) / 4.0).cos();
-            assert!((m.periodicity_factor.unwrap() - expected).abs() < 1e-9);
+            assert!((m.periodicity_factor.unwrap() - expected).abs() < 1e-5);
+            assert!(m.periodicity_iterations.unwrap() >= 1, "iterated");
         }
     }
     let csv = out.to_csv();

@@ -155,6 +155,8 @@ pub struct LagBlock {
     pub b: SVector<f64, MAX_STATES>,
     /// [L, M, L1] per v̇ (feed-through, `output` order).
     pub d: SVector<f64, 3>,
+    /// [L, M, L1] per lead acceleration v̈: the rate term of a [`ReturningWake`] (zero without).
+    pub d_accel: SVector<f64, 3>,
     /// ΔF_z = flap_c·x + flap_d·u + flap_v·v̇.
     pub flap_c: SVector<f64, MAX_STATES>,
     pub flap_d: SVector<f64, 6>,
@@ -163,6 +165,62 @@ pub struct LagBlock {
     pub lead_c: SVector<f64, MAX_STATES>,
     pub lead_d: SVector<f64, 6>,
     pub lead_v: f64,
+    /// F_v per v̈ (the lift tilt of `d_accel`).
+    pub lead_accel: f64,
+}
+
+/// The returning wake's correction of a strip's circulatory lift at one frequency ω
+/// (issue 10; crate::aeroelastic::blade_phase derives it and says where it applies).
+///
+/// At s = iω the strip's circulatory lift per unit quasi-steady lift becomes its own lift
+/// deficiency plus ΔC = ΔC_r + i·ΔC_i. For harmonic motion w = Re{ŵ·e^{iωt}},
+/// Re{ΔC·ŵ·e^{iωt}} = ΔC_r·w + (ΔC_i/ω)·ẇ, so the correction is the real feed-through
+///
+/// ```text
+///     ΔL1 = q_l·(ΔC_r·w_m + (ΔC_i/ω)·ẇ_m),   w_m = ḣ + U·α + b(1/2 − a_h)·α̇ (+ e_v·v̇)
+///                                            ẇ_m = ḧ + U·α̇ + b(1/2 − a_h)·α̈ (+ e_v·v̈)
+/// ```
+///
+/// a stiffness, a damping and (through ḧ, α̈, v̈) a mass term with the transfer function
+/// ΔC_r + ΔC_i·s/ω, equal to ΔC at s = iω: exact for harmonic motion at ω, as in the p-k
+/// method, and the eigenvalue is iterated until its frequency is ω. w_m is the downwash of the
+/// motion only: the correction is meant for a strip without inflow state (an index n ≠ 0).
+/// ΔL1 passes to the lift, the moment (at the quarter chord, like L1) and the lag
+/// aerodynamics' lift tilt like every circulatory lift.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReturningWake {
+    /// ΔC: the target lift deficiency minus the strip's own at k = ωb/U.
+    pub correction: Complex64,
+    /// ω [rad/s] the correction is exact at (> 0).
+    pub frequency_rad_s: f64,
+}
+
+impl ReturningWake {
+    /// ΔC = C'(k, h, m) − C_s(k) that makes a strip of circulation `circulation` (C_s = C_J
+    /// of Jones's states for Wagner, 1 quasi-steady) follow Loewy's C' (crate::aero::loewy)
+    /// at ω; `None` where ω ≤ 0 (no frequency to be exact at) or C' is not finite.
+    pub fn loewy(
+        circulation: Circulation,
+        section: &StripSection,
+        frequency_rad_s: f64,
+        wake_spacing_semichords: f64,
+        frequency_ratio_m: f64,
+    ) -> Option<Self> {
+        if !(frequency_rad_s > 0.0 && section.airspeed_m_s > 0.0) {
+            return None;
+        }
+        let k = frequency_rad_s * section.semichord_m / section.airspeed_m_s;
+        let target = super::loewy::loewy(k, wake_spacing_semichords, frequency_ratio_m);
+        let own = match circulation {
+            Circulation::Wagner => super::wagner::jones_lift_deficiency(k),
+            Circulation::QuasiSteady => Complex64::new(1.0, 0.0),
+        };
+        let correction = target - own;
+        (correction.re.is_finite() && correction.im.is_finite()).then_some(Self {
+            correction,
+            frequency_rad_s,
+        })
+    }
 }
 
 /// Geometry and flow of one strip about its trim.
@@ -221,6 +279,12 @@ pub struct StripStateSpace {
 impl StripModel {
     /// Assembles the block's matrices (see the module documentation for the equations).
     pub fn state_space(&self) -> StripStateSpace {
+        self.state_space_with_wake(None)
+    }
+
+    /// [`Self::state_space`] with the circulatory lift corrected by a returning wake (see
+    /// [`ReturningWake`]); `None` gives exactly the block without it.
+    pub fn state_space_with_wake(&self, wake: Option<ReturningWake>) -> StripStateSpace {
         let s = &self.section;
         let (b, a_h, u) = (s.semichord_m, s.elastic_axis_a_h, s.airspeed_m_s);
         let nu = u / b;
@@ -305,6 +369,29 @@ impl StripModel {
         c.set_row(output::CIRCULATORY_LIFT, &l1_x.transpose());
         d.set_row(output::CIRCULATORY_LIFT, &l1_u.transpose());
 
+        // The returning wake: ΔL1 = q_l·(ΔC_r·w_m + (ΔC_i/ω)·ẇ_m) (ReturningWake).
+        let wake = wake.map(|w| {
+            (
+                q_l * w.correction.re,
+                q_l * w.correction.im / w.frequency_rad_s,
+            )
+        });
+        if let Some((per_w, per_rate)) = wake {
+            let mut e_rate = SVector::<f64, 6>::zeros();
+            e_rate[input::H_DDOT] = 1.0;
+            e_rate[input::ALPHA_DOT] = u;
+            e_rate[input::ALPHA_DDOT] = b * (0.5 - a_h);
+            let dl1 = e_u * per_w + e_rate * per_rate;
+            for (row, arm) in [
+                (output::LIFT, k1),
+                (output::MOMENT, k1 * (0.5 + a_h) * b),
+                (output::CIRCULATORY_LIFT, 1.0),
+            ] {
+                let updated = d.row(row) + dl1.transpose() * arm;
+                d.set_row(row, &updated);
+            }
+        }
+
         let lag = self.lag.filter(|_| sw.lag).map(|t| {
             // w gains e_v·v̇, e_v = 2α_l + φ0 (α_l = c_l0/c_lα, the angle from zero lift: the
             // dynamic pressure's 2c_l0 and the inflow angle's c_lα·φ0): w_eff gains g_v·v̇.
@@ -326,8 +413,14 @@ impl StripModel {
             if let Some((i, drive)) = inflow_drive {
                 b_v[i] = g_v * drive;
             }
-            let l1_v = q_l * g_v;
+            let (wake_v, wake_accel) = wake.map_or((0.0, 0.0), |(w, r)| (w * e_v, r * e_v));
+            let l1_v = q_l * g_v + wake_v;
             let d_v = SVector::<f64, 3>::new(k1 * l1_v, k1 * (0.5 + a_h) * b * l1_v, l1_v);
+            let d_accel = SVector::<f64, 3>::new(
+                k1 * wake_accel,
+                k1 * (0.5 + a_h) * b * wake_accel,
+                wake_accel,
+            );
             // Inflow-angle perturbation δφ = (δU_P − φ0·v̇)/U with δU_P = −ḣ − e_x·x (the
             // downwash's inflow term is −P·ΩR·δλ).
             let phi0 = t.inflow_angle_rad;
@@ -346,12 +439,14 @@ impl StripModel {
             LagBlock {
                 b: b_v,
                 d: d_v,
+                d_accel,
                 flap_c: -dphi_x * drag0,
                 flap_d: -dphi_u * drag0,
                 flap_v: -phi0 * drag_v - drag0 * dphi_v,
                 lead_c: -(lift_row_x * phi0 + dphi_x * lift0),
                 lead_d: -(lift_row_u * phi0 + dphi_u * lift0),
                 lead_v: -(phi0 * d_v[output::LIFT] + lift0 * dphi_v + drag_v),
+                lead_accel: -phi0 * d_accel[output::LIFT],
             }
         });
 

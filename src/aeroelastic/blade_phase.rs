@@ -60,12 +60,24 @@
 //! (crate::analysis::flutter_sweep): a rotor with the three default models costs the three
 //! collective model-sweeps whatever N_b, and reports 3·N_b results.
 
+use nalgebra::DMatrix;
+use num_complex::Complex64;
 use serde::Serialize;
 
-use super::setup::RotorContext;
+use super::classification::Root;
+use super::eigen::eigen_upper_half;
+use super::setup::{PeriodicityFrequency, PointSetup, RotorContext};
 use super::sweep::{ModelSweep, SweepResult};
-use super::tracking::PeriodicityIteration;
+use super::system::assemble_with_wake;
+use super::tracking::{
+    PeriodicityIteration, Solution, SolveCounts, TrackedMode, all_roots, join, physical_shape,
+    reference_scale, solve,
+};
 use crate::aero::AeroModel;
+use crate::aero::loewy::wake_spacing;
+use crate::aero::strip::ReturningWake;
+use crate::control::RunControl;
+use crate::error::AnalysisError;
 
 /// An inter-blade phase index and its name.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
@@ -103,13 +115,158 @@ pub fn all_phases(blade_count: u32) -> Vec<u32> {
 }
 
 /// The model whose system `model` has at an index that does not drive the inflow: without the
-/// inflow state Wagner+ and Wagner++ are Wagner.
+/// inflow state Wagner+ is Wagner; Wagner++ is Wagner's with the returning wake.
 fn representative(model: AeroModel, drives_inflow: bool) -> AeroModel {
-    if drives_inflow || model == AeroModel::QuasiSteady {
+    if drives_inflow || model == AeroModel::QuasiSteady || model.has_periodicity() {
         model
     } else {
         AeroModel::Wagner
     }
+}
+
+/// Whether `model` at the index of `setup` carries the returning wake of the preceding blades
+/// as a per-mode Loewy correction: Wagner++ at an index n ≠ 0 (module documentation).
+pub fn has_returning_wake(setup: &PointSetup, model: AeroModel) -> bool {
+    model.has_periodicity() && setup.rotor.is_some_and(|r| !r.drives_uniform_inflow())
+}
+
+/// Loewy's frequency ratio of index n, m_n = (ν − n)/N_b with ν = ω/Ω under
+/// `periodicity.frequency = mode` and ν = 0 under `trim`: e^{i2πm_n} is the phase by which the
+/// preceding blade's wake lags the motion, and cos(2πm_n) = P_n.
+pub fn loewy_frequency_ratio(rotor: &RotorContext, frequency_rad_s: f64) -> f64 {
+    let nu = match rotor.periodicity_frequency {
+        PeriodicityFrequency::Mode => frequency_rad_s / rotor.rotor_speed_rad_s,
+        PeriodicityFrequency::Trim => 0.0,
+    };
+    (nu - rotor.blade_phase as f64) / rotor.blade_count as f64
+}
+
+/// Each strip's returning-wake correction at ω for `model` at the index of `setup`
+/// ([`has_returning_wake`]; empty otherwise): ΔC = C'(k, h_s, m_n) − C_J(k), k = ωb/U,
+/// h_s = 2π|λ0 + λ_c|R/(N_b·b) from the strip's trim inflow (crate::aero::loewy::wake_spacing).
+pub fn returning_wake(
+    setup: &PointSetup,
+    model: AeroModel,
+    frequency_rad_s: f64,
+) -> Vec<Option<ReturningWake>> {
+    let Some(rotor) = setup.rotor.filter(|_| has_returning_wake(setup, model)) else {
+        return Vec::new();
+    };
+    let m = loewy_frequency_ratio(&rotor, frequency_rad_s);
+    setup
+        .strips
+        .iter()
+        .map(|s| {
+            let f = s.inflow?;
+            let h = wake_spacing(
+                f.trim_inflow + f.climb_ratio,
+                f.rotor_radius_m,
+                f.blade_count,
+                s.section.semichord_m,
+            );
+            ReturningWake::loewy(model.circulation(), &s.section, frequency_rad_s, h, m)
+        })
+        .collect()
+}
+
+/// The system of `setup` for `model` with the returning wake at ω, solved.
+pub fn solve_with_wake(
+    setup: &PointSetup,
+    basis: &DMatrix<f64>,
+    model: AeroModel,
+    frequency_rad_s: f64,
+) -> Result<Solution, AnalysisError> {
+    let wake = returning_wake(setup, model, frequency_rad_s);
+    let system = assemble_with_wake(&setup.structure, &setup.strips_for(model, 1.0), &wake, 1.0)?;
+    let n = system.mode_count;
+    let pairs = eigen_upper_half(system.a.as_ref(), 2 * n)?;
+    let modal: Vec<Vec<Complex64>> = pairs.iter().map(|p| p.vector[..n].to_vec()).collect();
+    let shapes = modal.iter().map(|q| physical_shape(basis, q)).collect();
+    Ok(Solution {
+        pairs,
+        modal,
+        shapes,
+    })
+}
+
+/// Tracks `previous` into the system of `setup` for Wagner++ at an index n ≠ 0: each mode's
+/// returning-wake correction is taken at the mode's own damped frequency and iterated (dense
+/// re-solves, secant on Im s(ω) − ω) until the frequency changes by less than `tolerance`
+/// (relative), at most `max_iterations` times, as crate::aeroelastic::tracking::track iterates
+/// P at n = 0; each
+/// mode reports P_n at the frequency of its last solve, the iterations and whether they
+/// converged. The aerodynamic lag roots are real and read at ω = 0, where the correction
+/// vanishes: in Wagner's system.
+pub fn track_returning_wake(
+    setup: &PointSetup,
+    basis: &DMatrix<f64>,
+    model: AeroModel,
+    previous: &[TrackedMode],
+    tolerance: f64,
+    max_iterations: usize,
+    control: &RunControl,
+) -> Result<(Vec<TrackedMode>, Vec<Root>, SolveCounts), AnalysisError> {
+    let rotor = setup
+        .rotor
+        .ok_or_else(|| AnalysisError::numerical("a returning wake needs a rotor"))?;
+    let s_ref = reference_scale(setup);
+    let mut counts = SolveCounts::default();
+    let mut modes = Vec::with_capacity(previous.len());
+    let iterations = max_iterations.max(1);
+    for (k, prev) in previous.iter().enumerate() {
+        // Secant iteration on r(ω) = Im s(ω) − ω, started by one fixed-point step: near an
+        // integer m_n, where W is large and C' turns quickly with ω, the fixed-point sequence
+        // ω ← Im s(ω) oscillates (measured on 7ad-like's L2 at n = 2, ν ≈ 2.18: not converged
+        // in 25 steps), the secant converges superlinearly.
+        let mut omega = prev.frequency_rad_s();
+        let mut last: Option<(f64, f64)> = None;
+        let mut result = None;
+        for iteration in 1..=iterations {
+            control.checkpoint()?;
+            let solution = solve_with_wake(setup, basis, model, omega)?;
+            counts.dense += 1;
+            let (j, confidence) = join(previous, &solution, s_ref)[k];
+            let new_omega = solution.pairs[j].value.im;
+            let converged = (new_omega - omega).abs() <= tolerance * new_omega.abs().max(s_ref);
+            result = Some(TrackedMode {
+                name: prev.name.clone(),
+                eigenvalue: solution.pairs[j].value,
+                modal: solution.modal[j].clone(),
+                shape: solution.shapes[j].clone(),
+                confidence,
+                periodicity: Some(PeriodicityIteration {
+                    factor: rotor.periodicity_factor(omega),
+                    iterations: iteration,
+                    converged,
+                }),
+            });
+            if converged {
+                break;
+            }
+            let residual = new_omega - omega;
+            let fixed_point = new_omega;
+            let next = match last {
+                Some((w0, r0)) if (residual - r0).abs() > 0.0 => {
+                    omega - residual * (omega - w0) / (residual - r0)
+                }
+                _ => fixed_point,
+            };
+            last = Some((omega, residual));
+            // A secant step that leaves the positive frequencies or jumps further than the
+            // fixed-point step's twice is not trusted: take the fixed-point step.
+            omega = if next > 0.0 && (next - omega).abs() <= 2.0 * residual.abs() {
+                next
+            } else {
+                fixed_point
+            };
+        }
+        modes.push(result.ok_or_else(|| AnalysisError::numerical("no wake iteration ran"))?);
+    }
+    control.checkpoint()?;
+    let at_zero = solve(setup, basis, model, 1.0, 1.0)?;
+    counts.dense += 1;
+    let roots = all_roots(&at_zero, &join(previous, &at_zero, s_ref));
+    Ok((modes, roots, counts))
 }
 
 /// The distinct models to solve at an index, in the order first asked for.
@@ -126,8 +283,8 @@ pub fn solved_models(models: &[AeroModel], drives_inflow: bool) -> Vec<AeroModel
 
 /// The sweep of the solved models (and one item per crossing, e.g. its discretisation
 /// check) reported under every requested model: each requested model gets its
-/// representative's points and crossings under its own name; a Wagner++ copy carries P_n
-/// of each mode (not iterated: P acts on no state here). The eigen-solves are counted once,
+/// representative's points and crossings under its own name (off the collective Wagner+ gets
+/// Wagner's; Wagner++ is always its own). The eigen-solves are counted once,
 /// on the first model reported from each solved sweep. `rotor` names the index; its rotor
 /// speed is replaced by each point's own.
 pub fn expand<T: Clone>(
@@ -153,29 +310,11 @@ pub fn expand<T: Clone>(
         } else {
             counted.push(r);
         }
-        if m.has_periodicity() && m != r {
-            for p in &mut copy.points {
-                let at = RotorContext {
-                    rotor_speed_rad_s: p.rotor_speed_rad_s.unwrap_or(rotor.rotor_speed_rad_s),
-                    ..rotor
-                };
-                for mode in &mut p.modes {
-                    mode.periodicity = Some(PeriodicityIteration {
-                        factor: at.periodicity_factor(mode.frequency_rad_s()),
-                        iterations: 0,
-                        converged: true,
-                    });
-                }
-            }
-        }
         models.push(copy);
         for (c, item) in solved.crossings.iter().zip(&per_crossing) {
             if c.model == r {
                 let mut c = c.clone();
                 c.model = m;
-                if m.has_periodicity() && m != r {
-                    c.periodicity_converged = Some(true);
-                }
                 crossings.push(c);
                 items.push(item.clone());
             }
@@ -221,7 +360,7 @@ mod tests {
     }
 
     #[test]
-    fn off_the_collective_the_three_wagner_models_are_one_system() {
+    fn off_the_collective_wagner_plus_is_wagner_and_wagner_plus_plus_its_own() {
         let all = [
             AeroModel::QuasiSteady,
             AeroModel::Wagner,
@@ -231,10 +370,14 @@ mod tests {
         assert_eq!(solved_models(&all, true), all.to_vec());
         assert_eq!(
             solved_models(&all, false),
-            vec![AeroModel::QuasiSteady, AeroModel::Wagner]
+            vec![
+                AeroModel::QuasiSteady,
+                AeroModel::Wagner,
+                AeroModel::WagnerInflowPeriodic
+            ]
         );
         assert_eq!(
-            solved_models(&[AeroModel::WagnerInflowPeriodic], false),
+            solved_models(&[AeroModel::WagnerInflow], false),
             vec![AeroModel::Wagner]
         );
     }

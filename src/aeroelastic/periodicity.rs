@@ -178,7 +178,11 @@ pub fn track_fast(
     control: &RunControl,
 ) -> Result<(Vec<TrackedMode>, Vec<Root>, SolveCounts), AnalysisError> {
     let s_ref = reference_scale(setup);
-    let Some(rotor) = setup.rotor.filter(|_| model.has_periodicity()) else {
+    // Wagner++ off the collective (a returning wake, not A0 + P·ΔA) takes the dense path.
+    let Some(rotor) = setup
+        .rotor
+        .filter(|r| model.has_periodicity() && r.drives_uniform_inflow())
+    else {
         return track(
             setup,
             basis,

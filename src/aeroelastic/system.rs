@@ -34,7 +34,7 @@
 use faer::Mat;
 use nalgebra::DMatrix;
 
-use crate::aero::strip::{input, output};
+use crate::aero::strip::{ReturningWake, input, output};
 use crate::aero::{StripModel, StripStateSpace};
 use crate::error::AnalysisError;
 use crate::structure::{ModalModel, StationMotion};
@@ -73,8 +73,28 @@ pub fn assemble(
     strips: &[AeroStrip],
     aero_coupling: f64,
 ) -> Result<AeroelasticSystem, AnalysisError> {
+    assemble_with_wake(structure, strips, &[], aero_coupling)
+}
+
+/// [`assemble`] with strip s's circulatory lift corrected by `wake[s]`
+/// (crate::aero::strip::ReturningWake; strips beyond `wake`'s length, or with `None`, have
+/// none). The correction is feed-through: aerodynamic stiffness, damping and mass, and with
+/// lag aerodynamics a mass term in the lead acceleration v̈ = lagᵀ·q̈.
+pub fn assemble_with_wake(
+    structure: &ModalModel,
+    strips: &[AeroStrip],
+    wake: &[Option<ReturningWake>],
+    aero_coupling: f64,
+) -> Result<AeroelasticSystem, AnalysisError> {
     let n = structure.mode_count();
-    let blocks: Vec<StripStateSpace> = strips.iter().map(|s| s.model.state_space()).collect();
+    let blocks: Vec<StripStateSpace> = strips
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            s.model
+                .state_space_with_wake(wake.get(i).copied().flatten())
+        })
+        .collect();
     let n_aero: usize = blocks.iter().map(|b| b.n_states).sum();
     let dim = 2 * n + n_aero;
 
@@ -150,6 +170,16 @@ pub fn assemble(
                         + lag_m[i] * lag.lead_v);
                 for k in 0..n {
                     g_t[(i, k)] -= per_v * lag_m[k];
+                }
+                // Per v̈ (a returning wake's rate term), times v̈ per q̈_k = lag_k: a mass term.
+                let per_accel = scale
+                    * (flap[i] * lag.d_accel[output::LIFT]
+                        + pitch[i] * lag.d_accel[output::MOMENT]
+                        + lag_m[i] * lag.lead_accel);
+                if per_accel != 0.0 {
+                    for k in 0..n {
+                        m_t[(i, k)] -= per_accel * lag_m[k];
+                    }
                 }
             }
             m_t -= &wd_lag * &p2;
@@ -229,6 +259,8 @@ pub fn assemble(
 #[cfg(test)]
 pub(crate) mod tests {
     use std::f64::consts::PI;
+
+    use num_complex::Complex64;
 
     use super::super::eigen::eigen_upper_half;
     use super::*;
@@ -331,6 +363,96 @@ pub(crate) mod tests {
         ) -> Result<crate::aeroelastic::setup::PointSetup, AnalysisError> {
             let (structure, strips) = hp1(value, self.0);
             Ok(point_setup(structure, strips, value))
+        }
+    }
+
+    /// The structural roots of HP-1 at airspeed `u` with the Wagner strip's circulatory lift
+    /// corrected to `deficiency`'s value at each mode's own frequency (ReturningWake with
+    /// ΔC = F(k) − C_J(k)), the frequency iterated to self-consistency.
+    fn corrected_roots(u: f64, deficiency: &dyn Fn(f64) -> Complex64) -> Vec<Complex64> {
+        use crate::aero::strip::ReturningWake;
+        use crate::aero::wagner::jones_lift_deficiency;
+        let (structure, strips) = hp1(u, Circulation::Wagner);
+        let section = strips[0].model.section;
+        let mut roots = Vec::new();
+        for mode in &structure.modes {
+            let mut current = Complex64::new(0.0, mode.frequency_rad_s);
+            for _ in 0..200 {
+                let k = current.im * section.semichord_m / section.airspeed_m_s;
+                let wake = ReturningWake {
+                    correction: deficiency(k) - jones_lift_deficiency(k),
+                    frequency_rad_s: current.im,
+                };
+                let sys = assemble_with_wake(&structure, &strips, &[Some(wake)], 1.0).unwrap();
+                let next = eigen_upper_half(sys.a.as_ref(), 4)
+                    .unwrap()
+                    .into_iter()
+                    .map(|p| p.value)
+                    .filter(|v| v.im > 1e-9)
+                    .min_by(|a, b| (*a - current).norm().total_cmp(&(*b - current).norm()))
+                    .unwrap();
+                let change = (next.im - current.im).abs();
+                current = next;
+                if change <= 1e-12 * current.im {
+                    break;
+                }
+            }
+            roots.push(current);
+        }
+        roots
+    }
+
+    /// Where some root's damping crosses zero, by a march in U from 0.5 and bisection.
+    fn flutter(roots: &dyn Fn(f64) -> Vec<Complex64>) -> (f64, f64) {
+        let unstable = |r: &[Complex64]| r.iter().any(|s| s.re > 0.0);
+        let mut u = 0.5;
+        while !unstable(&roots(u + 0.05)) {
+            u += 0.05;
+            assert!(u < 8.0, "no flutter below U = 8");
+        }
+        let (mut lo, mut hi) = (u, u + 0.05);
+        while hi - lo > 1e-10 {
+            let mid = 0.5 * (lo + hi);
+            if unstable(&roots(mid)) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        let w = roots(lo)
+            .into_iter()
+            .max_by(|a, b| a.re.total_cmp(&b.re))
+            .unwrap()
+            .im;
+        (lo, w)
+    }
+
+    /// At zero damping the p-k method (Hassig 1971) is exact for any lift deficiency F(k),
+    /// and so is the state space corrected by ReturningWake at its converged frequency (its
+    /// transfer ΔC_r + ΔC_i·s/ω is ΔC at s = iω): the two flutter points of HP-1 agree, with F
+    /// Loewy's C'(k, h, m) (a close wake, h = 2 and 4, and m = 0.2 and 0.97) and Theodorsen's
+    /// C(k). The assembly's stiffness, damping and mass terms must all be right for this.
+    #[test]
+    fn corrected_state_space_flutters_where_pk_with_the_same_deficiency_does() {
+        use crate::aero::loewy::loewy;
+        use crate::aero::theodorsen::theodorsen;
+        use crate::aeroelastic::pk::pk_eigenvalues;
+        let cases: [(&str, Box<dyn Fn(f64) -> Complex64>); 3] = [
+            ("Loewy h = 4, m = 0.2", Box::new(|k| loewy(k, 4.0, 0.2))),
+            ("Loewy h = 2, m = 0.97", Box::new(|k| loewy(k, 2.0, 0.97))),
+            ("Theodorsen", Box::new(theodorsen)),
+        ];
+        for (name, f) in cases {
+            let pk = flutter(&|u| {
+                let (structure, strips) = hp1(u, Circulation::Wagner);
+                pk_eigenvalues(&structure, &strips, f.as_ref(), None).unwrap()
+            });
+            let ss = flutter(&|u| corrected_roots(u, f.as_ref()));
+            eprintln!("{name}: state space {ss:?}, p-k {pk:?}");
+            assert!(
+                (ss.0 / pk.0 - 1.0).abs() < 1e-7 && (ss.1 / pk.1 - 1.0).abs() < 1e-6,
+                "{name}: state space {ss:?} vs p-k {pk:?}"
+            );
         }
     }
 

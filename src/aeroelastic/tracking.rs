@@ -303,6 +303,17 @@ pub fn track(
     max_iterations: usize,
     control: &RunControl,
 ) -> Result<(Vec<TrackedMode>, Vec<Root>, SolveCounts), AnalysisError> {
+    if super::blade_phase::has_returning_wake(setup, model) {
+        return super::blade_phase::track_returning_wake(
+            setup,
+            basis,
+            model,
+            previous,
+            tolerance,
+            max_iterations,
+            control,
+        );
+    }
     let s_ref = reference_scale(setup);
     let Some(rotor) = setup.rotor.filter(|_| model.has_periodicity()) else {
         control.checkpoint()?;
