@@ -324,3 +324,62 @@ fn a_four_bladed_sweep_reports_every_index_and_its_lowest_onset() {
     assert_eq!(header, format!("{},blade_phase", CSV_HEADER.join(",")));
     assert!(csv.lines().skip(1).any(|l| l.ends_with(",3")));
 }
+
+/// Item 4 by whole sweeps: erato-like (8 strips, n = 0, 4 points from 80 to 120 %) with every
+/// station's flap stiffness scaled so that the flutter frequency is exactly 3.00/rev (the
+/// scales were found by secant on the onset's frequency: 1.6181885 for Wagner on four blades,
+/// 1.589237 for Wagner+ on three). On four blades P_0(3/rev) = cos(3π/2) = 0, so Wagner++'s
+/// onset is Wagner's; on three P_0(3/rev) = cos(2π) = 1, so it is Wagner+'s; under
+/// `periodicity.frequency = trim` P_0 = 1 at any frequency, so Wagner++ is Wagner+ as well.
+/// The other model is 0.8-1.1 % away in each case (measured 97.97 against 96.89 % on four
+/// blades, 97.14 against 97.94 % on three), so the identities are not trivial; the measured
+/// identities hold to 2e-7 (the onset refinement's bracket), within the 1e-5 asserted.
+#[test]
+fn whole_sweeps_fluttering_at_three_per_rev_give_the_identities_of_p0() {
+    let erato = |blade_count: u32, flap_scale: f64, periodicity: &str| {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/erato-like.json");
+        let mut doc: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        doc["rotor"]["blade_count"] = json!(blade_count);
+        for st in doc["rotor"]["blade"]["stations"].as_array_mut().unwrap() {
+            let ei = st["flap_stiffness_n_m2"].as_f64().unwrap();
+            st["flap_stiffness_n_m2"] = json!(ei * flap_scale);
+        }
+        doc["strip_count"] = json!(8);
+        doc["discretisation_check"] = json!(false);
+        doc["blade_phases"] = json!([0]);
+        doc["sweep"] = json!({"unit": "percent_nominal", "from": 80, "to": 120, "count": 4});
+        doc["periodicity"] = json!({"frequency": periodicity});
+        run(doc)
+    };
+    let onset = |out: &FlutterSweepOutput, model: AeroModel| {
+        let o = out
+            .first_onsets
+            .iter()
+            .find(|o| o.aero_model == model)
+            .unwrap_or_else(|| panic!("no onset for {model:?}: {:?}", out.onsets));
+        (o.percent_nominal.unwrap(), o.frequency_per_rev.unwrap())
+    };
+    let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-5;
+
+    let four = erato(4, 1.6181885, "mode");
+    let (wagner, nu) = onset(&four, AeroModel::Wagner);
+    assert!((nu - 3.0).abs() < 1e-6, "retune: Wagner flutters at {nu}/rev");
+    let (plus_plus, nu_pp) = onset(&four, AeroModel::WagnerInflowPeriodic);
+    let (plus, _) = onset(&four, AeroModel::WagnerInflow);
+    assert!((nu_pp - 3.0).abs() < 1e-6, "{nu_pp}");
+    assert!(close(plus_plus, wagner), "{plus_plus} vs Wagner {wagner}");
+    assert!((plus / wagner - 1.0).abs() > 5e-3, "{plus} vs {wagner}");
+
+    let three = erato(3, 1.589237, "mode");
+    let (plus, nu) = onset(&three, AeroModel::WagnerInflow);
+    assert!((nu - 3.0).abs() < 1e-6, "retune: Wagner+ flutters at {nu}/rev");
+    let (plus_plus, _) = onset(&three, AeroModel::WagnerInflowPeriodic);
+    let (wagner, _) = onset(&three, AeroModel::Wagner);
+    assert!(close(plus_plus, plus), "{plus_plus} vs Wagner+ {plus}");
+    assert!((wagner / plus - 1.0).abs() > 5e-3, "{wagner} vs {plus}");
+
+    let trim = erato(3, 1.589237, "trim");
+    let (plus_t, _) = onset(&trim, AeroModel::WagnerInflow);
+    let (plus_plus_t, _) = onset(&trim, AeroModel::WagnerInflowPeriodic);
+    assert!(close(plus_plus_t, plus_t), "{plus_plus_t} vs {plus_t}");
+}

@@ -33,32 +33,63 @@
 //!   under blade k after the rotor turns 2π/N_b, lagging blade k's motion by 2π(ν − n)/N_b
 //!   (ν = ω/Ω), so the real factor of index n is `P_n = cos(2π(ν − n)/N_b)`
 //!   ([`crate::aero::inflow::blade_phase_periodicity_factor`]); the set of factors over all n
-//!   is the same whichever way n is counted. It scales the inflow's contribution to the
-//!   downwash, so it acts on n = 0 only: for n ≠ 0 there is no inflow for it to scale, and
-//!   Wagner++ at that index is Wagner's system with P_n reported beside each mode (at the
-//!   mode's frequency, or at ω = 0 under `periodicity.frequency = trim`).
-//! - **What that leaves out: the returning wake at n ≠ 0.** The paper's construction (P scales
-//!   the axial-inflow function, its Figures 8 and 10) has nothing for P_n to act on off the
-//!   collective. Loewy's theory, which P stands for, does: the layers the preceding blades shed
-//!   give W = 1/(e^{kh}·e^{i2π(ν−n)/N_b} − 1), non-zero at every n (only its k → 0 Miller limit
-//!   vanishes for n ≠ 0). An independent review's estimate with crate::aero::loewy at 0.75 R
-//!   puts the strongest returning-wake effect of the shipped rotors at a non-collective index
-//!   (7ad-like at 1.77/rev: n = 2, |C'| = 0.69 at −29° against Theodorsen's 0.88 at −10°;
-//!   erato-like at 2.82/rev: n = 3, 0.55 at −27°). So a non-collective index's onset here is
-//!   Wagner's, not the returning wake's; a model of it (a wake state per index read with P_n,
-//!   validated against Loewy's C'(k, h, (ν − n)/N_b)) is open work. A Carpenter-Fridovich
-//!   state read with P_n is not that model: at k → 0 it keeps a lift deficiency for n ≠ 0
-//!   where Loewy's has none.
+//!   is the same whichever way n is counted. At n = 0 it scales the inflow state's
+//!   contribution to the downwash (the paper's Eq. 11 and Figure 10, unchanged).
+//! - **The returning wake at n ≠ 0 (Wagner++ only).** There is no inflow state for P_n to
+//!   scale off the collective, but the layers the preceding blades shed still pass under the
+//!   blade: Loewy's (1957) theory, which the paper's P stands for (its Eq. 11 is the phase
+//!   e^{i2πm} of Loewy's W, Figure 12 compares with C'), gives every index the lift deficiency
+//!
+//!   ```text
+//!       C'(k, h, m_n) = [H1 + 2·J1·W] / [H1 + i·H0 + 2·(J1 + i·J0)·W],
+//!       W = 1/(e^{kh}·e^{i2πm_n} − 1),   m_n = (ν − n)/N_b,   cos(2πm_n) = P_n
+//!   ```
+//!
+//!   (crate::aero::loewy; ν = ω/Ω under `periodicity.frequency = mode`, 0 under `trim`;
+//!   k = ωb/U and h = 2π|λ0 + λ_c|R/(N_b·b) per strip, from its trim inflow). The method is
+//!   the p-k one: at the mode's own damped frequency ω each strip's circulatory lift gets
+//!   ΔC = C'(k, h, m_n) − C_J(k) (C_J the Jones states' own deficiency) as the real
+//!   feed-through ΔC_r·w + (ΔC_i/ω)·ẇ on the motion's 3/4-chord downwash
+//!   ([`crate::aero::strip::ReturningWake`]: aerodynamic stiffness, damping and, through ḧ, α̈
+//!   and v̈, mass), whose transfer ΔC_r + ΔC_i·s/ω is ΔC at s = iω; ω is iterated per mode
+//!   until Im s = ω ([`track_returning_wake`]). So at zero damping, the flutter boundary,
+//!   the strip's circulatory lift is exactly Loewy's (tests/returning_wake.rs; HP-1 with the
+//!   correction flutters where p-k with the same C' does, crate::aeroelastic::system tests);
+//!   off it, like p-k, the aerodynamics is that of the frequency, not of the growing
+//!   oscillation. Where the wake is far (h → ∞) C' is Theodorsen's C(k), so Wagner++ at n ≠ 0
+//!   is then Theodorsen's strip, not Jones's approximation of it (they differ by at most 2 % of
+//!   the quasi-steady lift, Figure 5). As k → 0 at n ≠ 0 (m_n not an integer) C' → 1: no
+//!   quasi-steady lift deficiency, as there is no uniform inflow for the index to drive.
+//! - **n = 0 keeps the paper's model, and why.** At the collective the returning wake is
+//!   already the inflow state read with P_0 (Carpenter-Fridovich, Eqs. 10-15); adding Loewy's
+//!   correction would count the same wake twice, so Wagner++ at n = 0 is unchanged and the two
+//!   models differ there. Their low-frequency limits show how: Loewy's at integer m is Miller's
+//!   1/(1 + π/h) = 1/(1 + g/(2λ0)) (g = N_b·b/R for the thin airfoil, docs/MODEL.md §3.3), the
+//!   secant deficiency of Table 3, while the linearised inflow state gives the incremental
+//!   1/(1 + g/(4|λ0| + 2λ_c)) (MODEL.md §3.5): Loewy's wake keeps its spacing when the thrust
+//!   changes, momentum theory lets the inflow, and with it the spacing, respond. Away from
+//!   k → 0 the real factor P_0 keeps the phase's sign but not Loewy's amplitude minima
+//!   (MODEL.md §3.6).
+//! - **Wagner and Wagner+ are unchanged**: neither carries a returning wake; at n ≠ 0 both are
+//!   Wagner's system (no cyclic inflow, above).
 //!
 //! # Cost
 //!
-//! For n ≠ 0, Wagner, Wagner+ and Wagner++ are the same system (no inflow state), so it is
-//! solved once, under Wagner, and reported under each requested model's name
-//! ([`solved_models`], [`expand`]). A model without inflow state (quasi-steady, Wagner) has
-//! the same system at every index (nothing else in it depends on n), so the flutter sweep
-//! solves it at the first index that needs it and reuses it at the others
-//! (crate::analysis::flutter_sweep): a rotor with the three default models costs the three
-//! collective model-sweeps whatever N_b, and reports 3·N_b results.
+//! For n ≠ 0, Wagner and Wagner+ are the same system (no inflow state), so it is solved once,
+//! under Wagner, and reported under each name ([`solved_models`], [`expand`]); Wagner++ there
+//! is its own system, solved per index with a per-mode wake iteration of dense re-solves
+//! (2-6 per mode and point on 7ad-like; the inverse iteration of
+//! crate::aeroelastic::periodicity is for A0 + P·ΔA, which this correction is not, so
+//! `solver: fast` takes the dense path here). A model without inflow state (quasi-steady,
+//! Wagner) has the same system at every index (nothing else in it depends on n), so the
+//! flutter sweep solves it at the first index that needs it and reuses it at the others
+//! (crate::analysis::flutter_sweep).
+//!
+//! # Left out
+//!
+//! The work table ([`super::work`]) and an untracked oscillatory root's own periodicity
+//! (crate::aeroelastic::sweep) are evaluated without the returning wake at n ≠ 0 (their
+//! system is built from P alone); the onsets and modes are not.
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;
