@@ -319,6 +319,39 @@ fn a_four_bladed_sweep_reports_every_index_and_its_lowest_onset() {
             assert!(m.periodicity_iterations.unwrap() >= 1, "iterated");
         }
     }
+    // Ties (item 3): Wagner's system is the same at every index, so its first onset names the
+    // other three as tied, and the picture names all four; Wagner++'s indices differ.
+    let first_of = |model: AeroModel| {
+        out.first_onsets
+            .iter()
+            .find(|o| o.aero_model == model)
+            .unwrap()
+    };
+    let tied: Vec<u32> = first_of(AeroModel::Wagner)
+        .tied_blade_phases
+        .iter()
+        .map(|p| p.index)
+        .collect();
+    assert_eq!(
+        first_of(AeroModel::Wagner)
+            .blade_phase
+            .as_ref()
+            .unwrap()
+            .index,
+        0
+    );
+    assert_eq!(tied, [1, 2, 3]);
+    assert!(
+        first_of(AeroModel::WagnerInflowPeriodic)
+            .tied_blade_phases
+            .is_empty()
+    );
+    let svg = rotorflutter::plot::render_svg(&AnalysisOutput::FlutterSweep(Box::new(out.clone())));
+    assert!(
+        svg.contains("(n = 0 collective, 1 cyclic, 2 differential, 3 cyclic)"),
+        "the summary names every tied index"
+    );
+    assert!(svg.contains("n = 0 collective, tied with n = 1 cyclic, 2 differential, 3 cyclic"));
     let csv = out.to_csv();
     let header = csv.lines().next().unwrap();
     assert_eq!(header, format!("{},blade_phase", CSV_HEADER.join(",")));
@@ -363,7 +396,10 @@ fn whole_sweeps_fluttering_at_three_per_rev_give_the_identities_of_p0() {
 
     let four = erato(4, 1.6181885, "mode");
     let (wagner, nu) = onset(&four, AeroModel::Wagner);
-    assert!((nu - 3.0).abs() < 1e-6, "retune: Wagner flutters at {nu}/rev");
+    assert!(
+        (nu - 3.0).abs() < 1e-6,
+        "retune: Wagner flutters at {nu}/rev"
+    );
     let (plus_plus, nu_pp) = onset(&four, AeroModel::WagnerInflowPeriodic);
     let (plus, _) = onset(&four, AeroModel::WagnerInflow);
     assert!((nu_pp - 3.0).abs() < 1e-6, "{nu_pp}");
@@ -372,7 +408,10 @@ fn whole_sweeps_fluttering_at_three_per_rev_give_the_identities_of_p0() {
 
     let three = erato(3, 1.589237, "mode");
     let (plus, nu) = onset(&three, AeroModel::WagnerInflow);
-    assert!((nu - 3.0).abs() < 1e-6, "retune: Wagner+ flutters at {nu}/rev");
+    assert!(
+        (nu - 3.0).abs() < 1e-6,
+        "retune: Wagner+ flutters at {nu}/rev"
+    );
     let (plus_plus, _) = onset(&three, AeroModel::WagnerInflowPeriodic);
     let (wagner, _) = onset(&three, AeroModel::Wagner);
     assert!(close(plus_plus, plus), "{plus_plus} vs Wagner+ {plus}");

@@ -349,6 +349,11 @@ pub struct OnsetRecord {
     pub periodicity_converged: Option<bool>,
     /// The rotor's inter-blade phase index that has this onset (null off a rotor).
     pub blade_phase: Option<BladePhase>,
+    /// In `first_onsets`: the other indices with the same onset (kind, mode, value and
+    /// frequency equal to 1e-12 relative: the same system, e.g. n = 1 … N_b−1 under Wagner);
+    /// empty elsewhere.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub tied_blade_phases: Vec<BladePhase>,
 }
 
 /// The result of a `flutter_sweep` analysis.
@@ -1104,6 +1109,7 @@ fn output(
             discretisation_check: check.clone(),
             periodicity_converged: c.periodicity_converged,
             blade_phase: phase.clone(),
+            tied_blade_phases: Vec::new(),
         }
     };
     // Every crossing of every index with its check, in increasing parameter order (a stable
@@ -1134,9 +1140,25 @@ fn output(
         .map(|(c, check, phase)| record(c, check, phase))
         .collect();
     let aero_models: Vec<AeroModel> = first_run.result.models.iter().map(|m| m.model).collect();
+    let same = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
     let first_onsets = aero_models
         .iter()
-        .filter_map(|m| onsets.iter().find(|o| o.aero_model == *m).cloned())
+        .filter_map(|m| {
+            let mut first = onsets.iter().find(|o| o.aero_model == *m).cloned()?;
+            first.tied_blade_phases = onsets
+                .iter()
+                .filter(|o| {
+                    o.aero_model == *m
+                        && o.blade_phase != first.blade_phase
+                        && o.kind == first.kind
+                        && o.mode == first.mode
+                        && same(o.value, first.value)
+                        && same(o.frequency_hz, first.frequency_hz)
+                })
+                .filter_map(|o| o.blade_phase.clone())
+                .collect();
+            Some(first)
+        })
         .collect();
     for model in &results {
         let stability: Vec<(f64, bool)> = model

@@ -572,6 +572,23 @@ fn symbol_key(
     }
 }
 
+/// ", tied with n = 2 differential, 3 cyclic" when the plotted index's first onset is shared
+/// by other indices (the same system: drawn once, named for all).
+fn tied_suffix(output: &FlutterSweepOutput, model: &ModelResult) -> String {
+    let tied: Vec<String> = output
+        .first_onsets
+        .iter()
+        .filter(|o| o.aero_model == model.aero_model && o.blade_phase == model.blade_phase)
+        .flat_map(|o| &o.tied_blade_phases)
+        .map(|p| format!("{} {}", p.index, p.name))
+        .collect();
+    if tied.is_empty() {
+        String::new()
+    } else {
+        format!(", tied with n = {}", tied.join(", "))
+    }
+}
+
 /// "First onset — Wagner: flutter F1-T1 at 2.13 m/s; quasi-steady: divergence …", or that there
 /// is none in the range. The first onset of a model is the first of any kind, over every
 /// inter-blade phase index of a rotor, named with its index ("n = 1 cyclic").
@@ -600,8 +617,23 @@ fn onset_summary(output: &FlutterSweepOutput, units: Units) -> String {
                 InstabilityKind::Aerodynamic => String::new(),
                 _ => format!(" {}", onset_name(first)),
             };
+            // Indices tied with it (the same system) are named too: "(n = 1 cyclic,
+            // 2 differential, 3 cyclic)".
+            let tied = output
+                .first_onsets
+                .iter()
+                .find(|o| {
+                    o.aero_model == first.aero_model
+                        && o.blade_phase == first.blade_phase
+                        && o.value == first.value
+                })
+                .map_or(&[][..], |o| &o.tied_blade_phases[..]);
             let phase = first.blade_phase.as_ref().map_or(String::new(), |ph| {
-                format!(" (n = {} {})", ph.index, ph.name)
+                let names: Vec<String> = std::iter::once(ph)
+                    .chain(tied)
+                    .map(|p| format!("{} {}", p.index, p.name))
+                    .collect();
+                format!(" (n = {})", names.join(", "))
             });
             Some(format!(
                 "{}: {}{name} at {}{}{phase}",
@@ -753,11 +785,12 @@ pub fn render(output: &FlutterSweepOutput) -> String {
             &frequency,
             &match &model.blade_phase {
                 Some(ph) => format!(
-                    "{} ({}), n = {} {}",
+                    "{} ({}), n = {} {}{}",
                     model.label,
                     model.aero_model.name(),
                     ph.index,
-                    ph.name
+                    ph.name,
+                    tied_suffix(output, model)
                 ),
                 None => format!("{} ({})", model.label, model.aero_model.name()),
             },
