@@ -151,6 +151,11 @@ fn coarse_rotor(name: &str, discretisation_check: bool) -> Value {
     doc["strip_count"] = 8.into();
     doc["sweep"]["count"] = 13.into();
     doc["discretisation_check"] = discretisation_check.into();
+    // The collective only: off it both solvers take the same dense wake iteration
+    // (crate::aeroelastic::blade_phase), whose onset near Loewy's wake resonance (ν = n) is
+    // not unique and so depends on the refinement's path (7ad-like n = 2: 158.96 % by
+    // Illinois, 159.28 % by bisection).
+    doc["blade_phases"] = serde_json::json!([0]);
     doc
 }
 

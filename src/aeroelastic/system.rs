@@ -437,7 +437,8 @@ pub(crate) mod tests {
         use crate::aero::loewy::loewy;
         use crate::aero::theodorsen::theodorsen;
         use crate::aeroelastic::pk::pk_eigenvalues;
-        let cases: [(&str, Box<dyn Fn(f64) -> Complex64>); 3] = [
+        type Deficiency = Box<dyn Fn(f64) -> Complex64>;
+        let cases: [(&str, Deficiency); 3] = [
             ("Loewy h = 4, m = 0.2", Box::new(|k| loewy(k, 4.0, 0.2))),
             ("Loewy h = 2, m = 0.97", Box::new(|k| loewy(k, 2.0, 0.97))),
             ("Theodorsen", Box::new(theodorsen)),
