@@ -984,8 +984,19 @@ fn seven_ad_like_picture_names_the_index_that_goes_unstable_first() {
             .as_ref()
             .expect("a rotor onset has its index");
         assert_eq!(model.blade_phase.as_ref(), Some(phase));
+        // Indices tied with it (the same system) are named after it (issue 10 item 3).
+        let tied: Vec<String> = first
+            .tied_blade_phases
+            .iter()
+            .map(|p| format!("{} {}", p.index, p.name))
+            .collect();
+        let suffix = if tied.is_empty() {
+            String::new()
+        } else {
+            format!(", tied with n = {}", tied.join(", "))
+        };
         let caption = format!(
-            "{} ({}), n = {} {}",
+            "{} ({}), n = {} {}{suffix}",
             model.label,
             model.aero_model.name(),
             phase.index,
@@ -995,7 +1006,10 @@ fn seven_ad_like_picture_names_the_index_that_goes_unstable_first() {
             texts.contains(&caption),
             "no caption {caption:?} in {texts:?}"
         );
-        let named = format!("(n = {} {})", phase.index, phase.name);
+        let all: Vec<String> = std::iter::once(format!("{} {}", phase.index, phase.name))
+            .chain(tied)
+            .collect();
+        let named = format!("(n = {})", all.join(", "));
         assert!(
             texts
                 .iter()
