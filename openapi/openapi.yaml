@@ -1831,6 +1831,14 @@ components:
           description: Structural participation of the crossing root.
           format: double
           type: number
+        tied_blade_phases:
+          description: |-
+            In `first_onsets`: the other indices with the same onset (kind, mode, value and
+            frequency equal to 1e-12 relative: the same system, e.g. n = 1 … N_b−1 under Wagner);
+            empty elsewhere.
+          items:
+            $ref: '#/components/schemas/BladePhase'
+          type: array
         tip_pitch_deg_per_tip_flap_percent_r:
           description: 'Rotor blades: tip pitch [deg] per tip flap displacement [% R]; null for sections.'
           format: double

@@ -257,7 +257,8 @@ fn a_four_bladed_sweep_reports_every_index_and_its_lowest_onset() {
             .find(|o| o.aero_model == model)
             .unwrap();
         assert_eq!(first.value, lowest);
-        // Off the collective every Wagner model is Wagner's system.
+        // Off the collective Wagner+ is Wagner's system; Wagner++ adds the returning wake
+        // (crate::aeroelastic::blade_phase), so it differs from Wagner's at every n ≠ 0.
         let wagner_at = |n: u32| {
             out.onsets
                 .iter()
@@ -268,7 +269,16 @@ fn a_four_bladed_sweep_reports_every_index_and_its_lowest_onset() {
                 .collect::<Vec<f64>>()
         };
         for n in 1..4 {
-            assert_eq!(of(n), wagner_at(n), "{model:?} at n = {n}");
+            if model == AeroModel::WagnerInflowPeriodic {
+                assert!(
+                    (of(n)[0] / wagner_at(n)[0] - 1.0).abs() > 1e-3,
+                    "{model:?} at n = {n}: {:?} vs {:?}",
+                    of(n),
+                    wagner_at(n)
+                );
+            } else {
+                assert_eq!(of(n), wagner_at(n), "{model:?} at n = {n}");
+            }
         }
     }
     // Wagner++ at the collective differs from its value off it (P_0 acts through the inflow).
@@ -291,7 +301,8 @@ fn a_four_bladed_sweep_reports_every_index_and_its_lowest_onset() {
         .unwrap()
         .value;
     assert!((plus_plus_0 / plus_plus_1 - 1.0).abs() > 1e-3);
-    // Off the collective Wagner++ reports P_n = cos(2π(ν − n)/4) beside each mode.
+    // Off the collective Wagner++ reports P_n = cos(2π(ν − n)/4) beside each mode, at the
+    // frequency of its last wake iteration (converged to the relative tolerance 1e-6).
     let r = out
         .results
         .iter()
@@ -304,11 +315,110 @@ fn a_four_bladed_sweep_reports_every_index_and_its_lowest_onset() {
         for m in &p.modes {
             let nu = m.frequency_per_rev.unwrap();
             let expected = (2.0 * PI * (nu - 1.0) / 4.0).cos();
-            assert!((m.periodicity_factor.unwrap() - expected).abs() < 1e-9);
+            assert!((m.periodicity_factor.unwrap() - expected).abs() < 1e-5);
+            assert!(m.periodicity_iterations.unwrap() >= 1, "iterated");
         }
     }
+    // Ties (item 3): Wagner's system is the same at every index, so its first onset names the
+    // other three as tied, and the picture names all four; Wagner++'s indices differ.
+    let first_of = |model: AeroModel| {
+        out.first_onsets
+            .iter()
+            .find(|o| o.aero_model == model)
+            .unwrap()
+    };
+    let tied: Vec<u32> = first_of(AeroModel::Wagner)
+        .tied_blade_phases
+        .iter()
+        .map(|p| p.index)
+        .collect();
+    assert_eq!(
+        first_of(AeroModel::Wagner)
+            .blade_phase
+            .as_ref()
+            .unwrap()
+            .index,
+        0
+    );
+    assert_eq!(tied, [1, 2, 3]);
+    assert!(
+        first_of(AeroModel::WagnerInflowPeriodic)
+            .tied_blade_phases
+            .is_empty()
+    );
+    let svg = rotorflutter::plot::render_svg(&AnalysisOutput::FlutterSweep(Box::new(out.clone())));
+    assert!(
+        svg.contains("(n = 0 collective, 1 cyclic, 2 differential, 3 cyclic)"),
+        "the summary names every tied index"
+    );
+    assert!(svg.contains("n = 0 collective, tied with n = 1 cyclic, 2 differential, 3 cyclic"));
     let csv = out.to_csv();
     let header = csv.lines().next().unwrap();
     assert_eq!(header, format!("{},blade_phase", CSV_HEADER.join(",")));
     assert!(csv.lines().skip(1).any(|l| l.ends_with(",3")));
+}
+
+/// Item 4 by whole sweeps: erato-like (8 strips, n = 0, 4 points from 80 to 120 %) with every
+/// station's flap stiffness scaled so that the flutter frequency is exactly 3.00/rev (the
+/// scales were found by secant on the onset's frequency: 1.6181885 for Wagner on four blades,
+/// 1.589237 for Wagner+ on three). On four blades P_0(3/rev) = cos(3π/2) = 0, so Wagner++'s
+/// onset is Wagner's; on three P_0(3/rev) = cos(2π) = 1, so it is Wagner+'s; under
+/// `periodicity.frequency = trim` P_0 = 1 at any frequency, so Wagner++ is Wagner+ as well.
+/// The other model is 0.8-1.1 % away in each case (measured 97.97 against 96.89 % on four
+/// blades, 97.14 against 97.94 % on three), so the identities are not trivial; the measured
+/// identities hold to 2e-7 (the onset refinement's bracket), within the 1e-5 asserted.
+#[test]
+fn whole_sweeps_fluttering_at_three_per_rev_give_the_identities_of_p0() {
+    let erato = |blade_count: u32, flap_scale: f64, periodicity: &str| {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/erato-like.json");
+        let mut doc: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+        doc["rotor"]["blade_count"] = json!(blade_count);
+        for st in doc["rotor"]["blade"]["stations"].as_array_mut().unwrap() {
+            let ei = st["flap_stiffness_n_m2"].as_f64().unwrap();
+            st["flap_stiffness_n_m2"] = json!(ei * flap_scale);
+        }
+        doc["strip_count"] = json!(8);
+        doc["discretisation_check"] = json!(false);
+        doc["blade_phases"] = json!([0]);
+        doc["sweep"] = json!({"unit": "percent_nominal", "from": 80, "to": 120, "count": 4});
+        doc["periodicity"] = json!({"frequency": periodicity});
+        run(doc)
+    };
+    let onset = |out: &FlutterSweepOutput, model: AeroModel| {
+        let o = out
+            .first_onsets
+            .iter()
+            .find(|o| o.aero_model == model)
+            .unwrap_or_else(|| panic!("no onset for {model:?}: {:?}", out.onsets));
+        (o.percent_nominal.unwrap(), o.frequency_per_rev.unwrap())
+    };
+    let close = |a: f64, b: f64| (a / b - 1.0).abs() < 1e-5;
+
+    let four = erato(4, 1.6181885, "mode");
+    let (wagner, nu) = onset(&four, AeroModel::Wagner);
+    assert!(
+        (nu - 3.0).abs() < 1e-6,
+        "retune: Wagner flutters at {nu}/rev"
+    );
+    let (plus_plus, nu_pp) = onset(&four, AeroModel::WagnerInflowPeriodic);
+    let (plus, _) = onset(&four, AeroModel::WagnerInflow);
+    assert!((nu_pp - 3.0).abs() < 1e-6, "{nu_pp}");
+    assert!(close(plus_plus, wagner), "{plus_plus} vs Wagner {wagner}");
+    assert!((plus / wagner - 1.0).abs() > 5e-3, "{plus} vs {wagner}");
+
+    let three = erato(3, 1.589237, "mode");
+    let (plus, nu) = onset(&three, AeroModel::WagnerInflow);
+    assert!(
+        (nu - 3.0).abs() < 1e-6,
+        "retune: Wagner+ flutters at {nu}/rev"
+    );
+    let (plus_plus, _) = onset(&three, AeroModel::WagnerInflowPeriodic);
+    let (wagner, _) = onset(&three, AeroModel::Wagner);
+    assert!(close(plus_plus, plus), "{plus_plus} vs Wagner+ {plus}");
+    assert!((wagner / plus - 1.0).abs() > 5e-3, "{wagner} vs {plus}");
+
+    let trim = erato(3, 1.589237, "trim");
+    let (plus_t, _) = onset(&trim, AeroModel::WagnerInflow);
+    let (plus_plus_t, _) = onset(&trim, AeroModel::WagnerInflowPeriodic);
+    assert!(close(plus_plus_t, plus_t), "{plus_plus_t} vs {plus_t}");
 }

@@ -16,6 +16,7 @@ use serde::Serialize;
 use super::design_variables::{DesignVariable, applied};
 use super::flutter_sweep::FlutterSweep;
 use crate::aero::AeroModel;
+use crate::aeroelastic::blade_phase::has_returning_wake;
 use crate::aeroelastic::classification::{CountedRoots, DIVERGENCE_PARTICIPATION};
 use crate::aeroelastic::sensitivity::{
     Affine, CrossingMeasure, Periodicity, TIE_TOLERANCE, VariableDerivative, align,
@@ -198,6 +199,17 @@ pub fn run_sensitivities(
         }
         for (s, sweep) in result.models.iter().enumerate() {
             let point = &sweep.points[i];
+            if has_returning_wake(&base, sweep.model) {
+                note(warnings, RETURNING_WAKE_LEFT_OUT.replace("{model}", sweep.model.name()));
+                out.modes[s].push(
+                    point
+                        .modes
+                        .iter()
+                        .map(|_| names.iter().map(|n| null_mode(n)).collect())
+                        .collect(),
+                );
+                continue;
+            }
             let base_system = Affine::of(&base, sweep.model)?;
             let dv = derivatives(&pairs, &vars.steps, sweep.model);
             let dv_refs: Vec<&VariableDerivative> = dv.iter().collect();
@@ -287,6 +299,12 @@ pub fn run_sensitivities(
     Ok(out)
 }
 
+/// Wagner++ off the collective carries the returning wake's correction at each mode's own
+/// frequency (crate::aeroelastic::blade_phase), which the affine system A0 + P·ΔA differenced
+/// here does not contain: its derivatives would be those of another system, so they are null.
+const RETURNING_WAKE_LEFT_OUT: &str = "{model}: no sensitivities off the collective: the \
+    returning wake's correction (Loewy's C' at each mode's frequency) is not differentiated";
+
 fn null_mode(name: &str) -> ModeSensitivity {
     ModeSensitivity {
         design_variable: name.to_string(),
@@ -309,6 +327,9 @@ fn crossing_sensitivities(
     let e = |e: AnalysisError| e.to_string();
     let value = c.value;
     let base = problem.setup_at(value).map_err(e)?;
+    if has_returning_wake(&base, c.model) {
+        return Err("the returning wake's sensitivities are not computed".into());
+    }
     let h = PARAMETER_STEP * value.abs().max(1e-6);
     let mut plus = problem.setup_at(value + h).map_err(e)?;
     let mut minus = problem.setup_at(value - h).map_err(e)?;
