@@ -50,14 +50,16 @@
 //!   `max_iterations` times. Counting the maximum for every mode of every point and every
 //!   check variant put a 10-mode rotor (examples/erato-like.json, 25 s of CPU) at 1268.7 s,
 //!   twice the default limit. The examples' results count their eigen-solves: 2.6 to 4.0
-//!   iterations per mode of the 25 allowed (0.10 to 0.16). The estimate counts
-//!   [`PERIODICITY_ITERATION_SHARE`] of `max_iterations` per mode (at least one), so it still
-//!   grows in proportion to `max_iterations`.
+//!   iterations per mode of the 25 allowed (0.10 to 0.16), at n = 0 by Newton steps on the
+//!   reduced problem (far cheaper than a dense solve), at n ≠ 0 (the returning wake) by 2 to 6
+//!   dense re-solves. The estimate counts [`PERIODICITY_ITERATION_SHARE`] of `max_iterations`
+//!   dense solves per mode (at least one), fitted to the measured times, so it still grows in
+//!   proportion to `max_iterations`.
 //! - [`RELEASE_CPU_S_PER_MODEL_S`] converts the solve model's seconds into release CPU
 //!   seconds (the sweeps without periodicity ran in 0.14 to 0.28 of the model's time; 0.3
 //!   keeps the estimate above all of them).
 //!
-//! On every measured case the estimate is then 1.06 to 3.49 times the measured CPU time
+//! On every measured case the estimate is then 1.60 to 3.55 times the measured CPU time
 //! (the test holds it within [1, 4]). A document whose periodicity converges more slowly than
 //! the examples' can run longer than its estimate (by at most 1 /
 //! [`PERIODICITY_ITERATION_SHARE`]); so can a run on a machine shared with other work (wall
@@ -119,9 +121,11 @@ pub const ASSUMED_CHECKED_ONSETS_PER_MODEL: f64 = 1.5;
 /// [`crate::aeroelastic::convergence::MAX_STEPS`]).
 pub const ASSUMED_CHECK_MARCH_STEPS: f64 = 2.0;
 /// The share of `max_iterations` a Wagner++ point's periodicity iteration is counted at, per
-/// mode: the examples need 0.10 to 0.16 of the 25 allowed, counted at 0.25 for a margin (see
-/// the module documentation).
-pub const PERIODICITY_ITERATION_SHARE: f64 = 0.25;
+/// mode, in dense solves: fitted so that the examples' measured release CPU times lie within the
+/// calibration band (the collective's iteration is by reduced Newton steps far cheaper than a
+/// dense solve, the other indices' returning wake by 2-6 dense re-solves per mode; see the
+/// module documentation).
+pub const PERIODICITY_ITERATION_SHARE: f64 = 0.08;
 /// Release-binary CPU seconds per second of the solve model, for a sweep's work (the solve
 /// constants were fitted on the dev profile of a loaded machine; see the module documentation).
 pub const RELEASE_CPU_S_PER_MODEL_S: f64 = 0.3;

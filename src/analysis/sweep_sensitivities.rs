@@ -200,7 +200,10 @@ pub fn run_sensitivities(
         for (s, sweep) in result.models.iter().enumerate() {
             let point = &sweep.points[i];
             if has_returning_wake(&base, sweep.model) {
-                note(warnings, RETURNING_WAKE_LEFT_OUT.replace("{model}", sweep.model.name()));
+                note(
+                    warnings,
+                    RETURNING_WAKE_LEFT_OUT.replace("{model}", sweep.model.name()),
+                );
                 out.modes[s].push(
                     point
                         .modes
