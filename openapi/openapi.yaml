@@ -3832,6 +3832,8 @@ paths:
         required: false
         schema:
           format: int64
+          maximum: 100
+          minimum: 1
           type: integer
       - description: The id of the last item of the previous page (see `next`).
         in: query
@@ -3865,6 +3867,7 @@ paths:
         name: Idempotency-Key
         required: false
         schema:
+          pattern: ^[!-~]{1,255}$
           type:
           - string
           - 'null'

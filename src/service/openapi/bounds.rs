@@ -316,6 +316,23 @@ pub const RULES: &[Rule] = &[
     },
     Rule {
         target: Target::Parameter {
+            operation: "listStudies",
+            name: "limit",
+        },
+        bound: Bound::Integer(1, MAX_PAGE as u64),
+    },
+    Rule {
+        target: Target::Parameter {
+            operation: "submitStudy",
+            name: "Idempotency-Key",
+        },
+        bound: Bound::VisibleAscii(
+            *IDEMPOTENCY_KEY_LEN.start() as u64,
+            *IDEMPOTENCY_KEY_LEN.end() as u64,
+        ),
+    },
+    Rule {
+        target: Target::Parameter {
             operation: "getAnalysis",
             name: "wait",
         },
