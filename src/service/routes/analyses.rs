@@ -24,6 +24,7 @@ use crate::service::retention;
 use crate::service::state::Shared;
 use crate::service::store;
 use crate::service::time::{now_ms, rfc3339};
+use crate::validation::ValidationErrors;
 
 /// Seconds a client is asked to wait before retrying when the queue is full or the service is
 /// stopping.
@@ -150,56 +151,69 @@ pub(crate) fn idempotency_key(headers: &HeaderMap) -> Result<Option<String>, Pro
     }
 }
 
-/// Resolves references to stored definitions and validates the document, off the async runtime
-/// (the core's validation is synchronous; the lookups block on the database there).
-async fn prepare(shared: &Arc<Shared>, document: Value) -> Result<(Value, NewAnalysis), Problem> {
+/// One document admitted to the queue: its row, and its estimated work [s].
+pub(crate) struct Admitted {
+    pub analysis: NewAnalysis,
+    pub work_s: f64,
+}
+
+/// Resolves references to stored definitions, validates the document, bounds its cost by the
+/// per-analysis limits and builds its queue row. Blocking (the lookups block on the database
+/// through `rt`): call it on a blocking thread. A database failure is the outer error, the
+/// document's own problems the inner one (a study names them in its request).
+pub(crate) fn admit(
+    shared: &Shared,
+    rt: &tokio::runtime::Handle,
+    mut document: Value,
+    created_at: i64,
+) -> Result<Result<Admitted, ValidationErrors>, Problem> {
+    let db_error = RefCell::new(None);
+    let lookup = |kind, id: &str| match rt.block_on(store::get(&shared.pool, kind, id)) {
+        Ok(row) => row.and_then(|r| serde_json::from_str(&r.definition).ok()),
+        Err(e) => {
+            *db_error.borrow_mut() = Some(e);
+            None
+        }
+    };
+    let resolved = shared.engine.resolve(&mut document, &lookup);
+    if let Some(e) = db_error.into_inner() {
+        return Err(Problem::from(e));
+    }
+    let checked = resolved
+        .and_then(|()| shared.engine.accept(&document))
+        .and_then(|accepted| {
+            // cost-bounded admission (issue 12): the estimate, refused above the limits
+            let estimate = shared.engine.estimate(&document);
+            if let Some(e) = &estimate {
+                shared.config.limits.check(e)?;
+            }
+            Ok((accepted, estimate))
+        });
+    Ok(checked.map(|(accepted, estimate)| {
+        let text = canonical(&document);
+        Admitted {
+            analysis: NewAnalysis {
+                id: uuid::Uuid::now_v7().to_string(),
+                kind: accepted.kind,
+                input_hash: sha256_hex(text.as_bytes()),
+                document: text,
+                points_total: i64::try_from(accepted.point_count).unwrap_or(i64::MAX),
+                created_at,
+                estimated_ms: estimate.as_ref().map_or(0.0, |e| (e.work_s * 1e3).ceil()) as i64,
+            },
+            work_s: estimate.map_or(0.0, |e| e.work_s),
+        }
+    }))
+}
+
+/// [`admit`] off the async runtime, its problems answered as a validation failure.
+async fn prepare(shared: &Arc<Shared>, document: Value) -> Result<NewAnalysis, Problem> {
     let shared = Arc::clone(shared);
     let rt = tokio::runtime::Handle::current();
-    let prepared = tokio::task::spawn_blocking(move || {
-        let mut document = document;
-        let db_error = RefCell::new(None);
-        let lookup = |kind, id: &str| match rt.block_on(store::get(&shared.pool, kind, id)) {
-            Ok(row) => row.and_then(|r| serde_json::from_str(&r.definition).ok()),
-            Err(e) => {
-                *db_error.borrow_mut() = Some(e);
-                None
-            }
-        };
-        let resolved = shared.engine.resolve(&mut document, &lookup);
-        if let Some(e) = db_error.into_inner() {
-            return Err(Problem::from(e));
-        }
-        resolved.map_err(Problem::validation)?;
-        let accepted = shared
-            .engine
-            .accept(&document)
-            .map_err(Problem::validation)?;
-        // cost-bounded admission (issue 12): the estimate, refused above the limits
-        let estimate = shared.engine.estimate(&document);
-        if let Some(estimate) = &estimate {
-            shared
-                .config
-                .limits
-                .check(estimate)
-                .map_err(Problem::validation)?;
-        }
-        let estimated_ms = estimate.map_or(0.0, |e| (e.work_s * 1e3).ceil()) as i64;
-        Ok((document, accepted, estimated_ms))
-    })
-    .await
-    .map_err(Problem::internal)??;
-    let (document, accepted, estimated_ms) = prepared;
-    let text = canonical(&document);
-    let new = NewAnalysis {
-        id: uuid::Uuid::now_v7().to_string(),
-        kind: accepted.kind,
-        input_hash: sha256_hex(text.as_bytes()),
-        document: text,
-        points_total: i64::try_from(accepted.point_count).unwrap_or(i64::MAX),
-        created_at: now_ms(),
-        estimated_ms,
-    };
-    Ok((document, new))
+    let admitted = tokio::task::spawn_blocking(move || admit(&shared, &rt, document, now_ms()))
+        .await
+        .map_err(Problem::internal)??;
+    admitted.map(|a| a.analysis).map_err(Problem::validation)
 }
 
 fn respond(shared: &Shared, outcome: SubmitOutcome) -> Result<Response, Problem> {
@@ -271,7 +285,7 @@ pub async fn submit(
     {
         return respond(&shared, outcome);
     }
-    let (_, new) = prepare(&shared, body).await?;
+    let new = prepare(&shared, body).await?;
     // the file, the free space and the quota, just before the write
     retention::ensure_room(&shared).await?;
     let outcome = queue::submit(

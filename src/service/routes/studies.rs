@@ -2,7 +2,6 @@
 //! cancel its members, list studies, and fetch the table of every variant's onsets and
 //! sensitivities (crate::service::study).
 
-use std::cell::RefCell;
 use std::sync::Arc;
 
 use axum::Json;
@@ -12,15 +11,14 @@ use axum::response::{IntoResponse, Response};
 use serde::Serialize;
 use serde_json::Value;
 
-use super::analyses::{canonical, idempotency_key};
+use super::analyses::{admit, canonical, idempotency_key};
 use super::{PageParams, parse_id};
 use crate::service::extract::{JsonBody, QueryParams};
 use crate::service::integrity::{self, ReadFailure};
 use crate::service::problem::{Kind, Problem};
-use crate::service::queue::{self, CancelOutcome, IdempotencyKey, NewAnalysis, ResultForm};
+use crate::service::queue::{self, CancelOutcome, IdempotencyKey, ResultForm};
 use crate::service::retention;
 use crate::service::state::Shared;
-use crate::service::store;
 use crate::service::study::{self, MemberResult};
 use crate::service::study_store::{self, MemberRow, NewMember, NewStudy, StudyOutcome, StudyRow};
 use crate::service::time::{now_ms, rfc3339};
@@ -213,56 +211,22 @@ async fn prepare(shared: &Arc<Shared>, body: Value) -> Result<NewStudy, Problem>
                 ),
             )));
         }
-        let db_error = RefCell::new(None);
-        let lookup = |kind, id: &str| match rt.block_on(store::get(&shared.pool, kind, id)) {
-            Ok(row) => row.and_then(|r| serde_json::from_str(&r.definition).ok()),
-            Err(e) => {
-                *db_error.borrow_mut() = Some(e);
-                None
-            }
-        };
         let created_at = now_ms();
         let mut errors: Vec<FieldError> = Vec::new();
         let mut members = Vec::with_capacity(expanded.members.len());
         let mut total_work_s = 0.0;
         for draft in &expanded.members {
-            let mut document = draft.document.clone();
-            let checked = shared
-                .engine
-                .resolve(&mut document, &lookup)
-                .and_then(|()| shared.engine.accept(&document))
-                .and_then(|accepted| {
-                    let estimate = shared.engine.estimate(&document);
-                    if let Some(e) = &estimate {
-                        shared.config.limits.check(e)?;
-                    }
-                    Ok((accepted, estimate))
-                });
-            if let Some(e) = db_error.borrow_mut().take() {
-                return Err(Problem::from(e));
-            }
-            let (accepted, estimate) = match checked {
-                Ok(ok) => ok,
-                Err(e) => {
-                    errors.extend(study::locate(expanded.form, draft, e));
-                    continue;
+            match admit(&shared, &rt, draft.document.clone(), created_at)? {
+                Ok(admitted) => {
+                    total_work_s += admitted.work_s;
+                    members.push(NewMember {
+                        index: i64::try_from(draft.index).unwrap_or(i64::MAX),
+                        variant: draft.variant.to_string(),
+                        analysis: admitted.analysis,
+                    });
                 }
-            };
-            total_work_s += estimate.as_ref().map_or(0.0, |e| e.work_s);
-            let text = canonical(&document);
-            members.push(NewMember {
-                index: i64::try_from(draft.index).unwrap_or(i64::MAX),
-                variant: draft.variant.to_string(),
-                analysis: NewAnalysis {
-                    id: uuid::Uuid::now_v7().to_string(),
-                    kind: accepted.kind,
-                    input_hash: integrity::sha256_hex(text.as_bytes()),
-                    document: text,
-                    points_total: i64::try_from(accepted.point_count).unwrap_or(i64::MAX),
-                    created_at,
-                    estimated_ms: estimate.map_or(0.0, |e| (e.work_s * 1e3).ceil()) as i64,
-                },
-            });
+                Err(e) => errors.extend(study::locate(expanded.form, draft, e)),
+            }
         }
         let limit_s = shared.config.limits.max_work_s * study::STUDY_WORK_MULTIPLE;
         if errors.is_empty() && total_work_s > limit_s {
