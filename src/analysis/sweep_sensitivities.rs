@@ -25,7 +25,7 @@ use crate::aeroelastic::sensitivity::{
 };
 use crate::aeroelastic::setup::{PointSetup, SweepParameter, SweepProblem};
 use crate::aeroelastic::sweep::{Crossing, Event, SweepResult};
-use crate::aeroelastic::trim::BladeProblem;
+use crate::aeroelastic::trim::{BladeProblem, PreparedBladeProblem};
 use crate::control::RunControl;
 use crate::error::AnalysisError;
 
@@ -120,7 +120,7 @@ pub struct RunSensitivities {
 /// The setups of `problems` at `value`, aligned with `base` (an error per variable).
 fn perturbed_setups(
     base: &PointSetup,
-    problems: &[(BladeProblem, BladeProblem)],
+    problems: &[(PreparedBladeProblem, PreparedBladeProblem)],
     value: f64,
 ) -> Vec<Result<(PointSetup, PointSetup), String>> {
     problems
@@ -163,7 +163,14 @@ pub fn run_sensitivities(
     control: &RunControl,
     warnings: &mut Vec<String>,
 ) -> Result<RunSensitivities, AnalysisError> {
-    let perturbed = vars.perturbed(problem.blade_phase)?;
+    // Prepared once (the beam split into K0 + Ω²K1, the hover trim), as the sweep's own
+    // problem is: every point below sets the base and 2 per variable up again.
+    let perturbed = vars
+        .perturbed(problem.blade_phase)?
+        .iter()
+        .map(|(plus, minus)| Ok((plus.prepared()?, minus.prepared()?)))
+        .collect::<Result<Vec<_>, AnalysisError>>()?;
+    let problem = &problem.prepared()?;
     let names: Vec<&str> = vars.variables.iter().map(|v| v.name.as_str()).collect();
     let mut out = RunSensitivities {
         modes: result
@@ -319,8 +326,8 @@ fn null_mode(name: &str) -> ModeSensitivity {
 /// The derivatives of crossing `c` (implicit-function theorem at the refined point).
 fn crossing_sensitivities(
     vars: &Variables,
-    problem: &BladeProblem,
-    perturbed: &[(BladeProblem, BladeProblem)],
+    problem: &PreparedBladeProblem,
+    perturbed: &[(PreparedBladeProblem, PreparedBladeProblem)],
     c: &Crossing,
     parameter: SweepParameter,
 ) -> Result<Vec<OnsetSensitivity>, String> {
