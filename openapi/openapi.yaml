@@ -1761,6 +1761,13 @@ components:
           description: Flap, lag and torsion shares of the eigenvector's kinetic energy (sum 1).
         coupled_with:
           type: string
+        damping_jump:
+          description: |-
+            The mode's damping jumps across the threshold inside the final bracket instead of
+            crossing it smoothly (its branch ends there: crate::aeroelastic::sweep::Crossing::is_jump);
+            `value` is then where the jump was found, which depends on the refinement's path, and
+            a warning says so.
+          type: boolean
         damping_threshold:
           description: |-
             The damping ratio this onset crosses: the document's threshold, or 0 for a mode that
@@ -1874,6 +1881,7 @@ components:
       - bracket_width
       - bisections
       - from_sweep_start
+      - damping_jump
       type: object
     OnsetSensitivity:
       description: An onset's derivatives with respect to one variable.

@@ -2,7 +2,12 @@
 //! shipped flutter-sweep example (examples/*.json with `"analysis": "flutter_sweep"`): the
 //! same modes at every point with frequencies (relative) and damping ratios (absolute) to
 //! 1e-6, the same stability verdicts, and the same onsets and offsets (kind, model, mode)
-//! at parameter values within 1e-4 of the sweep range (the refinement's own tolerance).
+//! at parameter values within 1e-4 of the sweep range (the refinement's own tolerance), at
+//! every inter-blade phase index. An onset flagged `damping_jump` (the damping jumps across
+//! the threshold inside the bracket: measured at the differential index n = 2 of 7ad-like and
+//! hingeless-rotor-flutter, where the flutter frequency passes 2/rev, Loewy's wake resonance)
+//! must be flagged by both, within one sweep step: the jump is where the refinement's path
+//! meets it (bisection under dense, Illinois under fast).
 //!
 //! Cost: the rotor examples at 8 strips and 13 points (a coarser grid than shipped, which
 //! makes the fast path's continuation harder, not easier), the airstream examples as shipped
@@ -47,6 +52,8 @@ fn items<'a>(v: &'a Value, key: &str) -> &'a Vec<Value> {
 /// LUs, fast fallbacks) summed over the models.
 fn compare(name: &str, doc: Value) -> [u64; 4] {
     let range = (num(&doc["sweep"], "to") - num(&doc["sweep"], "from")).abs();
+    let step = range / (num(&doc["sweep"], "count") - 1.0);
+    let mut jumps = 0;
     let dense = run(doc.clone(), "dense");
     let fast = run(doc, "fast");
     assert_eq!(dense["solver"], "dense");
@@ -103,9 +110,19 @@ fn compare(name: &str, doc: Value) -> [u64; 4] {
             ] {
                 assert_eq!(x[field], y[field], "{name} {key} {field}");
             }
+            // A jump of the damping (its branch ends inside the bracket: Wagner++ at n ≠ 0
+            // near Loewy's wake resonance) is found where the refinement's path meets it, so
+            // the two refinements (Illinois, bisection) agree on it to the sweep's step only.
+            assert_eq!(x["damping_jump"], y["damping_jump"], "{name} {key}");
+            let tolerance = if x["damping_jump"] == true {
+                jumps += 1;
+                step
+            } else {
+                ONSET_FRACTION_OF_RANGE * range
+            };
             let (vx, vy) = (num(x, "value"), num(y, "value"));
             assert!(
-                (vx - vy).abs() <= ONSET_FRACTION_OF_RANGE * range,
+                (vx - vy).abs() <= tolerance,
                 "{name} {key}: {vy} (fast) vs {vx} (dense)"
             );
             let (cx, cy) = (&x["discretisation_check"], &y["discretisation_check"]);
@@ -113,7 +130,7 @@ fn compare(name: &str, doc: Value) -> [u64; 4] {
             for field in ["doubled_strips_value", "more_modes_value"] {
                 if let (Some(p), Some(q)) = (cx[field].as_f64(), cy[field].as_f64()) {
                     assert!(
-                        (p - q).abs() <= ONSET_FRACTION_OF_RANGE * range,
+                        (p - q).abs() <= tolerance,
                         "{name} {key} {field}: {q} (fast) vs {p} (dense)"
                     );
                 }
@@ -126,17 +143,24 @@ fn compare(name: &str, doc: Value) -> [u64; 4] {
         items(out, "warnings")
             .iter()
             .map(|w| {
-                w.as_str()
-                    .expect("text")
-                    .chars()
-                    .map(|c| if c.is_ascii_digit() { '#' } else { c })
-                    .collect()
+                // Every number (a run of digits, points and signs) becomes one '#'.
+                let mut text = String::new();
+                for c in w.as_str().expect("text").chars() {
+                    if c.is_ascii_digit() || c == '.' || c == '-' {
+                        if !text.ends_with('#') {
+                            text.push('#');
+                        }
+                    } else {
+                        text.push(c);
+                    }
+                }
+                text
             })
             .collect()
     };
     assert_eq!(words(&dense), words(&fast), "{name}");
     eprintln!(
-        "{name}: dense {} solves; fast {} solves + {} LUs, {} fallbacks; {} onsets",
+        "{name}: dense {} solves; fast {} solves + {} LUs, {} fallbacks; {} onsets ({jumps} jumps)",
         counts[0],
         counts[1],
         counts[2],
@@ -151,11 +175,6 @@ fn coarse_rotor(name: &str, discretisation_check: bool) -> Value {
     doc["strip_count"] = 8.into();
     doc["sweep"]["count"] = 13.into();
     doc["discretisation_check"] = discretisation_check.into();
-    // The collective only: off it both solvers take the same dense wake iteration
-    // (crate::aeroelastic::blade_phase), whose onset near Loewy's wake resonance (ν = n) is
-    // not unique and so depends on the refinement's path (7ad-like n = 2: 158.96 % by
-    // Illinois, 159.28 % by bisection).
-    doc["blade_phases"] = serde_json::json!([0]);
     doc
 }
 

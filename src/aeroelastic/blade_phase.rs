@@ -52,7 +52,7 @@
 //!   feed-through ΔC_r·w + (ΔC_i/ω)·ẇ on the motion's 3/4-chord downwash
 //!   ([`crate::aero::strip::ReturningWake`]: aerodynamic stiffness, damping and, through ḧ, α̈
 //!   and v̈, mass), whose transfer ΔC_r + ΔC_i·s/ω is ΔC at s = iω; ω is iterated per mode
-//!   until Im s = ω ([`track_returning_wake`]). So at zero damping, the flutter boundary,
+//!   until Im s = ω (crate::aeroelastic::wake_iteration). So at zero damping, the flutter boundary,
 //!   the strip's circulatory lift is exactly Loewy's (tests/returning_wake.rs; HP-1 with the
 //!   correction flutters where p-k with the same C' does, crate::aeroelastic::system tests);
 //!   off it, like p-k, the aerodynamics is that of the frequency, not of the growing
@@ -77,10 +77,10 @@
 //!
 //! For n ≠ 0, Wagner and Wagner+ are the same system (no inflow state), so it is solved once,
 //! under Wagner, and reported under each name ([`solved_models`], [`expand`]); Wagner++ there
-//! is its own system, solved per index with a per-mode wake iteration of dense re-solves
-//! (2-6 per mode and point on 7ad-like; the inverse iteration of
-//! crate::aeroelastic::periodicity is for A0 + P·ΔA, which this correction is not, so
-//! `solver: fast` takes the dense path here). A model without inflow state (quasi-steady,
+//! is its own system, solved per index with a per-mode wake iteration
+//! (crate::aeroelastic::wake_iteration): dense re-solves under `solver: dense` (2-6 per mode
+//! and point on 7ad-like), Newton on the reduced problem under `fast`, with one dense solve
+//! per point for the aerodynamic roots. A model without inflow state (quasi-steady,
 //! Wagner) has the same system at every index (nothing else in it depends on n), so the
 //! flutter sweep solves it at the first index that needs it and reuses it at the others
 //! (crate::analysis::flutter_sweep).
@@ -91,24 +91,13 @@
 //! (crate::aeroelastic::sweep) are evaluated without the returning wake at n ≠ 0 (their
 //! system is built from P alone); the onsets and modes are not.
 
-use nalgebra::DMatrix;
-use num_complex::Complex64;
 use serde::Serialize;
 
-use super::classification::Root;
-use super::eigen::eigen_upper_half;
 use super::setup::{PeriodicityFrequency, PointSetup, RotorContext};
 use super::sweep::{ModelSweep, SweepResult};
-use super::system::assemble_with_wake;
-use super::tracking::{
-    PeriodicityIteration, Solution, SolveCounts, TrackedMode, all_roots, join, physical_shape,
-    reference_scale, solve,
-};
 use crate::aero::AeroModel;
 use crate::aero::loewy::wake_spacing;
 use crate::aero::strip::ReturningWake;
-use crate::control::RunControl;
-use crate::error::AnalysisError;
 
 /// An inter-blade phase index and its name.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, utoipa::ToSchema)]
@@ -198,106 +187,6 @@ pub fn returning_wake(
             ReturningWake::loewy(model.circulation(), &s.section, frequency_rad_s, h, m)
         })
         .collect()
-}
-
-/// The system of `setup` for `model` with the returning wake at ω, solved.
-pub fn solve_with_wake(
-    setup: &PointSetup,
-    basis: &DMatrix<f64>,
-    model: AeroModel,
-    frequency_rad_s: f64,
-) -> Result<Solution, AnalysisError> {
-    let wake = returning_wake(setup, model, frequency_rad_s);
-    let system = assemble_with_wake(&setup.structure, &setup.strips_for(model, 1.0), &wake, 1.0)?;
-    let n = system.mode_count;
-    let pairs = eigen_upper_half(system.a.as_ref(), 2 * n)?;
-    let modal: Vec<Vec<Complex64>> = pairs.iter().map(|p| p.vector[..n].to_vec()).collect();
-    let shapes = modal.iter().map(|q| physical_shape(basis, q)).collect();
-    Ok(Solution {
-        pairs,
-        modal,
-        shapes,
-    })
-}
-
-/// Tracks `previous` into the system of `setup` for Wagner++ at an index n ≠ 0: each mode's
-/// returning-wake correction is taken at the mode's own damped frequency and iterated (dense
-/// re-solves, secant on Im s(ω) − ω) until the frequency changes by less than `tolerance`
-/// (relative), at most `max_iterations` times, as crate::aeroelastic::tracking::track iterates
-/// P at n = 0; each
-/// mode reports P_n at the frequency of its last solve, the iterations and whether they
-/// converged. The aerodynamic lag roots are real and read at ω = 0, where the correction
-/// vanishes: in Wagner's system.
-pub fn track_returning_wake(
-    setup: &PointSetup,
-    basis: &DMatrix<f64>,
-    model: AeroModel,
-    previous: &[TrackedMode],
-    tolerance: f64,
-    max_iterations: usize,
-    control: &RunControl,
-) -> Result<(Vec<TrackedMode>, Vec<Root>, SolveCounts), AnalysisError> {
-    let rotor = setup
-        .rotor
-        .ok_or_else(|| AnalysisError::numerical("a returning wake needs a rotor"))?;
-    let s_ref = reference_scale(setup);
-    let mut counts = SolveCounts::default();
-    let mut modes = Vec::with_capacity(previous.len());
-    let iterations = max_iterations.max(1);
-    for (k, prev) in previous.iter().enumerate() {
-        // Secant iteration on r(ω) = Im s(ω) − ω, started by one fixed-point step: near an
-        // integer m_n, where W is large and C' turns quickly with ω, the fixed-point sequence
-        // ω ← Im s(ω) oscillates (measured on 7ad-like's L2 at n = 2, ν ≈ 2.18: not converged
-        // in 25 steps), the secant converges superlinearly.
-        let mut omega = prev.frequency_rad_s();
-        let mut last: Option<(f64, f64)> = None;
-        let mut result = None;
-        for iteration in 1..=iterations {
-            control.checkpoint()?;
-            let solution = solve_with_wake(setup, basis, model, omega)?;
-            counts.dense += 1;
-            let (j, confidence) = join(previous, &solution, s_ref)[k];
-            let new_omega = solution.pairs[j].value.im;
-            let converged = (new_omega - omega).abs() <= tolerance * new_omega.abs().max(s_ref);
-            result = Some(TrackedMode {
-                name: prev.name.clone(),
-                eigenvalue: solution.pairs[j].value,
-                modal: solution.modal[j].clone(),
-                shape: solution.shapes[j].clone(),
-                confidence,
-                periodicity: Some(PeriodicityIteration {
-                    factor: rotor.periodicity_factor(omega),
-                    iterations: iteration,
-                    converged,
-                }),
-            });
-            if converged {
-                break;
-            }
-            let residual = new_omega - omega;
-            let fixed_point = new_omega;
-            let next = match last {
-                Some((w0, r0)) if (residual - r0).abs() > 0.0 => {
-                    omega - residual * (omega - w0) / (residual - r0)
-                }
-                _ => fixed_point,
-            };
-            last = Some((omega, residual));
-            // A secant step that leaves the positive frequencies or jumps further than the
-            // fixed-point step's twice is not trusted: take the fixed-point step.
-            omega = if next > 0.0 && (next - omega).abs() <= 2.0 * residual.abs() {
-                next
-            } else {
-                fixed_point
-            };
-        }
-        modes.push(result.ok_or_else(|| AnalysisError::numerical("no wake iteration ran"))?);
-    }
-    control.checkpoint()?;
-    let at_zero = solve(setup, basis, model, 1.0, 1.0)?;
-    counts.dense += 1;
-    let roots = all_roots(&at_zero, &join(previous, &at_zero, s_ref));
-    Ok((modes, roots, counts))
 }
 
 /// The distinct models to solve at an index, in the order first asked for.

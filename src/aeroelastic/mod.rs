@@ -9,12 +9,13 @@
 //! eigenvector is described by the aerodynamic work of its modal pairs in [`work`], and
 //! [`convergence`] finds an onset again with more strips or modes.
 //!
-//! Scope, as in the paper's strip model: the strips see heave and pitch of the elastic axis;
-//! in-plane (lag) motion has no aerodynamic forces (no δU, no drag), so lag modes get only
-//! structural and lag-damper damping. Each blade is analysed with its own inflow states, which
-//! is the collective (all blades in phase) mode of an N_b-bladed rotor in axial flight; cyclic
-//! and reactionless modes, which do not change the thrust, are not separated. The
-//! linearisation is about the undeformed blade under its steady aerodynamic trim.
+//! [`blade_phase`] separates a rotor's motions by inter-blade phase index and
+//! [`wake_iteration`] iterates the returning wake of the preceding blades per mode off the
+//! collective; [`periodicity`] and [`reduced`] are the fast solver's Newton iterations on the
+//! reduced problem T(s) (issue 11), [`sensitivity`] the eigenvalue derivatives (issue 14).
+//!
+//! Scope: the strips see heave, pitch and (with `loads.lag`) the lag velocity of the elastic
+//! axis; the linearisation is about the undeformed blade under its steady aerodynamic trim.
 
 pub mod assignment;
 pub mod blade_phase;
@@ -30,4 +31,5 @@ pub mod sweep;
 pub mod system;
 pub mod tracking;
 pub mod trim;
+pub mod wake_iteration;
 pub mod work;

@@ -192,7 +192,18 @@ pub fn track_fast(
     control: &RunControl,
 ) -> Result<(Vec<TrackedMode>, Vec<Root>, SolveCounts), AnalysisError> {
     let s_ref = reference_scale(setup);
-    // Wagner++ off the collective (a returning wake, not A0 + P·ΔA) takes the dense path.
+    // Wagner++ off the collective: a returning wake, not A0 + P·ΔA.
+    if super::blade_phase::has_returning_wake(setup, model) {
+        return super::wake_iteration::track_returning_wake_fast(
+            setup,
+            basis,
+            model,
+            previous,
+            tolerance,
+            max_iterations,
+            control,
+        );
+    }
     let Some(rotor) = setup
         .rotor
         .filter(|r| model.has_periodicity() && r.drives_uniform_inflow())
@@ -302,18 +313,7 @@ pub fn track_fast(
         });
         modes.push(accepted);
     }
-    // Two modes on one root: neither is trusted.
-    for a in 0..modes.len() {
-        for b in a + 1..modes.len() {
-            if let (Some(x), Some(y)) = (&modes[a], &modes[b]) {
-                let scale = x.eigenvalue.norm().max(s_ref);
-                if (x.eigenvalue - y.eigenvalue).norm() <= 1e-8 * scale {
-                    modes[a] = None;
-                    modes[b] = None;
-                }
-            }
-        }
-    }
+    distinct_or_none(&mut modes, s_ref);
     let mut out = Vec::with_capacity(previous.len());
     for (k, m) in modes.into_iter().enumerate() {
         match m {
@@ -329,6 +329,21 @@ pub fn track_fast(
         }
     }
     Ok((out, roots, counts))
+}
+
+/// Two modes converged onto one root: neither is trusted.
+pub(crate) fn distinct_or_none(modes: &mut [Option<TrackedMode>], s_ref: f64) {
+    for a in 0..modes.len() {
+        for b in a + 1..modes.len() {
+            if let (Some(x), Some(y)) = (&modes[a], &modes[b]) {
+                let scale = x.eigenvalue.norm().max(s_ref);
+                if (x.eigenvalue - y.eigenvalue).norm() <= 1e-8 * scale {
+                    modes[a] = None;
+                    modes[b] = None;
+                }
+            }
+        }
+    }
 }
 
 /// The dense path's periodicity iteration of mode `k` alone (the fallback), and its solve count.

@@ -199,6 +199,37 @@ pub struct Crossing {
     pub damping_threshold: f64,
 }
 
+/// Distance of a damping ratio from the crossing's threshold beyond which an end of a refined
+/// bracket is not near a zero of the damping margin. A smooth crossing refined to the
+/// tolerance (1e-4 of the range and less) ends within |dζ/dΩ|·width of it, orders of magnitude
+/// closer.
+pub const JUMP_DAMPING_RATIO: f64 = 0.005;
+
+impl Crossing {
+    /// Whether a tracked mode's refined crossing is a jump of its damping rather than a smooth
+    /// zero: at either end of the final bracket the damping ratio is more than
+    /// [`JUMP_DAMPING_RATIO`] from the threshold. Then the mode's branch ends inside the
+    /// bracket (measured: Wagner++ at n ≠ 0 near Loewy's wake resonance ν = n, where the wake
+    /// iteration has no fixed point and the frequency jumps), and where in the bracket the
+    /// jump is found depends on how the bracket was narrowed.
+    pub fn is_jump(&self) -> bool {
+        let Event::Tracked(k) = self.event else {
+            return false;
+        };
+        if self.from_sweep_start || self.eigenvalue.norm() == 0.0 {
+            return false;
+        }
+        let after = -self.eigenvalue.re / self.eigenvalue.norm();
+        let before = self
+            .before_modes
+            .get(k)
+            .map_or(self.damping_threshold, |m| m.damping_ratio());
+        [after, before]
+            .iter()
+            .any(|z| (z - self.damping_threshold).abs() > JUMP_DAMPING_RATIO)
+    }
+}
+
 /// A row of the work table with the modes named.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NamedPairWork {

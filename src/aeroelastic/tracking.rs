@@ -308,7 +308,7 @@ pub fn track(
     control: &RunControl,
 ) -> Result<(Vec<TrackedMode>, Vec<Root>, SolveCounts), AnalysisError> {
     if super::blade_phase::has_returning_wake(setup, model) {
-        return super::blade_phase::track_returning_wake(
+        return super::wake_iteration::track_returning_wake(
             setup,
             basis,
             model,

@@ -377,6 +377,11 @@ pub struct OnsetRecord {
     pub discretisation_check: Option<DiscretisationCheck>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub periodicity_converged: Option<bool>,
+    /// The mode's damping jumps across the threshold inside the final bracket instead of
+    /// crossing it smoothly (its branch ends there: crate::aeroelastic::sweep::Crossing::is_jump);
+    /// `value` is then where the jump was found, which depends on the refinement's path, and
+    /// a warning says so.
+    pub damping_jump: bool,
     /// The rotor's inter-blade phase index that has this onset (null off a rotor).
     pub blade_phase: Option<BladePhase>,
     /// With `design_variables`: d(value), d(percent_nominal) and d(frequency) per variable
@@ -1276,6 +1281,7 @@ fn output(
             from_sweep_start: c.from_sweep_start,
             discretisation_check: check.clone(),
             periodicity_converged: c.periodicity_converged,
+            damping_jump: c.is_jump(),
             blade_phase: phase.clone(),
             sensitivities: sensitivities.clone(),
             tied_blade_phases: Vec::new(),
@@ -1314,6 +1320,25 @@ fn output(
             c.mode,
             c.instability.name(),
             c.value
+        ));
+    }
+    for (c, _, phase, _) in all.iter().filter(|(c, _, _, _)| c.is_jump()) {
+        warnings.push(format!(
+            "{}: {}'s damping ratio jumps across {} between {:.4} and {:.4} (to {:.4} at {:.3} Hz) \
+             instead of crossing it smoothly: the mode's branch ends there (with the returning \
+             wake, near Loewy's wake resonance), so this {} is where the jump was found, not a \
+             converged crossing (flagged damping_jump)",
+            label(c.model, phase),
+            c.mode,
+            c.damping_threshold,
+            c.before_value,
+            c.after_value,
+            -c.eigenvalue.re / c.eigenvalue.norm(),
+            c.eigenvalue.im / (2.0 * PI),
+            match c.kind {
+                CrossingKind::Onset => "onset",
+                CrossingKind::Offset => "offset",
+            }
         ));
     }
     let onsets: Vec<OnsetRecord> = all

@@ -23,7 +23,9 @@
 //! The blocks are read from the strip's state space as it stands (every entry of A, B, C, D
 //! and of the lag block), not re-derived, so a term added to the strip model flows into T(s).
 //! Without lag aerodynamics the lag port's row and column are zero and T(s) is the heave/pitch
-//! operator of issue 9.
+//! operator of issue 9. A returning wake (crate::aero::strip::ReturningWake, an index n ≠ 0
+//! under Wagner++) is feed-through: it changes D0, D1, D2 only, the lag port's D2 column
+//! included (its rate term in the lead acceleration v̈ = s²·lag).
 //!
 //! T(s)·q = 0 is exactly the eigenproblem of A (crate::aeroelastic::work derives the same
 //! H(s)): the aerodynamic states of a solution are x_s = R_s⁻¹ B_s(s) Φ_sᵀ q, so s is an
@@ -48,7 +50,7 @@ use nalgebra::{SMatrix, SVector};
 use num_complex::Complex64;
 
 use crate::aero::StripStateSpace;
-use crate::aero::strip::{MAX_STATES, input, output};
+use crate::aero::strip::{MAX_STATES, ReturningWake, input, output};
 use crate::aeroelastic::system::AeroStrip;
 use crate::error::AnalysisError;
 use crate::structure::ModalModel;
@@ -165,6 +167,11 @@ impl ReducedStrip {
             d[1][(0, 2)] = lag.d[output::LIFT] + lag.flap_v;
             d[1][(1, 2)] = lag.d[output::MOMENT];
             d[1][(2, 2)] = lag.lead_v;
+            // A returning wake's rate term in the lead acceleration v̈ = s²·lag·q (zero
+            // without one): a column of D2.
+            d[2][(0, 2)] = lag.d_accel[output::LIFT];
+            d[2][(1, 2)] = lag.d_accel[output::MOMENT];
+            d[2][(2, 2)] = lag.lead_accel;
         }
         Ok(Self {
             n_states: ns,
@@ -288,6 +295,18 @@ impl ReducedSystem {
         strips: &[AeroStrip],
         aero_coupling: f64,
     ) -> Result<Self, AnalysisError> {
+        Self::with_wake(structure, strips, &[], aero_coupling)
+    }
+
+    /// [`Self::new`] with strip s's circulatory lift corrected by `wake[s]`: the same system
+    /// as `crate::aeroelastic::system::assemble_with_wake` with the same arguments (the
+    /// correction is feed-through, so it enters D(s) alone).
+    pub fn with_wake(
+        structure: &ModalModel,
+        strips: &[AeroStrip],
+        wake: &[Option<ReturningWake>],
+        aero_coupling: f64,
+    ) -> Result<Self, AnalysisError> {
         let n = structure.mode_count();
         let to_faer = |m: &nalgebra::DMatrix<f64>| -> Result<Mat<f64>, AnalysisError> {
             if m.nrows() != n || m.ncols() != n {
@@ -304,8 +323,10 @@ impl ReducedSystem {
         );
         let mut reduced = Vec::with_capacity(strips.len());
         let mut offset = 0;
-        for strip in strips {
-            let block = strip.model.state_space();
+        for (i, strip) in strips.iter().enumerate() {
+            let block = strip
+                .model
+                .state_space_with_wake(wake.get(i).copied().flatten());
             reduced.push(ReducedStrip::new(strip, &block, n, offset, aero_coupling)?);
             offset += block.n_states;
         }

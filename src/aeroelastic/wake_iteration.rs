@@ -1,0 +1,309 @@
+//! Each mode's returning-wake iteration at an index n ≠ 0 under Wagner++ (issue 10's physics,
+//! crate::aeroelastic::blade_phase; issue 11's method), on both solvers.
+//!
+//! At an index that does not drive the uniform inflow, every strip's circulatory lift is
+//! corrected by ΔC(ω) = C'(k, h, m_n) − C_J(k), exact at the mode's own damped frequency ω
+//! (crate::aero::strip::ReturningWake, a feed-through). ω is iterated per mode until
+//! Im s(ω) = ω, by the secant on r(ω) = Im s(ω) − ω started by one fixed-point step
+//! ([`FrequencySecant`]): near an integer m_n, where Loewy's W is large and C' turns quickly
+//! with ω, the fixed-point sequence ω ← Im s(ω) oscillates (measured on 7ad-like's L2 at n = 2,
+//! ν ≈ 2.18: not converged in 25 steps); the secant converges superlinearly.
+//!
+//! - **Dense** ([`track_returning_wake`]): each step re-solves the whole eigenproblem of the
+//!   corrected system A(ω) and joins the mode among all its roots.
+//! - **Fast** ([`track_returning_wake_fast`]): each step solves T(s; ω)·q = 0, the reduced
+//!   problem of the corrected strips (crate::aeroelastic::reduced; the correction is
+//!   feed-through, so it enters each strip's D(s) alone), by Newton from the mode's current
+//!   root. The steps follow the same secant sequence as the dense path's, so the two agree to
+//!   Newton's accuracy (tests/fast_returning_wake.rs). A mode's result is accepted under the
+//!   checks of crate::aeroelastic::periodicity (jump bound, full-system residual, the join's
+//!   confidence, no two modes on one root); a mode failing any is re-done densely and counted
+//!   as a fallback.
+//!
+//! Both read the aerodynamic lag roots where the correction vanishes (ω = 0, Wagner's system
+//! at this index) from one dense solve per point, which also gives each mode's start vector.
+
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+
+use super::blade_phase::returning_wake;
+use super::classification::Root;
+use super::eigen::eigen_upper_half;
+use super::periodicity::{JUMP_BOUND, distinct_or_none};
+use super::reduced::{NewtonOptions, ReducedSystem, Start, newton_root, system_norm_frobenius};
+use super::setup::{PointSetup, RotorContext};
+use super::system::assemble_with_wake;
+use super::tracking::{
+    LOW_CONFIDENCE, PeriodicityIteration, Solution, SolveCounts, TrackedMode, all_roots, join, mac,
+    physical_shape, reference_scale, solve,
+};
+use crate::aero::AeroModel;
+use crate::control::RunControl;
+use crate::error::AnalysisError;
+
+/// The secant iteration on r(ω) = Im s(ω) − ω of one mode, started by a fixed-point step.
+#[derive(Debug, Clone, Copy)]
+pub struct FrequencySecant {
+    omega: f64,
+    last: Option<(f64, f64)>,
+}
+
+impl FrequencySecant {
+    pub fn new(frequency_rad_s: f64) -> Self {
+        Self {
+            omega: frequency_rad_s,
+            last: None,
+        }
+    }
+
+    /// The frequency to solve at next [rad/s].
+    pub fn frequency_rad_s(&self) -> f64 {
+        self.omega
+    }
+
+    /// Takes Im s of the solve at [`Self::frequency_rad_s`]; true when it changed the frequency
+    /// by at most `tolerance` (relative, floor `s_ref`), otherwise moves to the next frequency.
+    /// A secant step that leaves the positive frequencies or jumps further than twice the
+    /// fixed-point step is not trusted: the fixed-point step is taken instead.
+    pub fn advance(&mut self, solved_frequency_rad_s: f64, tolerance: f64, s_ref: f64) -> bool {
+        let (omega, new_omega) = (self.omega, solved_frequency_rad_s);
+        if (new_omega - omega).abs() <= tolerance * new_omega.abs().max(s_ref) {
+            return true;
+        }
+        let residual = new_omega - omega;
+        let next = match self.last {
+            Some((w0, r0)) if (residual - r0).abs() > 0.0 => {
+                omega - residual * (omega - w0) / (residual - r0)
+            }
+            _ => new_omega,
+        };
+        self.last = Some((omega, residual));
+        self.omega = if next > 0.0 && (next - omega).abs() <= 2.0 * residual.abs() {
+            next
+        } else {
+            new_omega
+        };
+        false
+    }
+}
+
+/// The system of `setup` for `model` with the returning wake at ω, solved densely.
+pub fn solve_with_wake(
+    setup: &PointSetup,
+    basis: &DMatrix<f64>,
+    model: AeroModel,
+    frequency_rad_s: f64,
+) -> Result<Solution, AnalysisError> {
+    let wake = returning_wake(setup, model, frequency_rad_s);
+    let system = assemble_with_wake(&setup.structure, &setup.strips_for(model, 1.0), &wake, 1.0)?;
+    let n = system.mode_count;
+    let pairs = eigen_upper_half(system.a.as_ref(), 2 * n)?;
+    let modal: Vec<Vec<Complex64>> = pairs.iter().map(|p| p.vector[..n].to_vec()).collect();
+    let shapes = modal.iter().map(|q| physical_shape(basis, q)).collect();
+    Ok(Solution {
+        pairs,
+        modal,
+        shapes,
+    })
+}
+
+fn rotor_of(setup: &PointSetup) -> Result<RotorContext, AnalysisError> {
+    setup
+        .rotor
+        .ok_or_else(|| AnalysisError::numerical("a returning wake needs a rotor"))
+}
+
+/// Tracks `previous` into the system of `setup` for Wagner++ at an index n ≠ 0 by dense
+/// re-solves (module documentation): each mode reports P_n at the frequency of its last solve,
+/// the iterations and whether they converged. The aerodynamic lag roots are read at ω = 0,
+/// where the correction vanishes: in Wagner's system.
+pub fn track_returning_wake(
+    setup: &PointSetup,
+    basis: &DMatrix<f64>,
+    model: AeroModel,
+    previous: &[TrackedMode],
+    tolerance: f64,
+    max_iterations: usize,
+    control: &RunControl,
+) -> Result<(Vec<TrackedMode>, Vec<Root>, SolveCounts), AnalysisError> {
+    let mut counts = SolveCounts::default();
+    let mut modes = Vec::with_capacity(previous.len());
+    for k in 0..previous.len() {
+        let (mode, dense) = dense_wake_iteration(
+            setup,
+            basis,
+            model,
+            previous,
+            k,
+            tolerance,
+            max_iterations,
+            control,
+        )?;
+        counts.dense += dense;
+        modes.push(mode);
+    }
+    control.checkpoint()?;
+    let at_zero = solve(setup, basis, model, 1.0, 1.0)?;
+    counts.dense += 1;
+    let roots = all_roots(&at_zero, &join(previous, &at_zero, reference_scale(setup)));
+    Ok((modes, roots, counts))
+}
+
+/// Mode `k`'s wake iteration by dense re-solves, and the solves it took.
+#[allow(clippy::too_many_arguments)]
+fn dense_wake_iteration(
+    setup: &PointSetup,
+    basis: &DMatrix<f64>,
+    model: AeroModel,
+    previous: &[TrackedMode],
+    k: usize,
+    tolerance: f64,
+    max_iterations: usize,
+    control: &RunControl,
+) -> Result<(TrackedMode, usize), AnalysisError> {
+    let rotor = rotor_of(setup)?;
+    let s_ref = reference_scale(setup);
+    let prev = &previous[k];
+    let mut secant = FrequencySecant::new(prev.frequency_rad_s());
+    let mut result = None;
+    let mut solves = 0;
+    for iteration in 1..=max_iterations.max(1) {
+        control.checkpoint()?;
+        let omega = secant.frequency_rad_s();
+        let solution = solve_with_wake(setup, basis, model, omega)?;
+        solves += 1;
+        let (j, confidence) = join(previous, &solution, s_ref)[k];
+        let converged = secant.advance(solution.pairs[j].value.im, tolerance, s_ref);
+        result = Some(TrackedMode {
+            name: prev.name.clone(),
+            eigenvalue: solution.pairs[j].value,
+            modal: solution.modal[j].clone(),
+            shape: solution.shapes[j].clone(),
+            confidence,
+            periodicity: Some(PeriodicityIteration {
+                factor: rotor.periodicity_factor(omega),
+                iterations: iteration,
+                converged,
+            }),
+        });
+        if converged {
+            break;
+        }
+    }
+    result
+        .map(|m| (m, solves))
+        .ok_or_else(|| AnalysisError::numerical("no wake iteration ran"))
+}
+
+/// [`track_returning_wake`] with each step by Newton on the reduced problem (module
+/// documentation): the same result to Newton's accuracy, one dense solve per point (the
+/// aerodynamic roots at ω = 0) and the modes' fallbacks.
+pub fn track_returning_wake_fast(
+    setup: &PointSetup,
+    basis: &DMatrix<f64>,
+    model: AeroModel,
+    previous: &[TrackedMode],
+    tolerance: f64,
+    max_iterations: usize,
+    control: &RunControl,
+) -> Result<(Vec<TrackedMode>, Vec<Root>, SolveCounts), AnalysisError> {
+    let rotor = rotor_of(setup)?;
+    let s_ref = reference_scale(setup);
+    let mut counts = SolveCounts::default();
+    control.checkpoint()?;
+    let at_zero = solve(setup, basis, model, 1.0, 1.0)?;
+    counts.dense += 1;
+    let joins = join(previous, &at_zero, s_ref);
+    let roots = all_roots(&at_zero, &joins);
+    let strips = setup.strips_for(model, 1.0);
+    let n = setup.structure.mode_count();
+    let mut modes: Vec<Option<TrackedMode>> = Vec::with_capacity(previous.len());
+    for (k, prev) in previous.iter().enumerate() {
+        control.checkpoint()?;
+        let mut secant = FrequencySecant::new(prev.frequency_rad_s());
+        let mut s = prev.eigenvalue;
+        let mut q = at_zero.modal[joins[k].0].clone();
+        let mut x = Vec::new();
+        let mut norm = None;
+        let mut found = None;
+        let options = NewtonOptions {
+            max_distance: Some(JUMP_BOUND * prev.eigenvalue.norm().max(s_ref)),
+            ..NewtonOptions::default()
+        };
+        for iteration in 1..=max_iterations.max(1) {
+            let omega = secant.frequency_rad_s();
+            let wake = returning_wake(setup, model, omega);
+            let sys = ReducedSystem::with_wake(&setup.structure, &strips, &wake, 1.0)?;
+            // The residual check's scale ‖A‖_F, once per mode: the correction moves it little
+            // between the iteration's frequencies, and the check is relative at 1e-10.
+            let scale = match norm {
+                Some(v) => v,
+                None => *norm.insert(system_norm_frobenius(&sys)?),
+            };
+            let start = Start {
+                value: s,
+                vector: q.clone(),
+            };
+            counts.newton += 1;
+            match newton_root(&sys, &start, None, &options, scale) {
+                Ok(root) => {
+                    counts.lu += root.steps;
+                    s = root.value;
+                    q = root.modal;
+                    x = root.vector;
+                }
+                Err(failure) => {
+                    counts.lu += failure.steps;
+                    found = None;
+                    break;
+                }
+            }
+            let converged = secant.advance(s.im, tolerance, s_ref);
+            found = Some((rotor.periodicity_factor(omega), iteration, converged));
+            if converged {
+                break;
+            }
+        }
+        modes.push(found.and_then(|(factor, iterations, converged)| {
+            let modal = x[..n].to_vec();
+            let shape = physical_shape(basis, &modal);
+            let jump = (s - prev.eigenvalue).norm() / prev.eigenvalue.norm().max(s_ref);
+            let confidence = mac(&prev.shape, &shape) * (-jump / 0.3).exp();
+            (confidence >= LOW_CONFIDENCE).then(|| TrackedMode {
+                name: prev.name.clone(),
+                eigenvalue: s,
+                modal,
+                shape,
+                confidence,
+                periodicity: Some(PeriodicityIteration {
+                    factor,
+                    iterations,
+                    converged,
+                }),
+            })
+        }));
+    }
+    distinct_or_none(&mut modes, s_ref);
+    let mut out = Vec::with_capacity(previous.len());
+    for (k, m) in modes.into_iter().enumerate() {
+        match m {
+            Some(m) => out.push(m),
+            None => {
+                counts.fallbacks += 1;
+                let (m, dense) = dense_wake_iteration(
+                    setup,
+                    basis,
+                    model,
+                    previous,
+                    k,
+                    tolerance,
+                    max_iterations,
+                    control,
+                )?;
+                counts.dense += dense;
+                out.push(m);
+            }
+        }
+    }
+    Ok((out, roots, counts))
+}
