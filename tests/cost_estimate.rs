@@ -163,17 +163,17 @@ fn the_discretisation_checks_re_solves_are_counted() {
 /// false`; one model: `"aero_models": [MODEL]`). CPU rather than wall time: the machine was
 /// shared by other builds (load average 10), which stretched the wall times 2 to 14 times.
 const MEASURED_RELEASE_CPU_S: &[(&str, Option<&str>, bool, f64)] = &[
-    ("goland-wing.json", None, true, 0.50),
-    ("goland-wing.json", None, false, 0.29),
-    ("hingeless-rotor-flutter.json", None, true, 24.36),
-    ("hingeless-rotor-flutter.json", None, false, 11.52),
-    ("hingeless.json", None, true, 27.11),
-    ("hingeless.json", None, false, 20.15),
-    ("7ad-like.json", None, true, 38.99),
-    ("7ad-like.json", None, false, 26.49),
-    ("erato-like.json", None, true, 33.55),
-    ("erato-like.json", None, false, 26.22),
-    ("hingeless-rotor-flutter.json", Some("wagner"), true, 0.64),
+    ("goland-wing.json", None, true, 0.49),
+    ("goland-wing.json", None, false, 0.28),
+    ("hingeless-rotor-flutter.json", None, true, 8.61),
+    ("hingeless-rotor-flutter.json", None, false, 4.39),
+    ("hingeless.json", None, true, 8.44),
+    ("hingeless.json", None, false, 5.49),
+    ("7ad-like.json", None, true, 11.61),
+    ("7ad-like.json", None, false, 7.41),
+    ("erato-like.json", None, true, 7.62),
+    ("erato-like.json", None, false, 4.97),
+    ("hingeless-rotor-flutter.json", Some("wagner"), true, 0.63),
     ("hingeless-rotor-flutter.json", Some("wagner"), false, 0.21),
     (
         "hingeless-rotor-flutter.json",
@@ -185,19 +185,19 @@ const MEASURED_RELEASE_CPU_S: &[(&str, Option<&str>, bool, f64)] = &[
         "hingeless-rotor-flutter.json",
         Some("wagner_inflow"),
         false,
-        0.52,
+        0.48,
     ),
     (
         "hingeless-rotor-flutter.json",
         Some("wagner_inflow_periodic"),
         true,
-        23.31,
+        7.39,
     ),
     (
         "hingeless-rotor-flutter.json",
         Some("wagner_inflow_periodic"),
         false,
-        11.13,
+        3.94,
     ),
 ];
 

@@ -16,15 +16,16 @@
 //!   2 Wagner, 3 with rotor inflow), [`SYSTEM_SOLVE_S_PER_STRIP`]·strips +
 //!   [`SYSTEM_SOLVE_S_PER_N3`]·N³, once per point and model,
 //!   but modes·s·max_iterations + 1 times for Wagner++ (each mode's periodicity factor
-//!   iterated to convergence, at most `max_iterations`; s = [`PERIODICITY_ITERATION_SHARE`],
+//!   iterated to convergence, at most `max_iterations`; s = [`PERIODICITY_ITERATION_SHARE`]
+//!   under `fast`, [`DENSE_PERIODICITY_ITERATION_SHARE`] under `dense`,
 //!   see the calibration below), and 1 + 8 more at the first point (the mode identification's
 //!   continuation steps).
 //!   Inter-blade phases: each analysed index n is a sweep of its own, of the models solved
-//!   there (crate::aeroelastic::blade_phase: at n ≠ 0 Wagner, Wagner+ and Wagner++ are one
-//!   system without inflow states, solved under Wagner, and a model without inflow state has the
-//!   same system at every index, solved once and reused), so the sum runs over the models newly
-//!   solved at each index: a rotor's default three models cost 3 model-sweeps at any N_b (the
-//!   collective's), with quasi-steady added 4.
+//!   there (crate::aeroelastic::blade_phase: at n ≠ 0 Wagner and Wagner+ are one system
+//!   without inflow states, solved under Wagner, and a model without inflow state has the
+//!   same system at every index, solved once and reused; Wagner++ carries the returning wake
+//!   there and is solved at every index), so the sum runs over the models newly solved at
+//!   each index: a rotor's default three models cost 2 + N_b model-sweeps.
 //! - onset refinement: [`ASSUMED_CROSSINGS_PER_MODEL`] crossings per model, each
 //!   log₂(10⁴/(points − 1)) bisections (the bracket shrinks from one point spacing to 10⁻⁴ of
 //!   the range), a point's cost each. A sweep with more crossings runs longer than estimated:
@@ -49,18 +50,21 @@
 //! - Wagner++: a point iterates each mode's periodicity factor until it converges, at most
 //!   `max_iterations` times. Counting the maximum for every mode of every point and every
 //!   check variant put a 10-mode rotor (examples/erato-like.json, 25 s of CPU) at 1268.7 s,
-//!   twice the default limit. The examples' results count their eigen-solves: 2.6 to 4.0
-//!   iterations per mode of the 25 allowed (0.10 to 0.16), at n = 0 by Newton steps on the
-//!   reduced problem (far cheaper than a dense solve), at n ≠ 0 (the returning wake) by 2 to 6
-//!   dense re-solves. The estimate counts [`PERIODICITY_ITERATION_SHARE`] of `max_iterations`
-//!   dense solves per mode (at least one), fitted to the measured times, so it still grows in
-//!   proportion to `max_iterations`.
+//!   twice the default limit. The examples' results count 2.6 to 4.0 iterations per mode of
+//!   the 25 allowed (0.10 to 0.16). Under `solver: dense` each is a dense re-solve
+//!   ([`DENSE_PERIODICITY_ITERATION_SHARE`] of `max_iterations` per mode, at least one); under
+//!   the default `fast` each is a Newton solve on the reduced problem, at the collective and,
+//!   with the returning wake, at every other index (crate::aeroelastic::wake_iteration), far
+//!   cheaper than a dense solve: [`PERIODICITY_ITERATION_SHARE`] of `max_iterations` dense
+//!   solves per mode, fitted to the measured times, so the estimate still grows in proportion
+//!   to `max_iterations`.
 //! - [`RELEASE_CPU_S_PER_MODEL_S`] converts the solve model's seconds into release CPU
 //!   seconds (the sweeps without periodicity ran in 0.14 to 0.28 of the model's time; 0.3
 //!   keeps the estimate above all of them).
 //!
-//! On every measured case the estimate is then 1.60 to 3.55 times the measured CPU time
-//! (the test holds it within [1, 4]). A document whose periodicity converges more slowly than
+//! On every measured case the estimate is then 1.19 to 3.77 times the measured CPU time
+//! (the test holds it within [1, 4]; measured 2026-12-15 on the release binary with the fast
+//! returning wake). A document whose periodicity converges more slowly than
 //! the examples' can run longer than its estimate (by at most 1 /
 //! [`PERIODICITY_ITERATION_SHARE`]); so can a run on a machine shared with other work (wall
 //! time above CPU time). The per-analysis time limit bounds both.
@@ -85,6 +89,7 @@
 //! thread per solve); `README.md` lists estimate against measured time on the examples.
 
 use crate::aero::AeroModel;
+use crate::aeroelastic::sweep::Solver;
 use crate::analysis::AnalysisDocument;
 use crate::analysis::flutter_sweep::{EXTRA_MODES, FlutterSweep};
 use crate::analysis::modes::Modes;
@@ -121,11 +126,15 @@ pub const ASSUMED_CHECKED_ONSETS_PER_MODEL: f64 = 1.5;
 /// [`crate::aeroelastic::convergence::MAX_STEPS`]).
 pub const ASSUMED_CHECK_MARCH_STEPS: f64 = 2.0;
 /// The share of `max_iterations` a Wagner++ point's periodicity iteration is counted at, per
-/// mode, in dense solves: fitted so that the examples' measured release CPU times lie within the
-/// calibration band (the collective's iteration is by reduced Newton steps far cheaper than a
-/// dense solve, the other indices' returning wake by 2-6 dense re-solves per mode; see the
-/// module documentation).
-pub const PERIODICITY_ITERATION_SHARE: f64 = 0.08;
+/// mode, in dense solves, under the default `solver: fast`: fitted so that the examples'
+/// measured release CPU times lie within the calibration band (every index's iteration is by
+/// Newton steps on the reduced problem, far cheaper than a dense solve; see the module
+/// documentation).
+pub const PERIODICITY_ITERATION_SHARE: f64 = 0.012;
+/// The share of `max_iterations` a Wagner++ point's periodicity iteration takes under
+/// `solver: dense`, per mode, in dense solves: the examples' 2.6 to 4.0 iterations per mode
+/// of the 25 allowed, at the upper end.
+pub const DENSE_PERIODICITY_ITERATION_SHARE: f64 = 0.16;
 /// Release-binary CPU seconds per second of the solve model, for a sweep's work (the solve
 /// constants were fitted on the dev profile of a loaded machine; see the module documentation).
 pub const RELEASE_CPU_S_PER_MODEL_S: f64 = 0.3;
@@ -366,7 +375,12 @@ fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
 
     // A point of `model` with `modes` modes and `strips` strips: (one system solve, the point's
     // system solves in all).
-    let periodicity_iterations = (PERIODICITY_ITERATION_SHARE * iterations).max(1.0);
+    // Dense solves per mode of a Wagner++ point: under `dense` each iteration is one; under
+    // `fast` (Newton on the reduced problem) they cost a small fraction of one.
+    let periodicity_iterations = match a.solver {
+        Solver::Dense => (DENSE_PERIODICITY_ITERATION_SHARE * iterations).max(1.0),
+        Solver::Fast => PERIODICITY_ITERATION_SHARE * iterations,
+    };
     let point_of = |model: AeroModel, modes: f64, strips: f64| {
         let dimension = 2.0 * modes + strips * strip_states(model, on_rotor);
         let solve = system_solve_s(dimension, strips);
