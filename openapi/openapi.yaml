@@ -1764,7 +1764,7 @@ components:
         damping_jump:
           description: |-
             The mode's damping jumps across the threshold inside the final bracket instead of
-            crossing it smoothly (its branch ends there: crate::aeroelastic::sweep::Crossing::is_jump);
+            crossing it smoothly (its branch ends there: crate::aeroelastic::sweep::damping_jump);
             `value` is then where the jump was found, which depends on the refinement's path, and
             a warning says so.
           type: boolean

@@ -6,7 +6,7 @@
 //!   distributed example blade (articulated roots with hinge offsets and pitch links, hingeless
 //!   roots with springs, swept-tip and double-swept reference lines), at a non-zero collective;
 //! - the modal models agree: eigenvalues to 1e-10 relative, mode shapes by MAC > 1 − 1e-10 with
-//!   the same sign, the same names, modal damping (Coriolis) to 1e-10;
+//!   the same sign, the same names, modal damping (Coriolis) to 1e-9;
 //! - the flutter sweeps of every flutter-sweep example agree (Wagner and Wagner+): every
 //!   tracked mode's eigenvalue at every point to 1e-8 relative (1e-9 but for the soft lag
 //!   modes, see [`ROOT_RELATIVE`]) and every onset and offset to 1e-9 relative, in hover, in

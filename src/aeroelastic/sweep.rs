@@ -194,40 +194,39 @@ pub struct Crossing {
     pub from_sweep_start: bool,
     /// Whether Wagner++'s periodicity iteration converged at the refined point.
     pub periodicity_converged: Option<bool>,
+    /// The tracked mode's damping jumps across the threshold inside the final bracket
+    /// ([`damping_jump`]); false for a counted event and an onset at the sweep's start.
+    pub damping_jump: bool,
     /// The damping ratio the crossing is of: the sweep's threshold, or 0 for a tracked mode
     /// growing beyond the neutral bound under a negative threshold.
     pub damping_threshold: f64,
 }
 
-/// Distance of a damping ratio from the crossing's threshold beyond which an end of a refined
-/// bracket is not near a zero of the damping margin. A smooth crossing refined to the
-/// tolerance (1e-4 of the range and less) ends within |dζ/dΩ|·width of it, orders of magnitude
-/// closer.
+/// Smallest distance of a refined bracket's end from the threshold (in damping ratio) that can
+/// mark a jump ([`damping_jump`]): below it an end is at the threshold whatever the slope.
 pub const JUMP_DAMPING_RATIO: f64 = 0.005;
 
-impl Crossing {
-    /// Whether a tracked mode's refined crossing is a jump of its damping rather than a smooth
-    /// zero: at either end of the final bracket the damping ratio is more than
-    /// [`JUMP_DAMPING_RATIO`] from the threshold. Then the mode's branch ends inside the
-    /// bracket (measured: Wagner++ at n ≠ 0 near Loewy's wake resonance ν = n, where the wake
-    /// iteration has no fixed point and the frequency jumps), and where in the bracket the
-    /// jump is found depends on how the bracket was narrowed.
-    pub fn is_jump(&self) -> bool {
-        let Event::Tracked(k) = self.event else {
-            return false;
-        };
-        if self.from_sweep_start || self.eigenvalue.norm() == 0.0 {
-            return false;
-        }
-        let after = -self.eigenvalue.re / self.eigenvalue.norm();
-        let before = self
-            .before_modes
-            .get(k)
-            .map_or(self.damping_threshold, |m| m.damping_ratio());
-        [after, before]
-            .iter()
-            .any(|z| (z - self.damping_threshold).abs() > JUMP_DAMPING_RATIO)
-    }
+/// How many times the sweep grid's own slope may carry an end of the refined bracket away
+/// from the threshold before the crossing is a jump ([`damping_jump`]).
+pub const JUMP_SLOPE_FACTOR: f64 = 10.0;
+
+/// Whether a tracked mode's refined crossing is a jump of its damping rather than a smooth
+/// zero. A smooth crossing refined to a bracket of `width` ends within about |dζ/dΩ|·width of
+/// the threshold on both sides; the grid bracket's secant slope
+/// |m_b − m_a|/(b − a) stands for |dζ/dΩ| (it includes a soft mode's steep but smooth
+/// change). The crossing is a jump when either end's margin exceeds both
+/// [`JUMP_SLOPE_FACTOR`] times that slope times the width and [`JUMP_DAMPING_RATIO`]: the
+/// mode's branch ends inside the bracket (measured: Wagner++ at n ≠ 0 near Loewy's wake
+/// resonance ν = n, where the wake iteration has no fixed point and the frequency jumps), and
+/// where in the bracket the jump is found depends on how the bracket was narrowed. A
+/// refinement stopped by [`MAX_BISECTIONS`] has a wide bracket and is not flagged by this.
+/// `grid` is the grid bracket ((a, m_a), (b, m_b)), `ends` the final one.
+pub fn damping_jump(grid: ((f64, f64), (f64, f64)), ends: ((f64, f64), (f64, f64))) -> bool {
+    let ((a, m_a), (b, m_b)) = grid;
+    let ((lo, m_lo), (hi, m_hi)) = ends;
+    let slope = (m_b - m_a).abs() / (b - a).abs().max(f64::MIN_POSITIVE);
+    let smooth = (JUMP_SLOPE_FACTOR * slope * (hi - lo).abs()).max(JUMP_DAMPING_RATIO);
+    m_lo.abs().max(m_hi.abs()) > smooth
 }
 
 /// A row of the work table with the modes named.
@@ -717,6 +716,7 @@ fn tracked_crossing(
         bisections,
         from_sweep_start: false,
         periodicity_converged: m.periodicity.map(|p| p.converged),
+        damping_jump: false,
         damping_threshold,
     })
 }
@@ -787,6 +787,7 @@ fn refine_tracked(
     // mode has gone unstable, not wherever the last midpoint fell.
     let mut lo_result: Option<(PointResult, Evaluated)> = None;
     let mut hi_result: Option<(PointResult, Evaluated)> = None;
+    let mut hi_modes: Option<Vec<TrackedMode>> = None;
     let mut bisections = 0;
     // Inside the bracket the raw damping ratio is refined: the crossing is where Re s changes
     // sign, not where it leaves the neutral band (σ_0 / (dσ/dU) away, 5e-5 m/s on the
@@ -817,6 +818,7 @@ fn refine_tracked(
             lo_result = Some((result, point));
         } else {
             hi = x;
+            hi_modes = Some(result.modes.clone());
             hi_result = Some((result, point));
         }
     }
@@ -829,7 +831,17 @@ fn refine_tracked(
         None => (end.clone(), evaluate(problem, end.value)?),
     };
     let m = &result.modes[k];
-    tracked_crossing(
+    let hi_margin = match kind {
+        CrossingKind::Onset => raw(m),
+        // The unstable side of an offset is its lo end: the hi end is the bracket's last
+        // point there, or the grid point.
+        CrossingKind::Offset => raw(hi_modes.as_ref().map_or(&b.modes[k], |h| &h[k])),
+    };
+    let jump = damping_jump(
+        ((a.value, raw(&a.modes[k])), (b.value, raw(&b.modes[k]))),
+        ((lo, raw(&lo_modes[k])), (hi, hi_margin)),
+    );
+    let mut crossing = tracked_crossing(
         &point.setup,
         model,
         kind,
@@ -840,7 +852,9 @@ fn refine_tracked(
         hi,
         bisections,
         damping_threshold,
-    )
+    )?;
+    crossing.damping_jump = jump;
+    Ok(crossing)
 }
 
 /// Illinois false position (Dowell & Jarratt 1971) on a bracketed sign change of f:
@@ -1027,6 +1041,7 @@ fn counted_crossing(
         bisections,
         from_sweep_start: false,
         periodicity_converged: None,
+        damping_jump: false,
         damping_threshold: settings.damping_threshold,
     })
 }
@@ -1138,6 +1153,38 @@ mod tests {
             identification_steps: 4,
             solver: Solver::default(),
         }
+    }
+
+    /// A smooth crossing refined to 1e-4 of a grid step ends within its slope times the width
+    /// (not a jump, however steep: a soft mode's ζ falling by 0.5 over the step); a mode whose
+    /// ζ is +0.14 and −0.06 at the ends of a bracket of that width is one (7ad-like's n = 2
+    /// onset); so is a mode whose ζ went smoothly to 0.01 on the grid and jumps inside the
+    /// last bracket.
+    #[test]
+    fn damping_jump_tells_a_jump_from_a_smooth_crossing() {
+        let grid = |m_a: f64, m_b: f64| ((100.0, m_a), (102.5, m_b));
+        let width = 2.5e-4;
+        assert!(!damping_jump(
+            grid(0.02, -0.03),
+            ((101.0, 2e-6), (101.0 + width, -3e-6))
+        ));
+        assert!(!damping_jump(
+            grid(0.3, -0.2),
+            ((101.0, 1e-5), (101.0 + width, -4e-5))
+        ));
+        assert!(damping_jump(
+            grid(0.14, -0.06),
+            ((101.0, 0.14), (101.0 + width, -0.06))
+        ));
+        assert!(damping_jump(
+            grid(0.01, -0.011),
+            ((101.0, 0.009), (101.0 + width, -0.01))
+        ));
+        // A bracket left wide (the bisection cap) is judged by the slope over its width.
+        assert!(!damping_jump(
+            grid(0.02, -0.03),
+            ((100.5, 0.016), (102.0, -0.014))
+        ));
     }
 
     /// Hodges & Pierce problem 5.5 (MODEL.md §6) with the Jones/Wagner state space: flutter at

@@ -41,6 +41,9 @@ use crate::aero::AeroModel;
 use crate::control::RunControl;
 use crate::error::AnalysisError;
 
+/// Relative change of ω within which the fast path reuses the residual check's ‖A‖_F.
+const NORM_REUSE: f64 = 0.05;
+
 /// The secant iteration on r(ω) = Im s(ω) − ω of one mode, started by a fixed-point step.
 #[derive(Debug, Clone, Copy)]
 pub struct FrequencySecant {
@@ -224,7 +227,7 @@ pub fn track_returning_wake_fast(
         let mut s = prev.eigenvalue;
         let mut q = at_zero.modal[joins[k].0].clone();
         let mut x = Vec::new();
-        let mut norm = None;
+        let mut norm: Option<(f64, f64)> = None;
         let mut found = None;
         let options = NewtonOptions {
             max_distance: Some(JUMP_BOUND * prev.eigenvalue.norm().max(s_ref)),
@@ -234,11 +237,20 @@ pub fn track_returning_wake_fast(
             let omega = secant.frequency_rad_s();
             let wake = returning_wake(setup, model, omega);
             let sys = ReducedSystem::with_wake(&setup.structure, &strips, &wake, 1.0)?;
-            // The residual check's scale ‖A‖_F, once per mode: the correction moves it little
-            // between the iteration's frequencies, and the check is relative at 1e-10.
+            // The residual check's scale ‖A‖_F, recomputed when ω has moved by more than
+            // NORM_REUSE (relative) from where it was taken: between nearby frequencies the
+            // correction moves it little and the check is relative at 1e-10, but near Loewy's
+            // wake resonance C' turns quickly with ω. A norm that cannot be computed sends the
+            // mode to the dense fallback.
             let scale = match norm {
-                Some(v) => v,
-                None => *norm.insert(system_norm_frobenius(&sys)?),
+                Some((at, v)) if (omega - at).abs() <= NORM_REUSE * at.abs() => v,
+                _ => match system_norm_frobenius(&sys) {
+                    Ok(v) => norm.insert((omega, v)).1,
+                    Err(_) => {
+                        found = None;
+                        break;
+                    }
+                },
             };
             let start = Start {
                 value: s,

@@ -378,7 +378,7 @@ pub struct OnsetRecord {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub periodicity_converged: Option<bool>,
     /// The mode's damping jumps across the threshold inside the final bracket instead of
-    /// crossing it smoothly (its branch ends there: crate::aeroelastic::sweep::Crossing::is_jump);
+    /// crossing it smoothly (its branch ends there: crate::aeroelastic::sweep::damping_jump);
     /// `value` is then where the jump was found, which depends on the refinement's path, and
     /// a warning says so.
     pub damping_jump: bool,
@@ -1281,7 +1281,7 @@ fn output(
             from_sweep_start: c.from_sweep_start,
             discretisation_check: check.clone(),
             periodicity_converged: c.periodicity_converged,
-            damping_jump: c.is_jump(),
+            damping_jump: c.damping_jump,
             blade_phase: phase.clone(),
             sensitivities: sensitivities.clone(),
             tied_blade_phases: Vec::new(),
@@ -1322,12 +1322,12 @@ fn output(
             c.value
         ));
     }
-    for (c, _, phase, _) in all.iter().filter(|(c, _, _, _)| c.is_jump()) {
+    for (c, _, phase, _) in all.iter().filter(|(c, _, _, _)| c.damping_jump) {
+        let wake = c.model.has_periodicity() && phase.as_ref().is_some_and(|p| p.index != 0);
         warnings.push(format!(
             "{}: {}'s damping ratio jumps across {} between {:.4} and {:.4} (to {:.4} at {:.3} Hz) \
-             instead of crossing it smoothly: the mode's branch ends there (with the returning \
-             wake, near Loewy's wake resonance), so this {} is where the jump was found, not a \
-             converged crossing (flagged damping_jump)",
+             instead of crossing it smoothly: the mode's branch ends there{}, so this {} is \
+             where the jump was found, not a converged crossing (flagged damping_jump)",
             label(c.model, phase),
             c.mode,
             c.damping_threshold,
@@ -1335,6 +1335,11 @@ fn output(
             c.after_value,
             -c.eigenvalue.re / c.eigenvalue.norm(),
             c.eigenvalue.im / (2.0 * PI),
+            if wake {
+                " (the returning wake's iteration, as near Loewy's wake resonance)"
+            } else {
+                ""
+            },
             match c.kind {
                 CrossingKind::Onset => "onset",
                 CrossingKind::Offset => "offset",

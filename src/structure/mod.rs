@@ -76,6 +76,7 @@ pub mod modal_model;
 pub mod naming;
 pub mod section;
 pub mod solve;
+pub mod tridiagonal;
 pub mod typical_section;
 
 pub use blade::{BladeDefinition, PreparedStructure, StructuralConditions};

@@ -23,9 +23,7 @@ use faer::linalg::cholesky::llt::factor::{
     LltRegularization, cholesky_in_place, cholesky_in_place_scratch,
 };
 use faer::linalg::evd::tridiag::{tridiag_in_place, tridiag_in_place_scratch};
-use faer::linalg::evd::{
-    ComputeEigenvectors, self_adjoint_evd, self_adjoint_evd_scratch, tridiagonal_self_adjoint_evd,
-};
+use faer::linalg::evd::{ComputeEigenvectors, self_adjoint_evd, self_adjoint_evd_scratch};
 use faer::linalg::householder::{
     apply_block_householder_sequence_on_the_left_in_place_scratch,
     apply_block_householder_sequence_on_the_left_in_place_with_conj,
@@ -36,6 +34,7 @@ use faer::linalg::triangular_solve::{
 };
 use faer::{Conj, Mat, MatRef, Par};
 
+use super::tridiagonal::lowest_eigenpairs;
 use crate::error::AnalysisError;
 
 /// The lowest eigenpairs, eigenvalues ascending, vectors mass-normalised (columns).
@@ -134,9 +133,11 @@ impl MassFactor {
 /// orthonormal vectors; eigenvalues within [`EigenPairs::resolution`] of zero are set to zero.
 ///
 /// The steps of faer's `self_adjoint_evd` (Householder tridiagonalisation C = Q T Qᵀ, the
-/// tridiagonal problem T = W S Wᵀ, y = Q w), with the back-transformation y = Q w applied to
-/// the `count` retained columns only: it is the largest single cost of a full solve (2n³ of
-/// about 6n³ flops here) and is column by column, so the retained vectors are the same.
+/// tridiagonal problem T = W S Wᵀ, y = Q w), with only the `count` lowest pairs of T solved
+/// (bisection and inverse iteration, crate::structure::tridiagonal, where faer's divide and
+/// conquer computes all n) and the back-transformation y = Q w applied to those columns only
+/// (2n³ of about 6n³ flops of a full solve). [`full_standard_lowest`] is the complete solve
+/// it is tested against.
 pub fn standard_lowest(c: MatRef<'_, f64>, count: usize) -> Result<EigenPairs, AnalysisError> {
     let n = c.nrows();
     let count = count.min(n);
@@ -158,35 +159,11 @@ pub fn standard_lowest(c: MatRef<'_, f64>, count: usize) -> Result<EigenPairs, A
             Default::default(),
         );
     }
-    let mut diagonal = Diag::<f64>::zeros(n);
-    let mut subdiagonal = Diag::<f64>::zeros(n);
-    for i in 0..n {
-        diagonal[i] = trid[(i, i)];
-        if i + 1 < n {
-            subdiagonal[i] = trid[(i + 1, i)];
-        }
-    }
-    let mut s = Diag::<f64>::zeros(n);
-    let mut w = Mat::<f64>::zeros(n, n);
-    {
-        let mut buffer = MemBuffer::new(self_adjoint_evd_scratch::<f64>(
-            n,
-            ComputeEigenvectors::Yes,
-            PAR,
-            Default::default(),
-        ));
-        tridiagonal_self_adjoint_evd(
-            diagonal.as_ref(),
-            subdiagonal.as_ref(),
-            s.as_mut(),
-            Some(w.as_mut()),
-            PAR,
-            MemStack::new(&mut buffer),
-            Default::default(),
-        )
-        .map_err(|_| AnalysisError::numerical("the structural eigen-solver did not converge"))?;
-    }
-    let mut vectors = w.subcols(0, count).to_owned();
+    let diagonal: Vec<f64> = (0..n).map(|i| trid[(i, i)]).collect();
+    let subdiagonal: Vec<f64> = (0..n - 1).map(|i| trid[(i + 1, i)]).collect();
+    // Only the `count` lowest pairs of the tridiagonal problem (crate::structure::tridiagonal).
+    let lowest = lowest_eigenpairs(&diagonal, &subdiagonal, count)?;
+    let mut vectors = Mat::<f64>::from_fn(n, count, |i, j| lowest.vectors[j][i]);
     {
         let mut buffer = MemBuffer::new(
             apply_block_householder_sequence_on_the_left_in_place_scratch::<f64>(
@@ -204,16 +181,17 @@ pub fn standard_lowest(c: MatRef<'_, f64>, count: usize) -> Result<EigenPairs, A
             MemStack::new(&mut buffer),
         );
     }
-    Ok(lowest_of(&s, vectors, count))
+    let largest = lowest.smallest.abs().max(lowest.largest.abs());
+    Ok(lowest_of(&lowest.eigenvalues, largest, vectors))
 }
 
-/// Eigenvalues ascending (faer sorts them) with the resolution rule of the module doc.
-fn lowest_of(s: &Diag<f64>, vectors: Mat<f64>, count: usize) -> EigenPairs {
-    let n = s.dim();
-    let largest = (0..n).map(|j| s[j].abs()).fold(0.0, f64::max);
+/// The `count` lowest eigenvalues ascending, with the resolution rule of the module doc
+/// (`largest`: the largest |λ| of the whole problem).
+fn lowest_of(s: &[f64], largest: f64, vectors: Mat<f64>) -> EigenPairs {
     let resolution = 4.0 * f64::EPSILON * largest;
-    let eigenvalues: Vec<f64> = (0..count)
-        .map(|j| if s[j].abs() <= resolution { 0.0 } else { s[j] })
+    let eigenvalues: Vec<f64> = s
+        .iter()
+        .map(|&v| if v.abs() <= resolution { 0.0 } else { v })
         .collect();
     EigenPairs {
         eigenvalues,
@@ -245,7 +223,9 @@ pub fn full_standard_lowest(c: MatRef<'_, f64>, count: usize) -> Result<EigenPai
         )
         .map_err(|_| AnalysisError::numerical("the structural eigen-solver did not converge"))?;
     }
-    Ok(lowest_of(&s, u.subcols(0, count).to_owned(), count))
+    let largest = (0..n).map(|j| s[j].abs()).fold(0.0, f64::max);
+    let lowest: Vec<f64> = (0..count).map(|j| s[j]).collect();
+    Ok(lowest_of(&lowest, largest, u.subcols(0, count).to_owned()))
 }
 
 /// Solves K φ = λ M φ for the `count` lowest eigenpairs.
@@ -302,7 +282,7 @@ mod tests {
     }
 
     #[test]
-    fn truncated_back_transformation_equals_the_full_self_adjoint_solve() {
+    fn lowest_pairs_by_bisection_and_truncated_back_transformation_equal_the_full_solve() {
         // A symmetric indefinite 40×40 matrix with a spread of scales, and its 7 lowest pairs.
         let n = 40;
         let c = Mat::from_fn(n, n, |i, j| {
