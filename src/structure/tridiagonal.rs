@@ -13,9 +13,13 @@
 //!   negative pivots of the LDLᵀ factorisation of T − xI (q_1 = d_1 − x,
 //!   q_i = d_i − x − e_{i−1}²/q_{i−1}); a pivot smaller than `pivmin` in magnitude is replaced by
 //!   −pivmin, as `dstebz` does. The k-th eigenvalue is bisected inside the Gershgorin interval
-//!   (widened by 2.1·n·ε‖T‖ + 4.2·pivmin, as `dstebz`) until the bracket is within
-//!   2ε·max(|lo|, |hi|) + pivmin, relative to the eigenvalue; the Sturm count itself is exact
-//!   to the backward error ε‖T‖ of any backward-stable solver, the same as faer's.
+//!   (widened by 2.1·n·ε‖T‖ + 4.2·pivmin, as `dstebz`) until the bracket is within 1e-8 of
+//!   it (every count narrows the other eigenvalues' brackets too); the eigenvalue reported is
+//!   the Rayleigh quotient of the converged vector, whose error is the vector's squared:
+//!   accurate to the backward error ε‖T‖ of any backward-stable solver, as faer's, in about
+//!   half the bisection steps. A vector that has not converged after three steps (a pair
+//!   closer than the bracket) has its eigenvalue bisected to 2ε and is iterated on from there.
+//!   The largest eigenvalue, the resolution rule's scale, is bracketed to 1e-3.
 //! - **Vectors.** (T − λI)x_{k+1} = x_k by Gaussian elimination with partial pivoting (the
 //!   factor of `dlagtf`: U with two super-diagonals), a pivot below ε²‖T‖ raised to it (to
 //!   ε‖T‖ only where the solve would overflow), from a fixed pseudo-random start; each iterate is orthogonalised (twice, classical
@@ -27,13 +31,21 @@
 use crate::error::AnalysisError;
 
 /// Inverse-iteration solves per eigenvector before it is given up.
-pub const MAX_INVERSE_ITERATIONS: usize = 8;
+pub const MAX_INVERSE_ITERATIONS: usize = 12;
+
+/// Relative width to which each eigenvalue is bisected before inverse iteration (the value
+/// reported is the converged vector's Rayleigh quotient).
+const SHIFT_RELATIVE: f64 = 1e-8;
+
+/// Inverse-iteration steps with the coarse shift after which an unconverged vector's
+/// eigenvalue is bisected to full precision.
+const REFINE_AFTER: usize = 3;
 
 /// Steps taken after the residual test is first met (as `dstein`'s EXTRA).
 const EXTRA_ITERATIONS: usize = 2;
 
 /// The eigenvalues ascending and, per eigenvalue, its unit eigenvector (column-major, n each),
-/// with the smallest and largest eigenvalue of T.
+/// with the smallest eigenvalue of T and its largest to 1e-3 relative (a scale, not a result).
 #[derive(Debug, Clone)]
 pub struct LowestEigenpairs {
     pub eigenvalues: Vec<f64>,
@@ -70,24 +82,58 @@ impl Tridiagonal<'_> {
         count
     }
 
-    /// The k-th smallest eigenvalue (k from 0) inside [lo, hi].
-    fn bisect(&self, k: usize, mut lo: f64, mut hi: f64) -> f64 {
+    /// Narrows the bracket of the k-th smallest eigenvalue (k from 0) until its width is within
+    /// `relative`·max(|lo|, |hi|) + pivmin. `brackets[j]` holds λ_{first+j}'s bracket, k among
+    /// them; every count taken narrows all of them, so later eigenvalues start narrower.
+    fn bisect(
+        &self,
+        k: usize,
+        first: usize,
+        brackets: &mut [(f64, f64)],
+        relative: f64,
+    ) -> (f64, f64) {
+        let (mut lo, mut hi) = brackets[k - first];
         for _ in 0..200 {
             let width = hi - lo;
-            if width <= 2.0 * f64::EPSILON * lo.abs().max(hi.abs()) + self.pivmin {
+            if width <= relative * lo.abs().max(hi.abs()) + self.pivmin {
                 break;
             }
             let mid = lo + 0.5 * width;
             if mid <= lo || mid >= hi {
                 break;
             }
-            if self.count_below(mid) > k {
+            let below = self.count_below(mid);
+            for (j, b) in brackets.iter_mut().enumerate() {
+                if below > first + j {
+                    b.1 = b.1.min(mid);
+                } else {
+                    b.0 = b.0.max(mid);
+                }
+            }
+            if below > k {
                 hi = mid;
             } else {
                 lo = mid;
             }
         }
-        lo + 0.5 * (hi - lo)
+        (lo, hi)
+    }
+
+    /// The Rayleigh quotient xᵀTx of a unit x.
+    fn rayleigh_quotient(&self, x: &[f64]) -> f64 {
+        let n = x.len();
+        (0..n)
+            .map(|i| {
+                let mut tx = self.d[i] * x[i];
+                if i > 0 {
+                    tx += self.e[i - 1] * x[i - 1];
+                }
+                if i + 1 < n {
+                    tx += self.e[i] * x[i + 1];
+                }
+                x[i] * tx
+            })
+            .sum()
     }
 
     /// y := (T − λI)⁻¹ y by Gaussian elimination with partial pivoting, a pivot below `tiny`
@@ -215,18 +261,26 @@ pub fn lowest_eigenpairs(
     // Widen the interval by the bisection's own resolution so that the ends count right.
     let pad = 2.1 * n as f64 * f64::EPSILON * norm + 4.2 * t.pivmin;
     let (lo, hi) = (lo - pad, hi + pad);
-    let eigenvalues: Vec<f64> = (0..count).map(|k| t.bisect(k, lo, hi)).collect();
-    let smallest = eigenvalues
-        .first()
-        .copied()
-        .unwrap_or_else(|| t.bisect(0, lo, hi));
-    let largest = t.bisect(n - 1, lo, hi);
+    // Each eigenvalue is bracketed to SHIFT_RELATIVE only, enough for inverse iteration to
+    // converge in a step or two; the value reported is the Rayleigh quotient of the converged
+    // vector, accurate to ε‖T‖ (its error is the vector's squared), where bisecting to ε would
+    // take some 25 more steps per eigenvalue. The largest eigenvalue sets only the resolution
+    // rule's scale (crate::structure::solve): a 1e-3 bracket does.
+    let mut brackets = vec![(lo, hi); count];
+    let shifts: Vec<(f64, f64)> = (0..count)
+        .map(|k| t.bisect(k, 0, &mut brackets, SHIFT_RELATIVE))
+        .collect();
+    let (top_lo, top_hi) = t.bisect(n - 1, n - 1, &mut [(lo, hi)], 1e-3);
+    let largest = 0.5 * (top_lo + top_hi);
+    let mut eigenvalues: Vec<f64> = shifts.iter().map(|(a, b)| 0.5 * (a + b)).collect();
 
     let cluster = 1e-3 * norm;
     let target = 10.0 * n as f64 * f64::EPSILON * norm.max(f64::MIN_POSITIVE);
     let mut vectors: Vec<Vec<f64>> = Vec::with_capacity(count);
     let mut seed: u64 = 0x2545_f491_4f6c_dd1d;
-    for (k, &lambda) in eigenvalues.iter().enumerate() {
+    let mut shifts = shifts;
+    for k in 0..count {
+        let mut lambda = eigenvalues[k];
         let mut x: Vec<f64> = (0..n)
             .map(|_| {
                 // xorshift: a fixed start with no structure that a mode could be orthogonal to.
@@ -241,6 +295,12 @@ pub fn lowest_eigenpairs(
             .collect();
         let mut met = None;
         for iteration in 0..MAX_INVERSE_ITERATIONS {
+            if iteration == REFINE_AFTER && met.is_none() {
+                // A pair closer than the bracket (Wilkinson's W21's, 1e-11 apart) mixes under
+                // the coarse shift: bisect this eigenvalue to full precision and go on.
+                shifts[k] = t.bisect(k, 0, &mut brackets, 2.0 * f64::EPSILON);
+                lambda = 0.5 * (shifts[k].0 + shifts[k].1);
+            }
             // Pivots are raised to ε²‖T‖ only: raising them to ε‖T‖ (as `dlagts` may) perturbs
             // the factorisation by ε‖T‖ inside and cost the vectors 10-300 times their accuracy
             // on graded beam matrices (the review of issue 11). Where that solve overflows (a
@@ -264,7 +324,7 @@ pub fn lowest_eigenpairs(
                     "tridiagonal eigenproblem: inverse iteration broke down",
                 ));
             }
-            if met.is_none() && t.residual(lambda, &x) <= target {
+            if met.is_none() && t.residual(t.rayleigh_quotient(&x), &x) <= target {
                 met = Some(iteration);
             }
             if met.is_some_and(|m| iteration >= m + EXTRA_ITERATIONS) {
@@ -276,8 +336,19 @@ pub fn lowest_eigenpairs(
                 "tridiagonal eigenproblem: inverse iteration did not converge",
             ));
         }
+        // The Rayleigh quotient, kept inside the eigenvalue's bracket (widened by the
+        // bisection's resolution): outside it the vector would belong to another eigenvalue.
+        let rho = t.rayleigh_quotient(&x);
+        let (a, b) = shifts[k];
+        if !(rho >= a - pad && rho <= b + pad) {
+            return Err(AnalysisError::numerical(
+                "tridiagonal eigenproblem: inverse iteration left its eigenvalue's bracket",
+            ));
+        }
+        eigenvalues[k] = rho;
         vectors.push(x);
     }
+    let smallest = eigenvalues.first().copied().unwrap_or(0.5 * (lo + hi));
     Ok(LowestEigenpairs {
         eigenvalues,
         vectors,
@@ -315,7 +386,8 @@ mod tests {
         let got = lowest_eigenpairs(d, e, count).expect("solves");
         let (values, vectors) = reference(d, e);
         let norm = values[0].abs().max(values[n - 1].abs());
-        assert!((got.largest - values[n - 1]).abs() <= 1e-13 * norm);
+        // The largest only sets a resolution scale: bracketed to 1e-3.
+        assert!((got.largest - values[n - 1]).abs() <= 1e-3 * norm);
         assert!((got.smallest - values[0]).abs() <= 1e-13 * norm);
         for k in 0..count {
             assert!(
