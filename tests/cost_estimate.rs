@@ -160,44 +160,45 @@ fn the_discretisation_checks_re_solves_are_counted() {
 /// without the discretisation check, and of the example rotor with one model at a time:
 /// `/usr/bin/time -f "%U %S" target/release/rotorflutter run DOC` on the 2-core development
 /// machine (the documents without the check are the examples with `"discretisation_check":
-/// false`; one model: `"aero_models": [MODEL]`). CPU rather than wall time: the machine was
-/// shared by other builds (load average 10), which stretched the wall times 2 to 14 times.
+/// false`; one model: `"aero_models": [MODEL]`), the mean of two runs on 2026-12-15 (they
+/// differed by up to 15 %). CPU rather than wall time: the machine is shared by other builds,
+/// which stretch the wall times.
 const MEASURED_RELEASE_CPU_S: &[(&str, Option<&str>, bool, f64)] = &[
-    ("goland-wing.json", None, true, 0.49),
-    ("goland-wing.json", None, false, 0.28),
-    ("hingeless-rotor-flutter.json", None, true, 8.61),
-    ("hingeless-rotor-flutter.json", None, false, 4.39),
-    ("hingeless.json", None, true, 8.44),
-    ("hingeless.json", None, false, 5.49),
-    ("7ad-like.json", None, true, 11.61),
-    ("7ad-like.json", None, false, 7.41),
-    ("erato-like.json", None, true, 7.62),
-    ("erato-like.json", None, false, 4.97),
-    ("hingeless-rotor-flutter.json", Some("wagner"), true, 0.63),
+    ("goland-wing.json", None, true, 0.56),
+    ("goland-wing.json", None, false, 0.32),
+    ("hingeless-rotor-flutter.json", None, true, 9.39),
+    ("hingeless-rotor-flutter.json", None, false, 4.81),
+    ("hingeless.json", None, true, 9.18),
+    ("hingeless.json", None, false, 6.16),
+    ("7ad-like.json", None, true, 12.39),
+    ("7ad-like.json", None, false, 7.44),
+    ("erato-like.json", None, true, 7.43),
+    ("erato-like.json", None, false, 4.95),
+    ("hingeless-rotor-flutter.json", Some("wagner"), true, 0.65),
     ("hingeless-rotor-flutter.json", Some("wagner"), false, 0.21),
     (
         "hingeless-rotor-flutter.json",
         Some("wagner_inflow"),
         true,
-        1.23,
+        1.21,
     ),
     (
         "hingeless-rotor-flutter.json",
         Some("wagner_inflow"),
         false,
-        0.48,
+        0.46,
     ),
     (
         "hingeless-rotor-flutter.json",
         Some("wagner_inflow_periodic"),
         true,
-        7.39,
+        7.41,
     ),
     (
         "hingeless-rotor-flutter.json",
         Some("wagner_inflow_periodic"),
         false,
-        3.94,
+        3.92,
     ),
 ];
 

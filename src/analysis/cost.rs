@@ -62,9 +62,9 @@
 //!   seconds (the sweeps without periodicity ran in 0.14 to 0.28 of the model's time; 0.3
 //!   keeps the estimate above all of them).
 //!
-//! On every measured case the estimate is then 1.19 to 3.77 times the measured CPU time
-//! (the test holds it within [1, 4]; measured 2026-12-15 on the release binary with the fast
-//! returning wake). A document whose periodicity converges more slowly than
+//! On every measured case the estimate is then 1.13 to 3.87 times the measured CPU time
+//! (the test holds it within [1, 4]; the mean of two runs on 2026-12-15 of the release binary
+//! with the fast returning wake, which differed by up to 15 %). A document whose periodicity converges more slowly than
 //! the examples' can run longer than its estimate (by at most 1 /
 //! [`PERIODICITY_ITERATION_SHARE`]); so can a run on a machine shared with other work (wall
 //! time above CPU time). The per-analysis time limit bounds both.
