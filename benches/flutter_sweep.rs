@@ -6,8 +6,8 @@
 //! counts (dense eigen-solves, LUs, fallbacks), what share of the sweep the dense
 //! eigen-solves take (count × time per solve ÷ sweep time), and the floor of a dense method:
 //! one dense solve with left and right vectors per point per model (points × Σ_models time
-//! per solve, over the results that solve: reused inter-blade-phase results add nothing),
-//! timed in the same run.
+//! per solve, over the results that solve: reused inter-blade-phase results add nothing; each
+//! result's solve timed on its own index's system), timed in the same run.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -56,9 +56,8 @@ fn flutter_sweep(c: &mut Criterion) {
     // passes --bench): `cargo test --all-targets` runs each benchmark once as a smoke test.
     if std::env::args().any(|a| a == "--bench") {
         for strips in [20, 80] {
-            let setup = problem(&doc, strips).setup_at(100.0).expect("setup");
             for solver in ["dense", "fast"] {
-                breakdown(&document(strips, solver), &setup, &setup.shape_basis());
+                breakdown(&document(strips, solver), strips);
             }
         }
     }
@@ -83,7 +82,7 @@ fn flutter_sweep(c: &mut Criterion) {
 /// Times the whole sweep once and each model's assemble-and-solve, and prints the solve
 /// counts, the share of the sweep that the dense eigen-solves take and the dense floor (one
 /// solve per point per model).
-fn breakdown(doc: &AnalysisDocument, setup: &PointSetup, basis: &nalgebra::DMatrix<f64>) {
+fn breakdown(doc: &AnalysisDocument, strips: usize) {
     let start = Instant::now();
     let out = with_silent_control(|ctl| doc.run(ctl)).expect("runs");
     let total = start.elapsed().as_secs_f64();
@@ -95,6 +94,16 @@ fn breakdown(doc: &AnalysisDocument, setup: &PointSetup, basis: &nalgebra::DMatr
     let mut floor = 0.0;
     let (mut solves, mut lus, mut fallbacks) = (0, 0, 0);
     for r in &out.results {
+        // Each result's solve is timed on its own index's system (off the collective there is
+        // no inflow state: a smaller system than the collective's).
+        let phase = r.blade_phase.as_ref().map_or(0, |p| p.index);
+        let setup: PointSetup = BladeProblem {
+            blade_phase: phase,
+            ..problem(doc, strips)
+        }
+        .setup_at(100.0)
+        .expect("setup");
+        let (setup, basis) = (&setup, &setup.shape_basis());
         let t = Instant::now();
         let reps = 20;
         for _ in 0..reps {
@@ -122,10 +131,9 @@ fn breakdown(doc: &AnalysisDocument, setup: &PointSetup, basis: &nalgebra::DMatr
         );
     }
     eprintln!(
-        "{} strips, {solver}: whole sweep {total:.2} s, {solves} eigen-solves ({:.2} s = {:.0} %), \
+        "{strips} strips, {solver}: whole sweep {total:.2} s, {solves} eigen-solves ({:.2} s = {:.0} %), \
          {lus} LUs, {fallbacks} fallbacks, {} onsets; dense floor (one solve per point per \
          model) {floor:.2} s; sweep / floor = {:.2}",
-        setup.strips.len(),
         eigen,
         100.0 * eigen / total,
         out.onsets.len(),
