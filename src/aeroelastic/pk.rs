@@ -70,10 +70,11 @@ fn frozen_eigenvalues(
             }
         }
     }
-    let m_inv = m_t
-        .try_inverse()
-        .ok_or_else(|| AnalysisError::numerical("the p-k mass matrix is singular"))?;
-    let (ak, ag) = (-(&m_inv * k_t), -(&m_inv * g_t));
+    // -M̃⁻¹K̃ and -M̃⁻¹G̃ by one LU (no explicit inverse).
+    let lu = m_t.lu();
+    let singular = || AnalysisError::numerical("the p-k mass matrix is singular");
+    let ak = -lu.solve(&k_t).ok_or_else(singular)?;
+    let ag = -lu.solve(&g_t).ok_or_else(singular)?;
     let a = Mat::<Complex64>::from_fn(2 * n, 2 * n, |r, c| match (r < n, c < n) {
         (true, true) => Complex64::new(0.0, 0.0),
         (true, false) => Complex64::new(if c - n == r { 1.0 } else { 0.0 }, 0.0),
