@@ -52,7 +52,7 @@ use super::system::assemble;
 pub use super::tracking::SolveCounts;
 use super::tracking::{
     LOW_CONFIDENCE, PeriodicityIteration, TrackedMode, all_roots, join, mac, physical_shape,
-    reference_scale, solve, track,
+    reference_scale, solve, track, tracked,
 };
 use crate::aero::AeroModel;
 use crate::control::RunControl;
@@ -374,16 +374,12 @@ fn dense_iteration(
         let converged = (new_omega - omega).abs() <= tolerance * new_omega.abs().max(s_ref);
         omega = new_omega;
         result = Some(TrackedMode {
-            name: prev.name.clone(),
-            eigenvalue: solution.pairs[j].value,
-            modal: solution.modal[j].clone(),
-            shape: solution.shapes[j].clone(),
-            confidence: c,
             periodicity: Some(PeriodicityIteration {
                 factor: p,
                 iterations: iteration,
                 converged,
             }),
+            ..tracked(prev, &solution, j, c)
         });
         if converged {
             break;

@@ -26,7 +26,7 @@ use super::assignment::assign;
 use super::classification::Root;
 use super::eigen::{EigenPair, eigen_upper_half};
 use super::setup::PointSetup;
-use super::system::assemble;
+use super::system::{AeroelasticSystem, assemble};
 use crate::aero::AeroModel;
 use crate::control::RunControl;
 use crate::error::AnalysisError;
@@ -128,6 +128,15 @@ pub fn solve(
         &setup.strips_for(model, periodicity),
         coupling,
     )?;
+    solve_system(&system, basis)
+}
+
+/// The dense solve of an assembled system: its roots with Im s ≥ 0, their modal parts and
+/// physical shapes.
+pub(crate) fn solve_system(
+    system: &AeroelasticSystem,
+    basis: &DMatrix<f64>,
+) -> Result<Solution, AnalysisError> {
     let n = system.mode_count;
     let pairs = eigen_upper_half(system.a.as_ref(), 2 * n)?;
     let modal: Vec<Vec<Complex64>> = pairs.iter().map(|p| p.vector[..n].to_vec()).collect();
@@ -188,7 +197,13 @@ pub fn join(previous: &[TrackedMode], solution: &Solution, s_ref: f64) -> Vec<(u
         .collect()
 }
 
-fn tracked(previous: &TrackedMode, solution: &Solution, j: usize, confidence: f64) -> TrackedMode {
+/// Mode `previous` joined to root `j` of `solution` (no periodicity iteration recorded).
+pub(crate) fn tracked(
+    previous: &TrackedMode,
+    solution: &Solution,
+    j: usize,
+    confidence: f64,
+) -> TrackedMode {
     TrackedMode {
         name: previous.name.clone(),
         eigenvalue: solution.pairs[j].value,

@@ -24,18 +24,16 @@
 //! at this index) from one dense solve per point, which also gives each mode's start vector.
 
 use nalgebra::DMatrix;
-use num_complex::Complex64;
 
 use super::blade_phase::returning_wake;
 use super::classification::Root;
-use super::eigen::eigen_upper_half;
 use super::periodicity::{JUMP_BOUND, distinct_or_none};
 use super::reduced::{NewtonOptions, ReducedSystem, Start, newton_root, system_norm_frobenius};
 use super::setup::{PointSetup, RotorContext};
 use super::system::assemble_with_wake;
 use super::tracking::{
     LOW_CONFIDENCE, PeriodicityIteration, Solution, SolveCounts, TrackedMode, all_roots, join, mac,
-    physical_shape, reference_scale, solve,
+    physical_shape, reference_scale, solve, solve_system, tracked,
 };
 use crate::aero::AeroModel;
 use crate::control::RunControl;
@@ -99,15 +97,7 @@ pub fn solve_with_wake(
 ) -> Result<Solution, AnalysisError> {
     let wake = returning_wake(setup, model, frequency_rad_s);
     let system = assemble_with_wake(&setup.structure, &setup.strips_for(model, 1.0), &wake, 1.0)?;
-    let n = system.mode_count;
-    let pairs = eigen_upper_half(system.a.as_ref(), 2 * n)?;
-    let modal: Vec<Vec<Complex64>> = pairs.iter().map(|p| p.vector[..n].to_vec()).collect();
-    let shapes = modal.iter().map(|q| physical_shape(basis, q)).collect();
-    Ok(Solution {
-        pairs,
-        modal,
-        shapes,
-    })
+    solve_system(&system, basis)
 }
 
 fn rotor_of(setup: &PointSetup) -> Result<RotorContext, AnalysisError> {
@@ -178,16 +168,12 @@ fn dense_wake_iteration(
         let (j, confidence) = join(previous, &solution, s_ref)[k];
         let converged = secant.advance(solution.pairs[j].value.im, tolerance, s_ref);
         result = Some(TrackedMode {
-            name: prev.name.clone(),
-            eigenvalue: solution.pairs[j].value,
-            modal: solution.modal[j].clone(),
-            shape: solution.shapes[j].clone(),
-            confidence,
             periodicity: Some(PeriodicityIteration {
                 factor: rotor.periodicity_factor(omega),
                 iterations: iteration,
                 converged,
             }),
+            ..tracked(prev, &solution, j, confidence)
         });
         if converged {
             break;
