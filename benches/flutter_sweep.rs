@@ -2,12 +2,14 @@
 //! sweep points, the three aerodynamic models of the paper. Criterion times the whole sweep
 //! on the default (`"fast"`) solver and one assemble-and-solve per model. Under `cargo bench`
 //! the run also prints, for 20 and 80 strips and for both solvers (`"dense"`, `"fast"`), the
-//! whole sweep's wall time once (the example's discretisation check included), its solve
-//! counts (dense eigen-solves, LUs, fallbacks), what share of the sweep the dense
-//! eigen-solves take (count × time per solve ÷ sweep time), and the floor of a dense method:
-//! one dense solve with left and right vectors per point per model (points × Σ_models time
-//! per solve, over the results that solve: reused inter-blade-phase results add nothing; each
-//! result's solve timed on its own index's system), timed in the same run.
+//! whole sweep's wall time once, its solve counts (dense eigen-solves, LUs, fallbacks), what
+//! share of the sweep the dense eigen-solves take (count × time per solve ÷ sweep time), and
+//! the floor of a dense method: one dense solve with left and right vectors per point per
+//! model (points × Σ_models time per solve, over the results that solve: reused
+//! inter-blade-phase results add nothing; each result's solve timed on its own index's
+//! system), timed in the same run. Two configurations: issue 11's sweep as it was measured
+//! (the collective alone, `blade_phases: [0]`, no discretisation check) and the example's
+//! default (all four inter-blade phase indices, the discretisation check on).
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -19,7 +21,28 @@ use rotorflutter::aeroelastic::tracking::solve;
 use rotorflutter::aeroelastic::trim::BladeProblem;
 use rotorflutter::analysis::{AnalysisDocument, AnalysisOutput, with_silent_control};
 
+/// Issue 11's sweep (the collective alone, no discretisation check) or the example's default
+/// (every inter-blade phase index, the discretisation check on).
+#[derive(Clone, Copy, PartialEq)]
+enum Configuration {
+    Collective,
+    Default,
+}
+
+impl Configuration {
+    fn name(self) -> &'static str {
+        match self {
+            Configuration::Collective => "collective, no check",
+            Configuration::Default => "all phases, check",
+        }
+    }
+}
+
 fn document(strip_count: usize, solver: &str) -> AnalysisDocument {
+    configured(strip_count, solver, Configuration::Default)
+}
+
+fn configured(strip_count: usize, solver: &str, configuration: Configuration) -> AnalysisDocument {
     let path = format!("{}/examples/erato-like.json", env!("CARGO_MANIFEST_DIR"));
     let mut value: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(path).expect("example exists"))
@@ -34,6 +57,10 @@ fn document(strip_count: usize, solver: &str) -> AnalysisDocument {
     };
     value["sweep"]["count"] = points.into();
     value["solver"] = solver.into();
+    if configuration == Configuration::Collective {
+        value["blade_phases"] = serde_json::json!([0]);
+        value["discretisation_check"] = false.into();
+    }
     AnalysisDocument::from_value(value).expect("valid")
 }
 
@@ -55,9 +82,15 @@ fn flutter_sweep(c: &mut Criterion) {
     // The breakdown, measured once outside criterion, and only under `cargo bench` (which
     // passes --bench): `cargo test --all-targets` runs each benchmark once as a smoke test.
     if std::env::args().any(|a| a == "--bench") {
-        for strips in [20, 80] {
-            for solver in ["dense", "fast"] {
-                breakdown(&document(strips, solver), strips);
+        for configuration in [Configuration::Collective, Configuration::Default] {
+            for strips in [20, 80] {
+                for solver in ["dense", "fast"] {
+                    breakdown(
+                        &configured(strips, solver, configuration),
+                        strips,
+                        configuration,
+                    );
+                }
             }
         }
     }
@@ -82,7 +115,7 @@ fn flutter_sweep(c: &mut Criterion) {
 /// Times the whole sweep once and each model's assemble-and-solve, and prints the solve
 /// counts, the share of the sweep that the dense eigen-solves take and the dense floor (one
 /// solve per point per model).
-fn breakdown(doc: &AnalysisDocument, strips: usize) {
+fn breakdown(doc: &AnalysisDocument, strips: usize, configuration: Configuration) {
     let start = Instant::now();
     let out = with_silent_control(|ctl| doc.run(ctl)).expect("runs");
     let total = start.elapsed().as_secs_f64();
@@ -131,9 +164,10 @@ fn breakdown(doc: &AnalysisDocument, strips: usize) {
         );
     }
     eprintln!(
-        "{strips} strips, {solver}: whole sweep {total:.2} s, {solves} eigen-solves ({:.2} s = {:.0} %), \
+        "{}: {strips} strips, {solver}: whole sweep {total:.2} s, {solves} eigen-solves ({:.2} s = {:.0} %), \
          {lus} LUs, {fallbacks} fallbacks, {} onsets; dense floor (one solve per point per \
          model) {floor:.2} s; sweep / floor = {:.2}",
+        configuration.name(),
         eigen,
         100.0 * eigen / total,
         out.onsets.len(),

@@ -653,3 +653,51 @@ fn a_missed_unstable_root_is_counted() {
         Some(0)
     );
 }
+
+/// The Wagner++ system at factor P interpolated between P = 0 and 1
+/// (`ReducedSystem::affine_at`, what the fast periodicity iteration evaluates) is the one built
+/// at P from the strips' state spaces: T(s) and T'(s)·v agree to round-off at several s and P
+/// (inside and outside [0, 1]), on the collective of every rotor example; `is_affine` holds
+/// for the three systems the iteration checks, and fails for a system that is not their
+/// affine extension.
+#[test]
+fn periodicity_factor_interpolation_reproduces_the_system_built_at_that_factor() {
+    let model = AeroModel::WagnerInflowPeriodic;
+    for name in ["7ad-like.json", "erato-like.json", "hingeless.json"] {
+        let (problem, scale) = problem(name, 8, Some(6));
+        let setup = problem.setup_at(scale).unwrap();
+        let at = |p: f64| {
+            ReducedSystem::new(&setup.structure, &strips_at(&setup, model, p), 1.0).unwrap()
+        };
+        let (zero, one, minus_one) = (at(0.0), at(1.0), at(-1.0));
+        assert!(zero.is_affine(&one, &minus_one), "{name}");
+        assert!(
+            !zero.is_affine(&one, &at(-0.5)),
+            "{name}: not the extension"
+        );
+        let v: Vec<Complex64> = (0..6)
+            .map(|i| Complex64::new(1.0 + i as f64, 0.5 - i as f64))
+            .collect();
+        for p in [-0.83, 0.0, 0.37, 1.0] {
+            let (built, lerped) = (at(p), zero.affine_at(&one, p).unwrap());
+            for s in [
+                Complex64::new(-0.05, 1.3) * scale,
+                Complex64::new(-0.4, 4.1) * scale,
+            ] {
+                let (t, tv) = built.t_and_slope_times(s, &v).unwrap();
+                let (u, uv) = lerped.t_and_slope_times(s, &v).unwrap();
+                let (tn, dn) = (t.norm_l2(), norm(&tv));
+                assert!((&t - &u).norm_l2() <= 1e-12 * tn, "{name} P {p}: T(s)");
+                let d: Vec<Complex64> = tv.iter().zip(&uv).map(|(a, b)| a - b).collect();
+                assert!(norm(&d) <= 1e-12 * dn, "{name} P {p}: T'(s)v");
+                // T'(s)·v is the formed T'(s) applied to v.
+                let (_, dt) = built.t_and_derivative(s).unwrap();
+                let formed: Vec<Complex64> = (0..6)
+                    .map(|i| (0..6).map(|j| dt[(i, j)] * v[j]).sum())
+                    .collect();
+                let d: Vec<Complex64> = tv.iter().zip(&formed).map(|(a, b)| a - b).collect();
+                assert!(norm(&d) <= 1e-12 * dn, "{name} P {p}: T'(s)v vs T'(s)");
+            }
+        }
+    }
+}

@@ -27,6 +27,7 @@ pub mod pk;
 pub mod reduced;
 pub mod sensitivity;
 pub mod setup;
+pub mod solution_cache;
 pub mod sweep;
 pub mod system;
 pub mod tracking;

@@ -46,13 +46,15 @@ use nalgebra::DMatrix;
 use num_complex::Complex64;
 
 use super::classification::Root;
-use super::reduced::{NewtonOptions, ReducedSystem, Start, newton_root, system_norm_frobenius};
+use super::reduced::{
+    NewtonOptions, ReducedSystem, Start, newton_root, newton_value, system_norm_frobenius,
+};
 use super::setup::PointSetup;
 use super::system::assemble;
 pub use super::tracking::SolveCounts;
 use super::tracking::{
     LOW_CONFIDENCE, PeriodicityIteration, TrackedMode, all_roots, join, mac, physical_shape,
-    reference_scale, solve, track, tracked,
+    reference_scale, solve, solve_shared, track, tracked,
 };
 use crate::aero::AeroModel;
 use crate::control::RunControl;
@@ -222,23 +224,37 @@ pub fn track_fast(
     let mut counts = SolveCounts::default();
     control.checkpoint()?;
     // The system at P = 1: the aerodynamic roots' own, and each mode's start vector.
-    let at_one = solve(setup, basis, model, 1.0, 1.0)?;
-    counts.dense += 1;
+    let (at_one, cost) = solve_shared(setup, basis, model, 1.0)?;
+    counts += cost;
     let joins_at_one = join(previous, &at_one, s_ref);
     let roots = all_roots(&at_one, &joins_at_one);
     let n = setup.structure.mode_count();
     let iterations = max_iterations.max(1);
     let reduced = |p: f64| ReducedSystem::new(&setup.structure, &setup.strips_for(model, p), 1.0);
+    let (at_zero_sys, at_one_sys, at_minus_one_sys) =
+        (reduced(0.0)?, reduced(1.0)?, reduced(-1.0)?);
     // A(P) = A0 + P·ΔA, so ‖A(P)‖_F² = f0 + β·P + γ·P² exactly: three norms per point give
     // the residual check's scale at every P (computing it per solve cost as much as Newton).
-    let squared =
-        |p: f64| -> Result<f64, AnalysisError> { Ok(system_norm_frobenius(&reduced(p)?)?.powi(2)) };
-    let (f0, f1, fm) = (squared(0.0)?, squared(1.0)?, squared(-1.0)?);
+    let (f0, f1, fm) = (
+        system_norm_frobenius(&at_zero_sys)?.powi(2),
+        system_norm_frobenius(&at_one_sys)?.powi(2),
+        system_norm_frobenius(&at_minus_one_sys)?.powi(2),
+    );
     let (beta, gamma) = (0.5 * (f1 - fm), 0.5 * (f1 + fm) - f0);
-    // The reduced system at each P: the strips' blocks at that factor (cheap, O(S·n²)).
+    // The reduced system at each P: interpolated between P = 0 and 1 where the three systems
+    // show it affine (always, for the strip models of crate::aero::strip), else rebuilt from
+    // the strips' state spaces at that factor.
+    let affine = at_zero_sys.is_affine(&at_one_sys, &at_minus_one_sys);
     let reduced_at = |p: f64| -> Result<(ReducedSystem, f64), AnalysisError> {
         let norm = (f0 + beta * p + gamma * p * p).max(0.0).sqrt();
-        Ok((reduced(p)?, norm))
+        let sys = match affine
+            .then(|| at_zero_sys.affine_at(&at_one_sys, p))
+            .flatten()
+        {
+            Some(sys) => sys,
+            None => reduced(p)?,
+        };
+        Ok((sys, norm))
     };
 
     let mut modes: Vec<Option<TrackedMode>> = Vec::with_capacity(previous.len());
@@ -248,9 +264,16 @@ pub fn track_fast(
         let mut s = prev.eigenvalue;
         // Newton on T(s)q = 0 starts from the modal part of the mode's P = 1 eigenvector.
         let mut q = at_one.modal[j].clone();
-        let mut x = at_one.pairs[j].vector.clone();
+        let mut x = Vec::new();
         let mut omega = prev.frequency_rad_s();
         let mut found = None;
+        // A root further from the previous point's than JUMP_BOUND (relative) would fail the
+        // join's confidence even at MAC = 1: Newton rejects it as the wrong root.
+        let options = NewtonOptions {
+            max_distance: Some(JUMP_BOUND * prev.eigenvalue.norm().max(s_ref)),
+            ..NewtonOptions::default()
+        };
+        let mut last = None;
         for iteration in 1..=iterations {
             let p = factor(omega);
             let (sys, norm) = reduced_at(p)?;
@@ -259,22 +282,18 @@ pub fn track_fast(
                 vector: q.clone(),
             };
             counts.newton += 1;
-            // A root further from the previous point's than JUMP_BOUND (relative) would fail
-            // the join's confidence even at MAC = 1: Newton rejects it as the wrong root.
-            let options = NewtonOptions {
-                max_distance: Some(JUMP_BOUND * prev.eigenvalue.norm().max(s_ref)),
-                ..NewtonOptions::default()
-            };
-            match newton_root(&sys, &start, None, &options, norm) {
-                Ok(root) => {
-                    counts.lu += root.steps;
-                    s = root.value;
-                    q = root.modal;
-                    x = root.vector;
+            // The eigenvalue alone at each factor; the last one's vectors and full residual
+            // are checked below.
+            match newton_value(&sys, &start, &options) {
+                Ok((value, modal, steps)) => {
+                    counts.lu += steps;
+                    s = value;
+                    q = modal;
                 }
                 Err(failure) => {
                     counts.lu += failure.steps;
                     found = None;
+                    last = None;
                     break;
                 }
             }
@@ -282,8 +301,28 @@ pub fn track_fast(
             let converged = (new_omega - omega).abs() <= tolerance * new_omega.abs().max(s_ref);
             omega = new_omega;
             found = Some((p, iteration, converged));
+            last = Some((sys, norm));
             if converged {
                 break;
+            }
+        }
+        // The accepted root: its full vectors and the full system's residual at its factor,
+        // from where the iteration ended (converged there: no further step).
+        if let Some((sys, norm)) = last {
+            let start = Start {
+                value: s,
+                vector: q.clone(),
+            };
+            match newton_root(&sys, &start, None, &options, norm) {
+                Ok(root) => {
+                    counts.lu += root.steps;
+                    s = root.value;
+                    x = root.vector;
+                }
+                Err(failure) => {
+                    counts.lu += failure.steps;
+                    found = None;
+                }
             }
         }
         let accepted = found.and_then(|(p, iteration, converged)| {

@@ -2,9 +2,12 @@
 //! rotor speed (or airspeed) and the trimmed strips. The trim is steady and so shared by every
 //! aerodynamic model of a sweep; only the strips' unsteady parts differ between models.
 
+use std::sync::Arc;
+
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 
+use super::solution_cache::SolutionCache;
 use super::system::AeroStrip;
 use crate::aero::inflow::blade_phase_periodicity_factor;
 use crate::aero::strip::LagAerodynamics;
@@ -105,6 +108,10 @@ pub struct PointSetup {
     pub pitch_length_m: f64,
     /// Rotor thrust coefficient summed over the strips (rotor only).
     pub thrust_coefficient: Option<f64>,
+    /// The dense solutions this point shares with the other results of its sweep that
+    /// assemble the same system (the fast solver's; crate::aeroelastic::solution_cache).
+    /// `None`: every solve is its own.
+    pub shared_solutions: Option<Arc<SolutionCache>>,
 }
 
 impl PointSetup {

@@ -347,6 +347,7 @@ pub(crate) mod tests {
             loads: LoadComponents::default(),
             pitch_length_m: 1.0,
             thrust_coefficient: None,
+            shared_solutions: None,
         }
     }
 

@@ -74,11 +74,55 @@ impl TrackedMode {
     }
 }
 
-/// The eigen-solution of one assembled system.
+/// One root of a solved system: the eigenvalue (Im s ≥ 0) and the share of its participation
+/// factors in the structural states (crate::aeroelastic::eigen).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolvedPair {
+    pub value: Complex64,
+    pub leading_participation: f64,
+}
+
+/// The eigen-solution of one assembled system: every root with Im s ≥ 0, its modal part q
+/// (the first n entries of the unit state eigenvector) and its physical shape. The full state
+/// vectors are not kept: tracking, joins and descriptions read only q, and a solution is
+/// shared between identical systems ([`super::solution_cache`]).
+#[derive(Debug, Clone)]
 pub struct Solution {
-    pub pairs: Vec<EigenPair>,
+    pub pairs: Vec<SolvedPair>,
     pub modal: Vec<Vec<Complex64>>,
     pub shapes: Vec<Vec<Complex64>>,
+}
+
+impl Solution {
+    /// The solution of `pairs` (full state vectors) with `n` modal coordinates.
+    pub(crate) fn from_pairs(pairs: Vec<EigenPair>, n: usize, basis: &DMatrix<f64>) -> Self {
+        let modal: Vec<Vec<Complex64>> = pairs.iter().map(|p| p.vector[..n].to_vec()).collect();
+        Self::from_modal(
+            pairs
+                .iter()
+                .map(|p| SolvedPair {
+                    value: p.value,
+                    leading_participation: p.leading_participation,
+                })
+                .collect(),
+            modal,
+            basis,
+        )
+    }
+
+    /// The solution of roots `pairs` with modal parts `modal`, shapes through `basis`.
+    pub(crate) fn from_modal(
+        pairs: Vec<SolvedPair>,
+        modal: Vec<Vec<Complex64>>,
+        basis: &DMatrix<f64>,
+    ) -> Self {
+        let shapes = modal.iter().map(|q| physical_shape(basis, q)).collect();
+        Self {
+            pairs,
+            modal,
+            shapes,
+        }
+    }
 }
 
 /// What a solution cost, returned with it (not kept in a thread-local), so that a sweep can
@@ -94,6 +138,9 @@ pub struct SolveCounts {
     pub newton: usize,
     /// Modes whose fast solve failed a check and were re-done densely.
     pub fallbacks: usize,
+    /// Dense solutions found already solved for an identical system
+    /// (crate::aeroelastic::solution_cache), not counted in `dense`.
+    pub shared: usize,
 }
 
 impl SolveCounts {
@@ -112,6 +159,7 @@ impl std::ops::AddAssign for SolveCounts {
         self.lu += other.lu;
         self.newton += other.newton;
         self.fallbacks += other.fallbacks;
+        self.shared += other.shared;
     }
 }
 
@@ -131,6 +179,48 @@ pub fn solve(
     solve_system(&system, basis)
 }
 
+/// [`solve`] at full coupling through the point's shared solutions when it has them
+/// ([`PointSetup::shared_solutions`]), with what it cost: one dense solve, or one shared.
+pub(crate) fn solve_shared(
+    setup: &PointSetup,
+    basis: &DMatrix<f64>,
+    model: AeroModel,
+    periodicity: f64,
+) -> Result<(Solution, SolveCounts), AnalysisError> {
+    solve_shared_at(setup, basis, model, periodicity, 1.0)
+}
+
+/// [`solve_shared`] at aerodynamic load factor `coupling`.
+pub(crate) fn solve_shared_at(
+    setup: &PointSetup,
+    basis: &DMatrix<f64>,
+    model: AeroModel,
+    periodicity: f64,
+    coupling: f64,
+) -> Result<(Solution, SolveCounts), AnalysisError> {
+    let Some(cache) = &setup.shared_solutions else {
+        return Ok((
+            solve(setup, basis, model, periodicity, coupling)?,
+            SolveCounts::dense(1),
+        ));
+    };
+    let system = assemble(
+        &setup.structure,
+        &setup.strips_for(model, periodicity),
+        coupling,
+    )?;
+    let (solution, solved) = cache.solve(&system, basis)?;
+    let counts = if solved {
+        SolveCounts::dense(1)
+    } else {
+        SolveCounts {
+            shared: 1,
+            ..SolveCounts::default()
+        }
+    };
+    Ok((solution, counts))
+}
+
 /// The dense solve of an assembled system: its roots with Im s ≥ 0, their modal parts and
 /// physical shapes.
 pub(crate) fn solve_system(
@@ -139,13 +229,7 @@ pub(crate) fn solve_system(
 ) -> Result<Solution, AnalysisError> {
     let n = system.mode_count;
     let pairs = eigen_upper_half(system.a.as_ref(), 2 * n)?;
-    let modal: Vec<Vec<Complex64>> = pairs.iter().map(|p| p.vector[..n].to_vec()).collect();
-    let shapes = modal.iter().map(|q| physical_shape(basis, q)).collect();
-    Ok(Solution {
-        pairs,
-        modal,
-        shapes,
-    })
+    Ok(Solution::from_pairs(pairs, n, basis))
 }
 
 pub(crate) fn physical_shape(basis: &DMatrix<f64>, q: &[Complex64]) -> Vec<Complex64> {
@@ -247,8 +331,9 @@ pub fn identify(
         None => 1.0,
     };
     control.checkpoint()?;
-    let vacuo = solve(setup, basis, model, 1.0, 0.0)?;
-    let mut counts = SolveCounts::dense(1);
+    // Through the shared solutions: in vacuo the models of one system size are one matrix,
+    // and off the collective Wagner++'s steps are Wagner's (no inflow state for P to act on).
+    let (vacuo, mut counts) = solve_shared_at(setup, basis, model, 1.0, 0.0)?;
     // Cost of naming candidate j after in-vacuo mode i: its share of q outside mode i plus its
     // frequency distance; candidates without structural part cost more than any structural one.
     let cost: Vec<Vec<f64>> = (0..n)
@@ -291,11 +376,14 @@ pub fn identify(
             // by the caller's self-consistent solve at full coupling; here one common factor
             // (that of the lowest mode) keeps the continuation cheap.
             let p = p_initial(modes[0].frequency_rad_s());
-            last = solve(setup, basis, model, p, coupling)?;
+            let (solution, cost) = solve_shared_at(setup, basis, model, p, coupling)?;
+            last = solution;
+            counts += cost;
         } else {
-            last = solve(setup, basis, model, 1.0, coupling)?;
+            let (solution, cost) = solve_shared_at(setup, basis, model, 1.0, coupling)?;
+            last = solution;
+            counts += cost;
         }
-        counts.dense += 1;
         let joins = join(&modes, &last, s_ref);
         modes = modes
             .iter()
@@ -336,7 +424,7 @@ pub fn track(
     let s_ref = reference_scale(setup);
     let Some(rotor) = setup.rotor.filter(|_| model.has_periodicity()) else {
         control.checkpoint()?;
-        let solution = solve(setup, basis, model, 1.0, 1.0)?;
+        let (solution, counts) = solve_shared(setup, basis, model, 1.0)?;
         let joins = join(previous, &solution, s_ref);
         let roots = all_roots(&solution, &joins);
         let modes = previous
@@ -344,7 +432,7 @@ pub fn track(
             .zip(joins)
             .map(|(m, (j, c))| tracked(m, &solution, j, c))
             .collect();
-        return Ok((modes, roots, SolveCounts::dense(1)));
+        return Ok((modes, roots, counts));
     };
     let factor = |w: f64| rotor.periodicity_factor(w);
     let mut modes = Vec::with_capacity(previous.len());

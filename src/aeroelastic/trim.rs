@@ -27,11 +27,14 @@
 //! L' ∝ Ω². In climb λ_c = V_c/(ΩR) changes with Ω and every point trims afresh; in an
 //! airstream the trim is α = θ (no iteration).
 
+use std::collections::HashMap;
 use std::f64::consts::PI;
+use std::sync::{Arc, Mutex};
 
 use super::setup::{
     PeriodicityFrequency, PointSetup, RotorContext, SweepParameter, SweepProblem, TrimmedStrip,
 };
+use super::solution_cache::SolutionCache;
 use crate::aero::steady::{SteadyStrip, StripRotor, solve_steady_strip};
 use crate::aero::strip::LagAerodynamics;
 use crate::aero::{LoadComponents, StripInflow, StripSection};
@@ -249,6 +252,7 @@ impl BladeProblem {
             rotor,
             loads: self.loads,
             thrust_coefficient,
+            shared_solutions: None,
         })
     }
 
@@ -274,9 +278,13 @@ impl BladeProblem {
         };
         Ok(PreparedBladeProblem {
             problem: self.clone(),
-            structure,
-            strips,
-            hover_trim,
+            shared: Arc::new(PreparedParts {
+                structure,
+                strips,
+                hover_trim,
+                modal_models: Mutex::new(ModalModels::default()),
+            }),
+            shared_solutions: None,
         })
     }
 }
@@ -312,17 +320,82 @@ struct HoverTrim {
     strips: Vec<SteadyStrip>,
 }
 
-/// A [`BladeProblem`] prepared for a sweep ([`BladeProblem::prepared`]).
-pub struct PreparedBladeProblem {
-    problem: BladeProblem,
+/// What a prepared problem computed once, shared by its inter-blade phase indices
+/// ([`PreparedBladeProblem::at_phase`]): the index changes only which strips drive the inflow
+/// (crate::aeroelastic::setup::RotorContext), never the structure or the trim.
+struct PreparedParts {
     structure: PreparedStructure,
     strips: Vec<StripGeometry>,
     hover_trim: Option<HoverTrim>,
+    /// The modal model at each rotor speed already evaluated (by its bits): the indices' sweeps
+    /// run one after the other over the same speeds, and the beam's modes are the largest part
+    /// of a point's setup.
+    modal_models: Mutex<ModalModels>,
+}
+
+/// Modal models by rotor speed, at most [`MODAL_MODELS_KEPT`] (the first ones are kept).
+#[derive(Default)]
+struct ModalModels {
+    by_speed: HashMap<u64, ModalModel>,
+}
+
+/// Rotor speeds whose modal models are kept: a sweep's points and its refinements' with room
+/// to spare (a 10-mode, 33-station model is about 10 kB).
+const MODAL_MODELS_KEPT: usize = 4096;
+
+/// A [`BladeProblem`] prepared for a sweep ([`BladeProblem::prepared`]).
+pub struct PreparedBladeProblem {
+    problem: BladeProblem,
+    shared: Arc<PreparedParts>,
+    shared_solutions: Option<Arc<SolutionCache>>,
 }
 
 impl PreparedBladeProblem {
     pub fn problem(&self) -> &BladeProblem {
         &self.problem
+    }
+
+    /// The same prepared problem at inter-blade phase index `blade_phase`, sharing what was
+    /// computed once and the modal models already evaluated.
+    pub fn at_phase(&self, blade_phase: u32) -> Self {
+        Self {
+            problem: BladeProblem {
+                blade_phase,
+                ..self.problem.clone()
+            },
+            shared: Arc::clone(&self.shared),
+            shared_solutions: self.shared_solutions.clone(),
+        }
+    }
+
+    /// Every point this problem sets up shares its dense solutions through `cache`
+    /// (crate::aeroelastic::solution_cache; the fast solver's).
+    pub fn with_shared_solutions(self, cache: Arc<SolutionCache>) -> Self {
+        Self {
+            shared_solutions: Some(cache),
+            ..self
+        }
+    }
+
+    fn modal_model(&self, rotor_speed_rad_s: f64) -> Result<ModalModel, AnalysisError> {
+        let key = rotor_speed_rad_s.to_bits();
+        let kept = self
+            .shared
+            .modal_models
+            .lock()
+            .ok()
+            .and_then(|m| m.by_speed.get(&key).cloned());
+        if let Some(model) = kept {
+            return Ok(model);
+        }
+        let model = self.shared.structure.modal_model(rotor_speed_rad_s)?;
+        // A poisoned lock only loses the sharing.
+        if let Ok(mut m) = self.shared.modal_models.lock()
+            && m.by_speed.len() < MODAL_MODELS_KEPT
+        {
+            m.by_speed.insert(key, model.clone());
+        }
+        Ok(model)
     }
 }
 
@@ -339,11 +412,11 @@ impl SweepProblem for PreparedBladeProblem {
                 "rotor speed and collective pitch must be finite",
             ));
         }
-        let structure = self.structure.modal_model(rotor_speed)?;
-        match &self.hover_trim {
+        let structure = self.modal_model(rotor_speed)?;
+        let setup = match &self.shared.hover_trim {
             Some(trim) => {
                 let scale = (value / trim.reference_rotor_speed_rad_s).powi(2);
-                p.assemble_setup(value, structure, &self.strips, |index, _| {
+                p.assemble_setup(value, structure, &self.shared.strips, |index, _| {
                     // One reference trim per strip, built from the same list.
                     let reference = trim.strips.get(index).copied().ok_or_else(|| {
                         AnalysisError::numerical("a strip without its hover trim")
@@ -354,9 +427,13 @@ impl SweepProblem for PreparedBladeProblem {
                     })
                 })
             }
-            None => p.assemble_setup(value, structure, &self.strips, |_, s| {
+            None => p.assemble_setup(value, structure, &self.shared.strips, |_, s| {
                 p.trim_strip(value, s)
             }),
-        }
+        }?;
+        Ok(PointSetup {
+            shared_solutions: self.shared_solutions.clone(),
+            ..setup
+        })
     }
 }

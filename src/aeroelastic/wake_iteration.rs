@@ -28,12 +28,14 @@ use nalgebra::DMatrix;
 use super::blade_phase::returning_wake;
 use super::classification::Root;
 use super::periodicity::{JUMP_BOUND, distinct_or_none};
-use super::reduced::{NewtonOptions, ReducedSystem, Start, newton_root, system_norm_frobenius};
+use super::reduced::{
+    NewtonOptions, ReducedSystem, Start, newton_root, newton_value, system_norm_frobenius,
+};
 use super::setup::{PointSetup, RotorContext};
 use super::system::assemble_with_wake;
 use super::tracking::{
     LOW_CONFIDENCE, PeriodicityIteration, Solution, SolveCounts, TrackedMode, all_roots, join, mac,
-    physical_shape, reference_scale, solve, solve_system, tracked,
+    physical_shape, reference_scale, solve_shared, solve_system, tracked,
 };
 use crate::aero::AeroModel;
 use crate::control::RunControl;
@@ -136,8 +138,8 @@ pub fn track_returning_wake(
         modes.push(mode);
     }
     control.checkpoint()?;
-    let at_zero = solve(setup, basis, model, 1.0, 1.0)?;
-    counts.dense += 1;
+    let (at_zero, cost) = solve_shared(setup, basis, model, 1.0)?;
+    counts += cost;
     let roots = all_roots(&at_zero, &join(previous, &at_zero, reference_scale(setup)));
     Ok((modes, roots, counts))
 }
@@ -200,8 +202,8 @@ pub fn track_returning_wake_fast(
     let s_ref = reference_scale(setup);
     let mut counts = SolveCounts::default();
     control.checkpoint()?;
-    let at_zero = solve(setup, basis, model, 1.0, 1.0)?;
-    counts.dense += 1;
+    let (at_zero, cost) = solve_shared(setup, basis, model, 1.0)?;
+    counts += cost;
     let joins = join(previous, &at_zero, s_ref);
     let roots = all_roots(&at_zero, &joins);
     let strips = setup.strips_for(model, 1.0);
@@ -215,6 +217,7 @@ pub fn track_returning_wake_fast(
         let mut x = Vec::new();
         let mut norm: Option<(f64, f64)> = None;
         let mut found = None;
+        let mut last = None;
         let options = NewtonOptions {
             max_distance: Some(JUMP_BOUND * prev.eigenvalue.norm().max(s_ref)),
             ..NewtonOptions::default()
@@ -234,6 +237,7 @@ pub fn track_returning_wake_fast(
                     Ok(v) => norm.insert((omega, v)).1,
                     Err(_) => {
                         found = None;
+                        last = None;
                         break;
                     }
                 },
@@ -243,23 +247,45 @@ pub fn track_returning_wake_fast(
                 vector: q.clone(),
             };
             counts.newton += 1;
-            match newton_root(&sys, &start, None, &options, scale) {
-                Ok(root) => {
-                    counts.lu += root.steps;
-                    s = root.value;
-                    q = root.modal;
-                    x = root.vector;
+            // The eigenvalue alone at each frequency; the last one's vectors and full
+            // residual are checked below.
+            match newton_value(&sys, &start, &options) {
+                Ok((value, modal, steps)) => {
+                    counts.lu += steps;
+                    s = value;
+                    q = modal;
                 }
                 Err(failure) => {
                     counts.lu += failure.steps;
                     found = None;
+                    last = None;
                     break;
                 }
             }
             let converged = secant.advance(s.im, tolerance, s_ref);
             found = Some((rotor.periodicity_factor(omega), iteration, converged));
+            last = Some((sys, scale));
             if converged {
                 break;
+            }
+        }
+        // The accepted root: its full vectors and the full system's residual at the wake of
+        // its last frequency, from where the iteration ended.
+        if let Some((sys, scale)) = last {
+            let start = Start {
+                value: s,
+                vector: q.clone(),
+            };
+            match newton_root(&sys, &start, None, &options, scale) {
+                Ok(root) => {
+                    counts.lu += root.steps;
+                    s = root.value;
+                    x = root.vector;
+                }
+                Err(failure) => {
+                    counts.lu += failure.steps;
+                    found = None;
+                }
             }
         }
         modes.push(found.and_then(|(factor, iterations, converged)| {

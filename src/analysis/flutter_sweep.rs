@@ -33,7 +33,7 @@ use crate::aeroelastic::sweep::{
     Crossing, CrossingKind, ModelSweep, PointResult, Solver, SweepResult, SweepSettings, run_sweep,
 };
 use crate::aeroelastic::tracking::LOW_CONFIDENCE;
-use crate::aeroelastic::trim::{BladeProblem, Operation};
+use crate::aeroelastic::trim::{BladeProblem, Operation, PreparedBladeProblem};
 use crate::error::AnalysisError;
 use crate::structure::{BladeDefinition, ModeContent};
 use crate::validation::Validator;
@@ -752,6 +752,15 @@ impl FlutterSweep {
         let mut done = 0;
         // The index-independent models' sweeps (no inflow state), kept for reuse.
         let mut reusable: Vec<ModelPiece> = Vec::new();
+        // Prepared once for every index (the structure and trim do not depend on it); the fast
+        // solver shares each point's dense solutions between identical systems, the dense
+        // solver (the reference) solves every one.
+        let prepared = problem.prepared()?;
+        let prepared = match settings.solver {
+            Solver::Fast => prepared.with_shared_solutions(Default::default()),
+            Solver::Dense => prepared,
+        };
+        let mut variants = CheckVariants::new(&problem, settings.solver);
         for (k, solved) in solved_per_phase.into_iter().enumerate() {
             let phase = phases.get(k).copied();
             let problem = BladeProblem {
@@ -767,7 +776,7 @@ impl FlutterSweep {
                 let offset = done;
                 let progress = move |d: u64, _: u64| control.progress(offset + d, total);
                 let sub = control.with_progress(&progress);
-                let result = run_sweep(&problem.prepared()?, &settings, &sub)?;
+                let result = run_sweep(&prepared.at_phase(problem.blade_phase), &settings, &sub)?;
                 done += (settings.values.len() * solved.len()) as u64;
                 let mut checks = Vec::with_capacity(result.crossings.len());
                 for c in &result.crossings {
@@ -775,6 +784,7 @@ impl FlutterSweep {
                         if self.discretisation_check && c.kind == CrossingKind::Onset {
                             discretisation_check(
                                 &problem,
+                                &mut variants,
                                 &settings,
                                 c,
                                 step,
@@ -936,8 +946,71 @@ fn with_more_modes(problem: &BladeProblem, extra: usize) -> Option<BladeProblem>
 /// (crate::aeroelastic::convergence). An onset from the sweep's start is skipped (no bracket);
 /// a variant that fails to build or loses the event gives a `lost` check with its reason and a
 /// warning.
+/// The discretisation check's two variants of the blade (twice the strips; more modes),
+/// prepared on first use and shared by every onset's check, at every inter-blade phase index
+/// (crate::aeroelastic::trim::PreparedBladeProblem::at_phase), as the nominal sweep's problem
+/// is.
+struct CheckVariants<'a> {
+    problem: &'a BladeProblem,
+    solver: Solver,
+    doubled: Option<PreparedBladeProblem>,
+    /// `Some(None)`: the blade has no mode count to raise.
+    more: Option<Option<PreparedBladeProblem>>,
+}
+
+impl<'a> CheckVariants<'a> {
+    fn new(problem: &'a BladeProblem, solver: Solver) -> Self {
+        Self {
+            problem,
+            solver,
+            doubled: None,
+            more: None,
+        }
+    }
+
+    fn prepare(&self, variant: &BladeProblem) -> Result<PreparedBladeProblem, AnalysisError> {
+        let prepared = variant.prepared()?;
+        Ok(match self.solver {
+            Solver::Fast => prepared.with_shared_solutions(Default::default()),
+            Solver::Dense => prepared,
+        })
+    }
+
+    /// Twice the strips, at `blade_phase`.
+    fn doubled(&mut self, blade_phase: u32) -> Result<PreparedBladeProblem, AnalysisError> {
+        let prepared = match self.doubled.take() {
+            Some(prepared) => prepared,
+            None => self.prepare(&BladeProblem {
+                strip_count: self.problem.strip_count * 2,
+                ..self.problem.clone()
+            })?,
+        };
+        let at_phase = prepared.at_phase(blade_phase);
+        self.doubled = Some(prepared);
+        Ok(at_phase)
+    }
+
+    /// [`EXTRA_MODES`] more modes at `blade_phase`, if the blade has a mode count.
+    fn more_modes(
+        &mut self,
+        blade_phase: u32,
+    ) -> Result<Option<PreparedBladeProblem>, AnalysisError> {
+        if self.more.is_none() {
+            let more = match with_more_modes(self.problem, EXTRA_MODES) {
+                Some(more) => Some(self.prepare(&more)?),
+                None => None,
+            };
+            self.more = Some(more);
+        }
+        let prepared = self.more.as_ref().and_then(Option::as_ref);
+        Ok(prepared.map(|p| p.at_phase(blade_phase)))
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
 fn discretisation_check(
     problem: &BladeProblem,
+    variants: &mut CheckVariants,
     settings: &SweepSettings,
     c: &Crossing,
     step: f64,
@@ -973,18 +1046,18 @@ fn discretisation_check(
         c.instability.name(),
         c.mode
     );
-    let doubled = BladeProblem {
-        strip_count: problem.strip_count * 2,
-        ..problem.clone()
-    };
     let mode_count = c.before_modes.len();
-    let more = with_more_modes(problem, EXTRA_MODES);
-    let more_modes_count = mode_count + if more.is_some() { EXTRA_MODES } else { 0 };
+    let more_modes_count = mode_count
+        + if with_more_modes(problem, EXTRA_MODES).is_some() {
+            EXTRA_MODES
+        } else {
+            0
+        };
     let mut check = DiscretisationCheck {
         status: CheckStatus::Checked,
         reason: None,
         strip_count: problem.strip_count,
-        doubled_strip_count: doubled.strip_count,
+        doubled_strip_count: 2 * problem.strip_count,
         doubled_strips_value: None,
         strip_difference: None,
         mode_count,
@@ -1005,22 +1078,24 @@ fn discretisation_check(
         );
         return Ok(Some(check));
     }
-    let attempt =
-        |variant: &BladeProblem, label: &str| -> Result<Result<f64, String>, AnalysisError> {
-            match relocate(variant, settings, c, step, control) {
-                Ok(Relocation::Found(v)) => Ok(Ok(v)),
-                Ok(Relocation::Lost(why)) => Ok(Err(format!("with {label}: {why}"))),
-                Err(AnalysisError::Cancelled) => Err(AnalysisError::Cancelled),
-                Err(e) => Ok(Err(format!("{label} failed ({e})"))),
-            }
-        };
+    let attempt = |variant: &PreparedBladeProblem,
+                   label: &str|
+     -> Result<Result<f64, String>, AnalysisError> {
+        match relocate(variant, settings, c, step, control) {
+            Ok(Relocation::Found(v)) => Ok(Ok(v)),
+            Ok(Relocation::Lost(why)) => Ok(Err(format!("with {label}: {why}"))),
+            Err(AnalysisError::Cancelled) => Err(AnalysisError::Cancelled),
+            Err(e) => Ok(Err(format!("{label} failed ({e})"))),
+        }
+    };
     let lost = |check: &mut DiscretisationCheck, warnings: &mut Vec<String>, why: String| {
         warnings.push(format!("{what}: discretisation check lost the event {why}"));
         check.status = CheckStatus::Lost;
         check.reason = Some(why);
         check.warning = true;
     };
-    match attempt(&doubled, "twice the strips")? {
+    let phase = problem.blade_phase;
+    match attempt(&variants.doubled(phase)?, "twice the strips")? {
         Ok(v) => {
             check.doubled_strips_value = Some(v);
             check.strip_difference = Some((v - c.value) * difference);
@@ -1030,8 +1105,8 @@ fn discretisation_check(
             return Ok(Some(check));
         }
     }
-    match &more {
-        Some(more) => match attempt(more, &format!("{EXTRA_MODES} more modes"))? {
+    match variants.more_modes(phase)? {
+        Some(more) => match attempt(&more, &format!("{EXTRA_MODES} more modes"))? {
             Ok(v) => {
                 check.more_modes_value = Some(v);
                 check.mode_difference = Some((v - c.value) * difference);

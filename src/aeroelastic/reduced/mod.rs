@@ -48,7 +48,9 @@ pub use aerodynamic::{
     Coverage, Incomplete, RootSet, SEPARATION, StripPole, all_roots, strip_poles,
 };
 pub use count::{resolvent_trace, unknown_roots_right_of};
-pub use newton::{FailureReason, NewtonFailure, NewtonOptions, ReducedRoot, Start, newton_root};
+pub use newton::{
+    FailureReason, NewtonFailure, NewtonOptions, ReducedRoot, Start, newton_root, newton_value,
+};
 pub use operator::{ReducedStrip, ReducedSystem};
 pub use vectors::{
     apply_system, full_left_vector, full_residual, full_right_vector, structural_participation,

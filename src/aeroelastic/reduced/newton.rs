@@ -155,7 +155,7 @@ fn iterate<F>(
     options: &NewtonOptions,
 ) -> Result<(Complex64, Vec<Complex64>, usize, Mat<c64>), NewtonFailure>
 where
-    F: Fn(Complex64) -> Result<(Mat<c64>, Mat<c64>), AnalysisError>,
+    F: Fn(Complex64, &[Complex64]) -> Result<(Mat<c64>, Vec<Complex64>), AnalysisError>,
 {
     let mut s = start.value;
     let fail = |reason, steps, value| NewtonFailure {
@@ -171,7 +171,7 @@ where
     let mut v = start.vector.clone();
     let mut last_step = f64::INFINITY;
     for step in 0..=options.max_steps {
-        let (f, df) = operator(s).map_err(|_| fail(FailureReason::Breakdown, step, s))?;
+        let (f, dfv) = operator(s, &v).map_err(|_| fail(FailureReason::Breakdown, step, s))?;
         let r = mat_vec(&f, &v);
         let residual = norm(&r) / (f.norm_l2() * norm(&v));
         if !residual.is_finite() {
@@ -183,7 +183,7 @@ where
         if step == options.max_steps {
             return Err(fail(FailureReason::NotConverged { residual }, step, s));
         }
-        let z = f.partial_piv_lu().solve(to_column(&mat_vec(&df, &v)));
+        let z = f.partial_piv_lu().solve(to_column(&dfv));
         let den: Complex64 = (0..z.nrows()).map(|i| u[i].conj() * z[(i, 0)]).sum();
         let delta = Complex64::new(1.0, 0.0) / den;
         if !delta.is_finite() {
@@ -214,7 +214,7 @@ fn left_null_vector<F>(
     f: Mat<c64>,
 ) -> Option<Vec<Complex64>>
 where
-    F: Fn(Complex64) -> Result<(Mat<c64>, Mat<c64>), AnalysisError>,
+    F: Fn(Complex64, &[Complex64]) -> Result<(Mat<c64>, Vec<Complex64>), AnalysisError>,
 {
     let inverse_iteration = |f: &Mat<c64>| {
         let lu = f.partial_piv_lu();
@@ -233,10 +233,65 @@ where
     // down; the left vector is then taken a relative 1e-12 away, which changes it by as much.
     inverse_iteration(&f).or_else(|| {
         let sigma = s + Complex64::new(1e-12 * s.norm().max(1e-300), 0.0);
-        operator(sigma)
+        operator(sigma, guess)
             .ok()
             .and_then(|(g, _)| inverse_iteration(&g))
     })
+}
+
+/// The eigenvalue and modal vector of one root of T(s) = 0 from `start`, with the start's
+/// guards checked, but without the left vector, the full state vectors and the full system's
+/// residual of [`newton_root`]: for the intermediate steps of an outer iteration (Wagner++'s
+/// periodicity factor, the returning wake's frequency) whose last root is then accepted by
+/// [`newton_root`] from where this one ended. Returns (s, q, steps) with Im s ≥ 0.
+pub fn newton_value(
+    sys: &ReducedSystem,
+    start: &Start,
+    options: &NewtonOptions,
+) -> Result<(Complex64, Vec<Complex64>, usize), NewtonFailure> {
+    if start.vector.len() != sys.mode_count {
+        return Err(NewtonFailure {
+            reason: FailureReason::Breakdown,
+            steps: 0,
+            value: start.value,
+        });
+    }
+    let operator = |s: Complex64, v: &[Complex64]| sys.t_and_slope_times(s, v);
+    let (s, v, steps, _) = iterate(&operator, start, options)?;
+    guard(start, &v, s, steps, options)?;
+    Ok(if s.im < 0.0 {
+        (s.conj(), v.into_iter().map(|z| z.conj()).collect(), steps)
+    } else {
+        (s, v, steps)
+    })
+}
+
+/// The start's guards on a converged root: distance and alignment (module documentation).
+fn guard(
+    start: &Start,
+    v: &[Complex64],
+    s: Complex64,
+    steps: usize,
+    options: &NewtonOptions,
+) -> Result<(), NewtonFailure> {
+    let alignment = {
+        let dot: Complex64 = start.vector.iter().zip(v).map(|(a, b)| a.conj() * b).sum();
+        dot.norm() / (norm(&start.vector) * norm(v))
+    };
+    let distance = (s - start.value).norm();
+    if options.max_distance.is_some_and(|d| distance > d)
+        || options.min_alignment.is_some_and(|a| alignment < a)
+    {
+        return Err(NewtonFailure {
+            reason: FailureReason::WrongRoot {
+                distance,
+                alignment,
+            },
+            steps,
+            value: s,
+        });
+    }
+    Ok(())
 }
 
 /// One root of T(s) = 0 (`bordered = None`) or of strip k's bordered operator
@@ -261,28 +316,15 @@ pub fn newton_root(
             value: start.value,
         });
     }
-    let operator = |s: Complex64| match bordered {
-        None => sys.t_and_derivative(s),
-        Some(k) => sys.bordered_and_derivative(s, k),
+    // Newton needs T(s) and T'(s)·v only; the bordered operator is small enough to form.
+    let operator = |s: Complex64, v: &[Complex64]| match bordered {
+        None => sys.t_and_slope_times(s, v),
+        Some(k) => sys
+            .bordered_and_derivative(s, k)
+            .map(|(f, df)| (f, mat_vec(&df, v))),
     };
     let (s, v, steps, f) = iterate(&operator, start, options)?;
-    let alignment = {
-        let dot: Complex64 = start.vector.iter().zip(&v).map(|(a, b)| a.conj() * b).sum();
-        dot.norm() / (norm(&start.vector) * norm(&v))
-    };
-    let distance = (s - start.value).norm();
-    if options.max_distance.is_some_and(|d| distance > d)
-        || options.min_alignment.is_some_and(|a| alignment < a)
-    {
-        return Err(NewtonFailure {
-            reason: FailureReason::WrongRoot {
-                distance,
-                alignment,
-            },
-            steps,
-            value: s,
-        });
-    }
+    guard(start, &v, s, steps, options)?;
     let breakdown = |steps| NewtonFailure {
         reason: FailureReason::Breakdown,
         steps,

@@ -45,6 +45,8 @@
 //! Eliminating x_k from F_k(s)·[q; x_k] = 0 gives T(s)·q = 0 again: the bordered problem has
 //! the same roots, and it is the one the aerodynamic roots near strip k's poles are solved on.
 
+use std::sync::Arc;
+
 use faer::{Mat, c64};
 use nalgebra::{SMatrix, SVector};
 use num_complex::Complex64;
@@ -85,10 +87,9 @@ pub struct ReducedStrip {
     pub c: SMatrix<f64, PORTS, MAX_STATES>,
     /// c·Δr: the coupling factor times the strip width [m].
     pub weight_m: f64,
-    /// Modal flap [m], pitch [rad] and lag [m] at the strip, per mode.
-    pub flap_m: Vec<f64>,
-    pub pitch_rad: Vec<f64>,
-    pub lag_m: Vec<f64>,
+    /// Modal flap [m], pitch [rad] and lag [m] at the strip, per mode (shared by the copies
+    /// of a system at other periodicity factors, [`ReducedSystem::affine_at`]).
+    shapes: Arc<[Vec<f64>; PORTS]>,
 }
 
 impl ReducedStrip {
@@ -181,19 +182,13 @@ impl ReducedStrip {
             d,
             c,
             weight_m: coupling * strip.width_m,
-            flap_m: flap.clone(),
-            pitch_rad: pitch.clone(),
-            lag_m,
+            shapes: Arc::new([flap.clone(), pitch.clone(), lag_m]),
         })
     }
 
     /// The modal shapes of port p (0 flap, 1 pitch, 2 lag).
     pub(crate) fn shape(&self, port: usize) -> &[f64] {
-        match port {
-            0 => &self.flap_m,
-            1 => &self.pitch_rad,
-            _ => &self.lag_m,
-        }
+        &self.shapes[port.min(PORTS - 1)]
     }
 
     /// Φᵀq: the ports' motion for a modal vector (plain bilinear product).
@@ -267,6 +262,12 @@ impl ReducedStrip {
         }
         Some((value, slope, trace))
     }
+}
+
+/// T'(s) formed, or applied to a vector.
+enum Slope {
+    Matrix(Mat<c64>),
+    Applied(Vec<Complex64>),
 }
 
 /// The aeroelastic system of crate::aeroelastic::system, kept as structure plus strips.
@@ -368,42 +369,186 @@ impl ReducedSystem {
         })
     }
 
+    /// The system at periodicity factor `p` from `self` at P = 0 and `at_one` at P = 1, the
+    /// same strips and structure: the Wagner++ factor enters the strips' blocks affinely
+    /// (A(P) = A0 + P·ΔA, crate::aeroelastic::periodicity), so every entry is interpolated,
+    /// x(P) = x(0) + P·(x(1) - x(0)), exact up to round-off, without rebuilding the strips
+    /// from their state spaces. `None` if the two are not the same strips
+    /// ([`Self::is_affine`] checks the premise on a third factor).
+    pub fn affine_at(&self, at_one: &ReducedSystem, p: f64) -> Option<ReducedSystem> {
+        if !self.same_layout(at_one) {
+            return None;
+        }
+        let lerp = |a: f64, b: f64| a + p * (b - a);
+        let mat = |a: &Mat<f64>, b: &Mat<f64>| {
+            Mat::from_fn(a.nrows(), a.ncols(), |i, j| lerp(a[(i, j)], b[(i, j)]))
+        };
+        let strips = self
+            .strips
+            .iter()
+            .zip(&at_one.strips)
+            .map(|(x, y)| ReducedStrip {
+                n_states: x.n_states,
+                state_offset: x.state_offset,
+                a: x.a.zip_map(&y.a, lerp),
+                b: [0, 1, 2].map(|k| x.b[k].zip_map(&y.b[k], lerp)),
+                d: [0, 1, 2].map(|k| x.d[k].zip_map(&y.d[k], lerp)),
+                c: x.c.zip_map(&y.c, lerp),
+                weight_m: lerp(x.weight_m, y.weight_m),
+                shapes: Arc::clone(&x.shapes),
+            })
+            .collect();
+        Some(ReducedSystem {
+            mode_count: self.mode_count,
+            aero_state_count: self.aero_state_count,
+            mass: self.mass.clone(),
+            damping: self.damping.clone(),
+            stiffness: self.stiffness.clone(),
+            strips,
+            shapes: self.shapes.clone(),
+            mass_total: mat(&self.mass_total, &at_one.mass_total),
+            damping_total: mat(&self.damping_total, &at_one.damping_total),
+            stiffness_total: mat(&self.stiffness_total, &at_one.stiffness_total),
+        })
+    }
+
+    /// Whether `at_minus_one` (the system at P = -1) is the affine extension of `self` (P = 0)
+    /// and `at_one` (P = 1): every entry of each strip block and structural total equals
+    /// 2·x(0) - x(1) to a relative 1e-12 of that block's largest entry. The premise of
+    /// [`Self::affine_at`], checked once per point.
+    pub fn is_affine(&self, at_one: &ReducedSystem, at_minus_one: &ReducedSystem) -> bool {
+        if !self.same_layout(at_one) || !self.same_layout(at_minus_one) {
+            return false;
+        }
+        let affine = |a: &[f64], b: &[f64], c: &[f64]| {
+            let scale = a
+                .iter()
+                .chain(b)
+                .chain(c)
+                .fold(0.0_f64, |m, v| m.max(v.abs()));
+            a.iter().zip(b).zip(c).all(|((zero, one), minus_one)| {
+                (minus_one - (2.0 * zero - one)).abs() <= 1e-12 * scale
+            })
+        };
+        let strips = self
+            .strips
+            .iter()
+            .zip(&at_one.strips)
+            .zip(&at_minus_one.strips)
+            .all(|((x, y), z)| {
+                affine(x.a.as_slice(), y.a.as_slice(), z.a.as_slice())
+                    && affine(x.c.as_slice(), y.c.as_slice(), z.c.as_slice())
+                    && (0..3).all(|k| {
+                        affine(x.b[k].as_slice(), y.b[k].as_slice(), z.b[k].as_slice())
+                            && affine(x.d[k].as_slice(), y.d[k].as_slice(), z.d[k].as_slice())
+                    })
+                    && affine(&[x.weight_m], &[y.weight_m], &[z.weight_m])
+            });
+        let column_major = |m: &Mat<f64>| {
+            (0..m.ncols())
+                .flat_map(|j| (0..m.nrows()).map(move |i| (i, j)))
+                .map(|ij| m[ij])
+                .collect::<Vec<f64>>()
+        };
+        strips
+            && [
+                (
+                    &self.mass_total,
+                    &at_one.mass_total,
+                    &at_minus_one.mass_total,
+                ),
+                (
+                    &self.damping_total,
+                    &at_one.damping_total,
+                    &at_minus_one.damping_total,
+                ),
+                (
+                    &self.stiffness_total,
+                    &at_one.stiffness_total,
+                    &at_minus_one.stiffness_total,
+                ),
+            ]
+            .into_iter()
+            .all(|(a, b, c)| affine(&column_major(a), &column_major(b), &column_major(c)))
+    }
+
+    /// The same modes, strips and state layout.
+    fn same_layout(&self, other: &ReducedSystem) -> bool {
+        self.mode_count == other.mode_count
+            && self.aero_state_count == other.aero_state_count
+            && self.strips.len() == other.strips.len()
+            && self
+                .strips
+                .iter()
+                .zip(&other.strips)
+                .all(|(x, y)| x.n_states == y.n_states && x.state_offset == y.state_offset)
+    }
+
     /// Dimension of the first-order system, 2n + Σ n_s.
     pub fn dimension(&self) -> usize {
         2 * self.mode_count + self.aero_state_count
     }
 
-    /// s²M + sG + K and its derivative.
-    fn structural(&self, s: Complex64) -> (Mat<c64>, Mat<c64>) {
-        let n = self.mode_count;
-        let value = Mat::from_fn(n, n, |i, j| {
-            s * s * self.mass[(i, j)] + s * self.damping[(i, j)] + self.stiffness[(i, j)]
-        });
-        let slope = Mat::from_fn(n, n, |i, j| {
-            2.0 * s * self.mass[(i, j)] + self.damping[(i, j)]
-        });
-        (value, slope)
-    }
-
     /// T(s) and T'(s), with strip `keep`'s states left out (T_¬k of the bordered operator).
-    /// The strips' rank-3 terms are gathered into Y = blockdiag(c·Δr·Lr_s)·Φᵀ (3S × n) and
-    /// subtracted as one real product Φ·Y per part (real and imaginary), which is where the
-    /// O(S·n²) work goes.
     /// Also returns Σ tr(R_s⁻¹) over the strips whose states were eliminated.
     pub(crate) fn modal_operator(
         &self,
         s: Complex64,
         keep: Option<usize>,
     ) -> Result<(Mat<c64>, Mat<c64>, Complex64), AnalysisError> {
+        let (t, slope, trace) = self.operator_parts(s, keep, None)?;
+        match slope {
+            Slope::Matrix(dt) => Ok((t, dt, trace)),
+            Slope::Applied(_) => Err(AnalysisError::numerical("T'(s) was not formed")),
+        }
+    }
+
+    /// T(s) and T'(s)·v: what a Newton step on T needs (crate::aeroelastic::reduced::newton),
+    /// without forming T'(s), which halves the O(S·n²) work of an evaluation.
+    pub fn t_and_slope_times(
+        &self,
+        s: Complex64,
+        v: &[Complex64],
+    ) -> Result<(Mat<c64>, Vec<Complex64>), AnalysisError> {
+        if v.len() != self.mode_count {
+            return Err(AnalysisError::numerical(
+                "a modal vector does not match the mode count",
+            ));
+        }
+        let (t, slope, _) = self.operator_parts(s, None, Some(v))?;
+        match slope {
+            Slope::Applied(dtv) => Ok((t, dtv)),
+            Slope::Matrix(_) => Err(AnalysisError::numerical("T'(s)·v was not formed")),
+        }
+    }
+
+    /// T(s) and either T'(s) (`times` = None) or T'(s)·v (`times` = Some(v)). The strips'
+    /// rank-3 terms of T (and T') are gathered into Y = blockdiag(c·Δr·Lr_s)·Φᵀ (3S × n per
+    /// part, real and imaginary side by side) and subtracted as one real product Φ·Y, which
+    /// is where the O(S·n²) work goes; T'(s)·v is Σ_s c·Δr·Φ_s·Lr_s'·(Φ_sᵀv), O(S·n).
+    fn operator_parts(
+        &self,
+        s: Complex64,
+        keep: Option<usize>,
+        times: Option<&[Complex64]>,
+    ) -> Result<(Mat<c64>, Slope, Complex64), AnalysisError> {
         let n = self.mode_count;
         let rows = PORTS * self.strips.len();
-        let mut y = [
-            Mat::<f64>::zeros(rows, n),
-            Mat::<f64>::zeros(rows, n),
-            Mat::<f64>::zeros(rows, n),
-            Mat::<f64>::zeros(rows, n),
-        ];
+        let parts = if times.is_some() { 2 } else { 4 };
+        let mut y = Mat::<f64>::zeros(rows, parts * n);
         let mut trace = Complex64::new(0.0, 0.0);
+        let (s2, two_s) = (s * s, 2.0 * s);
+        // T'(s)·v starts as (2sM + G)·v, the strips' terms subtracted below.
+        let mut applied: Vec<Complex64> = match times {
+            Some(v) => (0..n)
+                .map(|i| {
+                    (0..n)
+                        .map(|j| (two_s * self.mass[(i, j)] + self.damping[(i, j)]) * v[j])
+                        .sum()
+                })
+                .collect(),
+            None => Vec::new(),
+        };
         for (k, strip) in self.strips.iter().enumerate() {
             let (l, dl, tr) = strip.reduced_loads(s, keep != Some(k)).ok_or_else(|| {
                 AnalysisError::numerical("s coincides with a pole of an aerodynamic strip")
@@ -416,25 +561,53 @@ impl ReducedSystem {
                     for p in 0..PORTS {
                         let phi = strip.shape(p)[j];
                         v += l[(r, p)] * phi;
-                        dv += dl[(r, p)] * phi;
+                        if times.is_none() {
+                            dv += dl[(r, p)] * phi;
+                        }
                     }
                     let row = PORTS * k + r;
-                    y[0][(row, j)] = v.re * w;
-                    y[1][(row, j)] = v.im * w;
-                    y[2][(row, j)] = dv.re * w;
-                    y[3][(row, j)] = dv.im * w;
+                    y[(row, j)] = v.re * w;
+                    y[(row, n + j)] = v.im * w;
+                    if times.is_none() {
+                        y[(row, 2 * n + j)] = dv.re * w;
+                        y[(row, 3 * n + j)] = dv.im * w;
+                    }
+                }
+            }
+            if let Some(v) = times {
+                let loads = dl * strip.project(v);
+                for (i, out) in applied.iter_mut().enumerate() {
+                    let back: Complex64 = (0..PORTS).map(|p| loads[p] * strip.shape(p)[i]).sum();
+                    *out -= back * w;
                 }
             }
         }
-        let [t_re, t_im, dt_re, dt_im] = y.map(|part| &self.shapes * part);
-        let (structural, slope) = self.structural(s);
+        // Φ·Y by hand: at these sizes (n × 3S × 4n, e.g. 10 × 60 × 40) faer's packed gemm
+        // costs more than the multiply-adds; the inner loop runs down Φ's contiguous columns.
+        let mut sum = Mat::<f64>::zeros(n, parts * n);
+        for c in 0..parts * n {
+            let out = sum.col_as_slice_mut(c);
+            for r in 0..rows {
+                let v = y[(r, c)];
+                if v != 0.0 {
+                    for (o, phi) in out.iter_mut().zip(self.shapes.col_as_slice(r)) {
+                        *o += phi * v;
+                    }
+                }
+            }
+        }
         let t = Mat::from_fn(n, n, |i, j| {
-            structural[(i, j)] - c64::new(t_re[(i, j)], t_im[(i, j)])
+            s2 * self.mass[(i, j)] + s * self.damping[(i, j)] + self.stiffness[(i, j)]
+                - c64::new(sum[(i, j)], sum[(i, n + j)])
         });
-        let dt = Mat::from_fn(n, n, |i, j| {
-            slope[(i, j)] - c64::new(dt_re[(i, j)], dt_im[(i, j)])
-        });
-        Ok((t, dt, trace))
+        let slope = match times {
+            Some(_) => Slope::Applied(applied),
+            None => Slope::Matrix(Mat::from_fn(n, n, |i, j| {
+                two_s * self.mass[(i, j)] + self.damping[(i, j)]
+                    - c64::new(sum[(i, 2 * n + j)], sum[(i, 3 * n + j)])
+            })),
+        };
+        Ok((t, slope, trace))
     }
 
     /// T(s) and T'(s) (module documentation); an error at a pole of a strip.

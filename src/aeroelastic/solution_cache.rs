@@ -1,0 +1,218 @@
+//! One dense solve for identical systems (issue 11: "its P = 1 solve repeats Wagner+'s
+//! matrix").
+//!
+//! Several results of one rotor sweep assemble the same first-order matrix A at a point:
+//! Wagner++'s system at P = 1 (its aerodynamic roots' own, and each mode's start) is Wagner+'s
+//! on the collective; off the collective (no inflow state) it is Wagner's, which is the same
+//! at every inter-blade phase index. The fast solver's per-point solves go through this
+//! cache, keyed by the matrix itself: the SHA-256 digest of its dimensions, the mode count and
+//! every entry's bits. A hit is therefore the same matrix to the last bit (up to a digest
+//! collision, about 2⁻¹²⁸ per pair), so its eigen-solution is the one a new solve would give,
+//! bit for bit (the solver is deterministic); no physical argument about which systems agree
+//! is needed, and a system that differs in one entry is solved anew.
+//!
+//! What is kept is what a [`Solution`] needs without the basis: the roots, their structural
+//! participation and modal parts q (the physical shapes are recomputed through the caller's
+//! basis, a product of n × 3·stations per root). The cache is shared by the inter-blade phase
+//! indices of one sweep (crate::aeroelastic::trim::PreparedBladeProblem::at_phase), whose
+//! sweeps run one after the other, and is bounded by [`BUDGET_BYTES`]: the oldest entries go
+//! first.
+//!
+//! Hashing costs O(N²) per solve, against the solve's O(N³): at N = 80 about 0.05 ms, at
+//! N = 260 about 0.4 ms (SHA-256 at about 1.5 GB/s), 1-3 % of the solve.
+
+use std::collections::{HashMap, VecDeque};
+use std::sync::{Arc, Mutex};
+
+use nalgebra::DMatrix;
+use num_complex::Complex64;
+use sha2::{Digest, Sha256};
+
+use super::system::AeroelasticSystem;
+use super::tracking::{Solution, SolvedPair, solve_system};
+use crate::error::AnalysisError;
+
+/// Bytes of kept solutions above which the oldest are dropped (a 260-state system's entry is
+/// about 21 kB: some 1 500 points).
+pub const BUDGET_BYTES: usize = 32 << 20;
+
+type Key = [u8; 32];
+
+struct Entry {
+    pairs: Vec<SolvedPair>,
+    modal: Vec<Vec<Complex64>>,
+}
+
+impl Entry {
+    fn bytes(&self) -> usize {
+        self.pairs.len() * std::mem::size_of::<SolvedPair>()
+            + self
+                .modal
+                .iter()
+                .map(|q| q.len() * std::mem::size_of::<Complex64>())
+                .sum::<usize>()
+    }
+}
+
+#[derive(Default)]
+struct Entries {
+    by_key: HashMap<Key, Arc<Entry>>,
+    order: VecDeque<Key>,
+    bytes: usize,
+}
+
+/// Dense solutions of assembled systems, by the systems' content (module documentation).
+#[derive(Default)]
+pub struct SolutionCache {
+    entries: Mutex<Entries>,
+}
+
+impl std::fmt::Debug for SolutionCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let len = self.entries.lock().map_or(0, |e| e.by_key.len());
+        f.debug_struct("SolutionCache")
+            .field("entries", &len)
+            .finish()
+    }
+}
+
+/// The digest of a system: dimensions, mode count and every entry's bits, column by column.
+fn key_of(system: &AeroelasticSystem) -> Key {
+    let a = &system.a;
+    let mut hash = Sha256::new();
+    for dim in [a.nrows(), a.ncols(), system.mode_count] {
+        hash.update((dim as u64).to_le_bytes());
+    }
+    let mut bytes = Vec::with_capacity(8 * a.nrows());
+    for j in 0..a.ncols() {
+        bytes.clear();
+        bytes.extend(
+            a.col_as_slice(j)
+                .iter()
+                .flat_map(|v| v.to_bits().to_le_bytes()),
+        );
+        hash.update(&bytes);
+    }
+    hash.finalize().into()
+}
+
+impl SolutionCache {
+    /// The dense solution of `system` (shapes through `basis`) and whether it was solved now
+    /// (`true`) or found (`false`).
+    pub fn solve(
+        &self,
+        system: &AeroelasticSystem,
+        basis: &DMatrix<f64>,
+    ) -> Result<(Solution, bool), AnalysisError> {
+        let key = key_of(system);
+        let found = self
+            .entries
+            .lock()
+            .ok()
+            .and_then(|e| e.by_key.get(&key).cloned());
+        if let Some(entry) = found {
+            let solution = Solution::from_modal(entry.pairs.clone(), entry.modal.clone(), basis);
+            return Ok((solution, false));
+        }
+        let solution = solve_system(system, basis)?;
+        let entry = Entry {
+            pairs: solution.pairs.clone(),
+            modal: solution.modal.clone(),
+        };
+        // A poisoned lock only loses the sharing, never a result.
+        if let Ok(mut e) = self.entries.lock() {
+            let size = entry.bytes();
+            if size <= BUDGET_BYTES && !e.by_key.contains_key(&key) {
+                while e.bytes + size > BUDGET_BYTES {
+                    let Some(old) = e.order.pop_front() else {
+                        break;
+                    };
+                    if let Some(dropped) = e.by_key.remove(&old) {
+                        e.bytes -= dropped.bytes();
+                    }
+                }
+                e.bytes += size;
+                e.order.push_back(key);
+                e.by_key.insert(key, Arc::new(entry));
+            }
+        }
+        Ok((solution, true))
+    }
+
+    /// Number of kept solutions.
+    pub fn len(&self) -> usize {
+        self.entries.lock().map_or(0, |e| e.by_key.len())
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use faer::Mat;
+
+    fn system(a: Mat<f64>) -> AeroelasticSystem {
+        AeroelasticSystem {
+            a,
+            mode_count: 1,
+            aero_state_count: 1,
+        }
+    }
+
+    fn oscillator(k: f64) -> Mat<f64> {
+        // q̈ = -k q - 0.1 q̇ + x, ẋ = -2x + q.
+        Mat::from_fn(3, 3, |i, j| match (i, j) {
+            (0, 1) => 1.0,
+            (1, 0) => -k,
+            (1, 1) => -0.1,
+            (1, 2) => 1.0,
+            (2, 0) => 1.0,
+            (2, 2) => -2.0,
+            _ => 0.0,
+        })
+    }
+
+    #[test]
+    fn an_identical_matrix_is_found_and_gives_the_same_solution() {
+        let cache = SolutionCache::default();
+        let basis = DMatrix::from_element(2, 1, 1.0);
+        let (first, solved) = cache
+            .solve(&system(oscillator(4.0)), &basis)
+            .expect("solves");
+        assert!(solved);
+        let (again, solved) = cache
+            .solve(&system(oscillator(4.0)), &basis)
+            .expect("solves");
+        assert!(!solved);
+        assert_eq!(first.pairs, again.pairs);
+        assert_eq!(first.modal, again.modal);
+        assert_eq!(first.shapes, again.shapes);
+        assert_eq!(cache.len(), 1);
+    }
+
+    #[test]
+    fn a_matrix_that_differs_in_one_bit_is_solved_anew() {
+        let cache = SolutionCache::default();
+        let basis = DMatrix::from_element(2, 1, 1.0);
+        let k = 4.0_f64;
+        cache.solve(&system(oscillator(k)), &basis).expect("solves");
+        let nudged = f64::from_bits(k.to_bits() + 1);
+        let (other, solved) = cache
+            .solve(&system(oscillator(nudged)), &basis)
+            .expect("solves");
+        assert!(solved);
+        assert_eq!(cache.len(), 2);
+        let direct = solve_system(&system(oscillator(nudged)), &basis).expect("solves");
+        assert_eq!(other.pairs, direct.pairs);
+        // The mode count is part of the key: the same matrix read with another n differs.
+        let two_modes = AeroelasticSystem {
+            a: oscillator(k),
+            mode_count: 0,
+            aero_state_count: 3,
+        };
+        assert_ne!(key_of(&two_modes), key_of(&system(oscillator(k))));
+    }
+}
