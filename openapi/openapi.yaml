@@ -774,9 +774,11 @@ components:
         solver:
           $ref: '#/components/schemas/Solver'
           description: |-
-            `"fast"` (default): one dense eigen-solve per point and model, Wagner++'s periodicity
-            iteration by checked Newton on the reduced problem T(s; P); `"dense"`: every iteration re-solves the whole
-            eigenproblem (the reference path). See [`Solver`].
+            `"fast"` (default): one dense eigen-solve per point and distinct system (Wagner++'s
+            system at P = 1 is Wagner+'s on the collective and Wagner's off it, solved once),
+            Wagner++'s periodicity iteration by checked Newton on the reduced problem T(s; P);
+            `"dense"`: every iteration re-solves the whole eigenproblem (the reference path). See
+            [`Solver`].
         strip_count:
           description: |-
             Number of aerodynamic strips along the span; default [`DEFAULT_STRIP_COUNT`] (1 for a
@@ -2697,7 +2699,9 @@ components:
 
         - `Dense`: every Wagner++ periodicity iteration of every mode re-solves the whole
           eigenproblem of A(P) (Hessenberg, Schur QR, vectors): the reference path.
-        - `Fast`: one dense solve per point and model (the system at P = 1, which gives every root
+        - `Fast`: one dense solve per point and distinct system (crate::aeroelastic::solution_cache:
+          Wagner++'s system at P = 1 is Wagner+'s on the collective and Wagner's off it, found
+          solved when those models are in the sweep; the system at P = 1 gives every root
           and each mode's start vector); each mode's periodicity iteration by Newton on the
           reduced problem T(s; P)·q = 0 (n × n, crate::aeroelastic::reduced) from the previous
           point's root, checked by a jump bound, the full system's residual, join and uniqueness,

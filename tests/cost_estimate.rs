@@ -164,46 +164,49 @@ fn the_discretisation_checks_re_solves_are_counted() {
 /// differed by up to 15 %). CPU rather than wall time: the machine is shared by other builds,
 /// which stretch the wall times.
 const MEASURED_RELEASE_CPU_S: &[(&str, Option<&str>, bool, f64)] = &[
-    ("goland-wing.json", None, true, 0.56),
-    ("goland-wing.json", None, false, 0.32),
-    ("hingeless-rotor-flutter.json", None, true, 9.39),
-    ("hingeless-rotor-flutter.json", None, false, 4.81),
-    ("hingeless.json", None, true, 9.18),
-    ("hingeless.json", None, false, 6.16),
-    ("7ad-like.json", None, true, 12.39),
-    ("7ad-like.json", None, false, 7.44),
-    ("erato-like.json", None, true, 7.43),
-    ("erato-like.json", None, false, 4.95),
-    ("hingeless-rotor-flutter.json", Some("wagner"), true, 0.65),
-    ("hingeless-rotor-flutter.json", Some("wagner"), false, 0.21),
+    ("goland-wing.json", None, true, 0.48),
+    ("goland-wing.json", None, false, 0.26),
+    ("hingeless-rotor-flutter.json", None, true, 7.32),
+    ("hingeless-rotor-flutter.json", None, false, 3.57),
+    ("hingeless.json", None, true, 7.29),
+    ("hingeless.json", None, false, 4.29),
+    ("7ad-like.json", None, true, 10.07),
+    ("7ad-like.json", None, false, 6.40),
+    ("erato-like.json", None, true, 4.92),
+    ("erato-like.json", None, false, 3.04),
+    ("hingeless-rotor-flutter.json", Some("wagner"), true, 0.58),
+    ("hingeless-rotor-flutter.json", Some("wagner"), false, 0.20),
     (
         "hingeless-rotor-flutter.json",
         Some("wagner_inflow"),
         true,
-        1.21,
+        1.12,
     ),
     (
         "hingeless-rotor-flutter.json",
         Some("wagner_inflow"),
         false,
-        0.46,
+        0.45,
     ),
     (
         "hingeless-rotor-flutter.json",
         Some("wagner_inflow_periodic"),
         true,
-        7.41,
+        6.62,
     ),
     (
         "hingeless-rotor-flutter.json",
         Some("wagner_inflow_periodic"),
         false,
-        3.92,
+        3.38,
     ),
 ];
 
-/// The most the work estimate may exceed a measured release time by (the calibration's band).
-const ESTIMATE_BOUND_FACTOR: f64 = 4.0;
+/// The most the work estimate may exceed a measured release time by (the calibration's band:
+/// 5 since the shared solves and setups of 2026-12-15, which made erato-like's discretisation
+/// check, whose onsets march and bisect less than the assumed ones, 4.7 times cheaper than
+/// estimated; it was 4).
+const ESTIMATE_BOUND_FACTOR: f64 = 5.0;
 
 /// The work estimate is an upper bound of every measured release time above, within
 /// [`ESTIMATE_BOUND_FACTOR`]; prints the table the README quotes

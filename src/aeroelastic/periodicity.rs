@@ -31,6 +31,13 @@
 //! [`rayleigh_quotient_iteration`] on A0 + P·ΔA, the method this replaced, stays as a public
 //! tool (tests/fast_periodicity.rs checks it against the dense solve).
 //!
+//! Each factor's reduced system is interpolated between those at P = 0 and 1
+//! ([`ReducedSystem::affine_at`]; the premise checked per point against the system at
+//! P = -1, [`ReducedSystem::is_affine`], else rebuilt), and the intermediate iterations take
+//! the eigenvalue alone ([`super::reduced::newton_value`]): the last one's vectors, left
+//! vector and full residual come from [`super::reduced::newton_root`] started where the
+//! iteration ended.
+//!
 //! A converged pair is accepted only if (o) it lies within [`JUMP_BOUND`] of the previous
 //! point's root (relative), (a) the full system's residual of the rebuilt vector is
 //! ‖A x - s x‖ ≤ 1e-10·‖A‖_F (unit x; [`super::reduced::NewtonOptions`], computed without

@@ -51,7 +51,9 @@ const MAX_BISECTIONS: usize = 60;
 ///
 /// - `Dense`: every Wagner++ periodicity iteration of every mode re-solves the whole
 ///   eigenproblem of A(P) (Hessenberg, Schur QR, vectors): the reference path.
-/// - `Fast`: one dense solve per point and model (the system at P = 1, which gives every root
+/// - `Fast`: one dense solve per point and distinct system (crate::aeroelastic::solution_cache:
+///   Wagner++'s system at P = 1 is Wagner+'s on the collective and Wagner's off it, found
+///   solved when those models are in the sweep; the system at P = 1 gives every root
 ///   and each mode's start vector); each mode's periodicity iteration by Newton on the
 ///   reduced problem T(s; P)·q = 0 (n × n, crate::aeroelastic::reduced) from the previous
 ///   point's root, checked by a jump bound, the full system's residual, join and uniqueness,

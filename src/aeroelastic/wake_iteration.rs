@@ -21,7 +21,9 @@
 //!   as a fallback.
 //!
 //! Both read the aerodynamic lag roots where the correction vanishes (ω = 0, Wagner's system
-//! at this index) from one dense solve per point, which also gives each mode's start vector.
+//! at this index) from one dense solve per point, which also gives each mode's start vector;
+//! under the fast solver that solve is Wagner's own, found already done when the sweep solves
+//! Wagner (crate::aeroelastic::solution_cache).
 
 use nalgebra::DMatrix;
 

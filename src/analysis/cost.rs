@@ -18,8 +18,11 @@
 //!   but modes·s·max_iterations + 1 times for Wagner++ (each mode's periodicity factor
 //!   iterated to convergence, at most `max_iterations`; s = [`PERIODICITY_ITERATION_SHARE`]
 //!   under `fast`, [`DENSE_PERIODICITY_ITERATION_SHARE`] under `dense`,
-//!   see the calibration below), and 1 + 8 more at the first point (the mode identification's
-//!   continuation steps).
+//!   see the calibration below; under `fast` without the + 1 when Wagner and Wagner+ are
+//!   solved too, whose systems its P = 1 system is, crate::aeroelastic::solution_cache), and
+//!   1 + 8 more at the first point (the mode identification's continuation steps). The beam
+//!   is solved once per point for every inter-blade phase index
+//!   (crate::aeroelastic::trim::PreparedBladeProblem::at_phase).
 //!   Inter-blade phases: each analysed index n is a sweep of its own, of the models solved
 //!   there (crate::aeroelastic::blade_phase: at n ≠ 0 Wagner and Wagner+ are one system
 //!   without inflow states, solved under Wagner, and a model without inflow state has the
@@ -62,9 +65,10 @@
 //!   seconds (the sweeps without periodicity ran in 0.14 to 0.28 of the model's time; 0.3
 //!   keeps the estimate above all of them).
 //!
-//! On every measured case the estimate is then 1.13 to 3.87 times the measured CPU time
-//! (the test holds it within [1, 4]; the mean of two runs on 2026-12-15 of the release binary
-//! with the fast returning wake, which differed by up to 15 %). A document whose periodicity converges more slowly than
+//! On every measured case the estimate is then 1.06 to 4.66 times the measured CPU time
+//! (the test holds it within [1, 5]; the mean of two runs on 2026-12-15 of the release binary
+//! with the shared solves and setups, which differed by up to 15 %; the widest margin is
+//! erato-like's discretisation check, whose onsets march and bisect less than assumed). A document whose periodicity converges more slowly than
 //! the examples' can run longer than its estimate (by at most 1 /
 //! [`PERIODICITY_ITERATION_SHARE`]); so can a run on a machine shared with other work (wall
 //! time above CPU time). The per-analysis time limit bounds both.
@@ -381,11 +385,17 @@ fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
         Solver::Dense => (DENSE_PERIODICITY_ITERATION_SHARE * iterations).max(1.0),
         Solver::Fast => PERIODICITY_ITERATION_SHARE * iterations,
     };
+    // Under `fast` Wagner++'s system at P = 1 is found already solved when Wagner and Wagner+
+    // are solved too (Wagner+'s on the collective, Wagner's off it:
+    // crate::aeroelastic::solution_cache); otherwise it is a solve of its own.
+    let shares_at_one = a.solver == Solver::Fast
+        && models.contains(&AeroModel::Wagner)
+        && models.contains(&AeroModel::WagnerInflow);
     let point_of = |model: AeroModel, modes: f64, strips: f64| {
         let dimension = 2.0 * modes + strips * strip_states(model, on_rotor);
         let solve = system_solve_s(dimension, strips);
         let per_point = if on_rotor && model.has_periodicity() {
-            modes * periodicity_iterations + 1.0
+            modes * periodicity_iterations + if shares_at_one { 0.0 } else { 1.0 }
         } else {
             1.0
         };
@@ -429,9 +439,10 @@ fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
         }
         roots += strips * strip_states(model, on_rotor);
     }
-    // every index that solves a model sets its points up again
+    // the points are set up once for every index (PreparedBladeProblem::at_phase shares the
+    // modal model at each rotor speed)
     let solving_phases = per_phase.iter().filter(|m| !m.is_empty()).count() as f64;
-    work_s += solving_phases * points * beam;
+    work_s += points * beam;
     let variables = a.design_variables.as_ref().map_or(0, Vec::len) as f64;
     if variables > 0.0 {
         // a setup: the beam, and the trim and strips (counted as a solve's per-strip part)

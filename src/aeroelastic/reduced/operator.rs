@@ -535,7 +535,8 @@ impl ReducedSystem {
         let n = self.mode_count;
         let rows = PORTS * self.strips.len();
         let parts = if times.is_some() { 2 } else { 4 };
-        let mut y = Mat::<f64>::zeros(rows, parts * n);
+        // Y column-major in a plain buffer: column c of part k at (k·n + c)·rows.
+        let mut y = vec![0.0; rows * parts * n];
         let mut trace = Complex64::new(0.0, 0.0);
         let (s2, two_s) = (s * s, 2.0 * s);
         // T'(s)·v starts as (2sM + G)·v, the strips' terms subtracted below.
@@ -555,40 +556,35 @@ impl ReducedSystem {
             })?;
             trace += tr;
             let w = strip.weight_m;
+            let shape = [strip.shape(0), strip.shape(1), strip.shape(2)];
+            let (lw, dlw) = (l * Complex64::new(w, 0.0), dl * Complex64::new(w, 0.0));
             for j in 0..n {
+                let phi = [shape[0][j], shape[1][j], shape[2][j]];
                 for r in 0..PORTS {
-                    let (mut v, mut dv) = (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0));
-                    for p in 0..PORTS {
-                        let phi = strip.shape(p)[j];
-                        v += l[(r, p)] * phi;
-                        if times.is_none() {
-                            dv += dl[(r, p)] * phi;
-                        }
-                    }
                     let row = PORTS * k + r;
-                    y[(row, j)] = v.re * w;
-                    y[(row, n + j)] = v.im * w;
+                    let v = lw[(r, 0)] * phi[0] + lw[(r, 1)] * phi[1] + lw[(r, 2)] * phi[2];
+                    y[j * rows + row] = v.re;
+                    y[(n + j) * rows + row] = v.im;
                     if times.is_none() {
-                        y[(row, 2 * n + j)] = dv.re * w;
-                        y[(row, 3 * n + j)] = dv.im * w;
+                        let dv = dlw[(r, 0)] * phi[0] + dlw[(r, 1)] * phi[1] + dlw[(r, 2)] * phi[2];
+                        y[(2 * n + j) * rows + row] = dv.re;
+                        y[(3 * n + j) * rows + row] = dv.im;
                     }
                 }
             }
             if let Some(v) = times {
-                let loads = dl * strip.project(v);
+                let loads = dlw * strip.project(v);
                 for (i, out) in applied.iter_mut().enumerate() {
-                    let back: Complex64 = (0..PORTS).map(|p| loads[p] * strip.shape(p)[i]).sum();
-                    *out -= back * w;
+                    *out -=
+                        loads[0] * shape[0][i] + loads[1] * shape[1][i] + loads[2] * shape[2][i];
                 }
             }
         }
         // Φ·Y by hand: at these sizes (n × 3S × 4n, e.g. 10 × 60 × 40) faer's packed gemm
         // costs more than the multiply-adds; the inner loop runs down Φ's contiguous columns.
-        let mut sum = Mat::<f64>::zeros(n, parts * n);
-        for c in 0..parts * n {
-            let out = sum.col_as_slice_mut(c);
-            for r in 0..rows {
-                let v = y[(r, c)];
+        let mut sum = vec![0.0; n * parts * n];
+        for (out, column) in sum.chunks_exact_mut(n).zip(y.chunks_exact(rows)) {
+            for (r, &v) in column.iter().enumerate() {
                 if v != 0.0 {
                     for (o, phi) in out.iter_mut().zip(self.shapes.col_as_slice(r)) {
                         *o += phi * v;
@@ -596,15 +592,16 @@ impl ReducedSystem {
                 }
             }
         }
+        let at = |part: usize, i: usize, j: usize| sum[(part * n + j) * n + i];
         let t = Mat::from_fn(n, n, |i, j| {
             s2 * self.mass[(i, j)] + s * self.damping[(i, j)] + self.stiffness[(i, j)]
-                - c64::new(sum[(i, j)], sum[(i, n + j)])
+                - c64::new(at(0, i, j), at(1, i, j))
         });
         let slope = match times {
             Some(_) => Slope::Applied(applied),
             None => Slope::Matrix(Mat::from_fn(n, n, |i, j| {
                 two_s * self.mass[(i, j)] + self.damping[(i, j)]
-                    - c64::new(sum[(i, 2 * n + j)], sum[(i, 3 * n + j)])
+                    - c64::new(at(2, i, j), at(3, i, j))
             })),
         };
         Ok((t, slope, trace))
