@@ -1,7 +1,7 @@
 //! Issue 11 item 5: the `"fast"` and `"dense"` solvers give the same flutter sweep on every
 //! shipped flutter-sweep example (examples/*.json with `"analysis": "flutter_sweep"`): the
 //! same modes at every point with frequencies (relative) and damping ratios (absolute) to
-//! 1e-6, the same stability verdicts, and the same onsets and offsets (kind, model, mode)
+//! 1e-6, the same other roots (eigenvalues to 1e-6 relative), the same stability verdicts, and the same onsets and offsets (kind, model, mode)
 //! at parameter values within 1e-4 of the sweep range (the refinement's own tolerance), at
 //! every inter-blade phase index. An onset flagged `damping_jump` (the damping jumps across
 //! the threshold inside the bracket: measured at the differential index n = 2 of 7ad-like and
@@ -94,6 +94,22 @@ fn compare(name: &str, doc: Value) -> [u64; 4] {
                 );
                 assert_eq!(x["periodicity_converged"], y["periodicity_converged"]);
                 assert_eq!(x["low_confidence"], y["low_confidence"]);
+            }
+            // Every other root, Wagner++'s own-periodicity ones by Newton under fast.
+            let (ar, br) = (items(a, "aerodynamic_roots"), items(b, "aerodynamic_roots"));
+            assert_eq!(ar.len(), br.len(), "{name} {model} at {at}");
+            for (x, y) in ar.iter().zip(br) {
+                let (sx, sy) = (
+                    (num(x, "eigenvalue_real"), num(x, "eigenvalue_imag")),
+                    (num(y, "eigenvalue_real"), num(y, "eigenvalue_imag")),
+                );
+                let size = sx.0.hypot(sx.1).max(1e-3);
+                let distance = (sx.0 - sy.0).hypot(sx.1 - sy.1);
+                assert!(
+                    distance <= FREQUENCY_RELATIVE * size,
+                    "{name} {model} at {at}: root {sy:?} (fast) vs {sx:?} (dense)"
+                );
+                assert_eq!(x["unstable"], y["unstable"], "{name} {model} at {at}");
             }
         }
     }

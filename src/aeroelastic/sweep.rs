@@ -24,6 +24,9 @@
 //! alone, so that it can be called once per system variant; it returns what it cost
 //! ([`SolveCounts`]), summed per model into [`ModelSweep::solves`]. [`Solver`] says how the
 //! structural modes are solved; both solvers account for every root of the same dense solve.
+//! Wagner++'s untracked structural roots, judged at their own periodicity factor, follow
+//! that factor by dense re-solves under [`Solver::Dense`] and by Newton on T(s; P) under
+//! [`Solver::Fast`] (dense again where a Newton check fails).
 
 use nalgebra::DMatrix;
 use num_complex::Complex64;
@@ -32,8 +35,11 @@ use super::classification::{
     CountedRoots, DIVERGENCE_PARTICIPATION, InstabilityKind, Root, UnstableCounts, is_real,
     kind_of, neutral_bound, verdict_damping_ratio,
 };
-use super::periodicity::track_fast;
-use super::setup::{PointSetup, SweepParameter, SweepProblem};
+use super::periodicity::{JUMP_BOUND, track_fast};
+use super::reduced::{
+    NewtonOptions, ReducedSystem, Start, newton_root, newton_value, system_norm_frobenius,
+};
+use super::setup::{PointSetup, RotorContext, SweepParameter, SweepProblem};
 use super::tracking::{self, SolveCounts, TrackedMode, identify, track};
 use super::work::{self, PairWork};
 use crate::aero::AeroModel;
@@ -308,7 +314,7 @@ pub(crate) fn solve_point(
     let roots = roots
         .into_iter()
         .map(|r| {
-            own_periodicity(point, model, r, settings, control).map(|(r, _, n)| {
+            own_periodicity(point, model, r, settings, control, false).map(|(r, _, n)| {
                 solves += n;
                 r
             })
@@ -346,13 +352,17 @@ fn needs_own_periodicity(point: &Evaluated, model: AeroModel, r: &Root) -> bool 
 /// [`needs_own_periodicity`]): P iterated at the root's damped frequency, following the
 /// nearest eigenvalue, until the frequency changes by less than the sweep's periodicity
 /// tolerance. Returns the root, when it moved the solution it is in with its P, and the
-/// dense solves spent.
+/// solves spent. Under [`Solver::Fast`] on the collective, when the solution is not wanted
+/// (`with_solution` false: the sweep's points), the iteration runs by Newton on the reduced
+/// problem T(s; P) ([`own_periodicity_newton`]); a failed check falls back to the dense
+/// iteration and is counted in [`SolveCounts::fallbacks`].
 fn own_periodicity(
     point: &Evaluated,
     model: AeroModel,
     r: Root,
     settings: &SweepSettings,
     control: &RunControl,
+    with_solution: bool,
 ) -> Result<(Root, Option<OwnSolution>, SolveCounts), AnalysisError> {
     let mut counts = SolveCounts::default();
     let Some(rotor) = point
@@ -363,14 +373,36 @@ fn own_periodicity(
         return Ok((r, None, counts));
     };
     let s_ref = tracking::reference_scale(&point.setup);
+    // The fast solver on the collective: the same iteration by Newton on T(s; P), each
+    // factor's root from the last (the dense iteration below when a check fails). The
+    // solution the root is in is then not formed: the sweep's points do not need it.
+    if settings.solver == Solver::Fast && rotor.drives_uniform_inflow() && !with_solution {
+        if let Some(root) = own_periodicity_newton(point, model, &r, rotor, settings, &mut counts)?
+        {
+            return Ok((root, None, counts));
+        }
+        counts.fallbacks += 1;
+    }
     let mut root = r;
     let mut found = None;
     for _ in 0..settings.max_periodicity_iterations.max(1) {
         control.checkpoint()?;
         let omega = root.value.im;
         let p = rotor.periodicity_factor(omega);
-        let solution = tracking::solve(&point.setup, &point.basis, model, p, 1.0)?;
-        counts.dense += 1;
+        // The fast solver shares identical systems: off the collective P does not act (no
+        // inflow state), so every factor's system is the P = 1 one already solved.
+        let solution = match settings.solver {
+            Solver::Fast => {
+                let (solution, cost) =
+                    tracking::solve_shared(&point.setup, &point.basis, model, p)?;
+                counts += cost;
+                solution
+            }
+            Solver::Dense => {
+                counts.dense += 1;
+                tracking::solve(&point.setup, &point.basis, model, p, 1.0)?
+            }
+        };
         let Some(j) = (0..solution.pairs.len()).min_by(|&x, &y| {
             let d = |k: usize| (solution.pairs[k].value - root.value).norm();
             d(x).total_cmp(&d(y))
@@ -391,6 +423,102 @@ fn own_periodicity(
         }
     }
     Ok((root, found, counts))
+}
+
+/// [`own_periodicity`]'s iteration by Newton on the reduced problem T(s; P) (the fast solver,
+/// on the collective, where P enters the strips' inflow alone: crate::aeroelastic::periodicity):
+/// the same sequence P_i = factor(ω_i), each root of A(P_i) by Newton from the last one
+/// (within [`JUMP_BOUND`] of it) where the dense iteration takes the nearest eigenvalue of a
+/// dense solve, ended by the same test; the last root's full vectors, participation and
+/// full-system residual by [`newton_root`]. `None` when a Newton solve fails a check: the
+/// caller iterates densely and counts a fallback.
+fn own_periodicity_newton(
+    point: &Evaluated,
+    model: AeroModel,
+    r: &Root,
+    rotor: RotorContext,
+    settings: &SweepSettings,
+    counts: &mut SolveCounts,
+) -> Result<Option<Root>, AnalysisError> {
+    let setup = &point.setup;
+    let s_ref = tracking::reference_scale(setup);
+    let reduced = |p: f64| ReducedSystem::new(&setup.structure, &setup.strips_for(model, p), 1.0);
+    let options = NewtonOptions {
+        max_distance: Some(JUMP_BOUND * r.value.norm().max(s_ref)),
+        ..NewtonOptions::default()
+    };
+    // The root's modal vector at P = 1 (where the dense solve found it): one step of inverse
+    // iteration on T next to the root.
+    let Some(mut q) = null_vector(&reduced(1.0)?, r.value, s_ref) else {
+        return Ok(None);
+    };
+    let mut s = r.value;
+    let mut last = None;
+    for _ in 0..settings.max_periodicity_iterations.max(1) {
+        let omega = s.im;
+        let sys = reduced(rotor.periodicity_factor(omega))?;
+        let start = Start {
+            value: s,
+            vector: q.clone(),
+        };
+        counts.newton += 1;
+        match newton_value(&sys, &start, &options) {
+            Ok((value, modal, steps)) => {
+                counts.lu += steps;
+                s = value;
+                q = modal;
+            }
+            Err(failure) => {
+                counts.lu += failure.steps;
+                return Ok(None);
+            }
+        }
+        let converged =
+            (s.im - omega).abs() <= settings.periodicity_tolerance * s.im.abs().max(s_ref);
+        last = Some(sys);
+        if converged {
+            break;
+        }
+    }
+    let Some(sys) = last else {
+        return Ok(None);
+    };
+    let Ok(norm) = system_norm_frobenius(&sys) else {
+        return Ok(None);
+    };
+    let start = Start {
+        value: s,
+        vector: q,
+    };
+    Ok(match newton_root(&sys, &start, None, &options, norm) {
+        Ok(root) => {
+            counts.lu += root.steps;
+            Some(Root {
+                value: root.value,
+                structural_participation: root.structural_participation,
+                tracked: false,
+            })
+        }
+        Err(failure) => {
+            counts.lu += failure.steps;
+            None
+        }
+    })
+}
+
+/// An approximate null vector of T(s) at (or next to) a root s: one inverse-iteration step
+/// from a vector of ones, T shifted by a relative 1e-10 so that its LU exists; `None` if it
+/// breaks down.
+fn null_vector(sys: &ReducedSystem, s: Complex64, s_ref: f64) -> Option<Vec<Complex64>> {
+    use faer::linalg::solvers::Solve;
+    let n = sys.mode_count;
+    let ones = vec![Complex64::new(1.0, 0.0); n];
+    let shifted = s + Complex64::new(1e-10 * s.norm().max(s_ref), 0.0);
+    let (t, _) = sys.t_and_slope_times(shifted, &ones).ok()?;
+    let column = faer::Mat::from_fn(n, 1, |i, _| ones[i]);
+    let z = t.partial_piv_lu().solve(&column);
+    let norm = z.norm_l2();
+    (norm.is_finite() && norm > 0.0).then(|| (0..n).map(|i| z[(i, 0)] / norm).collect())
 }
 
 /// Runs the sweep; progress counts points × models.
@@ -956,7 +1084,7 @@ pub(crate) fn roots_at(
     let roots = tracking::all_roots(&solution, &joins)
         .into_iter()
         .map(|r| {
-            own_periodicity(point, model, r, settings, control).map(|(r, _, n)| {
+            own_periodicity(point, model, r, settings, control, false).map(|(r, _, n)| {
                 *counts += n;
                 r
             })
@@ -992,7 +1120,7 @@ fn counted_crossing(
         .ok_or_else(|| AnalysisError::numerical("no unstable root at a refined count change"))?;
     // A root judged at its own periodicity factor is in that factor's solution: solving
     // again from it (one iteration, it is converged) gives its eigenvector.
-    let (_, own, n) = own_periodicity(point, model, root, settings, control)?;
+    let (_, own, n) = own_periodicity(point, model, root, settings, control, true)?;
     *counts += n;
     let (solution, periodicity) = match &own {
         Some((own_solution, p)) => (own_solution, *p),

@@ -136,7 +136,8 @@ pub struct SolveCounts {
     pub lu: usize,
     /// Newton solves on the reduced problem (one per mode per periodicity iteration).
     pub newton: usize,
-    /// Modes whose fast solve failed a check and were re-done densely.
+    /// Modes (and Wagner++ roots judged at their own periodicity factor) whose fast solve
+    /// failed a check and were re-done densely.
     pub fallbacks: usize,
     /// Dense solutions found already solved for an identical system
     /// (crate::aeroelastic::solution_cache), not counted in `dense`.
