@@ -160,52 +160,52 @@ fn the_discretisation_checks_re_solves_are_counted() {
 /// without the discretisation check, and of the example rotor with one model at a time:
 /// `/usr/bin/time -f "%U %S" target/release/rotorflutter run DOC` on the 2-core development
 /// machine (the documents without the check are the examples with `"discretisation_check":
-/// false`; one model: `"aero_models": [MODEL]`), the mean of two runs on 2026-12-15 (they
-/// differed by up to 15 %). CPU rather than wall time: the machine is shared by other builds,
+/// false`; one model: `"aero_models": [MODEL]`), the mean of two runs on 2026-12-22 (they
+/// differed by up to 40 % on the shortest). CPU rather than wall time: the machine is shared by other builds,
 /// which stretch the wall times.
 const MEASURED_RELEASE_CPU_S: &[(&str, Option<&str>, bool, f64)] = &[
-    ("goland-wing.json", None, true, 0.48),
-    ("goland-wing.json", None, false, 0.26),
-    ("hingeless-rotor-flutter.json", None, true, 7.32),
-    ("hingeless-rotor-flutter.json", None, false, 3.57),
-    ("hingeless.json", None, true, 7.29),
-    ("hingeless.json", None, false, 4.29),
-    ("7ad-like.json", None, true, 10.07),
-    ("7ad-like.json", None, false, 6.40),
-    ("erato-like.json", None, true, 4.92),
-    ("erato-like.json", None, false, 3.04),
-    ("hingeless-rotor-flutter.json", Some("wagner"), true, 0.58),
-    ("hingeless-rotor-flutter.json", Some("wagner"), false, 0.20),
+    ("goland-wing.json", None, true, 0.47),
+    ("goland-wing.json", None, false, 0.27),
+    ("hingeless-rotor-flutter.json", None, true, 5.39),
+    ("hingeless-rotor-flutter.json", None, false, 2.49),
+    ("hingeless.json", None, true, 4.93),
+    ("hingeless.json", None, false, 2.79),
+    ("7ad-like.json", None, true, 7.33),
+    ("7ad-like.json", None, false, 4.60),
+    ("erato-like.json", None, true, 5.97),
+    ("erato-like.json", None, false, 3.54),
+    ("hingeless-rotor-flutter.json", Some("wagner"), true, 0.83),
+    ("hingeless-rotor-flutter.json", Some("wagner"), false, 0.23),
     (
         "hingeless-rotor-flutter.json",
         Some("wagner_inflow"),
         true,
-        1.12,
+        1.46,
     ),
     (
         "hingeless-rotor-flutter.json",
         Some("wagner_inflow"),
         false,
-        0.45,
+        0.49,
     ),
     (
         "hingeless-rotor-flutter.json",
         Some("wagner_inflow_periodic"),
         true,
-        6.62,
+        4.62,
     ),
     (
         "hingeless-rotor-flutter.json",
         Some("wagner_inflow_periodic"),
         false,
-        3.38,
+        2.25,
     ),
 ];
 
 /// The most the work estimate may exceed a measured release time by (the calibration's band:
 /// 5 since the shared solves and setups of 2026-12-15, which made erato-like's discretisation
 /// check, whose onsets march and bisect less than the assumed ones, 4.7 times cheaper than
-/// estimated; it was 4).
+/// estimated; it was 4; 1.24-3.84 on the re-measure of 2026-12-22).
 const ESTIMATE_BOUND_FACTOR: f64 = 5.0;
 
 /// The work estimate is an upper bound of every measured release time above, within

@@ -65,10 +65,11 @@
 //!   seconds (the sweeps without periodicity ran in 0.14 to 0.28 of the model's time; 0.3
 //!   keeps the estimate above all of them).
 //!
-//! On every measured case the estimate is then 1.06 to 4.66 times the measured CPU time
-//! (the test holds it within [1, 5]; the mean of two runs on 2026-12-15 of the release binary
-//! with the shared solves and setups, which differed by up to 15 %; the widest margin is
-//! erato-like's discretisation check, whose onsets march and bisect less than assumed). A document whose periodicity converges more slowly than
+//! On every measured case the estimate is then 1.24 to 3.84 times the measured CPU time
+//! (the test holds it within [1, 5]; the mean of two runs on 2026-12-22 of the release binary
+//! with the shared solves and setups and Wagner++'s own-periodicity roots by Newton, which
+//! differed by up to 40 % on the shortest; the widest margin is erato-like's discretisation
+//! check, whose onsets march and bisect less than assumed). A document whose periodicity converges more slowly than
 //! the examples' can run longer than its estimate (by at most 1 /
 //! [`PERIODICITY_ITERATION_SHARE`]); so can a run on a machine shared with other work (wall
 //! time above CPU time). The per-analysis time limit bounds both.
