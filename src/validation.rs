@@ -86,6 +86,103 @@ pub fn pointer_of(path: &serde_path_to_error::Path) -> String {
     pointer
 }
 
+/// The pointer and message of a serde error at `path` (a JSON pointer that names the field).
+///
+/// serde buffers the content of an internally tagged enum, so an error inside a `"type"`-tagged
+/// definition would be reported at the definition itself (`/rotor/blade` for a bad chord of
+/// station 2). The tagged definitions read their bodies themselves ([`tagged_body`],
+/// [`body_as`]) and carry the pointer inside the body at the head of the message,
+/// `` at `/stations/2/chord_m`: invalid type… ``, which is joined here to the outer one. A
+/// missing field is reported by serde at the object that lacks it, the field named in the
+/// message only (``missing field `section` ``): the pointer names it too.
+pub fn located(path: &serde_path_to_error::Path, message: String) -> (String, String) {
+    let mut pointer = pointer_of(path);
+    // A nested pointer is complete (its own missing field is already in it).
+    if let Some((inner, rest)) = message
+        .strip_prefix(NESTED_HEAD)
+        .and_then(|m| m.split_once(NESTED_TAIL))
+    {
+        pointer.push_str(inner);
+        return (pointer, rest.to_string());
+    }
+    if let Some(name) = message
+        .strip_prefix("missing field `")
+        .and_then(|rest| rest.split('`').next())
+    {
+        pointer.push('/');
+        pointer.push_str(&escape_token(name));
+    }
+    (pointer, message)
+}
+
+const NESTED_HEAD: &str = "at `";
+const NESTED_TAIL: &str = "`: ";
+
+/// A deserialisation error at `pointer` inside a tagged definition (see [`located`]).
+fn nested<E: serde::de::Error>(pointer: &str, message: impl fmt::Display) -> E {
+    E::custom(format_args!("{NESTED_HEAD}{pointer}{NESTED_TAIL}{message}"))
+}
+
+/// The kind named by the `"type"` tag of a tagged definition and the definition without its
+/// tag, read from `deserializer`; `kinds` are the tag's names.
+pub fn tagged_body<'de, D: serde::Deserializer<'de>>(
+    deserializer: D,
+    kinds: &'static [&'static str],
+) -> Result<(&'static str, serde_json::Value), D::Error> {
+    use serde::Deserialize;
+    use serde::de::Error;
+    let mut value = serde_json::Value::deserialize(deserializer)?;
+    let Some(map) = value.as_object_mut() else {
+        return Err(D::Error::custom(format_args!(
+            "invalid type: {}, expected an object with a \"type\", one of {}",
+            json_kind(&value),
+            names(kinds)
+        )));
+    };
+    let tag = match map.remove("type") {
+        Some(serde_json::Value::String(tag)) => tag,
+        Some(_) => return Err(nested("/type", "must be a string: the kind's name")),
+        None => return Err(D::Error::missing_field("type")),
+    };
+    match kinds.iter().find(|k| **k == tag) {
+        Some(kind) => Ok((kind, value)),
+        None => Err(nested(
+            "/type",
+            format_args!("unknown variant `{tag}`, expected one of {}", names(kinds)),
+        )),
+    }
+}
+
+/// A tagged definition's body (from [`tagged_body`]) as `T`; an error carries its pointer
+/// inside the body.
+pub fn body_as<T: serde::de::DeserializeOwned, E: serde::de::Error>(
+    body: serde_json::Value,
+) -> Result<T, E> {
+    serde_path_to_error::deserialize(body).map_err(|e| {
+        let (pointer, message) = located(e.path(), e.inner().to_string());
+        nested(&pointer, message)
+    })
+}
+
+fn names(kinds: &[&str]) -> String {
+    kinds
+        .iter()
+        .map(|k| format!("`{k}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn json_kind(value: &serde_json::Value) -> &'static str {
+    match value {
+        serde_json::Value::Null => "null",
+        serde_json::Value::Bool(_) => "boolean",
+        serde_json::Value::Number(_) => "number",
+        serde_json::Value::String(_) => "string",
+        serde_json::Value::Array(_) => "sequence",
+        serde_json::Value::Object(_) => "map",
+    }
+}
+
 /// Collects field errors while walking a document; `at` builds nested pointers.
 #[derive(Debug, Default)]
 pub struct Validator {

@@ -397,3 +397,102 @@ fn huge_element_count_is_a_field_error_not_an_overflow() {
         "{errors}"
     );
 }
+
+/// An error inside a `"type"`-tagged definition (a blade, its root) is named by the field's
+/// own pointer through the whole document, as an error outside one is: serde's derive for a
+/// tagged enum buffers the body and would report `/rotor/blade` for all of these.
+#[test]
+fn errors_inside_tagged_definitions_name_the_field_through_the_document() {
+    use rotorflutter::analysis::AnalysisDocument;
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/hingeless-rotor-flutter.json"
+    );
+    let example: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let first_error = |edit: &dyn Fn(&mut serde_json::Value)| {
+        let mut doc = example.clone();
+        edit(&mut doc);
+        let errors = AnalysisDocument::from_value(doc).unwrap_err();
+        let e = &errors.0[0];
+        (e.pointer.clone(), e.message.clone())
+    };
+    type Edit<'a> = &'a dyn Fn(&mut serde_json::Value);
+    let cases: [(Edit, &str, &str); 8] = [
+        (
+            &|d| d["rotor"]["blade"]["stations"][2]["chord_m"] = json!("0.35"),
+            "/rotor/blade/stations/2/chord_m",
+            "invalid type: string \"0.35\", expected f64",
+        ),
+        (
+            &|d| {
+                let station = d["rotor"]["blade"]["stations"][2].as_object_mut().unwrap();
+                let chord = station.remove("chord_m").unwrap();
+                station.insert("chord_mm".into(), chord);
+            },
+            "/rotor/blade/stations/2/chord_mm",
+            "unknown field `chord_mm`",
+        ),
+        (
+            &|d| {
+                let station = d["rotor"]["blade"]["stations"][1].as_object_mut().unwrap();
+                station.remove("radius_m");
+            },
+            "/rotor/blade/stations/1/radius_m",
+            "missing field `radius_m`",
+        ),
+        (
+            &|d| d["rotor"]["blade"]["type"] = json!("beam"),
+            "/rotor/blade/type",
+            "unknown variant `beam`, expected one of `distributed`, `modal`, `typical_section`",
+        ),
+        (
+            &|d| {
+                d["rotor"]["blade"].as_object_mut().unwrap().remove("type");
+            },
+            "/rotor/blade/type",
+            "missing field `type`",
+        ),
+        (
+            &|d| d["rotor"]["blade"]["root"] = json!({"type": "hingeless", "flap_spring": 1.0}),
+            "/rotor/blade/root/flap_spring",
+            "unknown field `flap_spring`",
+        ),
+        (
+            &|d| d["rotor"]["blade"]["root"] = json!({"kind": "hingeless"}),
+            "/rotor/blade/root/type",
+            "missing field `type`",
+        ),
+        (
+            &|d| d["rotor"]["blade"] = json!("distributed"),
+            "/rotor/blade",
+            "invalid type: string, expected an object with a \"type\"",
+        ),
+    ];
+    for (edit, pointer, message) in cases {
+        let (got_pointer, got_message) = first_error(edit);
+        assert_eq!(got_pointer, pointer, "{got_message}");
+        assert!(
+            got_message.starts_with(message),
+            "{pointer}: {got_message:?} does not start with {message:?}"
+        );
+    }
+
+    // a typical section's blade, at the top level of its document
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/typical-section-hp1.json"
+    );
+    let mut section: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let field = section["blade"]
+        .as_object()
+        .unwrap()
+        .keys()
+        .find(|k| *k != "type")
+        .unwrap()
+        .clone();
+    section["blade"][&field] = json!("20");
+    let errors = AnalysisDocument::from_value(section).unwrap_err();
+    assert_eq!(errors.0[0].pointer, format!("/blade/{field}"));
+}

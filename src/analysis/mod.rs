@@ -240,17 +240,7 @@ pub(crate) fn parse_body<T: serde::de::DeserializeOwned>(
         ));
     }
     serde_path_to_error::deserialize(value).map_err(|e| {
-        let mut pointer = crate::validation::pointer_of(e.path());
-        let message = e.into_inner().to_string();
-        // serde reports a missing field at the object that lacks it and names the field in the
-        // message only ("missing field `section`"): the pointer names it too.
-        if let Some(name) = message
-            .strip_prefix("missing field `")
-            .and_then(|rest| rest.split('`').next())
-        {
-            pointer.push('/');
-            pointer.push_str(&crate::validation::escape_token(name));
-        }
+        let (pointer, message) = crate::validation::located(e.path(), e.inner().to_string());
         ValidationErrors::single(pointer, message)
     })
 }

@@ -26,7 +26,7 @@
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value, json};
 
-use crate::validation::{FieldError, ValidationErrors, pointer_of};
+use crate::validation::{FieldError, ValidationErrors, located};
 
 /// The most members one study may have.
 pub const MAX_MEMBERS: usize = 100;
@@ -148,8 +148,8 @@ pub fn parse(body: Value) -> Result<StudyRequest, ValidationErrors> {
         }
     }
     serde_path_to_error::deserialize(body).map_err(|e| {
-        let pointer = pointer_of(e.path());
-        ValidationErrors::single(pointer, e.inner().to_string())
+        let (pointer, message) = located(e.path(), e.inner().to_string());
+        ValidationErrors::single(pointer, message)
     })
 }
 

@@ -14,7 +14,7 @@ use crate::structure::section::{AerodynamicSpan, SectionGeometry};
 use crate::structure::typical_section::TypicalSection;
 use crate::validation::{ValidationErrors, Validator};
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum BladeDefinition {
     /// Distributed sectional properties, rotating finite-element beam.
@@ -23,6 +23,21 @@ pub enum BladeDefinition {
     Modal(ModalBlade),
     /// Two-degree-of-freedom heave-pitch section.
     TypicalSection(TypicalSection),
+}
+
+// Read by its tag and then its body, not by serde's derive, which buffers the body and would
+// report an error inside it at the definition itself (crate::validation::located).
+impl<'de> Deserialize<'de> for BladeDefinition {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        use crate::validation::{body_as, tagged_body};
+        const KINDS: &[&str] = &["distributed", "modal", "typical_section"];
+        let (kind, body) = tagged_body(deserializer, KINDS)?;
+        match kind {
+            "distributed" => body_as(body).map(Self::Distributed),
+            "modal" => body_as(body).map(Self::Modal),
+            _ => body_as(body).map(Self::TypicalSection),
+        }
+    }
 }
 
 /// Operating conditions that change the structural model besides the rotor speed.
@@ -40,8 +55,8 @@ impl BladeDefinition {
     /// Parses a JSON blade definition (errors name the field by JSON pointer) and validates it.
     pub fn from_json(value: &serde_json::Value) -> Result<Self, AnalysisError> {
         let blade: Self = serde_path_to_error::deserialize(value).map_err(|e| {
-            let pointer = crate::validation::pointer_of(e.path());
-            AnalysisError::Invalid(ValidationErrors::single(pointer, e.inner().to_string()))
+            let (pointer, message) = crate::validation::located(e.path(), e.inner().to_string());
+            AnalysisError::Invalid(ValidationErrors::single(pointer, message))
         })?;
         blade.validated()?;
         Ok(blade)

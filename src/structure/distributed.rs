@@ -113,11 +113,23 @@ pub struct HingelessRoot {
     pub torsion_spring_n_m_rad: Option<f64>,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
 #[serde(tag = "type", rename_all = "snake_case")]
 pub enum BladeRoot {
     Articulated(ArticulatedRoot),
     Hingeless(HingelessRoot),
+}
+
+// Read by its tag and then its body, as BladeDefinition is (crate::validation::located).
+impl<'de> Deserialize<'de> for BladeRoot {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        use crate::validation::{body_as, tagged_body};
+        let (kind, body) = tagged_body(deserializer, &["articulated", "hingeless"])?;
+        match kind {
+            "articulated" => body_as(body).map(Self::Articulated),
+            _ => body_as(body).map(Self::Hingeless),
+        }
+    }
 }
 
 /// A blade described by distributed properties.
