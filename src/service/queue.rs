@@ -538,7 +538,8 @@ pub async fn succeed(
     tx.commit().await
 }
 
-/// Marks a running analysis `failed` or `cancelled`.
+/// Marks a running analysis `failed` or `cancelled`, with the progress it had reached
+/// (`points`: done, total), which the row's periodic progress may trail.
 pub async fn finish_unsuccessfully(
     pool: &Pool,
     id: &str,
@@ -546,16 +547,20 @@ pub async fn finish_unsuccessfully(
     status: Status,
     error: Option<&str>,
     now: i64,
+    points: (i64, i64),
 ) -> Result<(), sqlx::Error> {
     sqlx::query(
         "UPDATE analyses SET status = $2, error = $3, finished_at = $4, lease_owner = NULL, \
-         lease_expires_at = NULL WHERE id = $1 AND status = 'running' AND lease_owner = $5",
+         lease_expires_at = NULL, points_done = $6, points_total = $7 \
+         WHERE id = $1 AND status = 'running' AND lease_owner = $5",
     )
     .bind(id)
     .bind(status.as_str())
     .bind(error)
     .bind(now)
     .bind(instance)
+    .bind(points.0)
+    .bind(points.1)
     .execute(pool)
     .await?;
     Ok(())

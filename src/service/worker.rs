@@ -178,6 +178,12 @@ fn run_one(shared: &Shared, rt: &Handle, job: Claimed) {
         Ok(document) => execute(shared, rt, &job, &handle, &document),
     };
     shared.runs.remove(&job.id);
+    // What a poll showed last (the worker's counters, fresher than the row): a failed or
+    // cancelled analysis keeps it instead of stepping back to the row's last write.
+    let points = (
+        i64::try_from(handle.done.load(Ordering::Relaxed)).unwrap_or(i64::MAX),
+        i64::try_from(handle.total.load(Ordering::Relaxed)).unwrap_or(i64::MAX),
+    );
 
     let instance = shared.instance.as_str();
     let mut ending = ending;
@@ -209,6 +215,7 @@ fn run_one(shared: &Shared, rt: &Handle, job: Claimed) {
                 Status::Failed,
                 Some(reason),
                 now,
+                points,
             )),
             Ending::Cancelled => rt.block_on(queue::finish_unsuccessfully(
                 &shared.pool,
@@ -217,6 +224,7 @@ fn run_one(shared: &Shared, rt: &Handle, job: Claimed) {
                 Status::Cancelled,
                 Some("cancelled by a client"),
                 now,
+                points,
             )),
             Ending::Interrupted => rt.block_on(queue::requeue(&shared.pool, &job.id, instance)),
             Ending::LeaseLost => Ok(()),

@@ -86,3 +86,46 @@ async fn cancel_queued_and_running_analyses() {
         .unwrap();
     assert_eq!(response.status(), 204);
 }
+
+/// A cancelled run keeps the progress a poll last showed (read from its worker while it ran)
+/// instead of stepping back to the row's last periodic write, here never made.
+#[tokio::test]
+async fn a_cancelled_run_keeps_the_progress_it_had_shown() {
+    let app = spawn_app_configured(|c| {
+        c.workers = 1;
+        c.progress_interval = Duration::from_secs(3600);
+    });
+    let running = app.submit(&docs::slow(22)).await;
+    let id = running["id"].as_str().unwrap();
+    let limit = Duration::from_secs(20);
+    app.wait_status(id, "running", limit).await;
+    let started = std::time::Instant::now();
+    let shown = loop {
+        let view: Value = app
+            .get(&format!("/v1/analyses/{id}"))
+            .await
+            .json()
+            .await
+            .unwrap();
+        let done = view["progress"]["points_done"].as_u64().unwrap();
+        if done > 0 {
+            break done;
+        }
+        assert!(started.elapsed() < limit, "no progress shown: {view}");
+        tokio::time::sleep(Duration::from_millis(20)).await;
+    };
+    let response = app
+        .client
+        .delete(app.url(&format!("/v1/analyses/{id}")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(response.status(), 202);
+    let done = app.wait_terminal(id, limit).await;
+    assert_eq!(done["status"], "cancelled", "{done}");
+    let points = done["progress"]["points_done"].as_u64().unwrap();
+    assert!(
+        points >= shown,
+        "{points} points after cancel, {shown} shown before"
+    );
+}

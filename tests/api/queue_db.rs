@@ -113,7 +113,7 @@ async fn a_live_lease_is_never_taken_and_an_expired_one_is() {
     queue::succeed(&pool, "a", "p1", "hash-a", result.clone(), 20)
         .await
         .unwrap();
-    queue::finish_unsuccessfully(&pool, "a", "p1", Status::Failed, Some("late"), 20)
+    queue::finish_unsuccessfully(&pool, "a", "p1", Status::Failed, Some("late"), 20, (0, 0))
         .await
         .unwrap();
     queue::requeue(&pool, "a", "p1").await.unwrap();
