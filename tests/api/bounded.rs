@@ -157,7 +157,10 @@ async fn an_804_byte_modes_document_is_refused_by_its_output_estimate() {
 #[tokio::test]
 async fn a_small_hp1_analysis_finishes_promptly_behind_fifty_big_ones() {
     let dir = tempfile::tempdir().unwrap();
-    let server = serve(&both(dir.path().join("s.db")), &[]);
+    // Small is an estimate of at most 1 s here: each big sweep is estimated at about 7 s and
+    // HP-1 at 0.02 s, so the premise does not hang on the default's 10 s (the big sweeps'
+    // estimate fell below it when the shared solves were calibrated in).
+    let server = serve(&both(dir.path().join("s.db")), &["--small-estimate-s", "1"]);
     let submitted = Instant::now();
     let mut big = Vec::new();
     for tag in 0..50 {
