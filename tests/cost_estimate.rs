@@ -80,6 +80,11 @@ fn the_output_estimate_is_within_a_factor_two_of_the_stored_result() {
             "seed-figure11-wing.json",
             example_value("seed-figure11-wing.json"),
         ),
+        // every inter-blade phase index, the aerodynamic roots most of the bytes
+        (
+            "hingeless-rotor-flutter.json",
+            example_value("hingeless-rotor-flutter.json"),
+        ),
     ];
     for (name, value) in cases {
         let document = parse(value);

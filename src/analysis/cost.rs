@@ -151,8 +151,9 @@ const IDENTIFICATION_SOLVES: f64 = 9.0;
 /// Stored bytes of one sweep mode record: compact JSON (≈ 330), its CSV row (≈ 150), its share
 /// of the plot's lines (≈ 40).
 const SWEEP_MODE_BYTES: f64 = 520.0;
-/// One aerodynamic root in the sweep's JSON.
-const SWEEP_ROOT_BYTES: f64 = 70.0;
+/// One aerodynamic root in the sweep's compact JSON (measured 127 B on
+/// hingeless-rotor-flutter, 2026-12-22).
+const SWEEP_ROOT_BYTES: f64 = 125.0;
 /// One mode at one rotor speed of a `modes` result (JSON, CSV row, plot).
 const MODES_MODE_BYTES: f64 = 450.0;
 /// One station point of a reported mode shape (measured: 342 MB for 60 speeds × 500 modes ×
@@ -415,7 +416,6 @@ fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
     let mut largest_system = 0.0f64;
     // whether the largest system is a check variant's (twice the strips, more modes)
     let mut largest_in_check = false;
-    let mut roots = 0.0;
     // Inter-blade phase indices: each is a sweep of its own of the models newly solved there.
     let per_phase = a.solved_models_per_phase();
     let solved: Vec<AeroModel> = per_phase.iter().flatten().copied().collect();
@@ -438,7 +438,6 @@ fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
             work_s += ASSUMED_CHECKED_ONSETS_PER_MODEL
                 * (IDENTIFICATION_SOLVES * solve + beam + marched * (beam + point_s));
         }
-        roots += strips * strip_states(model, on_rotor);
     }
     // the points are set up once for every index (PreparedBladeProblem::at_phase shares the
     // modal model at each rotor speed)
@@ -462,6 +461,22 @@ fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
     let model_count = models.len() as f64;
     // the stored points: every requested model at every index
     let reported_count = model_count * per_phase.len() as f64;
+    // Every stored point lists its aerodynamic roots, one per aerodynamic state, a result
+    // that reuses another's solves included (an index n != 0 has no inflow state).
+    let phases = a.blade_phases();
+    let inflow_at: Vec<bool> = if phases.is_empty() {
+        vec![on_rotor]
+    } else {
+        phases.iter().map(|&n| on_rotor && n == 0).collect()
+    };
+    let roots: f64 = inflow_at
+        .iter()
+        .flat_map(|&inflow| {
+            models
+                .iter()
+                .map(move |&m| strips * strip_states(m, inflow))
+        })
+        .sum();
     let models_driver = Driver::new("/aero_models", model_count);
     let points_driver = Driver::new("/sweep/count", points);
     let strips_driver = Driver::new("/strip_count", strips);
