@@ -422,3 +422,53 @@ fn whole_sweeps_fluttering_at_three_per_rev_give_the_identities_of_p0() {
     let (plus_plus_t, _) = onset(&trim, AeroModel::WagnerInflowPeriodic);
     assert!(close(plus_plus_t, plus_t), "{plus_plus_t} vs {plus_t}");
 }
+
+/// A discretisation-check warning names the inter-blade phase index its onset belongs to
+/// where the model's result is that index's own (Wagner+ on the collective, Wagner++), so
+/// that the indices' warnings are told apart; Wagner's check stands for every index and for
+/// Wagner+ off the collective (Wagner's system there) and names none.
+#[test]
+fn discretisation_warnings_name_the_index_of_their_onset() {
+    let mut doc = cheap_7ad();
+    doc["discretisation_check"] = json!(true);
+    let json = serde_json::to_value(run(doc)).unwrap();
+    let warnings: Vec<&str> = json["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w.as_str().unwrap())
+        .filter(|w| w.contains("not converged in the discretisation"))
+        .collect();
+    let mut named_off_the_collective = 0;
+    for onset in json["onsets"].as_array().unwrap() {
+        if onset["discretisation_check"]["warning"] != true {
+            continue;
+        }
+        let model = onset["aero_model"].as_str().unwrap();
+        let phase = &onset["blade_phase"];
+        let wagners = model == "wagner" || (model == "wagner_inflow" && phase["index"] != 0);
+        let label = if wagners {
+            "wagner: ".to_string()
+        } else {
+            format!(
+                "{model} (blade phase {}, {}): ",
+                phase["index"],
+                phase["name"].as_str().unwrap()
+            )
+        };
+        let at = format!(
+            "at {:.3} % of nominal",
+            onset["percent_nominal"].as_f64().unwrap()
+        );
+        assert!(
+            warnings
+                .iter()
+                .any(|w| w.starts_with(&label) && w.contains(&at)),
+            "no warning {label}... {at} among {warnings:#?}"
+        );
+        if !wagners && phase["index"] != 0 {
+            named_off_the_collective += 1;
+        }
+    }
+    assert!(named_off_the_collective > 0, "{warnings:#?}");
+}

@@ -1042,8 +1042,18 @@ fn discretisation_check(
         }
         SweepParameter::Airspeed => format!("{:.4} m/s", c.value),
     };
+    // The index is named where the model's result is the index's own: Wagner's (and the
+    // quasi-steady) system is the same at every index, and its check stands for all of them.
+    let index_dependent = c.model.has_inflow() || c.model.has_periodicity();
+    let phase = match &problem.operation {
+        Operation::Rotor { blade_count, .. } if index_dependent => {
+            let phase = BladePhase::new(problem.blade_phase, *blade_count);
+            format!(" (blade phase {}, {})", phase.index, phase.name)
+        }
+        _ => String::new(),
+    };
     let what = format!(
-        "{}: {} onset of {} at {at}",
+        "{}{phase}: {} onset of {} at {at}",
         c.model.name(),
         c.instability.name(),
         c.mode
@@ -1223,6 +1233,11 @@ fn output(
     };
     let rpm = |w: f64| w * 30.0 / PI;
     let percent = |w: f64| nominal.map(|n| 100.0 * w / n);
+    // A sweep value in a warning, with its unit (and per cent of nominal on a rotor).
+    let stated = |v: f64| match percent(v) {
+        Some(p) => format!("{v:.4} rad/s ({p:.2} % of nominal)"),
+        None => format!("{v:.4} m/s"),
+    };
     // Warnings name the index a model's points belong to.
     let label = |model: AeroModel, phase: &Option<BladePhase>| match phase {
         Some(ph) => format!("{} (blade phase {}, {})", model.name(), ph.index, ph.name),
@@ -1396,20 +1411,20 @@ fn output(
             label(c.model, phase),
             c.mode,
             c.instability.name(),
-            c.value
+            stated(c.value)
         ));
     }
     for (c, _, phase, _) in all.iter().filter(|(c, _, _, _)| c.damping_jump) {
         let wake = c.model.has_periodicity() && phase.as_ref().is_some_and(|p| p.index != 0);
         warnings.push(format!(
-            "{}: {}'s damping ratio jumps across {} between {:.4} and {:.4} (to {:.4} at {:.3} Hz) \
+            "{}: {}'s damping ratio jumps across {} between {} and {} (to {:.4} at {:.3} Hz) \
              instead of crossing it smoothly: the mode's branch ends there{}, so this {} is \
              where the jump was found, not a converged crossing (flagged damping_jump)",
             label(c.model, phase),
             c.mode,
             c.damping_threshold,
-            c.before_value,
-            c.after_value,
+            stated(c.before_value),
+            stated(c.after_value),
             -c.eigenvalue.re / c.eigenvalue.norm(),
             c.eigenvalue.im / (2.0 * PI),
             if wake {
