@@ -212,16 +212,18 @@ async fn three_instances_sixty_analyses_one_sigkilled_all_finish_once() {
     // kill the first instance while it runs an analysis and some have finished elsewhere
     let victim = instances[0].id.clone();
     let deadline = Instant::now() + Duration::from_secs(60);
+    let held_by_victim = || async {
+        sqlx::query("SELECT id FROM analyses WHERE status = 'running' AND lease_owner = $1")
+            .bind(&victim)
+            .fetch_all(&pool)
+            .await
+            .expect("read")
+            .iter()
+            .map(|r| r.get::<String, _>("id"))
+            .collect::<Vec<String>>()
+    };
     let held_at_kill: Vec<String> = loop {
-        let held: Vec<String> =
-            sqlx::query("SELECT id FROM analyses WHERE status = 'running' AND lease_owner = $1")
-                .bind(&victim)
-                .fetch_all(&pool)
-                .await
-                .expect("read")
-                .iter()
-                .map(|r| r.get("id"))
-                .collect();
+        let held = held_by_victim().await;
         let done: i64 =
             sqlx::query("SELECT COUNT(*) AS n FROM analyses WHERE status = 'succeeded'")
                 .fetch_one(&pool)
@@ -230,7 +232,9 @@ async fn three_instances_sixty_analyses_one_sigkilled_all_finish_once() {
                 .get("n");
         if !held.is_empty() && done >= 5 {
             instances[0].process.sigkill();
-            break held;
+            // What it held when it died (reaped: it writes nothing more, and no lease has
+            // expired yet): a run can end between the read above and the kill.
+            break held_by_victim().await;
         }
         assert!(
             Instant::now() < deadline,
