@@ -15,7 +15,10 @@ cd "$(dirname "$0")/.."
 python3 -m pip install --quiet --disable-pip-version-check schemathesis
 schemathesis --version
 
-cargo build --locked --bin rotorflutter
+# The binary as `cargo test` builds it for the service tests: the same features as the test
+# run before this in .ci/run (a plain `cargo build --bin` unifies features without the
+# dev-dependencies and recompiles axum, sqlx and tower-http, 2.5 minutes on 2 cores).
+cargo test --locked --no-run --test api
 bin="${CARGO_TARGET_DIR:-target}/debug/rotorflutter"
 
 work="$(mktemp -d)"
