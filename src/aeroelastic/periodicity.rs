@@ -284,21 +284,14 @@ pub fn track_fast(
         for iteration in 1..=iterations {
             let p = factor(omega);
             let (sys, norm) = reduced_at(p)?;
-            let start = Start {
-                value: s,
-                vector: q.clone(),
-            };
-            counts.newton += 1;
             // The eigenvalue alone at each factor; the last one's vectors and full residual
             // are checked below.
-            match newton_value(&sys, &start, &options) {
-                Ok((value, modal, steps)) => {
-                    counts.lu += steps;
+            match counted_newton_value(&sys, s, &q, &options, &mut counts) {
+                Some((value, modal)) => {
                     s = value;
                     q = modal;
                 }
-                Err(failure) => {
-                    counts.lu += failure.steps;
+                None => {
                     found = None;
                     last = None;
                     break;
@@ -434,4 +427,32 @@ fn dense_iteration(
     result
         .map(|m| (m, solves))
         .ok_or_else(|| AnalysisError::numerical("no periodicity iteration ran"))
+}
+
+/// One Newton solve on T(s) for the eigenvalue alone, from root `s` and modal vector `q`,
+/// counted in `counts` (the solve and its LUs, failed or not): the new root and its modal
+/// vector, or `None` when Newton fails a check. The periodicity, own-periodicity and
+/// returning-wake iterations each take one per step.
+pub(crate) fn counted_newton_value(
+    sys: &ReducedSystem,
+    s: Complex64,
+    q: &[Complex64],
+    options: &NewtonOptions,
+    counts: &mut SolveCounts,
+) -> Option<(Complex64, Vec<Complex64>)> {
+    let start = Start {
+        value: s,
+        vector: q.to_vec(),
+    };
+    counts.newton += 1;
+    match newton_value(sys, &start, options) {
+        Ok((value, modal, steps)) => {
+            counts.lu += steps;
+            Some((value, modal))
+        }
+        Err(failure) => {
+            counts.lu += failure.steps;
+            None
+        }
+    }
 }

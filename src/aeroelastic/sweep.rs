@@ -35,10 +35,8 @@ use super::classification::{
     CountedRoots, DIVERGENCE_PARTICIPATION, InstabilityKind, Root, UnstableCounts, is_real,
     kind_of, neutral_bound, verdict_damping_ratio,
 };
-use super::periodicity::{JUMP_BOUND, track_fast};
-use super::reduced::{
-    NewtonOptions, ReducedSystem, Start, newton_root, newton_value, system_norm_frobenius,
-};
+use super::periodicity::{JUMP_BOUND, counted_newton_value, track_fast};
+use super::reduced::{NewtonOptions, ReducedSystem, Start, newton_root, system_norm_frobenius};
 use super::setup::{PointSetup, RotorContext, SweepParameter, SweepProblem};
 use super::tracking::{self, SolveCounts, TrackedMode, identify, track};
 use super::work::{self, PairWork};
@@ -457,22 +455,10 @@ fn own_periodicity_newton(
     for _ in 0..settings.max_periodicity_iterations.max(1) {
         let omega = s.im;
         let sys = reduced(rotor.periodicity_factor(omega))?;
-        let start = Start {
-            value: s,
-            vector: q.clone(),
+        let Some((value, modal)) = counted_newton_value(&sys, s, &q, &options, counts) else {
+            return Ok(None);
         };
-        counts.newton += 1;
-        match newton_value(&sys, &start, &options) {
-            Ok((value, modal, steps)) => {
-                counts.lu += steps;
-                s = value;
-                q = modal;
-            }
-            Err(failure) => {
-                counts.lu += failure.steps;
-                return Ok(None);
-            }
-        }
+        (s, q) = (value, modal);
         let converged =
             (s.im - omega).abs() <= settings.periodicity_tolerance * s.im.abs().max(s_ref);
         last = Some(sys);

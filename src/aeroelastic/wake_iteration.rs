@@ -29,10 +29,8 @@ use nalgebra::DMatrix;
 
 use super::blade_phase::returning_wake;
 use super::classification::Root;
-use super::periodicity::{JUMP_BOUND, distinct_or_none};
-use super::reduced::{
-    NewtonOptions, ReducedSystem, Start, newton_root, newton_value, system_norm_frobenius,
-};
+use super::periodicity::{JUMP_BOUND, counted_newton_value, distinct_or_none};
+use super::reduced::{NewtonOptions, ReducedSystem, Start, newton_root, system_norm_frobenius};
 use super::setup::{PointSetup, RotorContext};
 use super::system::assemble_with_wake;
 use super::tracking::{
@@ -244,21 +242,14 @@ pub fn track_returning_wake_fast(
                     }
                 },
             };
-            let start = Start {
-                value: s,
-                vector: q.clone(),
-            };
-            counts.newton += 1;
             // The eigenvalue alone at each frequency; the last one's vectors and full
             // residual are checked below.
-            match newton_value(&sys, &start, &options) {
-                Ok((value, modal, steps)) => {
-                    counts.lu += steps;
+            match counted_newton_value(&sys, s, &q, &options, &mut counts) {
+                Some((value, modal)) => {
                     s = value;
                     q = modal;
                 }
-                Err(failure) => {
-                    counts.lu += failure.steps;
+                None => {
                     found = None;
                     last = None;
                     break;
