@@ -39,10 +39,15 @@ impl Configuration {
 }
 
 fn document(strip_count: usize, solver: &str) -> AnalysisDocument {
-    configured(strip_count, solver, Configuration::Default)
+    configured(strip_count, solver, "onsets", Configuration::Default)
 }
 
-fn configured(strip_count: usize, solver: &str, configuration: Configuration) -> AnalysisDocument {
+fn configured(
+    strip_count: usize,
+    solver: &str,
+    aerodynamic_roots: &str,
+    configuration: Configuration,
+) -> AnalysisDocument {
     let path = format!("{}/examples/erato-like.json", env!("CARGO_MANIFEST_DIR"));
     let mut value: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(path).expect("example exists"))
@@ -57,6 +62,7 @@ fn configured(strip_count: usize, solver: &str, configuration: Configuration) ->
     };
     value["sweep"]["count"] = points.into();
     value["solver"] = solver.into();
+    value["aerodynamic_roots"] = aerodynamic_roots.into();
     if configuration == Configuration::Collective {
         value["blade_phases"] = serde_json::json!([0]);
         value["discretisation_check"] = false.into();
@@ -84,9 +90,18 @@ fn flutter_sweep(c: &mut Criterion) {
     if std::env::args().any(|a| a == "--bench") {
         for configuration in [Configuration::Collective, Configuration::Default] {
             for strips in [20, 80] {
-                for solver in ["dense", "fast"] {
+                // The reference, the fast solver with every point's aerodynamic roots (the
+                // previous default) and the default, which certifies the points between.
+                for (solver, roots) in [("dense", "all"), ("fast", "all"), ("fast", "onsets")] {
+                    // ROTORFLUTTER_BENCH_ONLY="<strips> <solver> <roots>" (e.g. "80 fast
+                    // onsets") runs that breakdown alone, for a profiler.
+                    if let Ok(only) = std::env::var("ROTORFLUTTER_BENCH_ONLY")
+                        && only != format!("{strips} {solver} {roots}")
+                    {
+                        continue;
+                    }
                     breakdown(
-                        &configured(strips, solver, configuration),
+                        &configured(strips, solver, roots, configuration),
                         strips,
                         configuration,
                     );
@@ -122,10 +137,16 @@ fn breakdown(doc: &AnalysisDocument, strips: usize, configuration: Configuration
     let AnalysisOutput::FlutterSweep(out) = out else {
         panic!("a flutter sweep")
     };
-    let solver = out.solver.name();
+    let solver = format!(
+        "{}, aerodynamic_roots {}",
+        out.solver.name(),
+        out.aerodynamic_roots.name()
+    );
+    let bytes = serde_json::to_vec(&out).expect("serialises").len();
     let mut eigen = 0.0;
     let mut floor = 0.0;
     let (mut solves, mut lus, mut fallbacks) = (0, 0, 0);
+    let (mut certified, mut certificate_fallbacks) = (0, 0);
     for r in &out.results {
         // Each result's solve is timed on its own index's system (off the collective there is
         // no inflow state: a smaller system than the collective's).
@@ -153,20 +174,26 @@ fn breakdown(doc: &AnalysisDocument, strips: usize, configuration: Configuration
         solves += r.eigen_solves;
         lus += r.lu_factorisations;
         fallbacks += r.periodicity_fallbacks;
+        certified += r.certified_points;
+        certificate_fallbacks += r.certificate_fallbacks;
         eprintln!(
-            "{:>24}: dimension {:3}, {:5} eigen-solves at {:.2} ms, {:5} LUs, {} fallbacks",
+            "{:>24}: dimension {:3}, {:5} eigen-solves at {:.2} ms, {:5} LUs, {} fallbacks, \
+             {} certified points, {} certificate fallbacks",
             r.aero_model.name(),
             r.system_dimension,
             r.eigen_solves,
             1e3 * per_solve,
             r.lu_factorisations,
-            r.periodicity_fallbacks
+            r.periodicity_fallbacks,
+            r.certified_points,
+            r.certificate_fallbacks
         );
     }
     eprintln!(
         "{}: {strips} strips, {solver}: whole sweep {total:.2} s, {solves} eigen-solves ({:.2} s = {:.0} %), \
-         {lus} LUs, {fallbacks} fallbacks, {} onsets; dense floor (one solve per point per \
-         model) {floor:.2} s; sweep / floor = {:.2}",
+         {lus} LUs, {fallbacks} fallbacks, {certified} certified points, \
+         {certificate_fallbacks} certificate fallbacks, {} onsets, {bytes} bytes of JSON; dense \
+         floor (one solve per point per model) {floor:.2} s; sweep / floor = {:.2}",
         configuration.name(),
         eigen,
         100.0 * eigen / total,

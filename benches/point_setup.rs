@@ -116,6 +116,7 @@ fn point_setup(c: &mut Criterion) {
             max_periodicity_iterations: sweep.periodicity.max_iterations,
             identification_steps: 8,
             solver: sweep.solver,
+            aerodynamic_roots: sweep.aerodynamic_roots,
         };
         share("setup per point (BladeProblem)", &problem, &settings);
         share("setup reused (prepared)", &prepared, &settings);

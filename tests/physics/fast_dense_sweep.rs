@@ -28,6 +28,11 @@ fn example(name: &str) -> Value {
 
 fn run(mut doc: Value, solver: &str) -> Value {
     doc["solver"] = solver.into();
+    // The reference lists every point's aerodynamic roots; the fast solver runs at the
+    // default, where they are listed at the reported points and certified elsewhere.
+    if solver == "dense" {
+        doc["aerodynamic_roots"] = "all".into();
+    }
     let doc = AnalysisDocument::from_value(doc).expect("valid");
     let out = with_silent_control(|c| doc.run(c)).expect("runs");
     let AnalysisOutput::FlutterSweep(_) = &out else {
@@ -49,8 +54,8 @@ fn items<'a>(v: &'a Value, key: &str) -> &'a Vec<Value> {
 }
 
 /// Compares the two solvers' outputs of `doc`; returns (dense solves, fast dense solves, fast
-/// LUs, fast fallbacks) summed over the models.
-fn compare(name: &str, doc: Value) -> [u64; 4] {
+/// LUs, fast fallbacks, certified points, certificate fallbacks) summed over the models.
+fn compare(name: &str, doc: Value) -> [u64; 6] {
     let range = (num(&doc["sweep"], "to") - num(&doc["sweep"], "from")).abs();
     let step = range / (num(&doc["sweep"], "count") - 1.0);
     let mut jumps = 0;
@@ -58,7 +63,7 @@ fn compare(name: &str, doc: Value) -> [u64; 4] {
     let fast = run(doc, "fast");
     assert_eq!(dense["solver"], "dense");
     assert_eq!(fast["solver"], "fast");
-    let mut counts = [0; 4];
+    let mut counts = [0; 6];
     let (dm, fm) = (items(&dense, "results"), items(&fast, "results"));
     assert_eq!(dm.len(), fm.len(), "{name}");
     for (d, f) in dm.iter().zip(fm) {
@@ -68,6 +73,8 @@ fn compare(name: &str, doc: Value) -> [u64; 4] {
         counts[1] += f["eigen_solves"].as_u64().expect("count");
         counts[2] += f["lu_factorisations"].as_u64().expect("count");
         counts[3] += f["periodicity_fallbacks"].as_u64().expect("count");
+        counts[4] += f["certified_points"].as_u64().expect("count");
+        counts[5] += f["certificate_fallbacks"].as_u64().expect("count");
         assert_eq!(
             d["lu_factorisations"], 0,
             "{name} {model}: dense does no LU"
@@ -95,7 +102,21 @@ fn compare(name: &str, doc: Value) -> [u64; 4] {
                 assert_eq!(x["periodicity_converged"], y["periodicity_converged"]);
                 assert_eq!(x["low_confidence"], y["low_confidence"]);
             }
-            // Every other root, Wagner++'s own-periodicity ones by Newton under fast.
+            // The least damped root: a certified point's is the dense solve's.
+            let (la, lb) = (&a["least_damped_root"], &b["least_damped_root"]);
+            assert_eq!(la["kind"], lb["kind"], "{name} {model} at {at}");
+            assert_eq!(la["mode"], lb["mode"], "{name} {model} at {at}");
+            assert!(
+                (num(la, "damping_ratio") - num(lb, "damping_ratio")).abs() <= DAMPING_ABSOLUTE,
+                "{name} {model} at {at}: least damped {lb} (fast) vs {la} (dense)"
+            );
+            // Every other root where the fast solver lists them (Wagner++'s own-periodicity
+            // ones by Newton under fast).
+            assert_eq!(a["aerodynamic_roots_listed"], true);
+            if b["aerodynamic_roots_listed"] != true {
+                assert!(items(b, "aerodynamic_roots").is_empty());
+                continue;
+            }
             let (ar, br) = (items(a, "aerodynamic_roots"), items(b, "aerodynamic_roots"));
             assert_eq!(ar.len(), br.len(), "{name} {model} at {at}");
             for (x, y) in ar.iter().zip(br) {
@@ -176,11 +197,13 @@ fn compare(name: &str, doc: Value) -> [u64; 4] {
     };
     assert_eq!(words(&dense), words(&fast), "{name}");
     eprintln!(
-        "{name}: dense {} solves; fast {} solves + {} LUs, {} fallbacks; {} onsets ({jumps} jumps)",
+        "{name}: dense {} solves; fast {} solves + {} LUs, {} fallbacks, {} certified points, {} certificate fallbacks; {} onsets ({jumps} jumps)",
         counts[0],
         counts[1],
         counts[2],
         counts[3],
+        counts[4],
+        counts[5],
         items(&fast, "onsets").len()
     );
     counts
@@ -219,19 +242,19 @@ fn fast_equals_dense_on_hingeless_rotor_flutter() {
     );
 }
 
-/// Airstream sweeps have no periodicity: both solvers take the same single solve per point
-/// (no LU); only the onset refinement differs (Illinois steps instead of bisection, so no
-/// more solves than bisection).
+/// Airstream sweeps have no periodicity: the fast solver certifies most points (Newton on
+/// T(s) and the argument-principle count) where the dense solver solves each, so it takes
+/// fewer dense solves.
 #[test]
 fn fast_equals_dense_on_the_airstream_examples() {
     let counts = compare("typical-section-hp1", example("typical-section-hp1.json"));
-    assert!(counts[1] <= counts[0] && counts[2] == 0, "{counts:?}");
+    assert!(counts[1] < counts[0] && counts[4] > 0, "{counts:?}");
     let mut goland = example("goland-wing.json");
     goland["strip_count"] = 10.into();
     goland["sweep"]["count"] = 31.into();
     goland["discretisation_check"] = false.into();
     let counts = compare("goland-wing", goland);
-    assert!(counts[1] <= counts[0] && counts[2] == 0, "{counts:?}");
+    assert!(counts[1] < counts[0] && counts[4] > 0, "{counts:?}");
 }
 
 /// Every flutter-sweep example is covered above.

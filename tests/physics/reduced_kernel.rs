@@ -8,11 +8,11 @@ use rotorflutter::aero::AeroModel;
 use rotorflutter::aero::strip::LoadComponents;
 use rotorflutter::aeroelastic::classification::neutral_bound;
 use rotorflutter::aeroelastic::eigen::{EigenPair, eigen_upper_half};
-use rotorflutter::aeroelastic::reduced::unknown_roots_right_of;
 use rotorflutter::aeroelastic::reduced::{
     Coverage, FailureReason, Incomplete, NewtonOptions, ReducedSystem, RootSet, Start, all_roots,
     apply_system, newton_root, system_norm_frobenius,
 };
+use rotorflutter::aeroelastic::reduced::{Wedge, unknown_roots_in, unknown_roots_right_of};
 use rotorflutter::aeroelastic::setup::{PointSetup, SweepProblem};
 use rotorflutter::aeroelastic::system::{AeroStrip, assemble};
 use rotorflutter::aeroelastic::trim::BladeProblem;
@@ -614,6 +614,75 @@ fn unknown_root_count_right_of_a_line_matches_the_dense_solve() {
         }
     }
     assert!(conclusive >= 18, "{conclusive} conclusive counts");
+}
+
+/// The unknown roots of the dense solve inside `wedge`, each conjugate pair counted twice.
+fn dense_unknown_in(pairs: &[EigenPair], known: &[Complex64], wedge: Wedge) -> usize {
+    pairs
+        .iter()
+        .filter(|d| (d.value - wedge.apex).arg().abs() < wedge.half_opening)
+        .filter(|d| !known.iter().any(|k| (k - d.value).norm() < 1e-6 * k.norm()))
+        .map(|d| if d.value.im == 0.0 { 1 } else { 2 })
+        .sum()
+}
+
+/// The wedge count (src/aeroelastic/reduced/count.rs, `Wedge::less_damped_than`: every root
+/// with Re s > -σ_0 or a damping ratio below ζ) against the dense solve, on the rotor examples
+/// (8 strips, 6 modes, nominal speed, Wagner and Wagner+): with the structural roots known and
+/// the wedge at 0.9 of their least damping ratio it is conclusive and 0 in every case (the
+/// certificate the fast solver's points rest on); with the least damped structural root left
+/// out (ζ below 0.15) and the wedge at ζ = 0.3 it is conclusive and counts that root and its
+/// conjugate; at ζ = 0.05, 0.2 and 0.5 every
+/// conclusive count equals the dense count.
+#[test]
+fn unknown_root_count_in_a_wedge_matches_the_dense_solve() {
+    let mut conclusive = 0;
+    for name in ["erato-like.json", "7ad-like.json", "hingeless.json"] {
+        let (problem, scale) = problem(name, 8, Some(6));
+        let setup = problem.setup_at(scale).unwrap();
+        let previous = problem.setup_at(0.98 * scale).unwrap();
+        let sigma = bound(&setup);
+        for model in [AeroModel::Wagner, AeroModel::WagnerInflow] {
+            let (set, pairs) = kernel(&setup, &previous, model, 1.0);
+            let strips = strips_at(&setup, model, 1.0);
+            let sys = ReducedSystem::new(&setup.structure, &strips, 1.0).unwrap();
+            let mut known: Vec<Complex64> = set.roots[..set.structural_count]
+                .iter()
+                .map(|r| r.value)
+                .collect();
+            let zeta = |s: &Complex64| -s.re / s.norm();
+            known.sort_by(|a, b| zeta(a).total_cmp(&zeta(b)));
+            let zeta_min = zeta(&known[0]);
+            assert!(
+                zeta_min > 0.0 && zeta_min < 0.15,
+                "{name} {model:?}: ζ_min {zeta_min}"
+            );
+            let certificate = Wedge::less_damped_than(0.9 * zeta_min, sigma);
+            assert_eq!(
+                unknown_roots_in(&sys, &known, certificate).unwrap(),
+                Some(0),
+                "{name} {model:?}: the certificate"
+            );
+            let wider = Wedge::less_damped_than(0.3, sigma);
+            assert_eq!(
+                unknown_roots_in(&sys, &known[1..], wider).unwrap(),
+                Some(2 + dense_unknown_in(&pairs, &known, wider)),
+                "{name} {model:?}: the least damped root left out"
+            );
+            for z in [0.05, 0.2, 0.5] {
+                let wedge = Wedge::less_damped_than(z, sigma);
+                if let Some(k) = unknown_roots_in(&sys, &known, wedge).unwrap() {
+                    assert_eq!(
+                        k,
+                        dense_unknown_in(&pairs, &known, wedge),
+                        "{name} {model:?} ζ {z}"
+                    );
+                    conclusive += 1;
+                }
+            }
+        }
+    }
+    assert!(conclusive >= 12, "{conclusive} of 18 conclusive");
 }
 
 /// HP-1 under Wagner at U/(bω_α) = 2.5, past its flutter speed: with the fluttering root left

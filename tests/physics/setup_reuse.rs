@@ -17,7 +17,9 @@
 
 use rotorflutter::aero::AeroModel;
 use rotorflutter::aeroelastic::setup::SweepProblem;
-use rotorflutter::aeroelastic::sweep::{Solver, SweepResult, SweepSettings, run_sweep};
+use rotorflutter::aeroelastic::sweep::{
+    AerodynamicRoots, Solver, SweepResult, SweepSettings, run_sweep,
+};
 use rotorflutter::aeroelastic::trim::{BladeProblem, Operation};
 use rotorflutter::analysis::AnalysisDocument;
 use rotorflutter::analysis::with_silent_control;
@@ -242,6 +244,7 @@ fn sweep_of(mut doc: Value) -> (BladeProblem, SweepSettings) {
         max_periodicity_iterations: sweep.periodicity.max_iterations,
         identification_steps: 8,
         solver: Solver::Fast,
+        aerodynamic_roots: AerodynamicRoots::All,
     };
     (sweep.problem().expect("a blade problem"), settings)
 }

@@ -17,7 +17,9 @@ use std::sync::Arc;
 use rotorflutter::aero::AeroModel;
 use rotorflutter::aeroelastic::setup::SweepProblem;
 use rotorflutter::aeroelastic::solution_cache::SolutionCache;
-use rotorflutter::aeroelastic::sweep::{Solver, SweepResult, SweepSettings, run_sweep};
+use rotorflutter::aeroelastic::sweep::{
+    AerodynamicRoots, Solver, SweepResult, SweepSettings, run_sweep,
+};
 use rotorflutter::aeroelastic::trim::BladeProblem;
 use rotorflutter::analysis::{AnalysisDocument, with_silent_control};
 
@@ -48,6 +50,7 @@ fn erato_like() -> (BladeProblem, SweepSettings) {
         max_periodicity_iterations: sweep.periodicity.max_iterations,
         identification_steps: 8,
         solver: Solver::Fast,
+        aerodynamic_roots: AerodynamicRoots::All,
     };
     (sweep.problem().expect("a blade problem"), settings)
 }

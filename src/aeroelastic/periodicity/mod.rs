@@ -9,8 +9,11 @@
 //!
 //! The fast paths share [`newton`]'s checks and fall back to the dense iteration per mode,
 //! counted in [`SolveCounts::fallbacks`]. A Wagner++ root that no mode is joined to is judged
-//! at its own periodicity factor by [`own`].
+//! at its own periodicity factor by [`own`]. Without a periodicity factor, the fast solver
+//! under `aerodynamic_roots: "onsets"` skips the dense solve where [`continuation`] follows
+//! the modes and certifies the other roots.
 
+pub mod continuation;
 pub mod dense;
 pub mod fast;
 pub mod newton;

@@ -76,6 +76,12 @@ pub struct SolveCounts {
     /// Dense solutions found already solved for an identical system
     /// (crate::aeroelastic::problem::solution_cache), not counted in `dense`.
     pub shared: usize,
+    /// Points whose other roots were certified by an argument-principle count instead of a
+    /// dense solve (crate::aeroelastic::periodicity::continuation).
+    pub certified: usize,
+    /// Points where continuation or the certificate failed or could not tell, solved densely
+    /// instead.
+    pub certificate_fallbacks: usize,
 }
 
 impl SolveCounts {
@@ -95,6 +101,8 @@ impl std::ops::AddAssign for SolveCounts {
         self.newton += other.newton;
         self.fallbacks += other.fallbacks;
         self.shared += other.shared;
+        self.certified += other.certified;
+        self.certificate_fallbacks += other.certificate_fallbacks;
     }
 }
 

@@ -32,7 +32,7 @@
 //!
 //! Cost (benches/reduced_kernel.rs): the structural roots are O(S·n²) per Newton step; the
 //! aerodynamic roots of [`aerodynamic::all_roots`] are 3S roots at O(S·n²) per step, O(S²·n²)
-//! in all, and measured slower than one dense solve; the count is 2·32 + 1 evaluations of
+//! in all, and measured slower than one dense solve; the count is 2·16 + 1 evaluations (up to 2·32 + 1 when refined) of
 //! O(S·n²).
 //!
 //! Sign conventions are those of crate::aeroelastic::system: q modal, h = -flap (plunge
@@ -47,7 +47,7 @@ pub mod vectors;
 pub use aerodynamic::{
     Coverage, Incomplete, RootSet, SEPARATION, StripPole, all_roots, strip_poles,
 };
-pub use count::{resolvent_trace, unknown_roots_right_of};
+pub use count::{Wedge, resolvent_trace, unknown_roots_in, unknown_roots_right_of};
 pub use newton::{
     FailureReason, NewtonFailure, NewtonOptions, ReducedRoot, Start, newton_root, newton_value,
 };

@@ -49,12 +49,14 @@ use self::point::{SweepContext, evaluate, solve_point, verdict_margin};
 pub use self::refine::{JUMP_DAMPING_RATIO, JUMP_SLOPE_FACTOR, damping_jump};
 use self::refine::{refine_counted, refine_tracked};
 pub use self::settings::{
-    Crossing, CrossingKind, Event, ModelSweep, NamedPairWork, PointResult, Solver, SweepResult,
-    SweepSettings,
+    AerodynamicRoots, Crossing, CrossingKind, Event, ModelSweep, NamedPairWork, PointResult,
+    RootCoverage, Solver, SweepResult, SweepSettings,
 };
 use crate::aeroelastic::classification::{CountedRoots, is_real};
 use crate::aeroelastic::problem::setup::SweepProblem;
 use crate::aeroelastic::problem::solution::SolveCounts;
+use crate::aeroelastic::problem::solve::solve_shared;
+use crate::aeroelastic::tracking::{all_roots, join};
 use crate::control::RunControl;
 use crate::error::AnalysisError;
 
@@ -80,9 +82,12 @@ pub fn run_sweep(
         })
         .collect();
     let mut done = 0;
-    for &value in values {
+    let last = values.len().saturating_sub(1);
+    for (i, &value) in values.iter().enumerate() {
         control.checkpoint()?;
         let point = evaluate(problem, value)?;
+        // The last point's roots are reported: solved densely, as every AUDIT_INTERVAL-th.
+        let audit = i % AUDIT_INTERVAL == 0 || i == last;
         for sweep in &mut sweeps {
             sweep.system_dimension = 2 * point.setup.structure.mode_count()
                 + point
@@ -92,7 +97,7 @@ pub fn run_sweep(
                     .map(|s| s.model.state_space().n_states)
                     .sum::<usize>();
             let previous = sweep.points.last().map(|p| p.modes.as_slice());
-            let result = solve_point(&point, sweep.model, previous, settings, control)?;
+            let result = solve_point(&point, sweep.model, previous, settings, control, audit)?;
             sweep.solves += result.solves;
             sweep.points.push(result);
             done += 1;
@@ -112,7 +117,9 @@ pub fn run_sweep(
             model: sweep.model,
             control,
         };
-        crossings.extend(find_crossings(&context, sweep, &mut counts)?);
+        let found = find_crossings(&context, sweep, &mut counts)?;
+        complete_reported_roots(&context, sweep, &found, &mut counts)?;
+        crossings.extend(found);
         sweep.solves += counts;
     }
     crossings.sort_by(|x, y| x.value.total_cmp(&y.value));
@@ -121,6 +128,56 @@ pub fn run_sweep(
         models: sweeps,
         crossings,
     })
+}
+
+/// Points between the dense solves that audit the continuation of a certified sweep
+/// (crate::aeroelastic::periodicity::continuation): a wrong root that passed every check is
+/// corrected there.
+pub const AUDIT_INTERVAL: usize = 16;
+
+/// Marks the points whose aerodynamic roots the output reports ([`PointResult::roots_reported`]):
+/// the first and last, both ends of each crossing's grid bracket, and those already so marked;
+/// a certified one among them is solved densely for its roots (its modes stay as tracked).
+fn complete_reported_roots(
+    context: &SweepContext,
+    sweep: &mut ModelSweep,
+    crossings: &[Crossing],
+    counts: &mut SolveCounts,
+) -> Result<(), AnalysisError> {
+    let Some(last) = sweep.points.len().checked_sub(1) else {
+        return Ok(());
+    };
+    let mut wanted = vec![false; sweep.points.len()];
+    wanted[0] = true;
+    wanted[last] = true;
+    for c in crossings {
+        let i = sweep
+            .points
+            .partition_point(|p| p.value < c.value)
+            .min(last);
+        wanted[i] = true;
+        if i > 0 && !c.from_sweep_start {
+            wanted[i - 1] = true;
+        }
+    }
+    for (p, wanted) in sweep.points.iter_mut().zip(wanted) {
+        if !wanted {
+            continue;
+        }
+        if p.coverage == RootCoverage::Certified {
+            context.control.checkpoint()?;
+            let point = context.evaluate(p.value)?;
+            let (solution, cost) = solve_shared(&point.setup, &point.basis, sweep.model, 1.0)?;
+            *counts += cost;
+            let s_ref = point
+                .track_context(sweep.model, context.settings, context.control)
+                .s_ref();
+            p.roots = all_roots(&solution, &join(&p.modes, &solution, s_ref));
+            p.coverage = RootCoverage::Complete;
+        }
+        p.roots_reported = true;
+    }
+    Ok(())
 }
 
 /// Every crossing of one model's sweep, refined.

@@ -4,9 +4,10 @@
 
 use nalgebra::DMatrix;
 
-use super::settings::{PointResult, SweepSettings};
+use super::settings::{AerodynamicRoots, PointResult, RootCoverage, Solver, SweepSettings};
 use crate::aero::AeroModel;
 use crate::aeroelastic::classification::{Root, verdict_damping_ratio};
+use crate::aeroelastic::periodicity::continuation::{CertifiedPoint, track_certified};
 use crate::aeroelastic::periodicity::own::{OwnSolution, own_periodicity};
 use crate::aeroelastic::periodicity::track_modes;
 use crate::aeroelastic::problem::setup::{PointSetup, SweepProblem};
@@ -63,26 +64,88 @@ impl SweepContext<'_> {
         evaluate(self.problem, value)
     }
 
-    /// [`solve_point`] of this model.
+    /// [`solve_point`] of this model (no audit).
     pub(crate) fn solve(
         &self,
         point: &Evaluated,
         previous: Option<&[TrackedMode]>,
     ) -> Result<PointResult, AnalysisError> {
-        solve_point(point, self.model, previous, self.settings, self.control)
+        solve_point(
+            point,
+            self.model,
+            previous,
+            self.settings,
+            self.control,
+            false,
+        )
     }
 }
 
-/// Tracks `previous` into `point` (identifying first when there is no previous).
+/// Whether a point of `model` at `setup` may skip its dense solve under `settings`: the fast
+/// solver under `aerodynamic_roots: "onsets"`, a model without a periodicity factor at this
+/// point (crate::aeroelastic::periodicity::continuation), and not the system that Wagner++
+/// solves densely at this point anyway (its lag roots' and start vectors' system: Wagner+'s
+/// on the collective, Wagner's off it), which shares that solve
+/// (crate::aeroelastic::problem::solution_cache) for nothing.
+fn may_certify(setup: &PointSetup, model: AeroModel, settings: &SweepSettings) -> bool {
+    let Some(rotor) = setup.rotor else {
+        return settings.solver == Solver::Fast
+            && settings.aerodynamic_roots == AerodynamicRoots::Onsets;
+    };
+    let periodic_reference = if rotor.drives_uniform_inflow() {
+        AeroModel::WagnerInflow
+    } else {
+        AeroModel::Wagner
+    };
+    let shared_with_periodic =
+        model == periodic_reference && settings.models.iter().any(|m| m.has_periodicity());
+    settings.solver == Solver::Fast
+        && settings.aerodynamic_roots == AerodynamicRoots::Onsets
+        && !model.has_periodicity()
+        && !shared_with_periodic
+}
+
+/// Tracks `previous` into `point` (identifying first when there is no previous). With a
+/// previous point and [`may_certify`], the modes are followed by continuation and the other
+/// roots certified, unless `audit` asks for the dense solve; a failed continuation or
+/// certificate falls back to it ([`RootCoverage`]).
 pub(crate) fn solve_point(
     point: &Evaluated,
     model: AeroModel,
     previous: Option<&[TrackedMode]>,
     settings: &SweepSettings,
     control: &RunControl,
+    audit: bool,
 ) -> Result<PointResult, AnalysisError> {
     let identified;
     let mut solves = SolveCounts::default();
+    let mut coverage = RootCoverage::Complete;
+    if let Some(previous) = previous
+        && !audit
+        && may_certify(&point.setup, model, settings)
+    {
+        let ctx = point.track_context(model, settings, control);
+        let (certified, counts) = track_certified(&ctx, previous)?;
+        solves += counts;
+        match certified {
+            Some(CertifiedPoint { modes, roots }) => {
+                return Ok(PointResult {
+                    value: point.setup.value,
+                    rotor_speed_rad_s: point.setup.rotor.map(|r| r.rotor_speed_rad_s),
+                    modes,
+                    roots,
+                    coverage: RootCoverage::Certified,
+                    roots_reported: false,
+                    neutral_bound: point.setup.neutral_bound(),
+                    solves,
+                });
+            }
+            None => {
+                solves.certificate_fallbacks += 1;
+                coverage = RootCoverage::Uncertified;
+            }
+        }
+    }
     let previous = match previous {
         Some(p) => p,
         None => {
@@ -115,6 +178,9 @@ pub(crate) fn solve_point(
         rotor_speed_rad_s: point.setup.rotor.map(|r| r.rotor_speed_rad_s),
         modes,
         roots,
+        coverage,
+        roots_reported: settings.aerodynamic_roots == AerodynamicRoots::All
+            || coverage == RootCoverage::Uncertified,
         neutral_bound: point.setup.neutral_bound(),
         solves,
     })

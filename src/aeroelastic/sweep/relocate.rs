@@ -91,7 +91,7 @@ pub fn relocate(
     let start = crossing.before_value;
     let point = evaluate(variant, start)?;
     let scale = reference_scale(&point.setup);
-    let first = solve_point(&point, model, None, settings, control)?;
+    let first = solve_point(&point, model, None, settings, control, false)?;
     let threshold = crossing.damping_threshold;
     let margin = |p: &PointResult, index: usize| p.modes[index].damping_ratio() - threshold;
     let (follower, first_root) = match crossing.event {
@@ -165,6 +165,7 @@ pub fn relocate(
             Some(&previous.result.modes),
             settings,
             control,
+            false,
         )?;
         let next = follow(next, previous.root.as_ref());
         if happened(&next) == forward {
@@ -211,7 +212,14 @@ pub fn relocate(
             None => 0.5 * (lo.result.value + hi.result.value),
         };
         let point = evaluate(variant, x)?;
-        let result = solve_point(&point, model, Some(&lo.result.modes), settings, control)?;
+        let result = solve_point(
+            &point,
+            model,
+            Some(&lo.result.modes),
+            settings,
+            control,
+            false,
+        )?;
         let probe = follow(result, lo.root.as_ref());
         bisections += 1;
         let lo_side = happened(&probe) == happened(&lo);

@@ -27,6 +27,57 @@ pub struct SweepSettings {
     /// Continuation steps of the first point's mode identification.
     pub identification_steps: usize,
     pub solver: Solver,
+    /// Whether every point solves for its aerodynamic roots, or only where they are reported
+    /// (with the others certified, [`RootCoverage::Certified`]).
+    pub aerodynamic_roots: AerodynamicRoots,
+}
+
+/// Where a sweep's points solve for their aerodynamic lag roots (the roots no structural mode
+/// is joined to).
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+    utoipa::ToSchema,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum AerodynamicRoots {
+    /// Solved and reported at the sweep's first and last points, at both ends of every onset's
+    /// grid bracket and wherever a point could not be certified. Elsewhere, under the fast
+    /// solver, the structural roots are followed by Newton on T(s) and an argument-principle
+    /// count proves that no other root is unstable, neutral or less damped than they
+    /// (crate::aeroelastic::periodicity::continuation).
+    #[default]
+    Onsets,
+    /// Solved and reported at every point (one dense eigen-solve per point and system).
+    All,
+}
+
+impl AerodynamicRoots {
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Onsets => "onsets",
+            Self::All => "all",
+        }
+    }
+}
+
+/// What a point's `roots` hold.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RootCoverage {
+    /// Every root of the system, from a dense solve.
+    Complete,
+    /// The tracked modes' roots only; an argument-principle count proved that the system has
+    /// no other root that is unstable, neutral or less damped than they (to 1e-3 of the least
+    /// damping ratio: crate::aeroelastic::periodicity::continuation).
+    Certified,
+    /// Every root, from the dense solve done because the certificate failed or could not tell.
+    Uncertified,
 }
 
 /// All tracked modes and every root at one sweep point, for one aerodynamic model.
@@ -35,8 +86,15 @@ pub struct PointResult {
     pub value: f64,
     pub rotor_speed_rad_s: Option<f64>,
     pub modes: Vec<TrackedMode>,
-    /// Every root of the system (for Wagner++ at P = 1), marked whether it is tracked.
+    /// Every root of the system (for Wagner++ at P = 1), marked whether it is tracked; under
+    /// [`RootCoverage::Certified`] the tracked ones only.
     pub roots: Vec<Root>,
+    pub coverage: RootCoverage,
+    /// Whether the output lists this point's aerodynamic roots: at every point under
+    /// [`AerodynamicRoots::All`]; under [`AerodynamicRoots::Onsets`] at the first and last
+    /// points, at both ends of every crossing's grid bracket and where the point could not be
+    /// certified.
+    pub roots_reported: bool,
     /// The neutral bound σ_0 of this point [1/s].
     pub neutral_bound: f64,
     /// What solving this point cost (identification included at a sweep's first point).

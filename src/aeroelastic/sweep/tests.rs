@@ -20,6 +20,7 @@ mod onsets {
             max_periodicity_iterations: 30,
             identification_steps: 4,
             solver: Solver::default(),
+            aerodynamic_roots: AerodynamicRoots::default(),
         }
     }
 
@@ -129,6 +130,7 @@ mod neutral_grid_points {
             max_periodicity_iterations: 1,
             identification_steps: 4,
             solver: Solver::default(),
+            aerodynamic_roots: AerodynamicRoots::default(),
         }
     }
 
@@ -205,6 +207,7 @@ mod every_root_counts {
             max_periodicity_iterations: 1,
             identification_steps: 4,
             solver: Solver::default(),
+            aerodynamic_roots: AerodynamicRoots::default(),
         };
         let result = with_silent_control(|c| run_sweep(&Injected, &settings, c)).unwrap();
         let onsets: Vec<&Crossing> = result
@@ -313,6 +316,7 @@ mod pk_cross_checks {
             max_periodicity_iterations: 1,
             identification_steps: 4,
             solver: Solver::default(),
+            aerodynamic_roots: AerodynamicRoots::default(),
         };
         let result =
             with_silent_control(|c| run_sweep(&Hp1Problem(Circulation::QuasiSteady), &settings, c))
@@ -427,6 +431,7 @@ mod dynamics_checks {
             max_periodicity_iterations: 1,
             identification_steps: 4,
             solver: Solver::default(),
+            aerodynamic_roots: AerodynamicRoots::default(),
         };
         let result = with_silent_control(|c| run_sweep(&Crossing, &settings, c)).unwrap();
         let points = &result.models[0].points;
@@ -490,6 +495,7 @@ mod dynamics_checks {
                 identification_steps: 4,
                 // The bisection's step count is pinned below.
                 solver: Solver::Dense,
+                aerodynamic_roots: AerodynamicRoots::default(),
             };
             let r =
                 with_silent_control(|c| run_sweep(&Hp1Problem(Circulation::Wagner), &settings, c))
@@ -530,6 +536,7 @@ mod dynamics_checks {
                 max_periodicity_iterations: 1,
                 identification_steps: 4,
                 solver,
+                aerodynamic_roots: AerodynamicRoots::default(),
             };
             let r =
                 with_silent_control(|c| run_sweep(&Hp1Problem(Circulation::Wagner), &settings, c))

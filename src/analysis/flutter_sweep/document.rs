@@ -9,8 +9,8 @@ use serde::{Deserialize, Serialize};
 use crate::aero::{AeroModel, LoadComponents};
 use crate::aeroelastic::problem::setup::PeriodicityFrequency;
 use crate::aeroelastic::problem::trim::{BladeProblem, Operation};
-use crate::aeroelastic::sweep::Solver;
 use crate::aeroelastic::sweep::phases;
+use crate::aeroelastic::sweep::{AerodynamicRoots, Solver};
 use crate::analysis::definitions::Rotor;
 use crate::analysis::design_variables::variable::DesignVariable;
 use crate::analysis::section_input::SEA_LEVEL_DENSITY_KG_M3;
@@ -140,6 +140,14 @@ pub struct FlutterSweep {
     /// [`Solver`].
     #[serde(default)]
     pub solver: Solver,
+    /// `"onsets"` (default): the aerodynamic lag roots are solved and listed at the sweep's
+    /// first and last points, at both ends of every onset's grid bracket and wherever a point
+    /// could not be certified; elsewhere the fast solver follows the structural roots by
+    /// Newton on T(s) and proves, by an argument-principle count, that no other root is
+    /// unstable, neutral or less damped than they (docs/MODEL.md §5.9). `"all"`: solved and
+    /// listed at every point. Every point has `all_stable` and `least_damped_root` under both.
+    #[serde(default)]
+    pub aerodynamic_roots: AerodynamicRoots,
     /// Inter-blade phase indices n a rotor sweep analyses (default all, 0 … N_b−1;
     /// crate::aeroelastic::sweep::phases). Not for an airstream.
     pub blade_phases: Option<Vec<u32>>,

@@ -10,7 +10,9 @@ use crate::aeroelastic::classification::{
 };
 use crate::aeroelastic::problem::setup::SweepParameter;
 use crate::aeroelastic::sweep::phases::BladePhase;
-use crate::aeroelastic::sweep::{Crossing, CrossingKind, PointResult, Solver, SweepResult};
+use crate::aeroelastic::sweep::{
+    AerodynamicRoots, Crossing, CrossingKind, PointResult, Solver, SweepResult,
+};
 use crate::aeroelastic::tracking::LOW_CONFIDENCE;
 use crate::analysis::csv::{CsvTable, number};
 use crate::analysis::sweep_sensitivities::{OnsetSensitivity, RunSensitivities};
@@ -101,6 +103,7 @@ pub(super) fn output(
     damping_threshold: f64,
     mut warnings: Vec<String>,
     solver: Solver,
+    aerodynamic_roots: AerodynamicRoots,
 ) -> Result<FlutterSweepOutput, AnalysisError> {
     let Some(first_run) = runs.first() else {
         return Err(AnalysisError::numerical("the sweep ran no index"));
@@ -246,6 +249,7 @@ pub(super) fn output(
         results,
         warnings,
         solver,
+        aerodynamic_roots,
         design_variables: None,
     })
 }
@@ -339,6 +343,7 @@ fn model_results(
                         .collect(),
                     aerodynamic_roots: p
                         .aero_roots()
+                        .filter(|_| p.roots_reported)
                         .map(|r| RootRecord {
                             eigenvalue_real: r.value.re,
                             eigenvalue_imag: r.value.im,
@@ -346,6 +351,7 @@ fn model_results(
                             unstable: is_unstable(r.value, p.neutral_bound),
                         })
                         .collect(),
+                    aerodynamic_roots_listed: p.roots_reported,
                     all_stable,
                     least_damped_root,
                     blade_phase: run.phase.clone(),
@@ -370,6 +376,8 @@ fn model_results(
                 eigen_solves: sweep.solves.dense,
                 lu_factorisations: sweep.solves.lu,
                 periodicity_fallbacks: sweep.solves.fallbacks,
+                certified_points: sweep.solves.certified,
+                certificate_fallbacks: sweep.solves.certificate_fallbacks,
                 points,
                 blade_phase: run.phase.clone(),
             }

@@ -4,8 +4,8 @@ use serde::Serialize;
 
 use crate::aero::AeroModel;
 use crate::aeroelastic::classification::InstabilityKind;
-use crate::aeroelastic::sweep::Solver;
 use crate::aeroelastic::sweep::phases::BladePhase;
+use crate::aeroelastic::sweep::{AerodynamicRoots, Solver};
 use crate::analysis::design_variables::variable::DesignVariable;
 use crate::analysis::sweep_sensitivities::{ModeSensitivity, OnsetSensitivity};
 use crate::structure::ModeContent;
@@ -76,7 +76,14 @@ pub struct PointRecord {
     pub percent_nominal: Option<f64>,
     pub rotor_speed_rpm: Option<f64>,
     pub modes: Vec<ModeRecord>,
+    /// The roots no structural mode is joined to. Under `aerodynamic_roots: "onsets"` listed
+    /// only at the first and last points, at both ends of every onset's grid bracket and where
+    /// a point could not be certified (empty elsewhere: `all_stable` and `least_damped_root`
+    /// are certified there).
     pub aerodynamic_roots: Vec<RootRecord>,
+    /// Whether `aerodynamic_roots` lists this point's roots (always under `"all"`); false: the
+    /// list is empty because the point was certified, not because it has none.
+    pub aerodynamic_roots_listed: bool,
     /// No tracked mode below the damping threshold and no root with Re s above the neutral
     /// bound.
     pub all_stable: bool,
@@ -97,6 +104,13 @@ pub struct ModelResult {
     /// check failed (both 0 under `"dense"`).
     pub lu_factorisations: usize,
     pub periodicity_fallbacks: usize,
+    /// Points solved without a dense eigen-solve, their other roots certified by an
+    /// argument-principle count (`aerodynamic_roots: "onsets"` under the fast solver;
+    /// docs/MODEL.md §5.9).
+    pub certified_points: usize,
+    /// Points where the continuation or the certificate failed or could not tell, solved
+    /// densely instead (their aerodynamic roots are listed).
+    pub certificate_fallbacks: usize,
     pub points: Vec<PointRecord>,
     /// The rotor's inter-blade phase index of these points (null off a rotor): a rotor has one
     /// result per model and index, in the order of `blade_phases`.
@@ -254,6 +268,8 @@ pub struct FlutterSweepOutput {
     pub warnings: Vec<String>,
     /// The solver the points were solved with.
     pub solver: Solver,
+    /// Where the points list their aerodynamic roots (the document's `aerodynamic_roots`).
+    pub aerodynamic_roots: AerodynamicRoots,
     /// The document's design variables with their defaults filled in (absent without them).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub design_variables: Option<Vec<DesignVariable>>,

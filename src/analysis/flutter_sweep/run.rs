@@ -34,6 +34,7 @@ impl FlutterSweep {
             max_periodicity_iterations: self.periodicity.max_iterations,
             identification_steps: 8,
             solver: self.solver,
+            aerodynamic_roots: self.aerodynamic_roots,
         };
         let models = settings.models.clone();
         let phases = self.blade_phases();
@@ -131,7 +132,13 @@ impl FlutterSweep {
                 sensitivities,
             });
         }
-        output(&runs, self.damping_threshold, warnings, self.solver)
+        output(
+            &runs,
+            self.damping_threshold,
+            warnings,
+            self.solver,
+            self.aerodynamic_roots,
+        )
     }
 }
 

@@ -1,0 +1,149 @@
+//! A point without a dense eigen-solve: the structural roots followed by Newton on the
+//! reduced problem T(s) from the previous point, and a certificate that the roots not found
+//! (the aerodynamic lag roots, and any structural root no mode follows) change nothing in
+//! the point's verdict. Used by the fast solver under `aerodynamic_roots: "onsets"` for the
+//! models without a periodicity factor (Wagner, Wagner+, quasi-steady; airstream problems),
+//! where the dense solve per point was needed only for those other roots.
+//!
+//! **Continuation.** Each tracked mode's root is found by [`newton_root`] on
+//!
+//! ```text
+//!     T(s) q = 0,    T(s) = s²M + sG + K - Σ_s c·Δr_s·Φ_s [D_s(s) + C_s (sI - A_s)⁻¹ B_s(s)] Φ_sᵀ
+//! ```
+//!
+//! (crate::aeroelastic::reduced; n × n, O(S·n²) per step) started at the previous point's
+//! eigenvalue and modal vector, and accepted under the fast paths' checks (super::newton):
+//! within [`JUMP_BOUND`] of the previous root, the full system's residual of the rebuilt
+//! eigenvector ‖Ax - sx‖ ≤ 1e-10·‖A‖_F, the join's confidence at least the tracking's
+//! `LOW_CONFIDENCE`, and no two modes on one root.
+//!
+//! **Certificate.** With the found roots K (conjugates included), σ_0 the neutral bound and
+//! ζ_min the least verdict damping ratio among them, the argument-principle count of
+//! [`unknown_roots_in`] over the wedge
+//!
+//! ```text
+//!     W = { s : |arg(s + σ_0)| < π/2 + asin ζ_w },    ζ_w = max(ζ_min - max(10⁻³·|ζ_min|, 10⁻⁶), 0)
+//! ```
+//!
+//! (crate::aeroelastic::reduced::Wedge::less_damped_than) must be conclusive and 0. W holds
+//! every s with Re s > -σ_0 and every s with -Re s/|s| < ζ_w, so no root outside K is
+//! unstable, neutral, or less damped than ζ_w: the point's `all_stable`, its counts of
+//! unstable roots (crate::aeroelastic::classification::UnstableCounts) and its least damped
+//! root (to 10⁻³ of ζ_min) are those of K. The margin keeps the least damped known root off
+//! the contour, where its cancelled pole would leave the quadrature a near-singular
+//! integrand. The count costs 2·PANELS + 1 evaluations (twice that when refined) of T(s), T'(s) and the strips'
+//! resolvent traces, O(S·n²) each: linear in the strip count, where the dense solve of the
+//! N × N system (N = 2n + Σ_s n_s) is O(N³).
+//!
+//! Any failed check, an inconclusive count or a non-zero one returns `None`: the caller
+//! solves the point densely and reports its roots (super::super::sweep::RootCoverage).
+
+use num_complex::Complex64;
+
+use super::newton::{JUMP_BOUND, accepted, counted_newton_root};
+use crate::aeroelastic::classification::{Root, verdict_damping_ratio};
+use crate::aeroelastic::problem::solution::SolveCounts;
+use crate::aeroelastic::reduced::{
+    NewtonOptions, ReducedSystem, Wedge, system_norm_frobenius, unknown_roots_in,
+};
+use crate::aeroelastic::tracking::{PeriodicityIteration, TrackContext, TrackedMode};
+use crate::error::AnalysisError;
+
+/// The certificate's margin below the least damping ratio: relative, and an absolute floor.
+const MARGIN_RELATIVE: f64 = 1e-3;
+const MARGIN_ABSOLUTE: f64 = 1e-6;
+
+/// The damping ratio of the certificate's wedge for known roots whose least verdict damping
+/// ratio is `zeta_min` (module documentation).
+pub fn certificate_damping_ratio(zeta_min: f64) -> f64 {
+    (zeta_min - (MARGIN_RELATIVE * zeta_min.abs()).max(MARGIN_ABSOLUTE)).max(0.0)
+}
+
+/// A certified point's modes and their roots (`tracked`: the only roots it knows).
+pub(crate) struct CertifiedPoint {
+    pub(crate) modes: Vec<TrackedMode>,
+    pub(crate) roots: Vec<Root>,
+}
+
+/// The modes of `previous` followed into the point of `ctx` and their roots, when every check
+/// passes and the certificate holds (module documentation); `None` otherwise. The counts are
+/// what it cost either way.
+pub(crate) fn track_certified(
+    ctx: &TrackContext,
+    previous: &[TrackedMode],
+) -> Result<(Option<CertifiedPoint>, SolveCounts), AnalysisError> {
+    let TrackContext {
+        setup,
+        basis,
+        model,
+        control,
+        ..
+    } = *ctx;
+    let s_ref = ctx.s_ref();
+    let n = setup.structure.mode_count();
+    let mut counts = SolveCounts::default();
+    let sys = ReducedSystem::new(&setup.structure, &setup.strips_for(model, 1.0), 1.0)?;
+    let norm = system_norm_frobenius(&sys)?;
+    let mut modes = Vec::with_capacity(previous.len());
+    let mut roots = Vec::with_capacity(previous.len());
+    for prev in previous {
+        control.checkpoint()?;
+        let options = NewtonOptions {
+            max_distance: Some(JUMP_BOUND * prev.eigenvalue.norm().max(s_ref)),
+            ..NewtonOptions::default()
+        };
+        counts.newton += 1;
+        let Some(root) = counted_newton_root(
+            &sys,
+            prev.eigenvalue,
+            prev.modal.clone(),
+            &options,
+            norm,
+            &mut counts,
+        ) else {
+            return Ok((None, counts));
+        };
+        // The iteration count is not reported for a model without periodicity.
+        let unused = PeriodicityIteration {
+            factor: 1.0,
+            iterations: 0,
+            converged: true,
+        };
+        let Some(mode) = accepted(prev, root.value, &root.vector, n, basis, s_ref, unused) else {
+            return Ok((None, counts));
+        };
+        roots.push(Root {
+            value: root.value,
+            structural_participation: root.structural_participation,
+            tracked: true,
+        });
+        modes.push(TrackedMode {
+            periodicity: None,
+            ..mode
+        });
+    }
+    for a in 0..modes.len() {
+        for b in a + 1..modes.len() {
+            let scale = modes[a].eigenvalue.norm().max(s_ref);
+            if (modes[a].eigenvalue - modes[b].eigenvalue).norm() <= 1e-8 * scale {
+                return Ok((None, counts));
+            }
+        }
+    }
+    control.checkpoint()?;
+    let bound = setup.neutral_bound();
+    let zeta_min = modes
+        .iter()
+        .map(|m| verdict_damping_ratio(m.eigenvalue, bound))
+        .fold(f64::INFINITY, f64::min);
+    let known: Vec<Complex64> = modes.iter().map(|m| m.eigenvalue).collect();
+    let wedge = Wedge::less_damped_than(certificate_damping_ratio(zeta_min), bound);
+    // A line through a root (T(s) singular on the contour) cannot be told either: solved
+    // densely like any inconclusive count.
+    let certified = matches!(unknown_roots_in(&sys, &known, wedge), Ok(Some(0)));
+    if !certified {
+        return Ok((None, counts));
+    }
+    counts.certified += 1;
+    Ok((Some(CertifiedPoint { modes, roots }), counts))
+}
