@@ -1,8 +1,10 @@
 //! Cost of the main analysis: a 20-strip, 10-mode blade (`examples/erato-like.json`), 101
 //! sweep points, the three aerodynamic models of the paper. Criterion times the whole sweep
-//! on the default (`"fast"`) solver and one assemble-and-solve per model. Under `cargo bench`
-//! the run also prints, for 20 and 80 strips and for both solvers (`"dense"`, `"fast"`), the
-//! whole sweep's wall time once, its solve counts (dense eigen-solves, LUs, fallbacks), what
+//! at the defaults (`"fast"` solver, `aerodynamic_roots: "onsets"`) and one assemble-and-solve
+//! per model. Under `cargo bench` the run also prints, for 20 and 80 strips and for the dense
+//! solver, the fast solver listing every point's roots (`"all"`, the previous default) and
+//! the default, the whole sweep's wall time once, its solve counts (dense eigen-solves, LUs,
+//! fallbacks, certified points and certificate fallbacks), its compact JSON's bytes, what
 //! share of the sweep the dense eigen-solves take (count × time per solve ÷ sweep time), and
 //! the floor of a dense method: one dense solve with left and right vectors per point per
 //! model (points × Σ_models time per solve, over the results that solve: reused

@@ -131,6 +131,14 @@ components:
       - wagner_inflow
       - wagner_inflow_periodic
       type: string
+    AerodynamicRoots:
+      description: |-
+        Where a sweep's points solve for their aerodynamic lag roots (the roots no structural mode
+        is joined to).
+      enum:
+      - onsets
+      - all
+      type: string
     Airfoil:
       additionalProperties: false
       description: 'Steady airfoil data. The default is the thin airfoil: c_lα = 2π, α0 = 0, c_m0 = 0.'
@@ -709,6 +717,15 @@ components:
           - array
           - 'null'
           uniqueItems: true
+        aerodynamic_roots:
+          $ref: '#/components/schemas/AerodynamicRoots'
+          description: |-
+            `"onsets"` (default): the aerodynamic lag roots are solved and listed at the sweep's
+            first and last points, at both ends of every onset's grid bracket and wherever a point
+            could not be certified; elsewhere the fast solver follows the structural roots by
+            Newton on T(s) and proves, by an argument-principle count, that no other root is
+            unstable, neutral or less damped than they (docs/MODEL.md §5.9). `"all"`: solved and
+            listed at every point. Every point has `all_stable` and `least_damped_root` under both.
         analysis:
           const: flutter_sweep
           type: string
@@ -774,9 +791,10 @@ components:
         solver:
           $ref: '#/components/schemas/Solver'
           description: |-
-            `"fast"` (default): one dense eigen-solve per point and distinct system (Wagner++'s
-            system at P = 1 is Wagner+'s on the collective and Wagner's off it, solved once),
-            Wagner++'s periodicity iteration by checked Newton on the reduced problem T(s; P);
+            `"fast"` (default): at most one dense eigen-solve per point and distinct system
+            (Wagner++'s system at P = 1 is Wagner+'s on the collective and Wagner's off it, solved
+            once; none at a point certified under `aerodynamic_roots: "onsets"`), Wagner++'s
+            periodicity iteration by checked Newton on the reduced problem T(s; P);
             `"dense"`: every iteration re-solves the whole eigenproblem (the reference path). See
             [`Solver`].
         strip_count:
@@ -801,6 +819,9 @@ components:
           items:
             $ref: '#/components/schemas/AeroModel'
           type: array
+        aerodynamic_roots:
+          $ref: '#/components/schemas/AerodynamicRoots'
+          description: Where the points list their aerodynamic roots (the document's `aerodynamic_roots`).
         analysis:
           const: flutter_sweep
           type: string
@@ -869,6 +890,7 @@ components:
       - results
       - warnings
       - solver
+      - aerodynamic_roots
       type: object
     Frequencies:
       additionalProperties: false
@@ -1475,6 +1497,19 @@ components:
               The rotor's inter-blade phase index of these points (null off a rotor): a rotor has one
               result per model and index, in the order of `blade_phases`.
           - type: 'null'
+        certificate_fallbacks:
+          description: |-
+            Points where the continuation or the certificate failed or could not tell, solved
+            densely instead (their aerodynamic roots are listed).
+          minimum: 0
+          type: integer
+        certified_points:
+          description: |-
+            Points solved without a dense eigen-solve, their other roots certified by an
+            argument-principle count (`aerodynamic_roots: "onsets"` under the fast solver;
+            docs/MODEL.md §5.9).
+          minimum: 0
+          type: integer
         eigen_solves:
           minimum: 0
           type: integer
@@ -1493,6 +1528,15 @@ components:
           items:
             $ref: '#/components/schemas/PointRecord'
           type: array
+        same_system_as:
+          oneOf:
+          - $ref: '#/components/schemas/SystemSource'
+            description: |-
+              The model and index whose sweep this result repeats (the same system: e.g. Wagner at
+              every index n ≠ 0, or Wagner+ off the collective, where it is Wagner's); null for a
+              sweep solved for this result. Under `aerodynamic_roots: "onsets"` a repeat lists its
+              aerodynamic roots only in its source.
+          - type: 'null'
         system_dimension:
           description: Size of the first-order system and the dense eigen-solves this model cost.
           minimum: 0
@@ -1504,6 +1548,8 @@ components:
       - eigen_solves
       - lu_factorisations
       - periodicity_fallbacks
+      - certified_points
+      - certificate_fallbacks
       - points
       type: object
     Modes:
@@ -2195,9 +2241,19 @@ components:
       description: One sweep point for one aerodynamic model.
       properties:
         aerodynamic_roots:
+          description: |-
+            The roots no structural mode is joined to. Under `aerodynamic_roots: "onsets"` listed
+            only at the first and last points, at both ends of every onset's grid bracket and where
+            a point could not be certified (empty elsewhere: `all_stable` and `least_damped_root`
+            are certified there).
           items:
             $ref: '#/components/schemas/RootRecord'
           type: array
+        aerodynamic_roots_listed:
+          description: |-
+            Whether `aerodynamic_roots` lists this point's roots (always under `"all"`); false: the
+            list is empty because the point was certified, not because it has none.
+          type: boolean
         all_stable:
           description: |-
             No tracked mode below the damping threshold and no root with Re s above the neutral
@@ -2234,6 +2290,7 @@ components:
       - value
       - modes
       - aerodynamic_roots
+      - aerodynamic_roots_listed
       - all_stable
       type: object
     PolarPoint:
@@ -2992,6 +3049,20 @@ components:
       - rpm
       - m_s
       type: string
+    SystemSource:
+      description: The model and inter-blade phase index (none off a rotor) whose sweep a copy repeats.
+      properties:
+        aero_model:
+          $ref: '#/components/schemas/AeroModel'
+        blade_phase:
+          format: int32
+          minimum: 0
+          type:
+          - integer
+          - 'null'
+      required:
+      - aero_model
+      type: object
     TypicalSection:
       additionalProperties: false
       description: Two-degree-of-freedom heave-pitch section.

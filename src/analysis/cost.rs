@@ -94,7 +94,7 @@
 //! thread per solve); docs/PERFORMANCE.md lists estimate against measured time on the examples.
 
 use crate::aero::AeroModel;
-use crate::aeroelastic::sweep::Solver;
+use crate::aeroelastic::sweep::{AerodynamicRoots, Solver};
 use crate::analysis::AnalysisDocument;
 use crate::analysis::flutter_sweep::{EXTRA_MODES, FlutterSweep};
 use crate::analysis::modes::Modes;
@@ -151,6 +151,10 @@ const IDENTIFICATION_SOLVES: f64 = 9.0;
 /// Stored bytes of one sweep mode record: compact JSON (≈ 330), its CSV row (≈ 150), its share
 /// of the plot's lines (≈ 40).
 const SWEEP_MODE_BYTES: f64 = 520.0;
+/// The share of a certified model's points assumed to list their roots because the
+/// certificate failed (docs/MODEL.md §5.9; measured: 17 of 65 on 7ad-like's Wagner
+/// collective, beyond its divergence, 25 of 123 on HP-1).
+const CERTIFICATE_FALLBACK_SHARE: f64 = 0.3;
 /// One aerodynamic root in the sweep's compact JSON (measured 127 B on
 /// hingeless-rotor-flutter, 2026-12-22).
 const SWEEP_ROOT_BYTES: f64 = 125.0;
@@ -461,22 +465,50 @@ fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
     let model_count = models.len() as f64;
     // the stored points: every requested model at every index
     let reported_count = model_count * per_phase.len() as f64;
-    // Every stored point lists its aerodynamic roots, one per aerodynamic state, a result
-    // that reuses another's solves included (an index n != 0 has no inflow state).
+    // The listed aerodynamic roots, one per aerodynamic state (an index n != 0 has no inflow
+    // state). Under "all" every stored point lists them, a result that reuses another's
+    // solves included. Under "onsets" only the results solved at their index do (a repeat of
+    // the same system lists none, docs/MODEL.md §5.9), at the first and last points, both
+    // ends of each assumed crossing's bracket and, for a model the fast solver certifies,
+    // the share of points whose certificate is assumed to fail.
     let phases = a.blade_phases();
-    let inflow_at: Vec<bool> = if phases.is_empty() {
-        vec![on_rotor]
-    } else {
-        phases.iter().map(|&n| on_rotor && n == 0).collect()
+    let index_of = |k: usize| phases.get(k).copied();
+    let roots: f64 = match a.aerodynamic_roots {
+        AerodynamicRoots::All => {
+            let inflow_at: Vec<bool> = if phases.is_empty() {
+                vec![on_rotor]
+            } else {
+                phases.iter().map(|&n| on_rotor && n == 0).collect()
+            };
+            points
+                * inflow_at
+                    .iter()
+                    .flat_map(|&inflow| {
+                        models
+                            .iter()
+                            .map(move |&m| strips * strip_states(m, inflow))
+                    })
+                    .sum::<f64>()
+        }
+        AerodynamicRoots::Onsets => per_phase
+            .iter()
+            .enumerate()
+            .flat_map(|(k, solved)| {
+                let inflow = on_rotor && index_of(k).is_none_or(|n| n == 0);
+                solved.iter().map(move |&m| {
+                    let certified = a.solver == Solver::Fast && !(on_rotor && m.has_periodicity());
+                    let share = if certified {
+                        CERTIFICATE_FALLBACK_SHARE
+                    } else {
+                        0.0
+                    };
+                    let listed =
+                        (2.0 + 2.0 * ASSUMED_CROSSINGS_PER_MODEL + share * points).min(points);
+                    listed * strips * strip_states(m, inflow)
+                })
+            })
+            .sum(),
     };
-    let roots: f64 = inflow_at
-        .iter()
-        .flat_map(|&inflow| {
-            models
-                .iter()
-                .map(move |&m| strips * strip_states(m, inflow))
-        })
-        .sum();
     let models_driver = Driver::new("/aero_models", model_count);
     let points_driver = Driver::new("/sweep/count", points);
     let strips_driver = Driver::new("/strip_count", strips);
@@ -509,7 +541,7 @@ fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
         (largest_system, drivers)
     };
     let output_bytes =
-        points * (reported_count * size.modes * SWEEP_MODE_BYTES + roots * SWEEP_ROOT_BYTES);
+        points * reported_count * size.modes * SWEEP_MODE_BYTES + roots * SWEEP_ROOT_BYTES;
     CostEstimate {
         work_s,
         work_drivers,

@@ -125,6 +125,27 @@ fn every_example_is_admitted_under_the_default_limits() {
     assert!(seen >= 15, "{seen} examples");
 }
 
+/// A 500-point 7ad-like sweep at the defaults (every inter-blade phase index, the
+/// discretisation check on, `aerodynamic_roots: "onsets"`) is admitted under the default
+/// limits: its result estimate is under the result bound. Listing every point's aerodynamic
+/// roots (`"all"`) is what the bound refuses.
+#[test]
+fn a_500_point_rotor_sweep_at_the_defaults_is_admitted() {
+    let limits = default_limits();
+    let mut value = example_value("7ad-like.json");
+    value["sweep"]["count"] = json!(500);
+    let estimate = cost::estimate(&parse(value.clone()));
+    eprintln!("onsets: result {:.0} B", estimate.output_bytes);
+    assert!(limits.check(&estimate).is_ok(), "{estimate:?}");
+    value["aerodynamic_roots"] = json!("all");
+    let estimate = cost::estimate(&parse(value));
+    eprintln!("all: result {:.0} B", estimate.output_bytes);
+    assert!(
+        estimate.output_bytes > limits.max_output_bytes,
+        "{estimate:?}"
+    );
+}
+
 /// The discretisation check solves each onset's bracket again with twice the strips and with
 /// four more modes (src/aeroelastic/convergence.rs): on the example rotor (24 elements, 6 modes,
 /// 40 strips, three models) that is about a sweep's worth of work again, and the estimate names

@@ -50,7 +50,7 @@ pub use self::refine::{JUMP_DAMPING_RATIO, JUMP_SLOPE_FACTOR, damping_jump};
 use self::refine::{refine_counted, refine_tracked};
 pub use self::settings::{
     AerodynamicRoots, Crossing, CrossingKind, Event, ModelSweep, NamedPairWork, PointResult,
-    RootCoverage, Solver, SweepResult, SweepSettings,
+    RootCoverage, Solver, SweepResult, SweepSettings, SystemSource,
 };
 use crate::aeroelastic::classification::{CountedRoots, is_real};
 use crate::aeroelastic::problem::setup::SweepProblem;
@@ -79,6 +79,7 @@ pub fn run_sweep(
             points: Vec::with_capacity(values.len()),
             solves: SolveCounts::default(),
             system_dimension: 0,
+            same_system_as: None,
         })
         .collect();
     let mut done = 0;
@@ -130,9 +131,10 @@ pub fn run_sweep(
     })
 }
 
-/// Points between the dense solves that audit the continuation of a certified sweep
-/// (crate::aeroelastic::periodicity::continuation): a wrong root that passed every check is
-/// corrected there.
+/// Points between the dense solves of a certified sweep
+/// (crate::aeroelastic::periodicity::continuation): there every root is solved and the modes
+/// are joined among all of them by the tracker, so that no stretch of the sweep rests on
+/// continuation and certificates alone.
 pub const AUDIT_INTERVAL: usize = 16;
 
 /// Marks the points whose aerodynamic roots the output reports ([`PointResult::roots_reported`]):

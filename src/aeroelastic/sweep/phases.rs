@@ -93,7 +93,7 @@
 
 use serde::Serialize;
 
-use super::settings::{Crossing, ModelSweep, SweepResult};
+use super::settings::{Crossing, ModelSweep, SweepResult, SystemSource};
 use crate::aero::AeroModel;
 use crate::aeroelastic::problem::setup::{RotorContext, SweepParameter};
 use crate::aeroelastic::problem::solution::SolveCounts;
@@ -182,6 +182,10 @@ pub fn expand<T: Clone>(
         copy.model = m;
         if counted.contains(&r) {
             copy.solves = SolveCounts::default();
+            copy.same_system_as = source.same_system_as.or(Some(SystemSource {
+                aero_model: r,
+                blade_phase: Some(rotor.blade_phase),
+            }));
         } else {
             counted.push(r);
         }
@@ -291,6 +295,10 @@ pub fn assemble_index<C: Clone, M: Clone + Default>(
         if !m.has_inflow() && !kept.0.iter().any(|p| p.sweep.model == m) {
             let mut copy = piece.clone();
             copy.sweep.solves = SolveCounts::default();
+            copy.sweep.same_system_as = Some(SystemSource {
+                aero_model: m,
+                blade_phase: index.map(|(n, _)| n),
+            });
             kept.0.push(copy);
         }
         model_items.push((piece.sweep.model, piece.model_item));

@@ -121,6 +121,16 @@ pub struct ModelSweep {
     pub solves: SolveCounts,
     /// Dimension of the first-order system.
     pub system_dimension: usize,
+    /// A copy of another model's or index's sweep of the same system (crate::aeroelastic::sweep::phases),
+    /// and which; `None` for a sweep solved here.
+    pub same_system_as: Option<SystemSource>,
+}
+
+/// The model and inter-blade phase index (none off a rotor) whose sweep a copy repeats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, utoipa::ToSchema)]
+pub struct SystemSource {
+    pub aero_model: AeroModel,
+    pub blade_phase: Option<u32>,
 }
 
 /// Whether the crossing destabilises or re-stabilises the mode.

@@ -133,9 +133,10 @@ pub struct FlutterSweep {
     pub loads: LoadComponents,
     #[serde(default)]
     pub periodicity: PeriodicitySettings,
-    /// `"fast"` (default): one dense eigen-solve per point and distinct system (Wagner++'s
-    /// system at P = 1 is Wagner+'s on the collective and Wagner's off it, solved once),
-    /// Wagner++'s periodicity iteration by checked Newton on the reduced problem T(s; P);
+    /// `"fast"` (default): at most one dense eigen-solve per point and distinct system
+    /// (Wagner++'s system at P = 1 is Wagner+'s on the collective and Wagner's off it, solved
+    /// once; none at a point certified under `aerodynamic_roots: "onsets"`), Wagner++'s
+    /// periodicity iteration by checked Newton on the reduced problem T(s; P);
     /// `"dense"`: every iteration re-solves the whole eigenproblem (the reference path). See
     /// [`Solver`].
     #[serde(default)]

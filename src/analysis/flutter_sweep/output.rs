@@ -114,7 +114,13 @@ pub(super) fn output(
         SweepParameter::Airspeed => None,
     };
     let scale = Scale { nominal };
-    let results = model_results(runs, damping_threshold, scale, &mut warnings);
+    let results = model_results(
+        runs,
+        damping_threshold,
+        aerodynamic_roots,
+        scale,
+        &mut warnings,
+    );
     // Every crossing of every index with its check, in increasing parameter order (a stable
     // sort: at equal values the indices keep their order).
     let mut all: Vec<Row> = runs
@@ -290,6 +296,7 @@ fn label(model: AeroModel, phase: &Option<BladePhase>) -> String {
 fn model_results(
     runs: &[PhaseRun],
     damping_threshold: f64,
+    aerodynamic_roots: AerodynamicRoots,
     scale: Scale,
     warnings: &mut Vec<String>,
 ) -> Vec<ModelResult> {
@@ -303,6 +310,11 @@ fn model_results(
                 .map(move |(s, sweep)| (run, s, sweep))
         })
         .map(|(run, s, sweep)| {
+            // Under "onsets" a copy of another sweep of the same system lists its roots there.
+            let listed = |p: &PointResult| {
+                p.roots_reported
+                    && (aerodynamic_roots == AerodynamicRoots::All || sweep.same_system_as.is_none())
+            };
             let mut low = 0;
             let mut unconverged = 0;
             let points = sweep
@@ -343,7 +355,7 @@ fn model_results(
                         .collect(),
                     aerodynamic_roots: p
                         .aero_roots()
-                        .filter(|_| p.roots_reported)
+                        .filter(|_| listed(p))
                         .map(|r| RootRecord {
                             eigenvalue_real: r.value.re,
                             eigenvalue_imag: r.value.im,
@@ -351,7 +363,7 @@ fn model_results(
                             unstable: is_unstable(r.value, p.neutral_bound),
                         })
                         .collect(),
-                    aerodynamic_roots_listed: p.roots_reported,
+                    aerodynamic_roots_listed: listed(p),
                     all_stable,
                     least_damped_root,
                     blade_phase: run.phase.clone(),
@@ -378,6 +390,7 @@ fn model_results(
                 periodicity_fallbacks: sweep.solves.fallbacks,
                 certified_points: sweep.solves.certified,
                 certificate_fallbacks: sweep.solves.certificate_fallbacks,
+                same_system_as: sweep.same_system_as,
                 points,
                 blade_phase: run.phase.clone(),
             }

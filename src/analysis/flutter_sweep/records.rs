@@ -5,7 +5,7 @@ use serde::Serialize;
 use crate::aero::AeroModel;
 use crate::aeroelastic::classification::InstabilityKind;
 use crate::aeroelastic::sweep::phases::BladePhase;
-use crate::aeroelastic::sweep::{AerodynamicRoots, Solver};
+use crate::aeroelastic::sweep::{AerodynamicRoots, Solver, SystemSource};
 use crate::analysis::design_variables::variable::DesignVariable;
 use crate::analysis::sweep_sensitivities::{ModeSensitivity, OnsetSensitivity};
 use crate::structure::ModeContent;
@@ -111,6 +111,11 @@ pub struct ModelResult {
     /// Points where the continuation or the certificate failed or could not tell, solved
     /// densely instead (their aerodynamic roots are listed).
     pub certificate_fallbacks: usize,
+    /// The model and index whose sweep this result repeats (the same system: e.g. Wagner at
+    /// every index n ≠ 0, or Wagner+ off the collective, where it is Wagner's); null for a
+    /// sweep solved for this result. Under `aerodynamic_roots: "onsets"` a repeat lists its
+    /// aerodynamic roots only in its source.
+    pub same_system_as: Option<SystemSource>,
     pub points: Vec<PointRecord>,
     /// The rotor's inter-blade phase index of these points (null off a rotor): a rotor has one
     /// result per model and index, in the order of `blade_phases`.
