@@ -2286,7 +2286,7 @@ components:
           description: |-
             `urn:rotorflutter:problem:` followed by one of malformed-json, bad-request, unauthorized,
             unsupported-media-type, not-acceptable, validation, not-found, method-not-allowed,
-            conflict, idempotency-key-reused, payload-too-large, timeout, queue-full, unavailable,
+            conflict, idempotency-key-reused, payload-too-large, timeout, server-timeout, queue-full, unavailable,
             internal, storage-full, storage-unavailable, damaged-result, duplicate-key.
           type: string
       required:

@@ -3,7 +3,7 @@
 use std::sync::{Arc, OnceLock};
 
 use axum::extract::DefaultBodyLimit;
-use axum::http::{HeaderName, Method, Request, StatusCode, header};
+use axum::http::{HeaderName, Method, Request, header};
 use axum::middleware::{from_fn_with_state, map_response};
 use axum::{Extension, Router};
 use tower::ServiceBuilder;
@@ -11,7 +11,6 @@ use tower_http::compression::CompressionLayer;
 use tower_http::cors::{Any, CorsLayer};
 use tower_http::limit::RequestBodyLimitLayer;
 use tower_http::request_id::{MakeRequestUuid, PropagateRequestIdLayer, SetRequestIdLayer};
-use tower_http::timeout::TimeoutLayer;
 use tower_http::trace::{DefaultOnResponse, TraceLayer};
 use tracing::Level;
 use utoipa::OpenApi;
@@ -19,6 +18,7 @@ use utoipa_axum::router::OpenApiRouter;
 use utoipa_axum::routes;
 
 use super::auth;
+use super::deadline::{self, Deadlines};
 use super::problem::{StorageFailed, ensure_problem_json};
 use super::routes::{analyses, blades, health, openapi, rotors, studies};
 use super::state::Shared;
@@ -77,14 +77,21 @@ pub fn router(shared: Arc<Shared>) -> Router {
     let config = &shared.config;
     // the long-poll may take up to `max_wait`; its time limit starts after that
     let (long_poll, _) = long_poll_routes().split_for_parts();
-    let long_poll = long_poll.layer(TimeoutLayer::with_status_code(
-        StatusCode::REQUEST_TIMEOUT,
-        config.max_wait + config.request_timeout,
+    // the client's part (its body) answers 408, the service's part 503 (super::deadline)
+    let long_poll = long_poll.layer(from_fn_with_state(
+        Deadlines {
+            body: config.request_timeout,
+            handler: config.max_wait + config.request_timeout,
+        },
+        deadline::limit,
     ));
     let (api, _) = other_routes().split_for_parts();
-    let api = api.layer(TimeoutLayer::with_status_code(
-        StatusCode::REQUEST_TIMEOUT,
-        config.request_timeout,
+    let api = api.layer(from_fn_with_state(
+        Deadlines {
+            body: config.request_timeout,
+            handler: config.request_timeout,
+        },
+        deadline::limit,
     ));
     let cors = CorsLayer::new()
         .allow_origin(Any)
@@ -120,7 +127,7 @@ pub fn router(shared: Arc<Shared>) -> Router {
         .with_state(shared)
         .layer(DefaultBodyLimit::max(body_limit))
         .layer(RequestBodyLimitLayer::new(body_limit))
-        // outside the limit and timeout layers, so that their bare 413 and 408 become problems
+        // outside the limit layers, so that their bare 413 becomes a problem
         .layer(map_response(ensure_problem_json))
         .layer(
             ServiceBuilder::new()

@@ -28,6 +28,7 @@ pub mod auth;
 pub mod config;
 pub mod core_engine;
 pub mod db;
+pub mod deadline;
 pub mod digest;
 pub mod engine;
 pub mod extract;

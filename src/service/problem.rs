@@ -24,7 +24,10 @@ pub enum Kind {
     Conflict,
     IdempotencyKeyReused,
     PayloadTooLarge,
+    /// The client did not send its request in time (408).
     Timeout,
+    /// The service did not answer in time: its storage or its work was slow (503).
+    ServerTimeout,
     QueueFull,
     Unavailable,
     Internal,
@@ -53,6 +56,7 @@ impl Kind {
             Self::IdempotencyKeyReused => "idempotency-key-reused",
             Self::PayloadTooLarge => "payload-too-large",
             Self::Timeout => "timeout",
+            Self::ServerTimeout => "server-timeout",
             Self::QueueFull => "queue-full",
             Self::Unavailable => "unavailable",
             Self::Internal => "internal",
@@ -75,9 +79,10 @@ impl Kind {
             Self::Conflict => StatusCode::CONFLICT,
             Self::PayloadTooLarge => StatusCode::PAYLOAD_TOO_LARGE,
             Self::Timeout => StatusCode::REQUEST_TIMEOUT,
-            Self::QueueFull | Self::Unavailable | Self::StorageUnavailable => {
-                StatusCode::SERVICE_UNAVAILABLE
-            }
+            Self::QueueFull
+            | Self::Unavailable
+            | Self::StorageUnavailable
+            | Self::ServerTimeout => StatusCode::SERVICE_UNAVAILABLE,
             Self::StorageFull => StatusCode::INSUFFICIENT_STORAGE,
             Self::Internal | Self::DamagedResult => StatusCode::INTERNAL_SERVER_ERROR,
         }
@@ -96,7 +101,8 @@ impl Kind {
             Self::Conflict => "The resource is not in a state that allows this",
             Self::IdempotencyKeyReused => "The Idempotency-Key was used for a different request",
             Self::PayloadTooLarge => "The request body is too large",
-            Self::Timeout => "The request took too long",
+            Self::Timeout => "The request was not sent in time",
+            Self::ServerTimeout => "The service did not answer in time",
             Self::QueueFull => "The analysis queue is full",
             Self::Unavailable => "The service is not available",
             Self::Internal => "Internal error",
@@ -318,7 +324,7 @@ pub async fn ensure_problem_json(response: Response) -> Response {
         Kind::NotFound => "no such resource; the API is described at /openapi.yaml",
         Kind::MethodNotAllowed => "this resource does not support the method",
         Kind::PayloadTooLarge => "the request body exceeds the configured limit",
-        Kind::Timeout => "the request did not complete within the time limit",
+        Kind::Timeout => "the request was not sent within the time limit",
         _ => kind.title(),
     };
     let retry = response.headers().get(header::RETRY_AFTER).cloned();

@@ -21,6 +21,8 @@ use tokio::sync::oneshot;
 pub struct TestApp {
     pub address: String,
     pub client: reqwest::Client,
+    /// The server's database, for a test that reaches under the API (locks a table).
+    pub database: Database,
     stop: Option<oneshot::Sender<()>>,
     thread: Option<JoinHandle<()>>,
     _dir: tempfile::TempDir,
@@ -30,7 +32,7 @@ pub struct TestApp {
 pub fn spawn_app_with(engine: Arc<dyn Engine>, tweak: impl FnOnce(&mut Config)) -> TestApp {
     let dir = tempfile::tempdir().expect("temp dir");
     let database = test_database(dir.path().join("nested").join("test.db"));
-    let mut config = Config::new(SocketAddr::from(([127, 0, 0, 1], 0)), database);
+    let mut config = Config::new(SocketAddr::from(([127, 0, 0, 1], 0)), database.clone());
     config.poll_interval = Duration::from_millis(200);
     config.progress_interval = Duration::from_millis(50);
     tweak(&mut config);
@@ -64,6 +66,7 @@ pub fn spawn_app_with(engine: Arc<dyn Engine>, tweak: impl FnOnce(&mut Config)) 
             .timeout(Duration::from_secs(60))
             .build()
             .expect("client"),
+        database,
         stop: Some(stop_tx),
         thread: Some(thread),
         _dir: dir,

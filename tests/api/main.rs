@@ -27,6 +27,7 @@ mod queue_full;
 mod read_only;
 mod spawn;
 mod studies;
+mod timeouts;
 mod validation;
 // slow clients, disks, integrity and retention (README.md, the section of that name): on the
 // binary
