@@ -138,8 +138,9 @@ components:
         lift_slope_per_rad:
           default: 6.283185307179586
           description: c_lα of the linear airfoil [1/rad]; ignored when a polar is given.
-          exclusiveMinimum: 0
           format: double
+          maximum: 100.0
+          minimum: 1e-13
           type: number
         moment_coefficient_zero_lift:
           default: 0.0
@@ -302,32 +303,38 @@ components:
         flap_hinge_offset_m:
           description: Flap hinge distance from the rotation axis (0 ≤ e ≤ first station radius).
           format: double
+          maximum: 1000.0
           minimum: 0
           type: number
         flap_hinge_spring_n_m_rad:
           description: 'Optional flap hinge spring (default 0: a free hinge).'
           format: double
+          maximum: 100000000000.0
           minimum: 0
           type: number
         lag_damper_n_m_s_rad:
           description: Viscous lag damper, moment per lag rate about the lag hinge.
           format: double
+          maximum: 10000000000.0
           minimum: 0
           type: number
         lag_hinge_offset_m:
           description: Lag hinge distance from the rotation axis (0 ≤ e ≤ first station radius).
           format: double
+          maximum: 1000.0
           minimum: 0
           type: number
         lag_hinge_spring_n_m_rad:
           description: Optional lag hinge spring (default 0).
           format: double
+          maximum: 100000000000.0
           minimum: 0
           type: number
         pitch_link_stiffness_n_m_rad:
           description: Torsional stiffness of the pitch link about the pitch bearing.
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000000000.0
+          minimum: 0.0001
           type: number
         type:
           const: articulated
@@ -581,8 +588,9 @@ components:
           minimum: 0.0
           type: number
         chord_m:
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000.0
+          minimum: 1e-12
           type: number
         droop_offset_m:
           description: Out-of-plane offset of the elastic axis, positive up (thrust direction).
@@ -596,8 +604,9 @@ components:
           type: number
         flap_stiffness_n_m2:
           description: 'EI for out-of-plane (flapwise) bending: about the chordwise principal axis.'
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000000000.0
+          minimum: 0.0001
           type: number
         flapwise_inertia_kg_m:
           description: |-
@@ -605,20 +614,24 @@ components:
             Σ m ζ² (ζ normal to the chord). Default 0: the thin-section limit, in which the whole
             inertia is chordwise and the propeller moment stiffens torsion by Ω²·I.
           format: double
+          maximum: 10000.0
           minimum: 0
           type: number
         lag_stiffness_n_m2:
           description: 'EI for in-plane (chordwise, lag) bending: about the principal axis normal to the chord.'
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000000000.0
+          minimum: 0.0001
           type: number
         mass_per_length_kg_m:
-          exclusiveMinimum: 0
           format: double
+          maximum: 10000.0
+          minimum: 1.0000000000000001e-11
           type: number
         radius_m:
           description: Distance from the rotation axis, measured along the undeformed (preconed) blade axis.
           format: double
+          maximum: 1000.0
           minimum: 0
           type: number
         sweep_offset_m:
@@ -629,13 +642,15 @@ components:
           type: number
         torsion_stiffness_n_m2:
           description: GJ.
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000000000.0
+          minimum: 0.0001
           type: number
         torsional_inertia_kg_m:
           description: Polar mass moment of inertia per length about the elastic axis, Σ m (η² + ζ²).
-          exclusiveMinimum: 0
           format: double
+          maximum: 10000.0
+          minimum: 1.0000000000000001e-11
           type: number
         twist_deg:
           description: Built-in twist, positive nose-up.
@@ -736,8 +751,9 @@ components:
           type: number
         density_kg_m3:
           description: Air density of an airstream sweep [kg/m³] (a rotor has its own).
-          exclusiveMinimum: 0
           format: double
+          maximum: 10000.0
+          minimum: 1.0000000000000001e-11
           type:
           - number
           - 'null'
@@ -883,21 +899,24 @@ components:
           - integer
           - 'null'
         from:
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type:
           - number
           - 'null'
         to:
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type:
           - number
           - 'null'
         values:
           items:
-            exclusiveMinimum: 0
             format: double
+            maximum: 1000000.0
+            minimum: 1e-9
             type: number
           maxItems: 10000
           minItems: 1
@@ -919,10 +938,12 @@ components:
       properties:
         frequency_rad_s:
           format: double
+          maximum: 100000.0
           minimum: 0
           type: number
         rotor_speed_rad_s:
           format: double
+          maximum: 100000.0
           minimum: 0
           type: number
       required:
@@ -942,8 +963,9 @@ components:
           - array
           - 'null'
         airspeed_m_s:
-          exclusiveMinimum: 0
           format: double
+          maximum: 10000.0
+          minimum: 1.0000000000000001e-11
           type:
           - number
           - 'null'
@@ -951,8 +973,9 @@ components:
           const: frequency_response
           type: string
         density_kg_m3:
-          exclusiveMinimum: 0
           format: double
+          maximum: 10000.0
+          minimum: 1.0000000000000001e-11
           type: number
         frequencies:
           $ref: '#/components/schemas/Frequencies'
@@ -1091,21 +1114,24 @@ components:
         which then becomes a spring-restrained degree of freedom.
       properties:
         flap_spring_n_m_rad:
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000000000.0
+          minimum: 0.0001
           type:
           - number
           - 'null'
         lag_spring_n_m_rad:
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000000000.0
+          minimum: 0.0001
           type:
           - number
           - 'null'
         torsion_spring_n_m_rad:
           description: Torsional root spring, e.g. a pitch link on a hingeless hub.
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000000000.0
+          minimum: 0.0001
           type:
           - number
           - 'null'
@@ -1143,8 +1169,9 @@ components:
           - 'null'
         generalized_mass_kg:
           description: Generalized mass φᵀMφ of the shape as given.
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type: number
         lag_m:
           description: Optional (default zero).
@@ -1159,6 +1186,7 @@ components:
         nonrotating_frequency_rad_s:
           description: ω₀ at Ω = 0 (with `southwell_coefficient`), or give `frequencies`.
           format: double
+          maximum: 100000.0
           minimum: 0
           type:
           - number
@@ -1296,8 +1324,9 @@ components:
           - $ref: '#/components/schemas/Airfoil'
           - type: 'null'
         chord_m:
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000.0
+          minimum: 1e-12
           type: number
         elastic_axis_chord_fraction:
           format: double
@@ -1306,6 +1335,7 @@ components:
           type: number
         radius_m:
           format: double
+          maximum: 1000.0
           minimum: 0
           type: number
         twist_deg:
@@ -1512,8 +1542,9 @@ components:
       properties:
         air_density_kg_m3:
           description: Air density, needed only by a typical section given by its mass ratio.
-          exclusiveMinimum: 0
           format: double
+          maximum: 10000.0
+          minimum: 1.0000000000000001e-11
           type:
           - number
           - 'null'
@@ -1685,15 +1716,17 @@ components:
             minimum: -1.0
             type: number
           mass_per_length_kg_m:
-            exclusiveMinimum: 0
             format: double
+            maximum: 10000.0
+            minimum: 1.0000000000000001e-11
             type:
             - number
             - 'null'
           mass_ratio:
             description: μ = m / (π ρ b²); give this or `mass_per_length_kg_m`.
-            exclusiveMinimum: 0
             format: double
+            maximum: 1000000.0
+            minimum: 1e-9
             type:
             - number
             - 'null'
@@ -1702,22 +1735,26 @@ components:
             type: string
           pitch_frequency_rad_s:
             description: ω_α, uncoupled pitch frequency about the EA.
-            exclusiveMinimum: 0
             format: double
+            maximum: 100000.0
+            minimum: 1e-10
             type: number
           plunge_frequency_rad_s:
             description: ω_h, uncoupled plunge frequency.
-            exclusiveMinimum: 0
             format: double
+            maximum: 100000.0
+            minimum: 1e-10
             type: number
           radius_of_gyration_squared:
             description: 'r_α²: squared radius of gyration about the EA in semichords².'
-            exclusiveMinimum: 0
             format: double
+            maximum: 1000000.0
+            minimum: 1e-9
             type: number
           semichord_m:
-            exclusiveMinimum: 0
             format: double
+            maximum: 1000.0
+            minimum: 1e-12
             type: number
           static_unbalance_x_alpha:
             description: 'x_α: CG aft of the EA in semichords.'
@@ -2003,8 +2040,9 @@ components:
           - type: 'null'
         airspeed_m_s:
           description: Onset speed of a wing section [m/s] (give this or `rotor_strip`).
-          exclusiveMinimum: 0
           format: double
+          maximum: 10000.0
+          minimum: 1.0000000000000001e-11
           type:
           - number
           - 'null'
@@ -2012,14 +2050,15 @@ components:
           const: pitch_step
           type: string
         density_kg_m3:
-          exclusiveMinimum: 0
           format: double
+          maximum: 10000.0
+          minimum: 1.0000000000000001e-11
           type: number
         duration_s:
           description: 'Simulated time; default: long enough for both the Wagner and the inflow transient [s].'
-          exclusiveMinimum: 0
           format: double
           maximum: 600.0
+          minimum: 1e-9
           type:
           - number
           - 'null'
@@ -2049,6 +2088,7 @@ components:
         ramp_time_s:
           description: Duration of a smooth (cosine) ramp; 0 is an ideal step [s].
           format: double
+          maximum: 1000000.0
           minimum: 0
           type: number
         rotor_strip:
@@ -2461,6 +2501,7 @@ components:
         climb_speed_m_s:
           description: Axial climb speed V_c, 0 in hover [m/s].
           format: double
+          maximum: 10000.0
           minimum: 0
           type: number
         collective_deg:
@@ -2470,20 +2511,23 @@ components:
           minimum: -20.0
           type: number
         density_kg_m3:
-          exclusiveMinimum: 0
           format: double
+          maximum: 10000.0
+          minimum: 1.0000000000000001e-11
           type: number
         nominal_rotor_speed_rad_s:
           description: Nominal rotor speed Ω_nom [rad/s] (give this or `nominal_rotor_speed_rpm`).
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000.0
+          minimum: 1e-10
           type:
           - number
           - 'null'
         nominal_rotor_speed_rpm:
           description: Nominal rotor speed [rpm].
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type:
           - number
           - 'null'
@@ -2523,6 +2567,7 @@ components:
         climb_speed_m_s:
           description: Axial climb speed V_c, 0 in hover [m/s].
           format: double
+          maximum: 10000.0
           minimum: 0
           type: number
         collective_deg:
@@ -2532,23 +2577,26 @@ components:
           minimum: -20.0
           type: number
         density_kg_m3:
-          exclusiveMinimum: 0
           format: double
+          maximum: 10000.0
+          minimum: 1.0000000000000001e-11
           type: number
         name:
           description: Shown in listings.
           type: string
         nominal_rotor_speed_rad_s:
           description: Nominal rotor speed Ω_nom [rad/s] (give this or `nominal_rotor_speed_rpm`).
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000.0
+          minimum: 1e-10
           type:
           - number
           - 'null'
         nominal_rotor_speed_rpm:
           description: Nominal rotor speed [rpm].
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type:
           - number
           - 'null'
@@ -2580,24 +2628,28 @@ components:
           - 'null'
         from:
           format: double
+          maximum: 1000000.0
           minimum: 0
           type:
           - number
           - 'null'
         nominal_rad_s:
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000.0
+          minimum: 1e-10
           type:
           - number
           - 'null'
         nominal_rpm:
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type:
           - number
           - 'null'
         to:
           format: double
+          maximum: 1000000.0
           minimum: 0
           type:
           - number
@@ -2607,6 +2659,7 @@ components:
         values:
           items:
             format: double
+            maximum: 1000000.0
             minimum: 0
             type: number
           maxItems: 2000
@@ -2629,22 +2682,26 @@ components:
         climb_speed_m_s:
           description: Axial climb speed V_c (0 is hover) [m/s].
           format: double
+          maximum: 10000.0
           minimum: 0
           type: number
         radial_station_m:
           description: 'Radius r of the strip; the onset speed is U = Ω·r. Default: the tip (r = R).'
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000.0
+          minimum: 1e-12
           type:
           - number
           - 'null'
         rotor_radius_m:
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000.0
+          minimum: 1e-12
           type: number
         rotor_speed_rad_s:
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000.0
+          minimum: 1e-10
           type: number
       required:
       - blade_count
@@ -2664,8 +2721,9 @@ components:
           minimum: -1.0
           type: number
         semichord_m:
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000.0
+          minimum: 1e-12
           type: number
       required:
       - semichord_m
@@ -2969,12 +3027,14 @@ components:
           minimum: 2
           type: integer
         from:
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type: number
         to:
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type: number
         unit:
           $ref: '#/components/schemas/SweepUnit'
@@ -3007,36 +3067,42 @@ components:
           minimum: -1.0
           type: number
         mass_per_length_kg_m:
-          exclusiveMinimum: 0
           format: double
+          maximum: 10000.0
+          minimum: 1.0000000000000001e-11
           type:
           - number
           - 'null'
         mass_ratio:
           description: μ = m / (π ρ b²); give this or `mass_per_length_kg_m`.
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type:
           - number
           - 'null'
         pitch_frequency_rad_s:
           description: ω_α, uncoupled pitch frequency about the EA.
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000.0
+          minimum: 1e-10
           type: number
         plunge_frequency_rad_s:
           description: ω_h, uncoupled plunge frequency.
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000.0
+          minimum: 1e-10
           type: number
         radius_of_gyration_squared:
           description: 'r_α²: squared radius of gyration about the EA in semichords².'
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type: number
         semichord_m:
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000.0
+          minimum: 1e-12
           type: number
         static_unbalance_x_alpha:
           description: 'x_α: CG aft of the EA in semichords.'

@@ -12,6 +12,44 @@ pub const MAX_LISTED_ERRORS: usize = 100;
 /// out; the rest are counted ("... and 12345 more").
 pub const MAX_DISPLAYED_ERRORS: usize = 10;
 
+/// The largest magnitude a quantity may have, by the unit its name ends with (names carry
+/// their SI units): every number the validators take as positive or non-negative is also
+/// bounded above by its unit, and a positive one below by [`SMALLEST_FRACTION`] of that, so
+/// that no admitted input overflows or underflows the computation (an airspeed or a semichord
+/// of 1e150 gives no finite result). Longer suffixes come first. The contract states the same
+/// bounds (`src/service/openapi/bounds.rs`); docs/SERVICE.md, "Bounds", lists them.
+pub const UNIT_MAXIMA: &[(&str, f64, &str)] = &[
+    ("_n_m_s_rad", 1e10, "a damper (N·m·s/rad)"),
+    ("_n_m_rad", 1e11, "a spring (N·m/rad)"),
+    ("_n_m2", 1e11, "a stiffness (N·m²)"),
+    ("_kg_m3", 1e4, "a density (kg/m³)"),
+    ("_kg_m", 1e4, "a mass or inertia per length (kg/m, kg·m)"),
+    ("_kg", 1e6, "a mass (kg)"),
+    ("_rad_s", 1e5, "an angular speed or frequency (rad/s)"),
+    ("_rpm", 1e6, "a rotor speed (rpm)"),
+    ("_m_s", 1e4, "a speed (m/s)"),
+    ("_per_rad", 100.0, "a lift slope (1/rad)"),
+    ("_m", 1e3, "a length (m)"),
+    ("_s", 1e6, "a time (s)"),
+];
+
+/// The largest magnitude of a number whose name carries no unit (a mass ratio, a sweep's ends,
+/// a reduced frequency).
+pub const DIMENSIONLESS_MAXIMUM: f64 = 1e6;
+
+/// The smallest positive value of a quantity, as a fraction of its maximum.
+pub const SMALLEST_FRACTION: f64 = 1e-15;
+
+/// The range `[smallest positive, largest]` of the quantity named `name` (a field's name; see
+/// [`UNIT_MAXIMA`]).
+pub fn physical_range(name: &str) -> (f64, f64) {
+    let max = UNIT_MAXIMA
+        .iter()
+        .find(|(suffix, _, _)| name.ends_with(suffix))
+        .map_or(DIMENSIONLESS_MAXIMUM, |(_, max, _)| *max);
+    (max * SMALLEST_FRACTION, max)
+}
+
 /// One offending field.
 #[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
 pub struct FieldError {
@@ -230,7 +268,7 @@ impl Validator {
     }
 
     /// Requires a finite number; returns whether it was.
-    pub fn finite(&mut self, field: &str, value: f64) -> bool {
+    fn finite_only(&mut self, field: &str, value: f64) -> bool {
         if value.is_finite() {
             true
         } else {
@@ -239,23 +277,76 @@ impl Validator {
         }
     }
 
-    /// Requires a finite number > 0.
+    /// Requires a finite number of at most the largest magnitude of its unit
+    /// ([`physical_range`]); returns whether it was.
+    pub fn finite(&mut self, field: &str, value: f64) -> bool {
+        if !self.finite_only(field, value) {
+            return false;
+        }
+        let (_, largest) = physical_range(self.quantity(field));
+        if value.abs() > largest {
+            self.error(
+                field,
+                format!(
+                    "must lie in [-{largest:e}, {largest:e}], its physical range (got {value:e})"
+                ),
+            );
+            return false;
+        }
+        true
+    }
+
+    /// The quantity `field` stands for: its name, or for an element of an array (an index) the
+    /// array's name.
+    fn quantity<'a>(&'a self, field: &'a str) -> &'a str {
+        let is_index = |t: &str| !t.is_empty() && t.bytes().all(|b| b.is_ascii_digit());
+        if !is_index(field) {
+            return field;
+        }
+        self.prefix
+            .rsplit('/')
+            .find(|t| !is_index(t))
+            .unwrap_or(field)
+    }
+
+    /// Requires a finite number > 0, within the physical range of its unit
+    /// ([`physical_range`]).
     pub fn positive(&mut self, field: &str, value: f64) {
-        if self.finite(field, value) && value <= 0.0 {
+        if !self.finite_only(field, value) {
+            return;
+        }
+        let (smallest, largest) = physical_range(self.quantity(field));
+        if value <= 0.0 {
             self.error(field, format!("must be greater than zero (got {value})"));
+        } else if !(smallest..=largest).contains(&value) {
+            self.error(
+                field,
+                format!(
+                    "must lie in [{smallest:e}, {largest:e}], its physical range (got {value:e})"
+                ),
+            );
         }
     }
 
-    /// Requires a finite number >= 0.
+    /// Requires a finite number >= 0, at most the largest of its unit ([`physical_range`]).
     pub fn non_negative(&mut self, field: &str, value: f64) {
-        if self.finite(field, value) && value < 0.0 {
+        if !self.finite_only(field, value) {
+            return;
+        }
+        let (_, largest) = physical_range(self.quantity(field));
+        if value < 0.0 {
             self.error(field, format!("must not be negative (got {value})"));
+        } else if value > largest {
+            self.error(
+                field,
+                format!("must be at most {largest:e}, its physical range (got {value:e})"),
+            );
         }
     }
 
     /// Requires `lo <= value <= hi`.
     pub fn in_range(&mut self, field: &str, value: f64, lo: f64, hi: f64) {
-        if self.finite(field, value) && !(lo..=hi).contains(&value) {
+        if self.finite_only(field, value) && !(lo..=hi).contains(&value) {
             self.error(field, format!("must lie in [{lo}, {hi}] (got {value})"));
         }
     }

@@ -56,6 +56,8 @@ impl Engine for CoreEngine {
     ) -> Result<Finished, AnalysisError> {
         let parsed = AnalysisDocument::from_value(document.clone())?;
         let output = parsed.run(&RunControl::new(progress, cancel))?;
+        // serde_json writes a non-finite number as null: a succeeded result must have none
+        finite::check(&output).map_err(|e| AnalysisError::numerical(e.to_string()))?;
         let json = serde_json::to_string(&output)
             .map_err(|e| AnalysisError::numerical(format!("the result cannot be written: {e}")))?;
         Ok(Finished {
@@ -80,6 +82,378 @@ mod definitions {
             Definition::Blade => validate_blade(definition).map(drop),
             // a rotor may name its blade by id; the lookup happened before (see `resolve`)
             Definition::Rotor => validate_rotor(definition).map(drop),
+        }
+    }
+}
+
+/// The check that a result holds only finite numbers, on the value before it is written (in
+/// the JSON a NaN and an absent value would both be null): the first non-finite number is
+/// named by its JSON pointer, whose first token is the part of the result (the stage) and whose
+/// last the quantity.
+mod finite {
+    use std::fmt;
+
+    use serde::ser::{self, Serialize};
+
+    use crate::validation::escape_token;
+
+    /// A non-finite number at `pointer`, or a failure of the value's own serialisation.
+    #[derive(Debug)]
+    pub struct NonFinite(String);
+
+    impl fmt::Display for NonFinite {
+        fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            f.write_str(&self.0)
+        }
+    }
+
+    impl std::error::Error for NonFinite {}
+
+    impl ser::Error for NonFinite {
+        fn custom<T: fmt::Display>(msg: T) -> Self {
+            Self(format!("the result cannot be written: {msg}"))
+        }
+    }
+
+    /// Ok when every number of `value` is finite.
+    pub fn check<T: Serialize + ?Sized>(value: &T) -> Result<(), NonFinite> {
+        let mut path = Vec::new();
+        value.serialize(Check { path: &mut path })
+    }
+
+    struct Check<'a> {
+        path: &'a mut Vec<String>,
+    }
+
+    impl Check<'_> {
+        fn number(self, value: f64) -> Result<(), NonFinite> {
+            if value.is_finite() {
+                return Ok(());
+            }
+            let pointer: String = self.path.iter().map(|t| format!("/{t}")).collect();
+            let (stage, quantity) = (
+                self.path.first().map_or("the result", String::as_str),
+                self.path.last().map_or("a value", String::as_str),
+            );
+            Err(NonFinite(format!(
+                "the computation gave a non-finite {quantity} ({value}) in {stage}, at {pointer}; \
+                 the input is outside the range the model can compute"
+            )))
+        }
+    }
+
+    /// A sequence, tuple, map or struct being checked: its elements extend the path.
+    struct Compound<'a> {
+        path: &'a mut Vec<String>,
+        index: usize,
+        key: Option<String>,
+    }
+
+    impl Compound<'_> {
+        fn element<T: Serialize + ?Sized>(
+            &mut self,
+            token: String,
+            value: &T,
+        ) -> Result<(), NonFinite> {
+            self.path.push(token);
+            let checked = value.serialize(Check {
+                path: &mut *self.path,
+            });
+            self.path.pop();
+            checked
+        }
+
+        fn next_index(&mut self) -> String {
+            self.index += 1;
+            (self.index - 1).to_string()
+        }
+    }
+
+    impl<'a> ser::Serializer for Check<'a> {
+        type Ok = ();
+        type Error = NonFinite;
+        type SerializeSeq = Compound<'a>;
+        type SerializeTuple = Compound<'a>;
+        type SerializeTupleStruct = Compound<'a>;
+        type SerializeTupleVariant = Compound<'a>;
+        type SerializeMap = Compound<'a>;
+        type SerializeStruct = Compound<'a>;
+        type SerializeStructVariant = Compound<'a>;
+
+        fn serialize_bool(self, _: bool) -> Result<(), NonFinite> {
+            Ok(())
+        }
+        fn serialize_i8(self, _: i8) -> Result<(), NonFinite> {
+            Ok(())
+        }
+        fn serialize_i16(self, _: i16) -> Result<(), NonFinite> {
+            Ok(())
+        }
+        fn serialize_i32(self, _: i32) -> Result<(), NonFinite> {
+            Ok(())
+        }
+        fn serialize_i64(self, _: i64) -> Result<(), NonFinite> {
+            Ok(())
+        }
+        fn serialize_u8(self, _: u8) -> Result<(), NonFinite> {
+            Ok(())
+        }
+        fn serialize_u16(self, _: u16) -> Result<(), NonFinite> {
+            Ok(())
+        }
+        fn serialize_u32(self, _: u32) -> Result<(), NonFinite> {
+            Ok(())
+        }
+        fn serialize_u64(self, _: u64) -> Result<(), NonFinite> {
+            Ok(())
+        }
+        fn serialize_f32(self, v: f32) -> Result<(), NonFinite> {
+            self.number(f64::from(v))
+        }
+        fn serialize_f64(self, v: f64) -> Result<(), NonFinite> {
+            self.number(v)
+        }
+        fn serialize_char(self, _: char) -> Result<(), NonFinite> {
+            Ok(())
+        }
+        fn serialize_str(self, _: &str) -> Result<(), NonFinite> {
+            Ok(())
+        }
+        fn serialize_bytes(self, _: &[u8]) -> Result<(), NonFinite> {
+            Ok(())
+        }
+        fn serialize_none(self) -> Result<(), NonFinite> {
+            Ok(())
+        }
+        fn serialize_some<T: Serialize + ?Sized>(self, value: &T) -> Result<(), NonFinite> {
+            value.serialize(self)
+        }
+        fn serialize_unit(self) -> Result<(), NonFinite> {
+            Ok(())
+        }
+        fn serialize_unit_struct(self, _: &'static str) -> Result<(), NonFinite> {
+            Ok(())
+        }
+        fn serialize_unit_variant(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+        ) -> Result<(), NonFinite> {
+            Ok(())
+        }
+        fn serialize_newtype_struct<T: Serialize + ?Sized>(
+            self,
+            _: &'static str,
+            value: &T,
+        ) -> Result<(), NonFinite> {
+            value.serialize(self)
+        }
+        fn serialize_newtype_variant<T: Serialize + ?Sized>(
+            self,
+            _: &'static str,
+            _: u32,
+            variant: &'static str,
+            value: &T,
+        ) -> Result<(), NonFinite> {
+            self.compound().element(escape_token(variant), value)
+        }
+        fn serialize_seq(self, _: Option<usize>) -> Result<Compound<'a>, NonFinite> {
+            Ok(self.compound())
+        }
+        fn serialize_tuple(self, _: usize) -> Result<Compound<'a>, NonFinite> {
+            Ok(self.compound())
+        }
+        fn serialize_tuple_struct(
+            self,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Compound<'a>, NonFinite> {
+            Ok(self.compound())
+        }
+        fn serialize_tuple_variant(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Compound<'a>, NonFinite> {
+            Ok(self.compound())
+        }
+        fn serialize_map(self, _: Option<usize>) -> Result<Compound<'a>, NonFinite> {
+            Ok(self.compound())
+        }
+        fn serialize_struct(self, _: &'static str, _: usize) -> Result<Compound<'a>, NonFinite> {
+            Ok(self.compound())
+        }
+        fn serialize_struct_variant(
+            self,
+            _: &'static str,
+            _: u32,
+            _: &'static str,
+            _: usize,
+        ) -> Result<Compound<'a>, NonFinite> {
+            Ok(self.compound())
+        }
+    }
+
+    impl<'a> Check<'a> {
+        fn compound(self) -> Compound<'a> {
+            Compound {
+                path: self.path,
+                index: 0,
+                key: None,
+            }
+        }
+    }
+
+    impl ser::SerializeSeq for Compound<'_> {
+        type Ok = ();
+        type Error = NonFinite;
+        fn serialize_element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), NonFinite> {
+            let token = self.next_index();
+            self.element(token, value)
+        }
+        fn end(self) -> Result<(), NonFinite> {
+            Ok(())
+        }
+    }
+
+    impl ser::SerializeTuple for Compound<'_> {
+        type Ok = ();
+        type Error = NonFinite;
+        fn serialize_element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), NonFinite> {
+            let token = self.next_index();
+            self.element(token, value)
+        }
+        fn end(self) -> Result<(), NonFinite> {
+            Ok(())
+        }
+    }
+
+    impl ser::SerializeTupleStruct for Compound<'_> {
+        type Ok = ();
+        type Error = NonFinite;
+        fn serialize_field<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), NonFinite> {
+            let token = self.next_index();
+            self.element(token, value)
+        }
+        fn end(self) -> Result<(), NonFinite> {
+            Ok(())
+        }
+    }
+
+    impl ser::SerializeTupleVariant for Compound<'_> {
+        type Ok = ();
+        type Error = NonFinite;
+        fn serialize_field<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), NonFinite> {
+            let token = self.next_index();
+            self.element(token, value)
+        }
+        fn end(self) -> Result<(), NonFinite> {
+            Ok(())
+        }
+    }
+
+    impl ser::SerializeMap for Compound<'_> {
+        type Ok = ();
+        type Error = NonFinite;
+        fn serialize_key<T: Serialize + ?Sized>(&mut self, key: &T) -> Result<(), NonFinite> {
+            // a key is a string or a number in JSON; its text names the entry
+            let text = serde_json::to_value(key)
+                .ok()
+                .map(|k| match k {
+                    serde_json::Value::String(s) => s,
+                    other => other.to_string(),
+                })
+                .unwrap_or_default();
+            self.key = Some(escape_token(&text));
+            Ok(())
+        }
+        fn serialize_value<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), NonFinite> {
+            let token = self.key.take().unwrap_or_else(|| self.next_index());
+            self.element(token, value)
+        }
+        fn end(self) -> Result<(), NonFinite> {
+            Ok(())
+        }
+    }
+
+    impl ser::SerializeStruct for Compound<'_> {
+        type Ok = ();
+        type Error = NonFinite;
+        fn serialize_field<T: Serialize + ?Sized>(
+            &mut self,
+            key: &'static str,
+            value: &T,
+        ) -> Result<(), NonFinite> {
+            self.element(escape_token(key), value)
+        }
+        fn end(self) -> Result<(), NonFinite> {
+            Ok(())
+        }
+    }
+
+    impl ser::SerializeStructVariant for Compound<'_> {
+        type Ok = ();
+        type Error = NonFinite;
+        fn serialize_field<T: Serialize + ?Sized>(
+            &mut self,
+            key: &'static str,
+            value: &T,
+        ) -> Result<(), NonFinite> {
+            self.element(escape_token(key), value)
+        }
+        fn end(self) -> Result<(), NonFinite> {
+            Ok(())
+        }
+    }
+
+    #[cfg(test)]
+    mod tests {
+        use serde::Serialize;
+
+        #[derive(Serialize)]
+        struct Point {
+            speed_m_s: f64,
+            damping: Option<f64>,
+        }
+
+        #[derive(Serialize)]
+        struct Output {
+            results: Vec<Point>,
+        }
+
+        #[test]
+        fn an_absent_value_passes_and_a_nan_is_named_by_its_pointer() {
+            let fine = Output {
+                results: vec![Point {
+                    speed_m_s: 1.0,
+                    damping: None,
+                }],
+            };
+            assert!(super::check(&fine).is_ok());
+            let bad = Output {
+                results: vec![
+                    fine.results[0].clone_finite(),
+                    Point {
+                        speed_m_s: 2.0,
+                        damping: Some(f64::NAN),
+                    },
+                ],
+            };
+            let error = super::check(&bad).unwrap_err().to_string();
+            assert!(error.contains("/results/1/damping"), "{error}");
+            assert!(error.contains("non-finite damping"), "{error}");
+        }
+
+        impl Point {
+            fn clone_finite(&self) -> Self {
+                Self {
+                    speed_m_s: self.speed_m_s,
+                    damping: self.damping,
+                }
+            }
         }
     }
 }

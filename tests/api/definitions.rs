@@ -156,22 +156,27 @@ async fn an_unknown_reference_is_a_422_at_its_pointer() {
 }
 
 #[tokio::test]
-async fn a_numerical_failure_of_the_core_fails_the_analysis_with_its_reason() {
+async fn a_mass_that_would_overflow_the_core_is_refused_at_its_field() {
     let app = spawn_app();
-    // a valid but absurd mass per length (1e306 kg/m) overflows the beam's matrices
+    // an absurd mass per length (1e306 kg/m) would overflow the beam's matrices: it is outside
+    // the physical range of its unit, so refused before it is run (a numerical failure inside
+    // a run fails that analysis alone: tests/api/errors.rs)
     let mut heavy = blade();
     for station in heavy["stations"].as_array_mut().unwrap() {
         station["mass_per_length_kg_m"] = json!(1e306);
     }
-    let submitted = app.submit(&sweep(rotor(heavy))).await;
-    let done = app
-        .wait_terminal(submitted["id"].as_str().unwrap(), Duration::from_secs(60))
-        .await;
-    assert_eq!(done["status"], "failed");
-    let error = done["error"].as_str().unwrap();
+    let problem = expect_problem(
+        app.post_json("/v1/analyses", &sweep(rotor(heavy))).await,
+        422,
+    )
+    .await;
     assert!(
-        error.starts_with("numerical failure: ") && error.contains("non-finite"),
-        "{error}"
+        problem["errors"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|e| e["pointer"] == "/rotor/blade/stations/0/mass_per_length_kg_m"),
+        "{problem}"
     );
     // and the service carries on
     let quick = app.submit(&crate::docs::quick()).await;

@@ -17,6 +17,7 @@ mod layers;
 mod leases;
 mod lifecycle;
 mod long_poll;
+mod numbers;
 mod onsets;
 mod openapi;
 mod parallel;

@@ -22,6 +22,7 @@ use crate::structure::distributed::{
     CHORD_FRACTION, DAMPING_RATIO, MAX_ELEMENT_COUNT, PRECONE_DEG, TWIST_DEG,
 };
 use crate::structure::typical_section::ELASTIC_AXIS_A_H;
+use crate::validation::physical_range;
 
 /// What a bound applies to.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -386,11 +387,31 @@ fn target_mut<'a>(doc: &'a mut Value, target: &Target) -> Result<&'a mut Value, 
     }
 }
 
+/// The name whose unit gives a property's physical range (crate::validation::physical_range):
+/// the property, or for the items of an array the array.
+fn quantity(target: &Target) -> &'static str {
+    match *target {
+        Target::Property { path, .. } => path.split('/').rfind(|s| *s != "items").unwrap_or(path),
+        Target::Parameter { name, .. } => name,
+    }
+}
+
 /// Writes every rule into the document.
 pub fn apply(doc: &mut Value) -> Result<(), GenerateError> {
     for rule in RULES {
         let node = target_mut(doc, &rule.target)?;
+        // a positive or non-negative quantity is bounded by its unit, as the validator does
+        let (smallest, largest) = physical_range(quantity(&rule.target));
+        let physical = matches!(rule.target, Target::Property { .. });
         match rule.bound {
+            Bound::Positive if physical => {
+                node["minimum"] = json!(smallest);
+                node["maximum"] = json!(largest);
+            }
+            Bound::NonNegative if physical => {
+                node["minimum"] = json!(0);
+                node["maximum"] = json!(largest);
+            }
             Bound::Positive => node["exclusiveMinimum"] = json!(0),
             Bound::NonNegative => node["minimum"] = json!(0),
             Bound::Within(lo, hi) => {
