@@ -277,7 +277,7 @@ components:
             $ref: '#/components/schemas/Analysis'
           type: array
         next:
-          description: The next page, when this one was full.
+          description: 'The next page, when this one was full (by count, or by size: 256 KiB of items).'
           type:
           - string
           - 'null'
@@ -406,17 +406,46 @@ components:
       - self
       type: object
     DefinitionPage:
+      description: 'One page: at most `limit` items and 256 KiB of them.'
       properties:
         items:
           items:
-            $ref: '#/components/schemas/StoredDefinition'
+            $ref: '#/components/schemas/DefinitionSummary'
           type: array
         next:
+          description: The next page, when this one was full (by count or by size).
           type:
           - string
           - 'null'
       required:
       - items
+      type: object
+    DefinitionSummary:
+      description: 'What a list shows of a stored blade or rotor: never the definition (`links.self` reads it).'
+      properties:
+        created_at:
+          format: date-time
+          type: string
+        id:
+          format: uuid
+          type: string
+        links:
+          $ref: '#/components/schemas/DefinitionLinks'
+        name:
+          description: At most 200 characters.
+          type:
+          - string
+          - 'null'
+        size_bytes:
+          description: The size of the stored definition, in bytes.
+          format: int64
+          minimum: 0
+          type: integer
+      required:
+      - id
+      - size_bytes
+      - created_at
+      - links
       type: object
     DesignOperation:
       description: How `value` changes the property.

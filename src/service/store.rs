@@ -2,7 +2,7 @@
 
 use sqlx::Row;
 
-use super::db::{DbRow, Pool};
+use super::db::{Backend, DbRow, Pool};
 
 use super::engine::Definition;
 
@@ -61,33 +61,56 @@ pub async fn get(
         .transpose()
 }
 
+/// What a list shows of a stored definition: never the definition itself (a definition may be
+/// as large as the body limit; one page of them would be a hundred times that).
+#[derive(Debug, Clone)]
+pub struct DefinitionSummary {
+    pub id: String,
+    /// At most [`MAX_NAME_CHARS`] characters.
+    pub name: Option<String>,
+    /// The stored definition's size in bytes (UTF-8).
+    pub size_bytes: i64,
+    pub created_at: i64,
+}
+
+/// The longest name a definition may have, in characters; a list shows at most this many.
+pub const MAX_NAME_CHARS: usize = 200;
+
 /// Newest first; `before` is the id of the last item of the previous page.
 pub async fn list(
     pool: &Pool,
     kind: Definition,
     before: Option<&str>,
     limit: i64,
-) -> Result<Vec<DefinitionRow>, sqlx::Error> {
-    let sql = match (kind, before.is_some()) {
-        (Definition::Blade, false) => {
-            "SELECT id, name, definition, created_at FROM blades ORDER BY id DESC LIMIT $1"
-        }
-        (Definition::Blade, true) => {
-            "SELECT id, name, definition, created_at FROM blades WHERE id < $1 \
-             ORDER BY id DESC LIMIT $2"
-        }
-        (Definition::Rotor, false) => {
-            "SELECT id, name, definition, created_at FROM rotors ORDER BY id DESC LIMIT $1"
-        }
-        (Definition::Rotor, true) => {
-            "SELECT id, name, definition, created_at FROM rotors WHERE id < $1 \
-             ORDER BY id DESC LIMIT $2"
-        }
+) -> Result<Vec<DefinitionSummary>, sqlx::Error> {
+    let table = match kind {
+        Definition::Blade => "blades",
+        Definition::Rotor => "rotors",
+    };
+    let size = match Backend::of(pool) {
+        Backend::Sqlite => "CAST(LENGTH(CAST(definition AS BLOB)) AS INTEGER)",
+        Backend::Postgres => "CAST(OCTET_LENGTH(definition) AS BIGINT)",
+    };
+    // a name stored before names were bounded is cut to the bound here
+    let columns =
+        format!("id, SUBSTR(name, 1, {MAX_NAME_CHARS}) AS name, {size} AS size_bytes, created_at");
+    let sql = match before {
+        Some(_) => format!("SELECT {columns} FROM {table} WHERE id < $1 ORDER BY id DESC LIMIT $2"),
+        None => format!("SELECT {columns} FROM {table} ORDER BY id DESC LIMIT $1"),
     };
     let query = match before {
-        Some(before) => sqlx::query(sql).bind(before),
-        None => sqlx::query(sql),
+        Some(before) => sqlx::query(sqlx::AssertSqlSafe(sql)).bind(before),
+        None => sqlx::query(sqlx::AssertSqlSafe(sql)),
     };
     let rows = query.bind(limit).fetch_all(pool).await?;
-    rows.iter().map(row).collect()
+    rows.iter()
+        .map(|r| {
+            Ok(DefinitionSummary {
+                id: r.try_get("id")?,
+                name: r.try_get("name")?,
+                size_bytes: r.try_get("size_bytes")?,
+                created_at: r.try_get("created_at")?,
+            })
+        })
+        .collect()
 }

@@ -227,3 +227,60 @@ async fn a_study_resolves_the_stored_definitions_of_every_member() {
         "{problem}"
     );
 }
+
+/// [`blade`] with `n` stations (the first station's properties from root to tip): a definition
+/// of about 270 bytes a station.
+fn blade_of_stations(n: usize) -> Value {
+    let mut b = blade();
+    let first = b["stations"][0].clone();
+    let (root, tip) = (0.25, 5.0);
+    let stations: Vec<Value> = (0..n)
+        .map(|i| {
+            let mut s = first.clone();
+            s["radius_m"] = json!(root + (tip - root) * i as f64 / (n - 1) as f64);
+            s
+        })
+        .collect();
+    b["stations"] = json!(stations);
+    b
+}
+
+#[tokio::test]
+async fn a_list_shows_summaries_and_each_definition_is_read_on_its_own() {
+    let app = spawn_app();
+    let mut big = blade_of_stations(2000);
+    big["name"] = json!("two thousand stations");
+    let mut ids = Vec::new();
+    for _ in 0..3 {
+        let (_, stored) = create(&app, "/v1/blades", &big).await;
+        ids.push(stored["id"].as_str().unwrap().to_string());
+    }
+    let response = app.get("/v1/blades").await;
+    let text = response.text().await.unwrap();
+    // three summaries, not three half-megabyte definitions
+    assert!(text.len() < 2048, "a {}-byte page", text.len());
+    let list: Value = serde_json::from_str(&text).unwrap();
+    let items = list["items"].as_array().unwrap();
+    assert_eq!(items.len(), 3);
+    let fetched: Value = app
+        .get(&format!("/v1/blades/{}", ids[2]))
+        .await
+        .json()
+        .await
+        .unwrap();
+    let stored_bytes = fetched["definition"].to_string().len();
+    assert!(stored_bytes > 500_000, "{stored_bytes}");
+    for item in items {
+        assert!(item.get("definition").is_none(), "{item}");
+        assert_eq!(item["name"], "two thousand stations");
+        assert_eq!(item["size_bytes"], stored_bytes);
+        assert!(item["created_at"].is_string());
+        let id = item["id"].as_str().unwrap();
+        assert_eq!(item["links"]["self"], format!("/v1/blades/{id}"));
+    }
+    // a name is bounded, so that no summary can be large
+    let mut long = blade();
+    long["name"] = json!("n".repeat(201));
+    let problem = expect_problem(app.post_json("/v1/blades", &long).await, 422).await;
+    assert_eq!(problem["errors"][0]["pointer"], "/name");
+}

@@ -98,7 +98,7 @@ pub struct Analysis {
 #[derive(Serialize, ToSchema)]
 pub struct AnalysisPage {
     pub items: Vec<Analysis>,
-    /// The next page, when this one was full.
+    /// The next page, when this one was full (by count, or by size: 256 KiB of items).
     pub next: Option<String>,
 }
 
@@ -122,9 +122,25 @@ pub struct StoredDefinition {
     pub links: DefinitionLinks,
 }
 
+/// What a list shows of a stored blade or rotor: never the definition (`links.self` reads it).
+#[derive(Serialize, ToSchema)]
+pub struct DefinitionSummary {
+    #[schema(format = Uuid)]
+    pub id: String,
+    /// At most 200 characters.
+    pub name: Option<String>,
+    /// The size of the stored definition, in bytes.
+    pub size_bytes: u64,
+    #[schema(format = DateTime)]
+    pub created_at: String,
+    pub links: DefinitionLinks,
+}
+
+/// One page: at most `limit` items and 256 KiB of them.
 #[derive(Serialize, ToSchema)]
 pub struct DefinitionPage {
-    pub items: Vec<StoredDefinition>,
+    pub items: Vec<DefinitionSummary>,
+    /// The next page, when this one was full (by count or by size).
     pub next: Option<String>,
 }
 

@@ -291,16 +291,8 @@ pub async fn list(
 ) -> Result<Json<Value>, Problem> {
     let limit = page.limit()?;
     let rows = queue::list(&shared.pool, page.before.as_deref(), limit).await?;
-    let next = page.next(
-        "/v1/analyses",
-        limit,
-        rows.len(),
-        rows.last().map(|r| r.id.as_str()),
-    );
-    Ok(Json(json!({
-        "items": rows.iter().map(|r| view(&shared, r)).collect::<Vec<_>>(),
-        "next": next,
-    })))
+    let items = rows.iter().map(|r| (r.id.as_str(), view(&shared, r)));
+    Ok(Json(page.page("/v1/analyses", limit, items)))
 }
 
 /// Which media type of the results a request asks for.

@@ -13,7 +13,7 @@ use super::{PageParams, parse_id};
 use crate::service::engine::Definition;
 use crate::service::problem::Problem;
 use crate::service::state::Shared;
-use crate::service::store::{self, DefinitionRow};
+use crate::service::store::{self, DefinitionRow, DefinitionSummary, MAX_NAME_CHARS};
 use crate::service::time::{now_ms, rfc3339};
 use crate::validation::ValidationErrors;
 
@@ -35,10 +35,28 @@ fn view(kind: Definition, row: &DefinitionRow) -> Value {
     })
 }
 
-/// Takes the service's own `name` (a string, optional) out of a submitted definition.
+/// What a list shows of one definition (docs/SERVICE.md, "Bounds": lists show summaries).
+fn summary(kind: Definition, row: &DefinitionSummary) -> Value {
+    json!({
+        "id": row.id,
+        "name": row.name,
+        "size_bytes": row.size_bytes,
+        "created_at": rfc3339(row.created_at),
+        "links": { "self": format!("{}/{}", base(kind), row.id) },
+    })
+}
+
+/// Takes the service's own `name` (a string, optional, at most [`MAX_NAME_CHARS`]
+/// characters) out of a submitted definition.
 fn split_name(mut body: Value) -> Result<(Option<String>, Value), Problem> {
     let name = match body.as_object_mut().and_then(|o| o.remove("name")) {
         None => None,
+        Some(Value::String(name)) if name.chars().count() > MAX_NAME_CHARS => {
+            return Err(Problem::validation(ValidationErrors::single(
+                "/name",
+                format!("must have at most {MAX_NAME_CHARS} characters"),
+            )));
+        }
         Some(Value::String(name)) => Some(name),
         Some(_) => {
             return Err(Problem::validation(ValidationErrors::single(
@@ -117,16 +135,8 @@ pub async fn list(
 ) -> Result<Json<Value>, Problem> {
     let limit = page.limit()?;
     let rows = store::list(&shared.pool, kind, page.before.as_deref(), limit).await?;
-    let next = page.next(
-        base(kind),
-        limit,
-        rows.len(),
-        rows.last().map(|r| r.id.as_str()),
-    );
-    Ok(Json(json!({
-        "items": rows.iter().map(|r| view(kind, r)).collect::<Vec<_>>(),
-        "next": next,
-    })))
+    let items = rows.iter().map(|r| (r.id.as_str(), summary(kind, r)));
+    Ok(Json(page.page(base(kind), limit, items)))
 }
 
 /// The handlers of one kind of stored definition: `create` (`POST` on the collection), `get`
