@@ -3504,7 +3504,7 @@ paths:
       tags:
       - analyses
     get:
-      description: 'With `wait`, a long-poll: answers as soon as the analysis reaches a terminal status (`succeeded`, `failed`, `cancelled`), or when `wait` seconds have passed, with its status then. `wait` is capped by the server''s configured maximum (60 s by default).'
+      description: 'With `wait`, a long-poll: answers as soon as the analysis reaches a terminal status (`succeeded`, `failed`, `cancelled`), or when `wait` seconds have passed, with its status then. `wait` is capped by the server''s configured maximum (60 s by default). At most half the connection limit of long-polls wait at once; beyond that a long-poll is `503` with `Retry-After`.'
       operationId: getAnalysis
       parameters:
       - description: A UUID as the service issued it.
@@ -3537,6 +3537,8 @@ paths:
           $ref: '#/components/responses/NotFound'
         '500':
           $ref: '#/components/responses/DamagedResult'
+        '503':
+          $ref: '#/components/responses/Unavailable'
       summary: Status, progress, timestamps and error of an analysis
       tags:
       - analyses

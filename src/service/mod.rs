@@ -136,6 +136,7 @@ impl Server {
                     source,
                 })?;
         let workers = config.workers;
+        let config_connections = config.max_connections;
         let shared = Arc::new(Shared {
             config,
             pool,
@@ -148,6 +149,9 @@ impl Server {
             live_workers: AtomicUsize::new(0),
             storage_degraded: AtomicBool::new(false),
             storage,
+            long_polls: tokio::sync::Semaphore::new(state::long_poll_slots(
+                listen::connection_cap(config_connections).0,
+            )),
         });
         let workers = Workers::start(Arc::clone(&shared), workers)?;
         Ok(Self {

@@ -34,6 +34,16 @@ pub struct Shared {
     pub storage_degraded: AtomicBool,
     /// The database file's identity, free space and recent write failures (readiness, 503/507).
     pub storage: super::storage::Storage,
+    /// Long-polls that may wait at once: their share of the connection limit
+    /// ([`long_poll_slots`]), so that waiting clients never hold every descriptor.
+    pub long_polls: tokio::sync::Semaphore,
+}
+
+/// The long-polls that may wait at once for a connection limit of `connections`: half of it
+/// (at least one). Beyond it a long-poll is `503` with `Retry-After`, and the other half of the
+/// connections stays for submissions, reads and probes.
+pub fn long_poll_slots(connections: usize) -> usize {
+    (connections / 2).max(1)
 }
 
 impl Shared {

@@ -64,3 +64,53 @@ async fn a_long_poll_on_an_unfinished_analysis_ends_with_its_wait() {
             .unwrap();
     }
 }
+
+/// Long-polls have half the connection limit (docs/OPERATIONS.md, "Slow clients, disks,
+/// integrity and retention"): beyond it a long-poll is `503` with `Retry-After`, and a
+/// submission is still answered.
+#[tokio::test]
+async fn long_polls_beyond_their_share_of_the_connections_are_503_and_a_submission_is_answered() {
+    let app = crate::helpers::spawn_app_with(std::sync::Arc::new(crate::fake::FakeEngine), |c| {
+        c.workers = 1;
+        c.max_connections = 8;
+    });
+    let slow = app
+        .submit(&serde_json::json!({ "analysis": "fake", "points": 200, "point_ms": 50 }))
+        .await;
+    let id = slow["id"].as_str().unwrap().to_string();
+    let path = format!("/v1/analyses/{id}?wait=20");
+    // the four long-polls that half of 8 connections allow, each on a connection of its own
+    let waiting: Vec<_> = (0..4)
+        .map(|_| {
+            let client = reqwest::Client::new();
+            let url = app.url(&path);
+            tokio::spawn(async move { client.get(url).send().await.unwrap().status() })
+        })
+        .collect();
+    // once the four wait (loopback connections open within milliseconds), a fifth is
+    // refused at once, with Retry-After
+    tokio::time::sleep(Duration::from_millis(500)).await;
+    let asked = Instant::now();
+    let refused = reqwest::Client::new()
+        .get(app.url(&path))
+        .send()
+        .await
+        .unwrap();
+    assert!(asked.elapsed() < Duration::from_secs(2));
+    assert!(refused.headers().contains_key("retry-after"));
+    let problem = crate::helpers::expect_problem(refused, 503).await;
+    assert_eq!(problem["type"], "urn:rotorflutter:problem:unavailable");
+    // a submission and a plain read are answered meanwhile
+    app.submit(&serde_json::json!({ "analysis": "fake", "points": 1 }))
+        .await;
+    assert_eq!(app.get(&format!("/v1/analyses/{id}")).await.status(), 200);
+    // the long-polls answer when the analysis ends
+    app.client
+        .delete(app.url(&format!("/v1/analyses/{id}")))
+        .send()
+        .await
+        .unwrap();
+    for w in waiting {
+        assert_eq!(w.await.unwrap(), 200);
+    }
+}

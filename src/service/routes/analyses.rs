@@ -164,6 +164,21 @@ async fn row_or_404(shared: &Shared, id: &str) -> Result<AnalysisRow, Problem> {
     }
 }
 
+/// `Retry-After` of a long-poll refused for want of a slot, in seconds.
+const LONG_POLL_RETRY_AFTER_S: u64 = 1;
+
+/// One of the long-polls that may wait at once (crate::service::state::long_poll_slots).
+fn long_poll_slot(shared: &Shared) -> Result<tokio::sync::SemaphorePermit<'_>, Problem> {
+    shared.long_polls.try_acquire().map_err(|_| {
+        Problem::new(
+            Kind::Unavailable,
+            "as many long-polls are waiting as the service allows (half its connection \
+             limit); retry later, or ask without wait",
+        )
+        .retry_after(LONG_POLL_RETRY_AFTER_S)
+    })
+}
+
 /// `GET /v1/analyses/{id}[?wait=SECONDS]`
 #[utoipa::path(
     get,
@@ -171,14 +186,15 @@ async fn row_or_404(shared: &Shared, id: &str) -> Result<AnalysisRow, Problem> {
     tag = "analyses",
     operation_id = "getAnalysis",
     summary = "Status, progress, timestamps and error of an analysis",
-    description = "With `wait`, a long-poll: answers as soon as the analysis reaches a terminal status (`succeeded`, `failed`, `cancelled`), or when `wait` seconds have passed, with its status then. `wait` is capped by the server's configured maximum (60 s by default).",
+    description = "With `wait`, a long-poll: answers as soon as the analysis reaches a terminal status (`succeeded`, `failed`, `cancelled`), or when `wait` seconds have passed, with its status then. `wait` is capped by the server's configured maximum (60 s by default). At most half the connection limit of long-polls wait at once; beyond that a long-poll is `503` with `Retry-After`.",
     params(("id" = uuid::Uuid, Path, description = "A UUID as the service issued it."), ("wait" = Option<f64>, Query, description = "Seconds to wait for a terminal status (a non-negative number).")),
     responses(
         (status = 401, response = crate::service::openapi::responses::Unauthorized),
         (status = 200, description = "The analysis.", body = crate::service::openapi::schemas::Analysis),
         (status = 400, response = crate::service::openapi::responses::BadRequest),
         (status = 404, response = crate::service::openapi::responses::NotFound),
-        (status = 500, response = crate::service::openapi::responses::DamagedResult)
+        (status = 500, response = crate::service::openapi::responses::DamagedResult),
+        (status = 503, response = crate::service::openapi::responses::Unavailable)
     )
 )]
 pub async fn get(
@@ -202,10 +218,14 @@ pub async fn get(
     let deadline = Instant::now() + wait;
     // subscribe before reading, so that a change between the read and the wait is not missed
     let mut events = shared.events.subscribe();
+    let mut slot = None;
     loop {
         let row = row_or_404(&shared, &id).await?;
         if row.status.is_terminal() || shared.is_stopping() || Instant::now() >= deadline {
             return Ok(Json(view(&shared, &row)));
+        }
+        if slot.is_none() {
+            slot = Some(long_poll_slot(&shared)?);
         }
         // this process announces its own runs' changes; another instance sharing the database
         // cannot, so the row is read again at least every poll interval (bounded polling)
