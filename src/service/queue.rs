@@ -398,14 +398,19 @@ async fn abandon_exhausted(pool: &Pool, now: i64) -> Result<u64, sqlx::Error> {
     )
     .bind(now)
     .bind(format!(
-        "abandoned: the service stopped {MAX_ATTEMPTS} times while running this analysis"
+        "quarantined: the process running this analysis ended {MAX_ATTEMPTS} times while it \
+         ran (killed, or out of memory), so it is not run again; ask for fewer points, modes \
+         or strips"
     ))
     .bind(MAX_ATTEMPTS)
     .execute(pool)
     .await?
     .rows_affected();
     if abandoned > 0 {
-        tracing::warn!(abandoned, "gave up analyses whose runs kept dying");
+        tracing::warn!(
+            quarantined = abandoned,
+            "quarantined analyses whose runs ended their process twice"
+        );
     }
     Ok(abandoned)
 }
@@ -595,8 +600,11 @@ pub async fn requeue_all(pool: &Pool, instance: &str) -> Result<u64, sqlx::Error
     .rows_affected())
 }
 
-/// How many claims may end in the death of their owner before the analysis is given up.
-pub const MAX_ATTEMPTS: i64 = 3;
+/// How many claims may end in the death of their owner before the analysis is quarantined
+/// (failed, never claimed again): once may be a host's failure (its run goes to another
+/// instance, or to the restart); twice, the document itself is the likely cause, and running
+/// it a third time would take a third process down.
+pub const MAX_ATTEMPTS: i64 = 2;
 
 #[derive(Debug)]
 pub enum CancelOutcome {

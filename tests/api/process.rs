@@ -99,6 +99,63 @@ async fn sigkill_with_analyses_queued_and_running_loses_nothing() {
     assert_eq!(list["items"].as_array().unwrap().len(), 4);
 }
 
+/// The binary with one worker and, on PostgreSQL, a 1 s lease (a killed instance's run is
+/// claimable once its lease expires).
+fn start_quick_lease(database: &Database) -> Binary {
+    let mut args = vec!["--workers", "1"];
+    if matches!(database, Database::Postgres(_)) {
+        args.extend(["--lease-ttl-s", "1"]);
+    }
+    Binary::start(&database_arg(database), &args, None)
+}
+
+/// How many times the analysis `id` was claimed, straight from the database.
+async fn attempts(database: &Database, id: &str) -> i64 {
+    let pool = connect(database).await;
+    let attempts = sqlx::query("SELECT attempts FROM analyses WHERE id = $1")
+        .bind(id)
+        .fetch_one(&pool)
+        .await
+        .unwrap()
+        .get("attempts");
+    pool.close().await;
+    attempts
+}
+
+/// A document whose run ended the process twice (docs/OPERATIONS.md, "Several instances on
+/// PostgreSQL") is quarantined: failed with the reason, never claimed a third time, and the
+/// service carries on.
+#[tokio::test]
+async fn a_document_whose_run_ended_the_process_twice_is_quarantined() {
+    let dir = tempfile::tempdir().unwrap();
+    let database = test_database(dir.path().join("service.db"));
+    let mut process = start_quick_lease(&database);
+    let id = process.submit(&docs::slow(400)).await;
+    for round in 0..2 {
+        if round > 0 {
+            process = start_quick_lease(&database);
+        }
+        // claimed by this process (on PostgreSQL the row still shows the killed owner's run
+        // until its lease expires): its claim is counted
+        let deadline = Instant::now() + Duration::from_secs(20);
+        while attempts(&database, &id).await != round + 1 {
+            assert!(Instant::now() < deadline, "not claimed again");
+            tokio::time::sleep(Duration::from_millis(20)).await;
+        }
+        process.child.kill().expect("SIGKILL");
+        process.child.wait().unwrap();
+    }
+    let third = start_quick_lease(&database);
+    let ended = third.wait_terminal(&id, Duration::from_secs(20)).await;
+    assert_eq!(ended["status"], "failed", "{ended}");
+    let error = ended["error"].as_str().unwrap();
+    assert!(error.starts_with("quarantined: "), "{error}");
+    assert_eq!(attempts(&database, &id).await, 2);
+    let quick = third.submit(&docs::quick()).await;
+    let quick = third.wait_terminal(&quick, Duration::from_secs(20)).await;
+    assert_eq!(quick["status"], "succeeded");
+}
+
 #[tokio::test]
 async fn sigterm_puts_running_analyses_back_in_the_queue_and_exits() {
     let dir = tempfile::tempdir().unwrap();

@@ -164,7 +164,7 @@ async fn owners_that_keep_dying_give_the_analysis_up_and_shutdowns_do_not_count(
         queue::get(&pool, "a").await.unwrap().unwrap().attempts,
         MAX_ATTEMPTS
     );
-    // the next claim gives "a" up and takes "b"
+    // the next claim quarantines "a" and takes "b"
     assert_eq!(
         claim_id(&pool, lease("live", 60_000), None)
             .await
@@ -173,7 +173,7 @@ async fn owners_that_keep_dying_give_the_analysis_up_and_shutdowns_do_not_count(
     );
     let a = queue::get(&pool, "a").await.unwrap().unwrap();
     assert_eq!(a.status, Status::Failed);
-    assert!(a.error.unwrap().contains("abandoned"));
+    assert!(a.error.unwrap().contains("quarantined"));
 }
 
 #[tokio::test]
