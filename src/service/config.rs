@@ -73,6 +73,12 @@ pub struct ServeArgs {
           value_parser = clap::value_parser!(u64).range(1..))]
     pub header_timeout_s: u64,
 
+    /// Seconds a response may wait on a client that does not read it (its socket accepts no
+    /// bytes): then the connection is closed and the response's memory freed.
+    #[arg(long, env = "ROTORFLUTTER_WRITE_TIMEOUT", default_value_t = 30,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub write_timeout_s: u64,
+
     /// Free space, in MiB, the database's file system must keep: below it new work is refused
     /// (507) and `/readyz` is not ready.
     #[arg(long, env = "ROTORFLUTTER_MIN_FREE_DISK_MB", default_value_t = 64)]
@@ -285,6 +291,8 @@ pub struct Config {
     pub max_connections: usize,
     /// Time for a request's headers, and the idle keep-alive timeout.
     pub header_timeout: Duration,
+    /// Time a response may wait on a client that does not read it before its connection closes.
+    pub write_timeout: Duration,
     /// Free space the database's file system must keep for new work to be accepted.
     pub min_free_bytes: u64,
     /// Finished analyses older than this are deleted with their results.
@@ -325,6 +333,7 @@ impl Config {
             lease_ttl: Duration::from_secs(30),
             max_connections: 1024,
             header_timeout: Duration::from_secs(10),
+            write_timeout: Duration::from_secs(30),
             min_free_bytes: 64 << 20,
             retention: Duration::from_secs(30 * 24 * 3600),
             quota_bytes: 1 << 30,
@@ -367,6 +376,7 @@ impl TryFrom<ServeArgs> for Config {
             lease_ttl: seconds(args.lease_ttl_s),
             max_connections: usize::try_from(args.max_connections).unwrap_or(usize::MAX),
             header_timeout: Duration::from_secs(args.header_timeout_s),
+            write_timeout: Duration::from_secs(args.write_timeout_s),
             min_free_bytes: args.min_free_disk_mb.saturating_mul(1 << 20),
             retention: Duration::from_secs(args.retention_s),
             quota_bytes: args.database_quota_mb.saturating_mul(1 << 20),

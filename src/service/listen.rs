@@ -16,6 +16,9 @@
 //!   A connection told to close keeps its descriptor until its task has dropped the socket; while
 //!   [`CLOSING_SLACK`] of them are pending the accept loop waits, so that the descriptors in use
 //!   stay below the limit plus the slack.
+//! - **Write timeout.** A response whose client stops reading it (the socket accepts no byte
+//!   for `write_timeout`) has its connection closed: the response's buffered bytes are freed
+//!   instead of being held for as long as the client keeps the socket open.
 //! - **Accept errors** (`EMFILE`, `ENFILE`) back off for [`ACCEPT_BACKOFF`] instead of a second:
 //!   the connection stays in the kernel's backlog and is accepted once a descriptor frees.
 //!
@@ -25,8 +28,10 @@
 use std::collections::HashMap;
 use std::convert::Infallible;
 use std::future::Future;
+use std::pin::Pin;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, PoisonError};
+use std::task::{Context, Poll};
 use std::time::{Duration, Instant};
 
 use axum::Router;
@@ -63,6 +68,9 @@ pub struct Limits {
     pub max_connections: usize,
     /// Time allowed for a request's headers (and for the wait between keep-alive requests).
     pub header_timeout: Duration,
+    /// Time a write may stay blocked on a client that does not read before the connection is
+    /// closed.
+    pub write_timeout: Duration,
     /// How long shutdown waits for requests in progress before closing their connections.
     pub drain: Duration,
 }
@@ -189,6 +197,92 @@ impl Tracker {
     }
 }
 
+/// The connection's socket, noting when a write has been blocked since (the client's receive
+/// window and the kernel's send buffer are full: the client is not reading).
+struct WatchedStream {
+    inner: tokio::net::TcpStream,
+    /// Milliseconds since the tracker's epoch at which the pending write began; 0 when no
+    /// write is pending.
+    blocked_since_ms: Arc<AtomicU64>,
+    tracker: Arc<Tracker>,
+}
+
+impl WatchedStream {
+    fn note<T>(&self, polled: &Poll<std::io::Result<T>>) {
+        match polled {
+            Poll::Pending => {
+                let now = self.tracker.now_ms().max(1);
+                let _ = self.blocked_since_ms.compare_exchange(
+                    0,
+                    now,
+                    Ordering::SeqCst,
+                    Ordering::SeqCst,
+                );
+            }
+            Poll::Ready(_) => self.blocked_since_ms.store(0, Ordering::SeqCst),
+        }
+    }
+}
+
+impl tokio::io::AsyncRead for WatchedStream {
+    fn poll_read(
+        mut self: Pin<&mut Self>,
+        cx: &mut Context<'_>,
+        buf: &mut tokio::io::ReadBuf<'_>,
+    ) -> Poll<std::io::Result<()>> {
+        Pin::new(&mut self.inner).poll_read(cx, buf)
+    }
+}
+
+impl tokio::io::AsyncWrite for WatchedStream {
+    fn poll_write(
+        mut self: Pin<&mut Self>,
+        cx: &mut Context<'_>,
+        buf: &[u8],
+    ) -> Poll<std::io::Result<usize>> {
+        let polled = Pin::new(&mut self.inner).poll_write(cx, buf);
+        self.note(&polled);
+        polled
+    }
+
+    fn poll_write_vectored(
+        mut self: Pin<&mut Self>,
+        cx: &mut Context<'_>,
+        bufs: &[std::io::IoSlice<'_>],
+    ) -> Poll<std::io::Result<usize>> {
+        let polled = Pin::new(&mut self.inner).poll_write_vectored(cx, bufs);
+        self.note(&polled);
+        polled
+    }
+
+    fn is_write_vectored(&self) -> bool {
+        self.inner.is_write_vectored()
+    }
+
+    fn poll_flush(mut self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<std::io::Result<()>> {
+        let polled = Pin::new(&mut self.inner).poll_flush(cx);
+        self.note(&polled);
+        polled
+    }
+
+    fn poll_shutdown(mut self: Pin<&mut Self>, cx: &mut Context<'_>) -> Poll<std::io::Result<()>> {
+        Pin::new(&mut self.inner).poll_shutdown(cx)
+    }
+}
+
+/// Resolves once a write on the connection has been blocked for longer than `limit`.
+async fn write_stalled(blocked_since_ms: &AtomicU64, tracker: &Tracker, limit: Duration) {
+    let limit_ms = u64::try_from(limit.as_millis()).unwrap_or(u64::MAX);
+    let tick = (limit / 4).clamp(Duration::from_millis(10), Duration::from_secs(1));
+    loop {
+        tokio::time::sleep(tick).await;
+        let since = blocked_since_ms.load(Ordering::SeqCst);
+        if since != 0 && tracker.now_ms().saturating_sub(since) > limit_ms {
+            return;
+        }
+    }
+}
+
 /// Marks a connection busy from a request's headers until its response body is dropped (sent
 /// in full, or abandoned).
 struct Busy {
@@ -291,6 +385,12 @@ pub async fn serve(
                     }
                 })
             };
+            let blocked_since_ms = Arc::new(AtomicU64::new(0));
+            let stream = WatchedStream {
+                inner: stream,
+                blocked_since_ms: Arc::clone(&blocked_since_ms),
+                tracker: Arc::clone(&tracker),
+            };
             let connection = http.serve_connection(TokioIo::new(stream), service);
             tokio::pin!(connection);
             tokio::select! {
@@ -300,6 +400,13 @@ pub async fn serve(
                     }
                 }
                 () = conn.close.notified() => {}
+                () = write_stalled(&blocked_since_ms, &tracker, limits.write_timeout) => {
+                    tracing::info!(
+                        write_timeout_ms = u64::try_from(limits.write_timeout.as_millis())
+                            .unwrap_or(u64::MAX),
+                        "closing a connection whose client stopped reading its response"
+                    );
+                }
                 _ = drain.changed() => {
                     connection.as_mut().graceful_shutdown();
                     let _ = connection.as_mut().await;

@@ -203,6 +203,7 @@ impl Server {
         let limits = listen::Limits {
             max_connections,
             header_timeout: shared.config.header_timeout,
+            write_timeout: shared.config.write_timeout,
             drain: grace,
         };
         let served = listen::serve(listener, app, limits, async move {

@@ -27,6 +27,7 @@ mod queue_db;
 mod queue_full;
 mod read_only;
 mod spawn;
+mod stalled_readers;
 mod studies;
 mod timeouts;
 mod validation;
