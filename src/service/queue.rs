@@ -120,7 +120,8 @@ impl AnalysisRow {
 pub struct NewAnalysis {
     pub id: String,
     pub kind: String,
-    /// The resolved document, canonical JSON: what the worker runs.
+    /// The resolved document, canonical JSON: what the worker runs (not stored for a row that
+    /// reuses a result: [`stored_document`]).
     pub document: String,
     pub input_hash: String,
     pub points_total: i64,
@@ -189,6 +190,14 @@ async fn lookup_key_on(
     Ok(row_by_id(conn, &id).await?.map(SubmitOutcome::Replayed))
 }
 
+/// The document a new row stores: none for a row that reuses a stored result. Such a row never
+/// runs, and its result (keyed by the input's hash) already holds what the document computes;
+/// storing the resolved document again would let a small request that references a large
+/// stored definition grow the database by the definition's size each time it is repeated.
+pub fn stored_document(new: &NewAnalysis, reused: bool) -> &str {
+    if reused { "" } else { &new.document }
+}
+
 /// Commits a submission: the idempotency key check, result reuse, the capacity check and the
 /// insert happen in one write transaction.
 pub async fn submit(
@@ -234,7 +243,7 @@ pub async fn submit(
     .bind(&new.id)
     .bind(&new.kind)
     .bind(status.as_str())
-    .bind(&new.document)
+    .bind(stored_document(&new, reusable))
     .bind(&new.input_hash)
     .bind(new.points_total)
     .bind(if reusable { new.points_total } else { 0 })

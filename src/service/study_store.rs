@@ -184,7 +184,7 @@ pub async fn submit(
         .bind(&new.id)
         .bind(&new.kind)
         .bind(status.as_str())
-        .bind(&new.document)
+        .bind(super::queue::stored_document(new, *reused))
         .bind(&new.input_hash)
         .bind(new.points_total)
         .bind(if *reused { new.points_total } else { 0 })

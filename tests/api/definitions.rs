@@ -4,6 +4,7 @@
 use std::time::Duration;
 
 use serde_json::{Value, json};
+use sqlx::Row;
 
 use crate::helpers::{TestApp, expect_problem, spawn_app};
 
@@ -283,4 +284,38 @@ async fn a_list_shows_summaries_and_each_definition_is_read_on_its_own() {
     long["name"] = json!("n".repeat(201));
     let problem = expect_problem(app.post_json("/v1/blades", &long).await, 422).await;
     assert_eq!(problem["errors"][0]["pointer"], "/name");
+}
+
+/// Stored bytes are counted where they are created (docs/OPERATIONS.md, "Slow clients, disks,
+/// integrity and retention"): a small submission that references a large stored blade and
+/// reuses a stored result does not store the resolved blade again.
+#[tokio::test]
+async fn resubmissions_that_reuse_a_result_do_not_copy_a_referenced_definition() {
+    let app = spawn_app();
+    let (_, stored) = create(&app, "/v1/blades", &blade_of_stations(2000)).await;
+    let document = sweep(rotor(stored["id"].clone()));
+    let first = app.submit(&document).await;
+    let first = app
+        .wait_terminal(first["id"].as_str().unwrap(), Duration::from_secs(60))
+        .await;
+    assert_eq!(first["status"], "succeeded", "{first}");
+    for _ in 0..10 {
+        let again = app.submit(&document).await;
+        assert_eq!(again["reused_result"], true);
+    }
+    let pool = crate::helpers::connect(&app.database).await;
+    let documents: i64 =
+        sqlx::query("SELECT CAST(COALESCE(SUM(LENGTH(document)), 0) AS BIGINT) AS n FROM analyses")
+            .fetch_one(&pool)
+            .await
+            .unwrap()
+            .try_get("n")
+            .unwrap();
+    pool.close().await;
+    let definition = stored["definition"].to_string().len() as i64;
+    // the first run's document holds the resolved blade once; the ten reuses add nothing
+    assert!(
+        documents < 2 * definition,
+        "{documents} bytes of documents for one {definition}-byte definition"
+    );
 }
