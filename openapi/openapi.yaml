@@ -146,8 +146,9 @@ components:
         lift_slope_per_rad:
           default: 6.283185307179586
           description: c_lα of the linear airfoil [1/rad]; ignored when a polar is given.
-          exclusiveMinimum: 0
           format: double
+          maximum: 100.0
+          minimum: 1e-13
           type: number
         moment_coefficient_zero_lift:
           default: 0.0
@@ -284,7 +285,7 @@ components:
             $ref: '#/components/schemas/Analysis'
           type: array
         next:
-          description: The next page, when this one was full.
+          description: 'The next page, when this one was full (by count, or by size: 256 KiB of items).'
           type:
           - string
           - 'null'
@@ -310,32 +311,38 @@ components:
         flap_hinge_offset_m:
           description: Flap hinge distance from the rotation axis (0 ≤ e ≤ first station radius).
           format: double
+          maximum: 1000.0
           minimum: 0
           type: number
         flap_hinge_spring_n_m_rad:
           description: 'Optional flap hinge spring (default 0: a free hinge).'
           format: double
+          maximum: 100000000000.0
           minimum: 0
           type: number
         lag_damper_n_m_s_rad:
           description: Viscous lag damper, moment per lag rate about the lag hinge.
           format: double
+          maximum: 10000000000.0
           minimum: 0
           type: number
         lag_hinge_offset_m:
           description: Lag hinge distance from the rotation axis (0 ≤ e ≤ first station radius).
           format: double
+          maximum: 1000.0
           minimum: 0
           type: number
         lag_hinge_spring_n_m_rad:
           description: Optional lag hinge spring (default 0).
           format: double
+          maximum: 100000000000.0
           minimum: 0
           type: number
         pitch_link_stiffness_n_m_rad:
           description: Torsional stiffness of the pitch link about the pitch bearing.
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000000000.0
+          minimum: 0.0001
           type: number
         type:
           const: articulated
@@ -407,17 +414,46 @@ components:
       - self
       type: object
     DefinitionPage:
+      description: 'One page: at most `limit` items and 256 KiB of them.'
       properties:
         items:
           items:
-            $ref: '#/components/schemas/StoredDefinition'
+            $ref: '#/components/schemas/DefinitionSummary'
           type: array
         next:
+          description: The next page, when this one was full (by count or by size).
           type:
           - string
           - 'null'
       required:
       - items
+      type: object
+    DefinitionSummary:
+      description: 'What a list shows of a stored blade or rotor: never the definition (`links.self` reads it).'
+      properties:
+        created_at:
+          format: date-time
+          type: string
+        id:
+          format: uuid
+          type: string
+        links:
+          $ref: '#/components/schemas/DefinitionLinks'
+        name:
+          description: At most 200 characters.
+          type:
+          - string
+          - 'null'
+        size_bytes:
+          description: The size of the stored definition, in bytes.
+          format: int64
+          minimum: 0
+          type: integer
+      required:
+      - id
+      - size_bytes
+      - created_at
+      - links
       type: object
     DesignOperation:
       description: How `value` changes the property.
@@ -589,8 +625,9 @@ components:
           minimum: 0.0
           type: number
         chord_m:
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000.0
+          minimum: 1e-12
           type: number
         droop_offset_m:
           description: Out-of-plane offset of the elastic axis, positive up (thrust direction).
@@ -604,8 +641,9 @@ components:
           type: number
         flap_stiffness_n_m2:
           description: 'EI for out-of-plane (flapwise) bending: about the chordwise principal axis.'
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000000000.0
+          minimum: 0.0001
           type: number
         flapwise_inertia_kg_m:
           description: |-
@@ -613,20 +651,24 @@ components:
             Σ m ζ² (ζ normal to the chord). Default 0: the thin-section limit, in which the whole
             inertia is chordwise and the propeller moment stiffens torsion by Ω²·I.
           format: double
+          maximum: 10000.0
           minimum: 0
           type: number
         lag_stiffness_n_m2:
           description: 'EI for in-plane (chordwise, lag) bending: about the principal axis normal to the chord.'
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000000000.0
+          minimum: 0.0001
           type: number
         mass_per_length_kg_m:
-          exclusiveMinimum: 0
           format: double
+          maximum: 10000.0
+          minimum: 1.0000000000000001e-11
           type: number
         radius_m:
           description: Distance from the rotation axis, measured along the undeformed (preconed) blade axis.
           format: double
+          maximum: 1000.0
           minimum: 0
           type: number
         sweep_offset_m:
@@ -637,13 +679,15 @@ components:
           type: number
         torsion_stiffness_n_m2:
           description: GJ.
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000000000.0
+          minimum: 0.0001
           type: number
         torsional_inertia_kg_m:
           description: Polar mass moment of inertia per length about the elastic axis, Σ m (η² + ζ²).
-          exclusiveMinimum: 0
           format: double
+          maximum: 10000.0
+          minimum: 1.0000000000000001e-11
           type: number
         twist_deg:
           description: Built-in twist, positive nose-up.
@@ -753,8 +797,9 @@ components:
           type: number
         density_kg_m3:
           description: Air density of an airstream sweep [kg/m³] (a rotor has its own).
-          exclusiveMinimum: 0
           format: double
+          maximum: 10000.0
+          minimum: 1.0000000000000001e-11
           type:
           - number
           - 'null'
@@ -905,21 +950,24 @@ components:
           - integer
           - 'null'
         from:
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type:
           - number
           - 'null'
         to:
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type:
           - number
           - 'null'
         values:
           items:
-            exclusiveMinimum: 0
             format: double
+            maximum: 1000000.0
+            minimum: 1e-9
             type: number
           maxItems: 10000
           minItems: 1
@@ -941,10 +989,12 @@ components:
       properties:
         frequency_rad_s:
           format: double
+          maximum: 100000.0
           minimum: 0
           type: number
         rotor_speed_rad_s:
           format: double
+          maximum: 100000.0
           minimum: 0
           type: number
       required:
@@ -964,8 +1014,9 @@ components:
           - array
           - 'null'
         airspeed_m_s:
-          exclusiveMinimum: 0
           format: double
+          maximum: 10000.0
+          minimum: 1.0000000000000001e-11
           type:
           - number
           - 'null'
@@ -973,8 +1024,9 @@ components:
           const: frequency_response
           type: string
         density_kg_m3:
-          exclusiveMinimum: 0
           format: double
+          maximum: 10000.0
+          minimum: 1.0000000000000001e-11
           type: number
         frequencies:
           $ref: '#/components/schemas/Frequencies'
@@ -1113,21 +1165,24 @@ components:
         which then becomes a spring-restrained degree of freedom.
       properties:
         flap_spring_n_m_rad:
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000000000.0
+          minimum: 0.0001
           type:
           - number
           - 'null'
         lag_spring_n_m_rad:
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000000000.0
+          minimum: 0.0001
           type:
           - number
           - 'null'
         torsion_spring_n_m_rad:
           description: Torsional root spring, e.g. a pitch link on a hingeless hub.
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000000000.0
+          minimum: 0.0001
           type:
           - number
           - 'null'
@@ -1165,8 +1220,9 @@ components:
           - 'null'
         generalized_mass_kg:
           description: Generalized mass φᵀMφ of the shape as given.
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type: number
         lag_m:
           description: Optional (default zero).
@@ -1181,6 +1237,7 @@ components:
         nonrotating_frequency_rad_s:
           description: ω₀ at Ω = 0 (with `southwell_coefficient`), or give `frequencies`.
           format: double
+          maximum: 100000.0
           minimum: 0
           type:
           - number
@@ -1318,8 +1375,9 @@ components:
           - $ref: '#/components/schemas/Airfoil'
           - type: 'null'
         chord_m:
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000.0
+          minimum: 1e-12
           type: number
         elastic_axis_chord_fraction:
           format: double
@@ -1328,6 +1386,7 @@ components:
           type: number
         radius_m:
           format: double
+          maximum: 1000.0
           minimum: 0
           type: number
         twist_deg:
@@ -1558,8 +1617,9 @@ components:
       properties:
         air_density_kg_m3:
           description: Air density, needed only by a typical section given by its mass ratio.
-          exclusiveMinimum: 0
           format: double
+          maximum: 10000.0
+          minimum: 1.0000000000000001e-11
           type:
           - number
           - 'null'
@@ -1731,15 +1791,17 @@ components:
             minimum: -1.0
             type: number
           mass_per_length_kg_m:
-            exclusiveMinimum: 0
             format: double
+            maximum: 10000.0
+            minimum: 1.0000000000000001e-11
             type:
             - number
             - 'null'
           mass_ratio:
             description: μ = m / (π ρ b²); give this or `mass_per_length_kg_m`.
-            exclusiveMinimum: 0
             format: double
+            maximum: 1000000.0
+            minimum: 1e-9
             type:
             - number
             - 'null'
@@ -1748,22 +1810,26 @@ components:
             type: string
           pitch_frequency_rad_s:
             description: ω_α, uncoupled pitch frequency about the EA.
-            exclusiveMinimum: 0
             format: double
+            maximum: 100000.0
+            minimum: 1e-10
             type: number
           plunge_frequency_rad_s:
             description: ω_h, uncoupled plunge frequency.
-            exclusiveMinimum: 0
             format: double
+            maximum: 100000.0
+            minimum: 1e-10
             type: number
           radius_of_gyration_squared:
             description: 'r_α²: squared radius of gyration about the EA in semichords².'
-            exclusiveMinimum: 0
             format: double
+            maximum: 1000000.0
+            minimum: 1e-9
             type: number
           semichord_m:
-            exclusiveMinimum: 0
             format: double
+            maximum: 1000.0
+            minimum: 1e-12
             type: number
           static_unbalance_x_alpha:
             description: 'x_α: CG aft of the EA in semichords.'
@@ -2049,8 +2115,9 @@ components:
           - type: 'null'
         airspeed_m_s:
           description: Onset speed of a wing section [m/s] (give this or `rotor_strip`).
-          exclusiveMinimum: 0
           format: double
+          maximum: 10000.0
+          minimum: 1.0000000000000001e-11
           type:
           - number
           - 'null'
@@ -2058,14 +2125,15 @@ components:
           const: pitch_step
           type: string
         density_kg_m3:
-          exclusiveMinimum: 0
           format: double
+          maximum: 10000.0
+          minimum: 1.0000000000000001e-11
           type: number
         duration_s:
           description: 'Simulated time; default: long enough for both the Wagner and the inflow transient [s].'
-          exclusiveMinimum: 0
           format: double
           maximum: 600.0
+          minimum: 1e-9
           type:
           - number
           - 'null'
@@ -2095,6 +2163,7 @@ components:
         ramp_time_s:
           description: Duration of a smooth (cosine) ramp; 0 is an ideal step [s].
           format: double
+          maximum: 1000000.0
           minimum: 0
           type: number
         rotor_strip:
@@ -2343,7 +2412,7 @@ components:
           description: |-
             `urn:rotorflutter:problem:` followed by one of malformed-json, bad-request, unauthorized,
             unsupported-media-type, not-acceptable, validation, not-found, method-not-allowed,
-            conflict, idempotency-key-reused, payload-too-large, timeout, queue-full, unavailable,
+            conflict, idempotency-key-reused, payload-too-large, timeout, server-timeout, queue-full, unavailable,
             internal, storage-full, storage-unavailable, damaged-result, duplicate-key.
           type: string
       required:
@@ -2518,6 +2587,7 @@ components:
         climb_speed_m_s:
           description: Axial climb speed V_c, 0 in hover [m/s].
           format: double
+          maximum: 10000.0
           minimum: 0
           type: number
         collective_deg:
@@ -2527,20 +2597,23 @@ components:
           minimum: -20.0
           type: number
         density_kg_m3:
-          exclusiveMinimum: 0
           format: double
+          maximum: 10000.0
+          minimum: 1.0000000000000001e-11
           type: number
         nominal_rotor_speed_rad_s:
           description: Nominal rotor speed Ω_nom [rad/s] (give this or `nominal_rotor_speed_rpm`).
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000.0
+          minimum: 1e-10
           type:
           - number
           - 'null'
         nominal_rotor_speed_rpm:
           description: Nominal rotor speed [rpm].
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type:
           - number
           - 'null'
@@ -2580,6 +2653,7 @@ components:
         climb_speed_m_s:
           description: Axial climb speed V_c, 0 in hover [m/s].
           format: double
+          maximum: 10000.0
           minimum: 0
           type: number
         collective_deg:
@@ -2589,23 +2663,26 @@ components:
           minimum: -20.0
           type: number
         density_kg_m3:
-          exclusiveMinimum: 0
           format: double
+          maximum: 10000.0
+          minimum: 1.0000000000000001e-11
           type: number
         name:
           description: Shown in listings.
           type: string
         nominal_rotor_speed_rad_s:
           description: Nominal rotor speed Ω_nom [rad/s] (give this or `nominal_rotor_speed_rpm`).
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000.0
+          minimum: 1e-10
           type:
           - number
           - 'null'
         nominal_rotor_speed_rpm:
           description: Nominal rotor speed [rpm].
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type:
           - number
           - 'null'
@@ -2637,24 +2714,28 @@ components:
           - 'null'
         from:
           format: double
+          maximum: 1000000.0
           minimum: 0
           type:
           - number
           - 'null'
         nominal_rad_s:
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000.0
+          minimum: 1e-10
           type:
           - number
           - 'null'
         nominal_rpm:
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type:
           - number
           - 'null'
         to:
           format: double
+          maximum: 1000000.0
           minimum: 0
           type:
           - number
@@ -2664,6 +2745,7 @@ components:
         values:
           items:
             format: double
+            maximum: 1000000.0
             minimum: 0
             type: number
           maxItems: 2000
@@ -2686,22 +2768,26 @@ components:
         climb_speed_m_s:
           description: Axial climb speed V_c (0 is hover) [m/s].
           format: double
+          maximum: 10000.0
           minimum: 0
           type: number
         radial_station_m:
           description: 'Radius r of the strip; the onset speed is U = Ω·r. Default: the tip (r = R).'
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000.0
+          minimum: 1e-12
           type:
           - number
           - 'null'
         rotor_radius_m:
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000.0
+          minimum: 1e-12
           type: number
         rotor_speed_rad_s:
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000.0
+          minimum: 1e-10
           type: number
       required:
       - blade_count
@@ -2721,8 +2807,9 @@ components:
           minimum: -1.0
           type: number
         semichord_m:
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000.0
+          minimum: 1e-12
           type: number
       required:
       - semichord_m
@@ -3026,12 +3113,14 @@ components:
           minimum: 2
           type: integer
         from:
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type: number
         to:
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type: number
         unit:
           $ref: '#/components/schemas/SweepUnit'
@@ -3078,36 +3167,42 @@ components:
           minimum: -1.0
           type: number
         mass_per_length_kg_m:
-          exclusiveMinimum: 0
           format: double
+          maximum: 10000.0
+          minimum: 1.0000000000000001e-11
           type:
           - number
           - 'null'
         mass_ratio:
           description: μ = m / (π ρ b²); give this or `mass_per_length_kg_m`.
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type:
           - number
           - 'null'
         pitch_frequency_rad_s:
           description: ω_α, uncoupled pitch frequency about the EA.
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000.0
+          minimum: 1e-10
           type: number
         plunge_frequency_rad_s:
           description: ω_h, uncoupled plunge frequency.
-          exclusiveMinimum: 0
           format: double
+          maximum: 100000.0
+          minimum: 1e-10
           type: number
         radius_of_gyration_squared:
           description: 'r_α²: squared radius of gyration about the EA in semichords².'
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type: number
         semichord_m:
-          exclusiveMinimum: 0
           format: double
+          maximum: 1000.0
+          minimum: 1e-12
           type: number
         static_unbalance_x_alpha:
           description: 'x_α: CG aft of the EA in semichords.'
@@ -3480,7 +3575,7 @@ paths:
       tags:
       - analyses
     get:
-      description: 'With `wait`, a long-poll: answers as soon as the analysis reaches a terminal status (`succeeded`, `failed`, `cancelled`), or when `wait` seconds have passed, with its status then. `wait` is capped by the server''s configured maximum (60 s by default).'
+      description: 'With `wait`, a long-poll: answers as soon as the analysis reaches a terminal status (`succeeded`, `failed`, `cancelled`), or when `wait` seconds have passed, with its status then. `wait` is capped by the server''s configured maximum (60 s by default). At most half the connection limit of long-polls wait at once; beyond that a long-poll is `503` with `Retry-After`.'
       operationId: getAnalysis
       parameters:
       - description: A UUID as the service issued it.
@@ -3513,6 +3608,8 @@ paths:
           $ref: '#/components/responses/NotFound'
         '500':
           $ref: '#/components/responses/DamagedResult'
+        '503':
+          $ref: '#/components/responses/Unavailable'
       summary: Status, progress, timestamps and error of an analysis
       tags:
       - analyses

@@ -28,6 +28,7 @@ pub mod auth;
 pub mod config;
 pub mod core_engine;
 pub mod db;
+pub mod deadline;
 pub mod digest;
 pub mod engine;
 pub mod extract;
@@ -135,6 +136,7 @@ impl Server {
                     source,
                 })?;
         let workers = config.workers;
+        let config_connections = config.max_connections;
         let shared = Arc::new(Shared {
             config,
             pool,
@@ -147,6 +149,9 @@ impl Server {
             live_workers: AtomicUsize::new(0),
             storage_degraded: AtomicBool::new(false),
             storage,
+            long_polls: tokio::sync::Semaphore::new(state::long_poll_slots(
+                listen::connection_cap(config_connections).0,
+            )),
         });
         let workers = Workers::start(Arc::clone(&shared), workers)?;
         Ok(Self {
@@ -198,6 +203,7 @@ impl Server {
         let limits = listen::Limits {
             max_connections,
             header_timeout: shared.config.header_timeout,
+            write_timeout: shared.config.write_timeout,
             drain: grace,
         };
         let served = listen::serve(listener, app, limits, async move {

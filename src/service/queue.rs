@@ -120,7 +120,8 @@ impl AnalysisRow {
 pub struct NewAnalysis {
     pub id: String,
     pub kind: String,
-    /// The resolved document, canonical JSON: what the worker runs.
+    /// The resolved document, canonical JSON: what the worker runs (not stored for a row that
+    /// reuses a result: [`stored_document`]).
     pub document: String,
     pub input_hash: String,
     pub points_total: i64,
@@ -189,6 +190,14 @@ async fn lookup_key_on(
     Ok(row_by_id(conn, &id).await?.map(SubmitOutcome::Replayed))
 }
 
+/// The document a new row stores: none for a row that reuses a stored result. Such a row never
+/// runs, and its result (keyed by the input's hash) already holds what the document computes;
+/// storing the resolved document again would let a small request that references a large
+/// stored definition grow the database by the definition's size each time it is repeated.
+pub fn stored_document(new: &NewAnalysis, reused: bool) -> &str {
+    if reused { "" } else { &new.document }
+}
+
 /// Commits a submission: the idempotency key check, result reuse, the capacity check and the
 /// insert happen in one write transaction.
 pub async fn submit(
@@ -234,7 +243,7 @@ pub async fn submit(
     .bind(&new.id)
     .bind(&new.kind)
     .bind(status.as_str())
-    .bind(&new.document)
+    .bind(stored_document(&new, reusable))
     .bind(&new.input_hash)
     .bind(new.points_total)
     .bind(if reusable { new.points_total } else { 0 })
@@ -398,14 +407,19 @@ async fn abandon_exhausted(pool: &Pool, now: i64) -> Result<u64, sqlx::Error> {
     )
     .bind(now)
     .bind(format!(
-        "abandoned: the service stopped {MAX_ATTEMPTS} times while running this analysis"
+        "quarantined: the process running this analysis ended {MAX_ATTEMPTS} times while it \
+         ran (killed, or out of memory), so it is not run again; ask for fewer points, modes \
+         or strips"
     ))
     .bind(MAX_ATTEMPTS)
     .execute(pool)
     .await?
     .rows_affected();
     if abandoned > 0 {
-        tracing::warn!(abandoned, "gave up analyses whose runs kept dying");
+        tracing::warn!(
+            quarantined = abandoned,
+            "quarantined analyses whose runs ended their process twice"
+        );
     }
     Ok(abandoned)
 }
@@ -595,8 +609,11 @@ pub async fn requeue_all(pool: &Pool, instance: &str) -> Result<u64, sqlx::Error
     .rows_affected())
 }
 
-/// How many claims may end in the death of their owner before the analysis is given up.
-pub const MAX_ATTEMPTS: i64 = 3;
+/// How many claims may end in the death of their owner before the analysis is quarantined
+/// (failed, never claimed again): once may be a host's failure (its run goes to another
+/// instance, or to the restart); twice, the document itself is the likely cause, and running
+/// it a third time would take a third process down.
+pub const MAX_ATTEMPTS: i64 = 2;
 
 #[derive(Debug)]
 pub enum CancelOutcome {

@@ -4,6 +4,7 @@
 use std::time::Duration;
 
 use serde_json::{Value, json};
+use sqlx::Row;
 
 use crate::helpers::{TestApp, expect_problem, spawn_app};
 
@@ -156,22 +157,27 @@ async fn an_unknown_reference_is_a_422_at_its_pointer() {
 }
 
 #[tokio::test]
-async fn a_numerical_failure_of_the_core_fails_the_analysis_with_its_reason() {
+async fn a_mass_that_would_overflow_the_core_is_refused_at_its_field() {
     let app = spawn_app();
-    // a valid but absurd mass per length (1e306 kg/m) overflows the beam's matrices
+    // an absurd mass per length (1e306 kg/m) would overflow the beam's matrices: it is outside
+    // the physical range of its unit, so refused before it is run (a numerical failure inside
+    // a run fails that analysis alone: tests/api/errors.rs)
     let mut heavy = blade();
     for station in heavy["stations"].as_array_mut().unwrap() {
         station["mass_per_length_kg_m"] = json!(1e306);
     }
-    let submitted = app.submit(&sweep(rotor(heavy))).await;
-    let done = app
-        .wait_terminal(submitted["id"].as_str().unwrap(), Duration::from_secs(60))
-        .await;
-    assert_eq!(done["status"], "failed");
-    let error = done["error"].as_str().unwrap();
+    let problem = expect_problem(
+        app.post_json("/v1/analyses", &sweep(rotor(heavy))).await,
+        422,
+    )
+    .await;
     assert!(
-        error.starts_with("numerical failure: ") && error.contains("non-finite"),
-        "{error}"
+        problem["errors"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|e| e["pointer"] == "/rotor/blade/stations/0/mass_per_length_kg_m"),
+        "{problem}"
     );
     // and the service carries on
     let quick = app.submit(&crate::docs::quick()).await;
@@ -220,5 +226,96 @@ async fn a_study_resolves_the_stored_definitions_of_every_member() {
         pointers,
         ["/variants/0/rotor", "/variants/1/rotor"],
         "{problem}"
+    );
+}
+
+/// [`blade`] with `n` stations (the first station's properties from root to tip): a definition
+/// of about 270 bytes a station.
+fn blade_of_stations(n: usize) -> Value {
+    let mut b = blade();
+    let first = b["stations"][0].clone();
+    let (root, tip) = (0.25, 5.0);
+    let stations: Vec<Value> = (0..n)
+        .map(|i| {
+            let mut s = first.clone();
+            s["radius_m"] = json!(root + (tip - root) * i as f64 / (n - 1) as f64);
+            s
+        })
+        .collect();
+    b["stations"] = json!(stations);
+    b
+}
+
+#[tokio::test]
+async fn a_list_shows_summaries_and_each_definition_is_read_on_its_own() {
+    let app = spawn_app();
+    let mut big = blade_of_stations(2000);
+    big["name"] = json!("two thousand stations");
+    let mut ids = Vec::new();
+    for _ in 0..3 {
+        let (_, stored) = create(&app, "/v1/blades", &big).await;
+        ids.push(stored["id"].as_str().unwrap().to_string());
+    }
+    let response = app.get("/v1/blades").await;
+    let text = response.text().await.unwrap();
+    // three summaries, not three half-megabyte definitions
+    assert!(text.len() < 2048, "a {}-byte page", text.len());
+    let list: Value = serde_json::from_str(&text).unwrap();
+    let items = list["items"].as_array().unwrap();
+    assert_eq!(items.len(), 3);
+    let fetched: Value = app
+        .get(&format!("/v1/blades/{}", ids[2]))
+        .await
+        .json()
+        .await
+        .unwrap();
+    let stored_bytes = fetched["definition"].to_string().len();
+    assert!(stored_bytes > 500_000, "{stored_bytes}");
+    for item in items {
+        assert!(item.get("definition").is_none(), "{item}");
+        assert_eq!(item["name"], "two thousand stations");
+        assert_eq!(item["size_bytes"], stored_bytes);
+        assert!(item["created_at"].is_string());
+        let id = item["id"].as_str().unwrap();
+        assert_eq!(item["links"]["self"], format!("/v1/blades/{id}"));
+    }
+    // a name is bounded, so that no summary can be large
+    let mut long = blade();
+    long["name"] = json!("n".repeat(201));
+    let problem = expect_problem(app.post_json("/v1/blades", &long).await, 422).await;
+    assert_eq!(problem["errors"][0]["pointer"], "/name");
+}
+
+/// Stored bytes are counted where they are created (docs/OPERATIONS.md, "Slow clients, disks,
+/// integrity and retention"): a small submission that references a large stored blade and
+/// reuses a stored result does not store the resolved blade again.
+#[tokio::test]
+async fn resubmissions_that_reuse_a_result_do_not_copy_a_referenced_definition() {
+    let app = spawn_app();
+    let (_, stored) = create(&app, "/v1/blades", &blade_of_stations(2000)).await;
+    let document = sweep(rotor(stored["id"].clone()));
+    let first = app.submit(&document).await;
+    let first = app
+        .wait_terminal(first["id"].as_str().unwrap(), Duration::from_secs(60))
+        .await;
+    assert_eq!(first["status"], "succeeded", "{first}");
+    for _ in 0..10 {
+        let again = app.submit(&document).await;
+        assert_eq!(again["reused_result"], true);
+    }
+    let pool = crate::helpers::connect(&app.database).await;
+    let documents: i64 =
+        sqlx::query("SELECT CAST(COALESCE(SUM(LENGTH(document)), 0) AS BIGINT) AS n FROM analyses")
+            .fetch_one(&pool)
+            .await
+            .unwrap()
+            .try_get("n")
+            .unwrap();
+    pool.close().await;
+    let definition = stored["definition"].to_string().len() as i64;
+    // the first run's document holds the resolved blade once; the ten reuses add nothing
+    assert!(
+        documents < 2 * definition,
+        "{documents} bytes of documents for one {definition}-byte definition"
     );
 }

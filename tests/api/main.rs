@@ -17,6 +17,7 @@ mod layers;
 mod leases;
 mod lifecycle;
 mod long_poll;
+mod numbers;
 mod onsets;
 mod openapi;
 mod parallel;
@@ -26,7 +27,9 @@ mod queue_db;
 mod queue_full;
 mod read_only;
 mod spawn;
+mod stalled_readers;
 mod studies;
+mod timeouts;
 mod validation;
 // slow clients, disks, integrity and retention (README.md, the section of that name): on the
 // binary
