@@ -1470,10 +1470,13 @@ fn on_a_terminal(document: &std::path::Path, extra: &[&str]) -> Option<String> {
 
 #[test]
 fn run_shows_a_progress_bar_on_a_terminal_unless_quiet() {
-    // The Goland sweep with three times its points: several seconds, well past the second
-    // after which the bar appears, however fast the machine.
+    // The Goland sweep with three times its points, every point solved densely (the dense
+    // solver, every aerodynamic root listed): several seconds, well past the second after
+    // which the bar appears, however fast the machine.
     let mut document = example("goland-wing.json");
     document["sweep"]["count"] = 181.into();
+    document["solver"] = "dense".into();
+    document["aerodynamic_roots"] = "all".into();
     let dir = tempfile::tempdir().expect("temp dir");
     let path = dir.path().join("goland-fine.json");
     std::fs::write(&path, document.to_string()).expect("writes the document");
