@@ -38,6 +38,7 @@ pub mod migrations;
 pub mod openapi;
 pub mod problem;
 pub mod queue;
+pub mod result_stream;
 pub mod retention;
 pub mod routes;
 pub mod shutdown;

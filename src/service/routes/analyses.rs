@@ -19,6 +19,7 @@ use crate::service::problem::{Kind, Problem};
 use crate::service::queue::{
     self, AnalysisRow, CancelOutcome, NewAnalysis, ResultForm, Status, SubmitOutcome,
 };
+use crate::service::result_stream::{self, Payload};
 use crate::service::retention;
 use crate::service::state::Shared;
 use crate::service::time::{now_ms, rfc3339};
@@ -352,11 +353,8 @@ fn negotiate(headers: &HeaderMap) -> Result<Representation, Problem> {
     })
 }
 
-async fn stored(
-    shared: &Shared,
-    id: &str,
-    form: ResultForm,
-) -> Result<(AnalysisRow, Option<String>), Problem> {
+/// The row of a succeeded analysis (a 409 naming its status otherwise).
+async fn succeeded(shared: &Shared, id: &str) -> Result<AnalysisRow, Problem> {
     let id = parse_id("analysis", id)?;
     let row = row_or_404(shared, &id).await?;
     if row.status != Status::Succeeded {
@@ -366,25 +364,52 @@ async fn stored(
         };
         return Err(Problem::new(Kind::Conflict, detail));
     }
-    let body = match integrity::read_result(&shared.pool, &row.input_hash, form).await {
-        Ok(Some(body)) => body,
-        Ok(None) => {
-            return Err(Problem::damaged(
-                &id,
-                "the analysis succeeded but its result is missing",
-            ));
-        }
-        Err(ReadFailure::Damaged(what)) => return Err(Problem::damaged(&id, what)),
-        Err(ReadFailure::Sql(e)) => return Err(Problem::from(e)),
-    };
+    Ok(row)
+}
+
+/// What a read of a succeeded analysis's result answers: the form (`None` when the result
+/// lacks it), or the problem of a result that is missing, damaged or unreadable.
+fn found<T>(id: &str, read: Result<Option<Option<T>>, ReadFailure>) -> Result<Option<T>, Problem> {
+    match read {
+        Ok(Some(body)) => Ok(body),
+        Ok(None) => Err(Problem::damaged(
+            id,
+            "the analysis succeeded but its result is missing",
+        )),
+        Err(ReadFailure::Damaged(what)) => Err(Problem::damaged(id, what)),
+        Err(ReadFailure::Sql(e)) => Err(Problem::from(e)),
+    }
+}
+
+/// One form of the result, read whole (the onsets: small, and parsed as they are read).
+async fn stored(
+    shared: &Shared,
+    id: &str,
+    form: ResultForm,
+) -> Result<(AnalysisRow, Option<String>), Problem> {
+    let row = succeeded(shared, id).await?;
+    let read = integrity::read_result(&shared.pool, &row.input_hash, form).await;
+    let body = found(&row.id, read)?;
     Ok((row, body))
 }
 
-fn json_text(body: String) -> Response {
+/// One form of the result, verified and then streamed from the database in chunks.
+async fn streamed(
+    shared: &Shared,
+    id: &str,
+    form: ResultForm,
+) -> Result<(AnalysisRow, Option<Payload>), Problem> {
+    let row = succeeded(shared, id).await?;
+    let read = result_stream::open(&shared.pool, &row.input_hash, form).await;
+    let body = found(&row.id, read)?;
+    Ok((row, body))
+}
+
+fn json_text(body: impl IntoResponse) -> Response {
     ([(header::CONTENT_TYPE, "application/json")], body).into_response()
 }
 
-fn csv_text(id: &str, body: String) -> Response {
+fn csv_text(id: &str, body: Payload) -> Response {
     let mut response = (
         [(
             header::CONTENT_TYPE,
@@ -432,8 +457,8 @@ pub async fn results(
         Representation::Json => ResultForm::Json,
         Representation::Csv => ResultForm::Csv,
     };
-    let (row, body) = stored(&shared, &id, form).await?;
-    let body = body.unwrap_or_default();
+    let (row, body) = streamed(&shared, &id, form).await?;
+    let body = body.unwrap_or_else(Payload::empty);
     let mut response = match representation {
         Representation::Json => json_text(body),
         Representation::Csv => csv_text(&row.id, body),
@@ -464,8 +489,8 @@ pub async fn results_csv(
     State(shared): State<Arc<Shared>>,
     Path(id): Path<String>,
 ) -> Result<Response, Problem> {
-    let (row, body) = stored(&shared, &id, ResultForm::Csv).await?;
-    Ok(csv_text(&row.id, body.unwrap_or_default()))
+    let (row, body) = streamed(&shared, &id, ResultForm::Csv).await?;
+    Ok(csv_text(&row.id, body.unwrap_or_else(Payload::empty)))
 }
 
 /// `GET /v1/analyses/{id}/onsets`: the flutter onsets of a sweep.
@@ -520,7 +545,7 @@ pub async fn plot_svg(
     State(shared): State<Arc<Shared>>,
     Path(id): Path<String>,
 ) -> Result<Response, Problem> {
-    let (row, body) = stored(&shared, &id, ResultForm::Svg).await?;
+    let (row, body) = streamed(&shared, &id, ResultForm::Svg).await?;
     let svg = body.ok_or_else(|| {
         Problem::new(
             Kind::NotFound,
