@@ -1,6 +1,7 @@
 //! An engine that misbehaves on request, for the paths the real core should never take: a panic
 //! inside a run, a numerical failure. `{"analysis": "fake", "points": N, "point_ms": M,
-//! "panic_at": K, "fail_at": K}`.
+//! "panic_at": K, "fail_at": K, "pad": P}` (`pad`: P times a run of one- to four-byte UTF-8
+//! characters in the JSON and the SVG, to make them large).
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
@@ -69,8 +70,13 @@ impl Engine for FakeEngine {
             std::thread::sleep(pause);
             progress(i + 1, points);
         }
+        let pad = "aé€𝄞".repeat(usize::try_from(field(document, "pad").unwrap_or(0)).unwrap());
+        let json = match pad.is_empty() {
+            true => format!("{{\"points\":{points}}}"),
+            false => format!("{{\"pad\":\"{pad}\",\"points\":{points}}}"),
+        };
         Ok(Finished {
-            json: format!("{{\"points\":{points}}}"),
+            json,
             csv: format!(
                 "point\n{}\n",
                 (0..points)
@@ -80,7 +86,7 @@ impl Engine for FakeEngine {
             ),
             onsets: None,
             svg: format!(
-                "<svg xmlns=\"http://www.w3.org/2000/svg\"><title>{points} points</title></svg>"
+                "<svg xmlns=\"http://www.w3.org/2000/svg\"><title>{points} points</title>{pad}</svg>"
             ),
         })
     }

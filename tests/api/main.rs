@@ -28,6 +28,7 @@ mod queue_full;
 mod read_only;
 mod spawn;
 mod stalled_readers;
+mod streamed;
 mod studies;
 mod timeouts;
 mod validation;
