@@ -1,22 +1,24 @@
 //! A stored result's JSON, CSV or SVG sent from the database in bounded chunks, so that a
 //! connection holds one chunk of a large result, not the whole of it.
 //!
-//! Each chunk is read by its own query (no connection is held between chunks):
+//! Each chunk is read by its own query (no connection is held between chunks), in chunks of
+//! [`chunk_units`] units (64 Ki, or a sixteenth of the form when that is more):
 //!
-//! - **SQLite**: `substr(CAST(column AS BLOB), offset, CHUNK)`, counted in bytes. On a BLOB
+//! - **SQLite**: `substr(CAST(column AS BLOB), offset, size)`, counted in bytes. On a BLOB
 //!   `substr` counts bytes, and the bytes are those the text was stored as, so damage that
 //!   leaves text which is not UTF-8 is still read (and refused by its checksum).
-//! - **PostgreSQL**: `convert_to(substr(column, offset, CHUNK), 'UTF8')`, counted in characters
-//!   of the `TEXT` column (PostgreSQL's text is valid UTF-8, and `substr` never splits a
-//!   character). Each chunk is at most `4 × CHUNK` bytes.
+//! - **PostgreSQL**: `convert_to(substr(column, offset, size), 'UTF8')`, counted in characters
+//!   of the `TEXT` column (the database's encoding is UTF-8, and `substr` never splits a
+//!   character). A chunk is at most 4 bytes a character; the results are mostly ASCII.
 //!
 //! Either way the chunks are consecutive, non-overlapping ranges in one unit that together
 //! cover the column, so their bytes concatenated are the stored text's bytes. A chunk of fewer
-//! than [`CHUNK`] units is the last.
+//! units than asked is the last.
 //!
-//! A result is verified before any status is sent: one pass over its chunks computes its
-//! SHA-256 and length, so that damage is still a 500 naming the analysis; the second pass
-//! sends it, hashing again. A result row is never updated once stored (its insert is `ON
+//! A result is verified before any status is sent, so that damage is still a 500 naming the
+//! analysis: its length in bytes and SHA-256 are computed by one pass over its chunks (SQLite)
+//! or by the server in one query (PostgreSQL), and compared with the stored checksum. The
+//! sending pass hashes again. A result row is never updated once stored (its insert is `ON
 //! CONFLICT DO NOTHING`), but it may be deleted (`DELETE`, retention) between or during the
 //! passes: a chunk that is then missing, or bytes that do not match the verified length and
 //! checksum, end the stream with an error.
@@ -34,8 +36,27 @@ use super::db::{Backend, Pool};
 use super::integrity::{self, ReadFailure};
 use super::queue::ResultForm;
 
-/// Units (SQLite: bytes; PostgreSQL: characters) of one chunk.
-pub const CHUNK: i64 = 64 * 1024;
+/// The fewest units (SQLite: bytes; PostgreSQL: characters) of a chunk.
+pub const MIN_CHUNK: i64 = 64 * 1024;
+
+/// The most chunks a form is read in (one more when the length is not a multiple).
+///
+/// Neither engine can start a read in the middle of a stored value: SQLite loads the whole
+/// value for `substr`, PostgreSQL decompresses and counts the characters before the offset.
+/// Each chunk's query therefore costs time that grows with the length of the whole, and a
+/// fixed chunk would make a pass cost time growing with the square of the length (on
+/// PostgreSQL about 8 s for a 10 MB CSV in 64 KiB chunks). A bounded number of chunks keeps a
+/// pass linear in the length, at most about this many reads of the whole.
+pub const MAX_CHUNKS: u64 = 16;
+
+/// The units of each chunk of a form of `len` bytes: at least [`MIN_CHUNK`], and few enough
+/// chunks ([`MAX_CHUNKS`]). A result is at most `--max-result-mib` (64 MiB by default) a form,
+/// so a chunk is at most a sixteenth of that (4 MiB).
+pub fn chunk_units(len: u64) -> i64 {
+    i64::try_from(len.div_ceil(MAX_CHUNKS))
+        .unwrap_or(i64::MAX)
+        .max(MIN_CHUNK)
+}
 
 /// A stored form of a result, ready to be sent.
 #[derive(Debug)]
@@ -78,6 +99,8 @@ pub struct Chunks {
     pool: Pool,
     input_hash: String,
     form: ResultForm,
+    /// Units of each chunk ([`chunk_units`]).
+    size: i64,
     /// Bytes, as verified.
     len: u64,
     sha256: String,
@@ -119,6 +142,7 @@ async fn chunk(
     input_hash: &str,
     form: ResultForm,
     index: i64,
+    units_per_chunk: i64,
 ) -> Result<Option<Option<Vec<u8>>>, sqlx::Error> {
     let (column, _) = columns(form);
     let part = match Backend::of(pool) {
@@ -137,8 +161,8 @@ async fn chunk(
     ));
     let row = sqlx::query(sql)
         .bind(input_hash)
-        .bind(index * CHUNK + 1)
-        .bind(CHUNK)
+        .bind(index * units_per_chunk + 1)
+        .bind(units_per_chunk)
         .fetch_optional(pool)
         .await?;
     let Some(row) = row else {
@@ -180,6 +204,76 @@ async fn checksum(
     ))
 }
 
+/// The length in bytes and the SHA-256 of `form`, from one pass over its chunks (SQLite has no
+/// SHA-256 of its own): `Ok(None)` when there is no result, `Ok(Some(None))` when it lacks the
+/// form.
+async fn measure_by_chunks(
+    pool: &Pool,
+    input_hash: &str,
+    form: ResultForm,
+) -> Result<Option<Option<(u64, String)>>, sqlx::Error> {
+    let (column, _) = columns(form);
+    // SQLite answers the length of a BLOB from the record's header, without reading it
+    let sql = sqlx::AssertSqlSafe(format!(
+        "SELECT CAST(length(CAST({column} AS BLOB)) AS BIGINT) AS len FROM results \
+         WHERE input_hash = $1"
+    ));
+    let Some(row) = sqlx::query(sql)
+        .bind(input_hash)
+        .fetch_optional(pool)
+        .await?
+    else {
+        return Ok(None);
+    };
+    let Some(stored_len) = row.try_get::<Option<i64>, _>("len")? else {
+        return Ok(Some(None));
+    };
+    let size = chunk_units(u64::try_from(stored_len).unwrap_or_default());
+    let backend = Backend::of(pool);
+    let mut hasher = Sha256::new();
+    let mut len = 0u64;
+    for index in 0.. {
+        let bytes = match chunk(pool, input_hash, form, index, size).await? {
+            Some(Some(bytes)) => bytes,
+            other => return Ok(other.map(|_| None)),
+        };
+        hasher.update(&bytes);
+        len += bytes.len() as u64;
+        if units(backend, &bytes) < size as usize {
+            break;
+        }
+    }
+    Ok(Some(Some((len, format!("{:x}", hasher.finalize())))))
+}
+
+/// The same, computed by PostgreSQL in one query: a chunk there is found by counting
+/// characters from the start of the text, so a pass over the chunks costs the server time that
+/// grows with the square of the length; one pass (the sending) is enough.
+async fn measure_on_server(
+    pool: &Pool,
+    input_hash: &str,
+    form: ResultForm,
+) -> Result<Option<Option<(u64, String)>>, sqlx::Error> {
+    let (column, _) = columns(form);
+    let sql = sqlx::AssertSqlSafe(format!(
+        "SELECT CAST(octet_length({column}) AS BIGINT) AS len, \
+         encode(sha256(convert_to({column}, 'UTF8')), 'hex') AS sha256 \
+         FROM results WHERE input_hash = $1"
+    ));
+    let Some(row) = sqlx::query(sql)
+        .bind(input_hash)
+        .fetch_optional(pool)
+        .await?
+    else {
+        return Ok(None);
+    };
+    let len: Option<i64> = row.try_get("len")?;
+    let sha256: Option<String> = row.try_get("sha256")?;
+    Ok(Some(len.zip(sha256).map(|(len, sha256)| {
+        (u64::try_from(len).unwrap_or_default(), sha256)
+    })))
+}
+
 /// One stored form of the result for `input_hash`, verified against its checksum without
 /// holding more than one chunk: `Ok(None)` when there is no result, `Ok(Some(None))` when the
 /// result lacks this form.
@@ -196,27 +290,21 @@ pub async fn open(
         return Ok(whole.map(|form| form.map(Payload::Whole)));
     };
     let (column, _) = columns(form);
-    let backend = Backend::of(pool);
-    let mut hasher = Sha256::new();
-    let mut len = 0u64;
-    for index in 0.. {
-        let bytes = match chunk(pool, input_hash, form, index).await? {
-            // deleted meanwhile
-            None => return Ok(None),
-            Some(None) => {
-                return Err(ReadFailure::Damaged(format!(
-                    "{column} is missing but has a checksum"
-                )));
-            }
-            Some(Some(bytes)) => bytes,
-        };
-        hasher.update(&bytes);
-        len += bytes.len() as u64;
-        if units(backend, &bytes) < CHUNK as usize {
-            break;
+    let measured = match Backend::of(pool) {
+        Backend::Sqlite => measure_by_chunks(pool, input_hash, form).await?,
+        Backend::Postgres => measure_on_server(pool, input_hash, form).await?,
+    };
+    let (len, sha256) = match measured {
+        // deleted meanwhile
+        None => return Ok(None),
+        Some(None) => {
+            return Err(ReadFailure::Damaged(format!(
+                "{column} is missing but has a checksum"
+            )));
         }
-    }
-    if format!("{:x}", hasher.finalize()) != expected {
+        Some(Some(measured)) => measured,
+    };
+    if sha256 != expected {
         return Err(ReadFailure::Damaged(format!(
             "{column} does not match its SHA-256"
         )));
@@ -225,8 +313,9 @@ pub async fn open(
         pool: pool.clone(),
         input_hash: input_hash.to_string(),
         form,
+        size: chunk_units(len),
         len,
-        sha256: expected,
+        sha256,
     }))))
 }
 
@@ -259,14 +348,14 @@ impl Chunks {
                 return Ok(None);
             }
             let c = &s.chunks;
-            let bytes = chunk(&c.pool, &c.input_hash, c.form, s.next)
+            let bytes = chunk(&c.pool, &c.input_hash, c.form, s.next, c.size)
                 .await?
                 .flatten()
                 .ok_or(StreamError::Gone)?;
             s.next += 1;
             s.sent += bytes.len() as u64;
             s.hasher.update(&bytes);
-            if units(Backend::of(&c.pool), &bytes) < CHUNK as usize {
+            if units(Backend::of(&c.pool), &bytes) < c.size as usize {
                 s.done = true;
                 let sha256 = format!("{:x}", std::mem::take(&mut s.hasher).finalize());
                 if s.sent != c.len || sha256 != c.sha256 {
@@ -333,7 +422,8 @@ mod tests {
         assert_eq!(chunks.len(), text.len() as u64);
         let parts: Vec<Bytes> = chunks.into_stream().try_collect().await.unwrap();
         assert!(parts.len() > 4, "{} chunks", parts.len());
-        assert!(parts.iter().all(|p| p.len() <= CHUNK as usize));
+        assert_eq!(chunk_units(text.len() as u64), MIN_CHUNK);
+        assert!(parts.iter().all(|p| p.len() <= MIN_CHUNK as usize));
         assert_eq!(parts.concat(), text.as_bytes());
         // an empty form is one empty chunk
         let Some(Some(Payload::Streamed(empty))) = open(&pool, "h", ResultForm::Csv).await.unwrap()
@@ -345,10 +435,18 @@ mod tests {
         assert_eq!(parts.concat(), b"");
     }
 
+    #[test]
+    fn a_form_is_read_in_at_most_about_sixteen_chunks_of_at_least_64_kib() {
+        assert_eq!(chunk_units(0), MIN_CHUNK);
+        assert_eq!(chunk_units(16 * 65_536), MIN_CHUNK);
+        assert_eq!(chunk_units(64 << 20), 4 << 20);
+        assert_eq!(chunk_units((64 << 20) + 1), (4 << 20) + 1);
+    }
+
     #[tokio::test]
     async fn a_result_deleted_while_it_is_sent_ends_the_stream_with_an_error() {
         let (_dir, pool) = pool().await;
-        let text = "x".repeat(3 * CHUNK as usize);
+        let text = "x".repeat(3 * MIN_CHUNK as usize);
         store(&pool, &text).await;
         let Some(Some(Payload::Streamed(chunks))) =
             open(&pool, "h", ResultForm::Json).await.unwrap()
@@ -358,7 +456,7 @@ mod tests {
         let mut stream = std::pin::pin!(chunks.into_stream());
         assert_eq!(
             stream.try_next().await.unwrap().unwrap().len(),
-            CHUNK as usize
+            MIN_CHUNK as usize
         );
         sqlx::query("DELETE FROM results")
             .execute(&pool)
@@ -370,7 +468,7 @@ mod tests {
     #[tokio::test]
     async fn a_damaged_chunk_is_refused_before_anything_is_sent() {
         let (_dir, pool) = pool().await;
-        let text = "y".repeat(2 * CHUNK as usize + 5);
+        let text = "y".repeat(2 * MIN_CHUNK as usize + 5);
         store(&pool, &text).await;
         sqlx::query("UPDATE results SET output_json = substr(output_json, 1, 70000) || 'z' || substr(output_json, 70002)")
             .execute(&pool)
