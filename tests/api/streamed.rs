@@ -6,6 +6,7 @@ use std::time::Duration;
 
 use serde_json::json;
 use sqlx::Row;
+use tokio::io::{AsyncReadExt, AsyncWriteExt};
 
 use crate::fake::FakeEngine;
 use crate::helpers::{connect, spawn_app_with};
@@ -61,4 +62,79 @@ async fn a_large_result_streamed_in_chunks_arrives_as_stored() {
             "{path}: the body differs from the stored text"
         );
     }
+}
+
+/// The body is read from the database as it is sent, and a failure to read the rest cannot
+/// change the status any more: a result deleted while it is sent ends the transfer short of
+/// its Content-Length, which the client sees as truncated, never as a shorter complete body.
+#[tokio::test]
+async fn a_result_deleted_while_it_is_sent_is_a_truncated_transfer() {
+    let app = spawn_app_with(Arc::new(FakeEngine), |c| c.workers = 1);
+    // a CSV of about 10 MB: more than the kernel's buffers on both ends hold
+    let id = app
+        .submit(&json!({ "analysis": "fake", "points": 1_500_000 }))
+        .await["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let done = app.wait_terminal(&id, Duration::from_secs(30)).await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+
+    let socket = tokio::net::TcpSocket::new_v4().unwrap();
+    socket.set_recv_buffer_size(4096).unwrap();
+    let address = app.address.trim_start_matches("http://").parse().unwrap();
+    let mut stream = socket.connect(address).await.unwrap();
+    stream
+        .write_all(
+            format!(
+                "GET /v1/analyses/{id}/results.csv HTTP/1.1\r\nHost: test\r\n\
+                 Connection: close\r\n\r\n"
+            )
+            .as_bytes(),
+        )
+        .await
+        .unwrap();
+    let mut received = Vec::new();
+    let mut buf = vec![0u8; 1 << 16];
+    let head_end = loop {
+        let n = stream.read(&mut buf).await.unwrap();
+        assert!(n > 0, "closed before the headers");
+        received.extend_from_slice(&buf[..n]);
+        if let Some(at) = received.windows(4).position(|w| w == b"\r\n\r\n") {
+            break at + 4;
+        }
+    };
+    let head = String::from_utf8_lossy(&received[..head_end]).to_ascii_lowercase();
+    assert!(head.starts_with("http/1.1 200"), "{head}");
+    let length: usize = head
+        .lines()
+        .find_map(|l| l.strip_prefix("content-length:"))
+        .expect("a Content-Length")
+        .trim()
+        .parse()
+        .unwrap();
+
+    let deleted = app
+        .client
+        .delete(app.url(&format!("/v1/analyses/{id}")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(deleted.status(), 204);
+
+    let ended = tokio::time::timeout(Duration::from_secs(20), async {
+        loop {
+            match stream.read(&mut buf).await {
+                Ok(0) | Err(_) => break,
+                Ok(n) => received.extend_from_slice(&buf[..n]),
+            }
+        }
+    })
+    .await;
+    assert!(ended.is_ok(), "the connection stayed open");
+    let body = received.len() - head_end;
+    assert!(
+        body < length,
+        "the whole body ({body} of {length} bytes) was sent after its result was deleted"
+    );
 }
