@@ -29,6 +29,7 @@
 use axum::body::{Body, Bytes};
 use axum::http::{HeaderValue, header};
 use axum::response::{IntoResponse, Response};
+use futures_util::TryStreamExt;
 use sha2::{Digest, Sha256};
 use sqlx::Row;
 
@@ -366,6 +367,7 @@ impl Chunks {
             }
             Ok(Some((Bytes::from(bytes), s)))
         })
+        .inspect_err(|error| tracing::warn!(%error, "a stored result was sent incomplete"))
     }
 
     /// Bytes the stream sends.
@@ -381,8 +383,6 @@ impl Chunks {
 
 #[cfg(test)]
 mod tests {
-    use futures_util::TryStreamExt;
-
     use super::*;
     use crate::service::digest::sha256_hex;
 
