@@ -307,53 +307,29 @@ mod finite {
         }
     }
 
-    impl ser::SerializeSeq for Compound<'_> {
-        type Ok = ();
-        type Error = NonFinite;
-        fn serialize_element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), NonFinite> {
-            let token = self.next_index();
-            self.element(token, value)
-        }
-        fn end(self) -> Result<(), NonFinite> {
-            Ok(())
-        }
+    /// The positional compounds: each element extends the path by its index.
+    macro_rules! positional {
+        ($($trait:ident :: $method:ident),* $(,)?) => {$(
+            impl ser::$trait for Compound<'_> {
+                type Ok = ();
+                type Error = NonFinite;
+                fn $method<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), NonFinite> {
+                    let token = self.next_index();
+                    self.element(token, value)
+                }
+                fn end(self) -> Result<(), NonFinite> {
+                    Ok(())
+                }
+            }
+        )*};
     }
 
-    impl ser::SerializeTuple for Compound<'_> {
-        type Ok = ();
-        type Error = NonFinite;
-        fn serialize_element<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), NonFinite> {
-            let token = self.next_index();
-            self.element(token, value)
-        }
-        fn end(self) -> Result<(), NonFinite> {
-            Ok(())
-        }
-    }
-
-    impl ser::SerializeTupleStruct for Compound<'_> {
-        type Ok = ();
-        type Error = NonFinite;
-        fn serialize_field<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), NonFinite> {
-            let token = self.next_index();
-            self.element(token, value)
-        }
-        fn end(self) -> Result<(), NonFinite> {
-            Ok(())
-        }
-    }
-
-    impl ser::SerializeTupleVariant for Compound<'_> {
-        type Ok = ();
-        type Error = NonFinite;
-        fn serialize_field<T: Serialize + ?Sized>(&mut self, value: &T) -> Result<(), NonFinite> {
-            let token = self.next_index();
-            self.element(token, value)
-        }
-        fn end(self) -> Result<(), NonFinite> {
-            Ok(())
-        }
-    }
+    positional!(
+        SerializeSeq::serialize_element,
+        SerializeTuple::serialize_element,
+        SerializeTupleStruct::serialize_field,
+        SerializeTupleVariant::serialize_field,
+    );
 
     impl ser::SerializeMap for Compound<'_> {
         type Ok = ();
@@ -379,35 +355,27 @@ mod finite {
         }
     }
 
-    impl ser::SerializeStruct for Compound<'_> {
-        type Ok = ();
-        type Error = NonFinite;
-        fn serialize_field<T: Serialize + ?Sized>(
-            &mut self,
-            key: &'static str,
-            value: &T,
-        ) -> Result<(), NonFinite> {
-            self.element(escape_token(key), value)
-        }
-        fn end(self) -> Result<(), NonFinite> {
-            Ok(())
-        }
+    /// The named compounds: each field extends the path by its name.
+    macro_rules! named {
+        ($($trait:ident),* $(,)?) => {$(
+            impl ser::$trait for Compound<'_> {
+                type Ok = ();
+                type Error = NonFinite;
+                fn serialize_field<T: Serialize + ?Sized>(
+                    &mut self,
+                    key: &'static str,
+                    value: &T,
+                ) -> Result<(), NonFinite> {
+                    self.element(escape_token(key), value)
+                }
+                fn end(self) -> Result<(), NonFinite> {
+                    Ok(())
+                }
+            }
+        )*};
     }
 
-    impl ser::SerializeStructVariant for Compound<'_> {
-        type Ok = ();
-        type Error = NonFinite;
-        fn serialize_field<T: Serialize + ?Sized>(
-            &mut self,
-            key: &'static str,
-            value: &T,
-        ) -> Result<(), NonFinite> {
-            self.element(escape_token(key), value)
-        }
-        fn end(self) -> Result<(), NonFinite> {
-            Ok(())
-        }
-    }
+    named!(SerializeStruct, SerializeStructVariant);
 
     #[cfg(test)]
     mod tests {
