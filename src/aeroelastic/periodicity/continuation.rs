@@ -40,7 +40,7 @@
 
 use num_complex::Complex64;
 
-use super::newton::{JUMP_BOUND, accepted, counted_newton_root};
+use super::newton::{JUMP_BOUND, accepted, counted_newton_root, distinct_or_none};
 use crate::aeroelastic::classification::{Root, verdict_damping_ratio};
 use crate::aeroelastic::problem::solution::SolveCounts;
 use crate::aeroelastic::reduced::{
@@ -122,14 +122,11 @@ pub(crate) fn track_certified(
             ..mode
         });
     }
-    for a in 0..modes.len() {
-        for b in a + 1..modes.len() {
-            let scale = modes[a].eigenvalue.norm().max(s_ref);
-            if (modes[a].eigenvalue - modes[b].eigenvalue).norm() <= 1e-8 * scale {
-                return Ok((None, counts));
-            }
-        }
-    }
+    let mut distinct: Vec<Option<TrackedMode>> = modes.into_iter().map(Some).collect();
+    distinct_or_none(&mut distinct, s_ref);
+    let Some(modes) = distinct.into_iter().collect::<Option<Vec<_>>>() else {
+        return Ok((None, counts));
+    };
     control.checkpoint()?;
     let bound = setup.neutral_bound();
     let zeta_min = modes

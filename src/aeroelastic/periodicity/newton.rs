@@ -70,7 +70,7 @@ pub(crate) fn settled(
 }
 
 /// Two modes converged onto one root: neither is trusted.
-fn distinct_or_none(modes: &mut [Option<TrackedMode>], s_ref: f64) {
+pub(crate) fn distinct_or_none(modes: &mut [Option<TrackedMode>], s_ref: f64) {
     for a in 0..modes.len() {
         for b in a + 1..modes.len() {
             if let (Some(x), Some(y)) = (&modes[a], &modes[b]) {
