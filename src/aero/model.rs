@@ -16,14 +16,20 @@ pub enum AeroModel {
     WagnerInflow,
     /// Case 3, "Wagner++": blade airfoil, rotor inflow and the wake periodicity factor.
     WagnerInflowPeriodic,
+    /// The exact returning wake: Wagner's strip (Jones states, apparent mass) whose
+    /// circulatory lift is Loewy's (1957) C'(k, h, m_n) at the motion's own frequency, at every
+    /// inter-blade phase index (docs/MODEL.md §3.6b). No inflow state: the wake layers are the
+    /// inflow. The reference the paper's Wagner++ approximates.
+    Loewy,
 }
 
 impl AeroModel {
-    pub const ALL: [AeroModel; 4] = [
+    pub const ALL: [AeroModel; 5] = [
         Self::QuasiSteady,
         Self::Wagner,
         Self::WagnerInflow,
         Self::WagnerInflowPeriodic,
+        Self::Loewy,
     ];
 
     /// The models an analysis runs when the document names none: the paper's three cases on a
@@ -52,6 +58,18 @@ impl AeroModel {
         matches!(self, Self::WagnerInflowPeriodic)
     }
 
+    /// Whether the strips' circulatory lift is Loewy's C' at the motion's frequency (only on a
+    /// rotor): a frequency-domain model, solved by a per-mode frequency iteration.
+    pub fn has_returning_wake(self) -> bool {
+        matches!(self, Self::Loewy)
+    }
+
+    /// Whether the model's system differs between inter-blade phase indices: through the
+    /// inflow state (driven at n = 0 only) or through the returning wake's phase m_n.
+    pub fn depends_on_blade_phase(self) -> bool {
+        self.has_inflow() || self.has_returning_wake()
+    }
+
     /// The name used in documents and outputs.
     pub fn name(self) -> &'static str {
         match self {
@@ -59,6 +77,7 @@ impl AeroModel {
             Self::Wagner => "wagner",
             Self::WagnerInflow => "wagner_inflow",
             Self::WagnerInflowPeriodic => "wagner_inflow_periodic",
+            Self::Loewy => "loewy",
         }
     }
 
@@ -69,6 +88,7 @@ impl AeroModel {
             Self::Wagner => "Wagner",
             Self::WagnerInflow => "Wagner+",
             Self::WagnerInflowPeriodic => "Wagner++",
+            Self::Loewy => "Loewy",
         }
     }
 }

@@ -7,14 +7,15 @@
 //!   (flutter, divergence, aerodynamic), [`eigen`] the dense eigen-solve with faer,
 //!   [`system`] the assembly of ẋ = A·x, [`pk`] the frequency-domain cross-check, [`work`] the
 //!   aerodynamic work of an eigenvector's modal pairs, [`reduced`] the reduced problem T(s)
-//!   and its Newton iteration;
+//!   and its Newton iteration, [`flutter_equation`] the neutral point T(iω; x)·q = 0 of a
+//!   frequency-domain model;
 //! - [`problem`]: the blade problem and each sweep point's setup (structure at that rotor
 //!   speed, trimmed strips), the dense solve of a point's system and the cache that shares
 //!   the solutions of identical systems;
 //! - [`tracking`] identifies and follows the structural modes from one solution to the next;
 //! - [`periodicity`]: each point's modes under the wake's periodicity, one dispatch over the
-//!   solver (dense, fast) and the wake model (the inflow's factor P on the collective, the
-//!   returning wake off it), and a root's own periodicity;
+//!   solver (dense, fast) and the wake model (the inflow's factor P of Wagner++ on the
+//!   collective, Loewy's returning wake at every index), and a root's own periodicity;
 //! - [`sweep`] runs the sweep, finds and refines its crossings, describes them, finds an
 //!   onset again in another discretisation ([`sweep::relocate`]) and holds the inter-blade
 //!   phase policy ([`sweep::phases`]);
@@ -31,6 +32,7 @@
 pub mod assignment;
 pub mod classification;
 pub mod eigen;
+pub mod flutter_equation;
 pub mod periodicity;
 pub mod pk;
 pub mod problem;

@@ -229,6 +229,17 @@ fn real_mac(a: &[f64], b: &[f64]) -> (f64, f64) {
 /// perturbed mode π(i) times the sign s_i, in the modal matrices, the station shapes and the
 /// strips' shapes.
 pub fn align(base: &PointSetup, other: &mut PointSetup) -> Result<(), AnalysisError> {
+    align_within(base, other, MIN_ALIGNMENT_MAC)
+}
+
+/// [`align`] refusing a pair whose MAC is below `min_mac` instead of [`MIN_ALIGNMENT_MAC`]:
+/// for a caller that needs a basis continuous in the parameter but no derivative of it
+/// (crate::aeroelastic::sweep::neutral, whose solution does not depend on the basis).
+pub fn align_within(
+    base: &PointSetup,
+    other: &mut PointSetup,
+    min_mac: f64,
+) -> Result<(), AnalysisError> {
     let n = base.structure.mode_count();
     if other.structure.mode_count() != n
         || other.structure.stations.len() != base.structure.stations.len()
@@ -247,7 +258,7 @@ pub fn align(base: &PointSetup, other: &mut PointSetup) -> Result<(), AnalysisEr
     let mut sign = vec![1.0; n];
     for i in 0..n {
         let (mac, s) = real_mac(&a[i], &b[perm[i]]);
-        if mac < MIN_ALIGNMENT_MAC {
+        if mac < min_mac {
             return Err(AnalysisError::numerical(format!(
                 "mode {} has no continuous counterpart in the perturbed setup (MAC {mac:.3})",
                 base.structure.modes[i].name

@@ -24,11 +24,12 @@
 //!   is solved once per point for every inter-blade phase index
 //!   (crate::aeroelastic::problem::trim::PreparedBladeProblem::at_phase).
 //!   Inter-blade phases: each analysed index n is a sweep of its own, of the models solved
-//!   there (crate::aeroelastic::sweep::phases: at n ≠ 0 Wagner and Wagner+ are one system
-//!   without inflow states, solved under Wagner, and a model without inflow state has the
-//!   same system at every index, solved once and reused; Wagner++ carries the returning wake
-//!   there and is solved at every index), so the sum runs over the models newly solved at
-//!   each index: a rotor's default three models cost 2 + N_b model-sweeps.
+//!   there (crate::aeroelastic::sweep::phases: at n ≠ 0 the three Wagner models are one
+//!   system without inflow states, solved under Wagner, and a model without inflow state or
+//!   returning wake has the same system at every index, solved once and reused; Loewy's
+//!   model carries the returning wake and is solved at every index), so the sum runs over the models newly solved at
+//!   each index: a rotor's default models (the paper's three and Loewy's, which Wagner++ brings)
+//!   cost 3 + N_b model-sweeps.
 //! - onset refinement: [`ASSUMED_CROSSINGS_PER_MODEL`] crossings per model, each
 //!   log₂(10⁴/(points − 1)) bisections (the bracket shrinks from one point spacing to 10⁻⁴ of
 //!   the range), a point's cost each. A sweep with more crossings runs longer than estimated:
@@ -36,7 +37,10 @@
 //! - the discretisation check (unless `discretisation_check` is off): each of
 //!   [`ASSUMED_CHECKED_ONSETS_PER_MODEL`] onsets per model has its bracket solved again in two
 //!   variants of the blade, twice the strips (N' = 2·modes + 2·strips·states) and, for a
-//!   finite-element blade, [`EXTRA_MODES`] more modes (N' = 2·(modes + 4) + strips·states).
+//!   finite-element blade, [`EXTRA_MODES`] more modes (N' = 2·(modes + 4) + strips·states),
+//!   and the refinement's first further step of [`EXTRA_MODES`] modes, counted as if every
+//!   onset needed it (of its two steps (crate::analysis::flutter_sweep::MAX_MODE_REFINEMENTS), the second is not counted: no
+//!   shipped example needs it; the service's per-analysis time limit is the hard bound).
 //!   Each variant costs an identification ([`IDENTIFICATION_SOLVES`] solves of N'), then
 //!   [`ASSUMED_CHECK_MARCH_STEPS`] march steps and the same bisections as the refinement, a
 //!   point of the variant each (its beam, and its system solved as often as a point of that
@@ -336,6 +340,12 @@ fn system_solve_s(dimension: f64, strips: f64) -> f64 {
     SYSTEM_SOLVE_S_PER_STRIP * strips + SYSTEM_SOLVE_S_PER_N3 * dimension.powi(3)
 }
 
+/// Whether a rotor point of `model` iterates each mode on its own (Wagner++'s periodicity
+/// factor, Loewy's frequency) rather than solving once.
+fn iterates_per_mode(model: AeroModel) -> bool {
+    model.has_periodicity() || model.has_returning_wake()
+}
+
 /// Aerodynamic states of one strip under `model`.
 fn strip_states(model: AeroModel, on_rotor: bool) -> f64 {
     let wagner = match model {
@@ -394,14 +404,17 @@ fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
     // Under `fast` Wagner++'s system at P = 1 is found already solved when Wagner and Wagner+
     // are solved too (Wagner+'s on the collective, Wagner's off it:
     // crate::aeroelastic::problem::solution_cache); otherwise it is a solve of its own.
-    let shares_at_one = a.solver == Solver::Fast
-        && models.contains(&AeroModel::Wagner)
-        && models.contains(&AeroModel::WagnerInflow);
+    // Loewy's system at ω = 0 is Wagner's, found solved in the same way.
+    let shares_at_one = |model: AeroModel| {
+        a.solver == Solver::Fast
+            && models.contains(&AeroModel::Wagner)
+            && (model.has_returning_wake() || models.contains(&AeroModel::WagnerInflow))
+    };
     let point_of = |model: AeroModel, modes: f64, strips: f64| {
         let dimension = 2.0 * modes + strips * strip_states(model, on_rotor);
         let solve = system_solve_s(dimension, strips);
-        let per_point = if on_rotor && model.has_periodicity() {
-            modes * periodicity_iterations + if shares_at_one { 0.0 } else { 1.0 }
+        let per_point = if on_rotor && iterates_per_mode(model) {
+            modes * periodicity_iterations + if shares_at_one(model) { 0.0 } else { 1.0 }
         } else {
             1.0
         };
@@ -412,7 +425,12 @@ fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
     if a.discretisation_check {
         variants.push((size.modes, 2.0 * strips));
         if matches!(blade, BladeDefinition::Distributed(_)) {
-            variants.push((size.modes + EXTRA_MODES as f64, strips));
+            // the check's 4 more modes and the refinement's first further step of 4
+            // (crate::analysis::flutter_sweep::discretisation), counted as if every onset
+            // needed it; its second step, which no shipped example needs, is not counted
+            for step in 1..=2 {
+                variants.push((size.modes + (step * EXTRA_MODES) as f64, strips));
+            }
         }
     }
 
@@ -496,7 +514,7 @@ fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
             .flat_map(|(k, solved)| {
                 let inflow = on_rotor && index_of(k).is_none_or(|n| n == 0);
                 solved.iter().map(move |&m| {
-                    let certified = a.solver == Solver::Fast && !(on_rotor && m.has_periodicity());
+                    let certified = a.solver == Solver::Fast && !(on_rotor && iterates_per_mode(m));
                     let share = if certified {
                         CERTIFICATE_FALLBACK_SHARE
                     } else {
@@ -513,7 +531,7 @@ fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
     let points_driver = Driver::new("/sweep/count", points);
     let strips_driver = Driver::new("/strip_count", strips);
     let iterations_driver = Driver::new("/periodicity/max_iterations", iterations);
-    let periodic = on_rotor && models.iter().any(|m| m.has_periodicity());
+    let periodic = on_rotor && models.iter().any(|&m| iterates_per_mode(m));
 
     let mut work_drivers = vec![points_driver.clone(), models_driver.clone()];
     if a.blade_phases().len() > 1 {

@@ -155,8 +155,18 @@ impl Flow {
         }
     }
 
-    /// Requires that a model with inflow is only asked for on a rotor.
+    /// Requires that a model with inflow is only asked for on a rotor, and refuses `loewy`:
+    /// Loewy's C' exists for harmonic motion of a blade in its rotor's wake, which a section
+    /// analysis does not solve for (frequency_response reports it as its `loewy` curve on a
+    /// rotor strip).
     pub fn validate_model(&self, v: &mut Validator, field: &str, model: AeroModel) {
+        if model.has_returning_wake() {
+            v.error(
+                field,
+                "'loewy' is a flutter_sweep model; on a rotor_strip, frequency_response \
+                 reports Loewy's function as its 'loewy' curve",
+            );
+        }
         if model.has_inflow() && self.rotor.is_none() {
             v.error(
                 field,

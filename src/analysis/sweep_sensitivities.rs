@@ -17,6 +17,7 @@ use super::design_variables::{DesignVariable, applied};
 use super::flutter_sweep::document::FlutterSweep;
 use crate::aero::AeroModel;
 use crate::aeroelastic::classification::{CountedRoots, DIVERGENCE_PARTICIPATION};
+use crate::aeroelastic::flutter_equation::{Bordering, neutral_derivative};
 use crate::aeroelastic::periodicity::returning_wake::has_returning_wake;
 use crate::aeroelastic::problem::setup::{PointSetup, SweepParameter, SweepProblem};
 use crate::aeroelastic::problem::trim::{BladeProblem, PreparedBladeProblem};
@@ -25,6 +26,7 @@ use crate::aeroelastic::sensitivity::{
     damping_ratio_derivative, eigenvalue_derivatives, onset_derivative,
     periodicity_rotor_speed_slope,
 };
+use crate::aeroelastic::sweep::neutral::{NeutralSearch, flutter_matrix};
 use crate::aeroelastic::sweep::{Crossing, Event, SweepResult};
 use crate::control::RunControl;
 use crate::error::AnalysisError;
@@ -309,11 +311,68 @@ pub fn run_sensitivities(
     Ok(out)
 }
 
-/// Wagner++ off the collective carries the returning wake's correction at each mode's own
-/// frequency (crate::aeroelastic::periodicity::returning_wake), which the affine system A0 + P·ΔA differenced
-/// here does not contain: its derivatives would be those of another system, so they are null.
-const RETURNING_WAKE_LEFT_OUT: &str = "{model}: no sensitivities off the collective: the \
-    returning wake's correction (Loewy's C' at each mode's frequency) is not differentiated";
+/// The derivatives of a Loewy onset, a neutral point of the flutter equation
+/// T(iω_F; Ω_F, p)·q = 0 (crate::aeroelastic::flutter_equation), by the implicit-function
+/// theorem on its bordered scalar γ: ∂γ/∂Ω and ∂γ/∂ω by forward differences (relative step
+/// [`PARAMETER_STEP`], the point set up again at Ω and aligned to the base), ∂γ/∂p by the
+/// central difference of each variable's perturbed pair at the same (Ω_F, ω_F). A crossing
+/// without a neutral point has none.
+fn neutral_point_sensitivities(
+    vars: &Variables,
+    problem: &PreparedBladeProblem,
+    perturbed: &[(PreparedBladeProblem, PreparedBladeProblem)],
+    c: &Crossing,
+    parameter: SweepParameter,
+    base: &PointSetup,
+) -> Result<Vec<OnsetSensitivity>, String> {
+    if !matches!(c.neutral, Some(NeutralSearch::Found(_))) {
+        return Err("the crossing is no neutral point of the flutter equation".into());
+    }
+    let e = |e: AnalysisError| e.to_string();
+    let (x, w) = (c.value, c.eigenvalue.im);
+    let t = |setup: &PointSetup, w: f64| flutter_matrix(setup, c.model, w).map_err(e);
+    let t0 = t(base, w)?;
+    let bordering = Bordering::of(&t0).ok_or("no bordering of T at the onset")?;
+    let gamma = |m: &nalgebra::DMatrix<num_complex::Complex64>| {
+        bordering.gamma(m).ok_or("the bordered system is singular")
+    };
+    let g0 = gamma(&t0)?;
+    let (hx, hw) = (PARAMETER_STEP * x.abs().max(1e-6), PARAMETER_STEP * w.abs());
+    let mut moved = problem.setup_at(x + hx).map_err(e)?;
+    align(base, &mut moved).map_err(e)?;
+    let d_dx = (gamma(&t(&moved, w)?)? - g0) / hx;
+    let d_dw = (gamma(&t(base, w + hw)?)? - g0) / hw;
+    let nominal = match parameter {
+        SweepParameter::RotorSpeed { nominal_rad_s } => Some(nominal_rad_s),
+        SweepParameter::Airspeed => None,
+    };
+    let pairs = perturbed_setups(base, perturbed, x);
+    Ok(pairs
+        .iter()
+        .zip(&vars.steps)
+        .zip(vars.variables)
+        .map(|((pair, &step), dv)| {
+            let found = pair.as_ref().ok().and_then(|(plus, minus)| {
+                let gp = gamma(&t(plus, w).ok()?).ok()?;
+                let gm = gamma(&t(minus, w).ok()?).ok()?;
+                neutral_derivative(d_dx, d_dw, (gp - gm) / (2.0 * step))
+            });
+            OnsetSensitivity {
+                design_variable: dv.name.clone(),
+                d_value: found.map(|f| f.0),
+                d_percent_nominal: found.and_then(|f| nominal.map(|n| 100.0 * f.0 / n)),
+                d_frequency_hz: found.map(|f| f.1 / (2.0 * PI)),
+            }
+        })
+        .collect())
+}
+
+/// Loewy's model carries the returning wake's correction at each mode's own frequency
+/// (crate::aeroelastic::periodicity::returning_wake), which the affine system A0 + P·ΔA
+/// differenced here does not contain: its modes' derivatives would be those of another
+/// system, so they are null (its onsets have theirs, [`neutral_point_sensitivities`]).
+const RETURNING_WAKE_LEFT_OUT: &str = "{model}: no sensitivities of the modes: the returning \
+    wake's correction (Loewy's C' at each mode's frequency) is not differentiated";
 
 fn null_mode(name: &str) -> ModeSensitivity {
     ModeSensitivity {
@@ -338,7 +397,7 @@ fn crossing_sensitivities(
     let value = c.value;
     let base = problem.setup_at(value).map_err(e)?;
     if has_returning_wake(&base, c.model) {
-        return Err("the returning wake's sensitivities are not computed".into());
+        return neutral_point_sensitivities(vars, problem, perturbed, c, parameter, &base);
     }
     let h = PARAMETER_STEP * value.abs().max(1e-6);
     let mut plus = problem.setup_at(value + h).map_err(e)?;

@@ -229,11 +229,13 @@ fn a_four_bladed_sweep_reports_every_index_and_its_lowest_onset() {
             assert_eq!(p["blade_phase"], result["blade_phase"]);
         }
     }
-    assert_eq!(out.results.len(), 3 * 4);
+    // the paper's three models and Loewy's, which Wagner++ brings, at each of the 4 indices
+    assert_eq!(out.results.len(), 4 * 4);
     for model in [
         AeroModel::Wagner,
         AeroModel::WagnerInflow,
         AeroModel::WagnerInflowPeriodic,
+        AeroModel::Loewy,
     ] {
         let of = |n: u32| {
             out.onsets
@@ -257,8 +259,8 @@ fn a_four_bladed_sweep_reports_every_index_and_its_lowest_onset() {
             .find(|o| o.aero_model == model)
             .unwrap();
         assert_eq!(first.value, lowest);
-        // Off the collective Wagner+ is Wagner's system; Wagner++ adds the returning wake
-        // (crate::aeroelastic::blade_phase), so it differs from Wagner's at every n ≠ 0.
+        // Off the collective Wagner+ and Wagner++ are Wagner's system; Loewy's model carries
+        // the returning wake (docs/MODEL.md §3.6b), so it differs from Wagner's at every n ≠ 0.
         let wagner_at = |n: u32| {
             out.onsets
                 .iter()
@@ -269,7 +271,7 @@ fn a_four_bladed_sweep_reports_every_index_and_its_lowest_onset() {
                 .collect::<Vec<f64>>()
         };
         for n in 1..4 {
-            if model == AeroModel::WagnerInflowPeriodic {
+            if model == AeroModel::Loewy {
                 assert!(
                     (of(n)[0] / wagner_at(n)[0] - 1.0).abs() > 1e-3,
                     "{model:?} at n = {n}: {:?} vs {:?}",
@@ -301,15 +303,12 @@ fn a_four_bladed_sweep_reports_every_index_and_its_lowest_onset() {
         .unwrap()
         .value;
     assert!((plus_plus_0 / plus_plus_1 - 1.0).abs() > 1e-3);
-    // Off the collective Wagner++ reports P_n = cos(2π(ν − n)/4) beside each mode, at the
-    // frequency of its last wake iteration (converged to the relative tolerance 1e-6).
+    // Off the collective Loewy's model reports cos 2πm_n = cos(2π(ν − n)/4) beside each mode,
+    // at the frequency of its last wake iteration (converged to the relative tolerance 1e-6).
     let r = out
         .results
         .iter()
-        .find(|r| {
-            r.aero_model == AeroModel::WagnerInflowPeriodic
-                && r.blade_phase.as_ref().unwrap().index == 1
-        })
+        .find(|r| r.aero_model == AeroModel::Loewy && r.blade_phase.as_ref().unwrap().index == 1)
         .unwrap();
     for p in &r.points {
         for m in &p.modes {
@@ -320,7 +319,7 @@ fn a_four_bladed_sweep_reports_every_index_and_its_lowest_onset() {
         }
     }
     // Ties (item 3): Wagner's system is the same at every index, so its first onset names the
-    // other three as tied, and the picture names all four; Wagner++'s indices differ.
+    // other three as tied, and the picture names all four; Loewy's indices differ.
     let first_of = |model: AeroModel| {
         out.first_onsets
             .iter()
@@ -341,11 +340,7 @@ fn a_four_bladed_sweep_reports_every_index_and_its_lowest_onset() {
         0
     );
     assert_eq!(tied, [1, 2, 3]);
-    assert!(
-        first_of(AeroModel::WagnerInflowPeriodic)
-            .tied_blade_phases
-            .is_empty()
-    );
+    assert!(first_of(AeroModel::Loewy).tied_blade_phases.is_empty());
     let svg = rotorflutter::plot::render_svg(&AnalysisOutput::FlutterSweep(Box::new(out.clone())));
     assert!(
         svg.contains("(n = 0 collective, 1 cyclic, 2 differential, 3 cyclic)"),
@@ -433,6 +428,9 @@ fn whole_sweeps_fluttering_at_three_per_rev_give_the_identities_of_p0() {
 fn discretisation_warnings_name_the_index_of_their_onset() {
     let mut doc = cheap_7ad();
     doc["discretisation_check"] = json!(true);
+    // 4 strips: twice the strips move the onsets by more than the limit, and the refinement
+    // does not refine the strips further (docs/MODEL.md §5.5), so the checks warn
+    doc["strip_count"] = json!(4);
     let json = serde_json::to_value(run(doc)).unwrap();
     let warnings: Vec<&str> = json["warnings"]
         .as_array()
@@ -448,7 +446,8 @@ fn discretisation_warnings_name_the_index_of_their_onset() {
         }
         let model = onset["aero_model"].as_str().unwrap();
         let phase = &onset["blade_phase"];
-        let wagners = model == "wagner" || (model == "wagner_inflow" && phase["index"] != 0);
+        let wagners =
+            model == "wagner" || (model.starts_with("wagner_inflow") && phase["index"] != 0);
         let label = if wagners {
             "wagner: ".to_string()
         } else {

@@ -226,7 +226,8 @@ fn seven_ad_like_runs_every_point_at_collective_minus_2_0_and_2() {
         // this is about the collective's trim: the other inter-blade phases drive no inflow
         doc["blade_phases"] = serde_json::json!([0]);
         let out = run_sweep(doc);
-        assert_eq!(out.results.len(), 3);
+        // the three models and Loewy's, which Wagner++ brings
+        assert_eq!(out.results.len(), 4);
         for model in &out.results {
             let name = model.aero_model.name();
             assert_eq!(model.points.len(), 9, "{collective_deg}° {name}");
@@ -259,8 +260,14 @@ fn seven_ad_like_runs_every_point_at_collective_minus_2_0_and_2() {
                 .find(|o| o.aero_model == model.aero_model && o.mode == "F2")
                 .unwrap_or_else(|| panic!("{collective_deg}° {name}: no F2 onset"));
             let percent = f2.percent_nominal.unwrap();
+            // Loewy's returning wake lowers it by about 8 points (docs/MODEL.md §3.6b)
+            let range = if model.aero_model == AeroModel::Loewy {
+                130.0..145.0
+            } else {
+                140.0..152.0
+            };
             assert!(
-                (140.0..152.0).contains(&percent),
+                range.contains(&percent),
                 "{collective_deg}° {name}: F2 onset at {percent} %"
             );
         }

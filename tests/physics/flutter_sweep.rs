@@ -165,7 +165,22 @@ fn rotor_examples_with_wagner_wagner_plus_and_wagner_plus_plus() {
                 .unwrap()
                 .abs()
                 .max(check.mode_difference.unwrap().abs());
-            assert_eq!(check.warning, worst > 0.5, "{name}: {check:?}");
+            // Beyond the limit the refinement raises the modes until converged; only an onset
+            // it could not converge warns, and a converged one is the finest value.
+            let refined = check.unrefined_value.is_some();
+            assert_eq!(check.warning, worst > 0.5 && !refined, "{name}: {check:?}");
+            assert_eq!(
+                worst > 0.5,
+                !check.refinement.is_empty(),
+                "{name}: {check:?}"
+            );
+            if refined {
+                assert_eq!(
+                    Some(onset.value),
+                    check.refinement.last().unwrap().value,
+                    "{name}: {check:?}"
+                );
+            }
             if check.warning {
                 assert!(
                     out.warnings

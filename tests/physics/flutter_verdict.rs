@@ -168,8 +168,14 @@ fn seven_ad_like_reports_its_real_root_crossing_under_wagner() {
         .iter()
         .find(|o| o.kind == InstabilityKind::Divergence)
         .unwrap_or_else(|| panic!("{:?}", out.onsets));
+    // near 182 % at the example's 8 modes, and converged at 16 by the refinement
+    // (docs/MODEL.md §5.5): 4 more modes move it by almost 4 points
     let percent = divergence.percent_nominal.unwrap();
-    assert!((180.0..188.0).contains(&percent), "{percent}");
+    let check = divergence.discretisation_check.as_ref().unwrap();
+    let unrefined = 100.0 * check.unrefined_value.unwrap() / out.nominal_rotor_speed_rad_s.unwrap();
+    assert!((180.0..188.0).contains(&unrefined), "{unrefined}");
+    assert!((176.0..181.0).contains(&percent), "{percent}");
+    assert_eq!(check.refinement.last().unwrap().mode_count, 16, "{check:?}");
     assert_eq!(divergence.frequency_hz, 0.0);
     assert_eq!(out.first_onsets[0].kind, InstabilityKind::Flutter);
     for o in &wagner {
@@ -187,7 +193,11 @@ fn seven_ad_like_reports_its_real_root_crossing_under_wagner() {
             .unwrap()
             .abs()
             .max(check.mode_difference.unwrap().abs());
-        assert_eq!(check.warning, worst > 0.5);
+        // a check beyond the limit is refined, and warns only where that did not converge
+        assert_eq!(
+            check.warning,
+            worst > 0.5 && check.unrefined_value.is_none()
+        );
         let rotor = o.tip_pitch_deg_per_tip_flap_percent_r.unwrap();
         assert!(rotor.is_finite() && rotor > 0.0);
         let c = o.content;

@@ -13,6 +13,7 @@ use rotorflutter::aero::loewy::loewy;
 use rotorflutter::aero::strip::{LagAerodynamics, ReturningWake, output};
 use rotorflutter::aero::theodorsen::theodorsen;
 use rotorflutter::aero::{AeroModel, Circulation, LoadComponents, StripModel, StripSection};
+use rotorflutter::aeroelastic::classification::InstabilityKind;
 use rotorflutter::analysis::flutter_sweep::FlutterSweepOutput;
 use rotorflutter::analysis::{AnalysisDocument, AnalysisOutput, with_silent_control};
 use serde_json::{Value, json};
@@ -187,18 +188,20 @@ fn run(value: Value) -> FlutterSweepOutput {
     }
 }
 
-/// A sweep at n = 2 of 7ad-like (8 strips, 4 points): Wagner++ iterates every mode to its own
-/// frequency (converged, P_n reported at it, at least two iterations where the wake moved the
-/// root), its onset differs from Wagner's, and Wagner+ there is Wagner's.
+/// A sweep at n = 2 of 7ad-like (8 strips, 4 points): Loewy's model iterates every mode to its
+/// own frequency (converged, cos 2πm_n reported at it, at least two iterations where the wake
+/// moved the root), its onset differs from Wagner's and is a neutral point of the flutter
+/// equation (residual below 1e-8); Wagner+ and Wagner++ there are Wagner's system, and the
+/// Wagner++ onset names its Loewy counterpart.
 #[test]
-fn off_the_collective_wagner_plus_plus_iterates_the_wake_to_each_modes_frequency() {
+fn off_the_collective_loewy_iterates_the_wake_to_each_modes_frequency() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/7ad-like.json");
     let mut doc: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     doc["strip_count"] = json!(8);
     doc["discretisation_check"] = json!(false);
     doc["sweep"] = json!({"unit": "percent_nominal", "from": 120, "to": 160, "count": 4});
     doc["blade_phases"] = json!([2]);
-    doc["aero_models"] = json!(["wagner", "wagner_inflow", "wagner_inflow_periodic"]);
+    doc["aero_models"] = json!(["wagner", "wagner_inflow", "wagner_inflow_periodic", "loewy"]);
     let out = run(doc);
     let result = |model: AeroModel| {
         out.results
@@ -206,9 +209,9 @@ fn off_the_collective_wagner_plus_plus_iterates_the_wake_to_each_modes_frequency
             .find(|r| r.aero_model == model)
             .unwrap_or_else(|| panic!("{model:?}"))
     };
-    let plus_plus = result(AeroModel::WagnerInflowPeriodic);
+    let loewy = result(AeroModel::Loewy);
     let mut iterated = 0;
-    for p in &plus_plus.points {
+    for p in &loewy.points {
         for m in &p.modes {
             assert_eq!(m.periodicity_converged, Some(true), "{}", m.name);
             let nu = m.frequency_per_rev.unwrap();
@@ -228,7 +231,8 @@ fn off_the_collective_wagner_plus_plus_iterates_the_wake_to_each_modes_frequency
     let wagner = onset(AeroModel::Wagner);
     assert!(!wagner.is_empty());
     assert_eq!(onset(AeroModel::WagnerInflow), wagner);
-    let with_wake = onset(AeroModel::WagnerInflowPeriodic);
+    assert_eq!(onset(AeroModel::WagnerInflowPeriodic), wagner);
+    let with_wake = onset(AeroModel::Loewy);
     assert!(!with_wake.is_empty(), "{:?}", out.onsets);
     assert!(
         (with_wake[0] / wagner[0] - 1.0).abs() > 1e-3,
@@ -237,8 +241,209 @@ fn off_the_collective_wagner_plus_plus_iterates_the_wake_to_each_modes_frequency
     for c in out
         .onsets
         .iter()
-        .filter(|o| o.aero_model == AeroModel::WagnerInflowPeriodic)
+        .filter(|o| o.aero_model == AeroModel::Loewy && o.kind == InstabilityKind::Flutter)
     {
-        assert_eq!(c.periodicity_converged, Some(true));
+        let solved = c
+            .flutter_equation
+            .as_ref()
+            .expect("Loewy's onset solves the equation");
+        assert!(solved.solved, "{solved:?}");
+        assert!(solved.residual.unwrap() < 1e-8, "{solved:?}");
+    }
+    for c in out
+        .onsets
+        .iter()
+        .filter(|o| o.aero_model == AeroModel::WagnerInflowPeriodic && o.mode == "F2")
+    {
+        let exact = c
+            .exact_wake
+            .as_ref()
+            .expect("a Wagner++ onset names Loewy's");
+        assert!(
+            exact.value.is_some_and(|v| with_wake.contains(&v)),
+            "{exact:?} vs {with_wake:?}"
+        );
+    }
+}
+
+/// One reference case of tests/reference/loewy_section_flutter.py (its README's tables):
+/// index n, μ, x_α, ω_h/ω_α, a_h, b [m], r/b, λ, and the onset Ω_F [rad/s], ω_F [rad/s].
+struct SectionCase {
+    name: &'static str,
+    n: u32,
+    mu: f64,
+    x_alpha: f64,
+    sigma: f64,
+    a_h: f64,
+    semichord_m: f64,
+    r_over_b: f64,
+    inflow_ratio: f64,
+    omega_f_rad_s: f64,
+    frequency_rad_s: f64,
+}
+
+/// R1 and R3 at the collective, R2, R4a and R4b at n = 2 of a 4-bladed rotor; R3 lies 0.18/rev
+/// and R4b 0.085/rev below a wake resonance (ν = 4 and ν = 2).
+const SECTION_CASES: [SectionCase; 5] = [
+    SectionCase {
+        name: "R1",
+        n: 0,
+        mu: 20.0,
+        x_alpha: 0.1,
+        sigma: 0.3,
+        a_h: -0.2,
+        semichord_m: 0.15625,
+        r_over_b: 24.0,
+        inflow_ratio: 0.06,
+        omega_f_rad_s: 18.1483,
+        frequency_rad_s: 115.005,
+    },
+    SectionCase {
+        name: "R2",
+        n: 2,
+        mu: 20.0,
+        x_alpha: 0.1,
+        sigma: 0.3,
+        a_h: -0.2,
+        semichord_m: 0.234375,
+        r_over_b: 16.0,
+        inflow_ratio: 0.06,
+        omega_f_rad_s: 26.6957,
+        frequency_rad_s: 114.993,
+    },
+    SectionCase {
+        name: "R3",
+        n: 0,
+        mu: 25.0,
+        x_alpha: 0.2,
+        sigma: 0.5,
+        a_h: -0.2,
+        semichord_m: 0.234375,
+        r_over_b: 16.0,
+        inflow_ratio: 0.05,
+        omega_f_rad_s: 30.1938,
+        frequency_rad_s: 115.217,
+    },
+    SectionCase {
+        name: "R4a",
+        n: 2,
+        mu: 25.0,
+        x_alpha: 0.2,
+        sigma: 0.4,
+        a_h: -0.3,
+        semichord_m: 0.3125,
+        r_over_b: 12.0,
+        inflow_ratio: 0.05,
+        omega_f_rad_s: 35.4114,
+        frequency_rad_s: 138.928,
+    },
+    SectionCase {
+        name: "R4b",
+        n: 2,
+        mu: 25.0,
+        x_alpha: 0.2,
+        sigma: 0.4,
+        a_h: -0.3,
+        semichord_m: 0.3125,
+        r_over_b: 12.0,
+        inflow_ratio: 0.05,
+        omega_f_rad_s: 49.8169,
+        frequency_rad_s: 95.3844,
+    },
+];
+
+/// T(iω; Ω) of the reference's typical section (Hodges & Pierce ch. 5: m·ḧ + S_α·α̈ + k_h·h =
+/// −L, S_α·ḧ + I_α·α̈ + k_α·α = M, springs that do not rotate) on a rotor of N_b = 4, R = 5 m,
+/// ω_α = 200 rad/s, r_α² = 0.25, with the crate's Wagner strip at U = Ω·r corrected to Loewy's
+/// C'(k, h, m_n) at ω: h = crate::aero::loewy::wake_spacing, m_n = (ω/Ω − n)/N_b
+/// (crate::aeroelastic::periodicity::returning_wake::loewy_frequency_ratio).
+fn section_flutter_matrix(
+    c: &SectionCase,
+    rotor_speed_rad_s: f64,
+    omega: f64,
+) -> DMatrix<Complex64> {
+    let (blade_count, radius_m, omega_alpha, r_alpha2, rho) = (4u32, 5.0, 200.0, 0.25, 1.225);
+    let b = c.semichord_m;
+    let mass = c.mu * PI * rho * b * b;
+    let s_alpha = c.x_alpha * mass * b;
+    let i_alpha = r_alpha2 * mass * b * b;
+    let k_h = mass * (c.sigma * omega_alpha).powi(2);
+    let k_alpha = i_alpha * omega_alpha * omega_alpha;
+    let model = StripModel {
+        section: StripSection {
+            semichord_m: b,
+            elastic_axis_a_h: c.a_h,
+            airspeed_m_s: rotor_speed_rad_s * c.r_over_b * b,
+            density_kg_m3: rho,
+            lift_slope_per_rad: 2.0 * PI,
+        },
+        circulation: Circulation::Wagner,
+        inflow: None,
+        loads: LoadComponents::default(),
+        lag: None,
+    };
+    let h = rotorflutter::aero::loewy::wake_spacing(c.inflow_ratio, radius_m, blade_count, b);
+    let m_n = (omega / rotor_speed_rad_s - c.n as f64) / blade_count as f64;
+    let wake = ReturningWake::loewy(Circulation::Wagner, &model.section, omega, h, m_n)
+        .expect("a correction at ω > 0");
+    let iw = Complex64::new(0.0, omega);
+    let g = model
+        .state_space_with_wake(Some(wake))
+        .transfer(iw)
+        .expect("no pole on the imaginary axis");
+    let per = |row: usize, col: usize| {
+        g[(row, col)] + g[(row, col + 1)] * iw + g[(row, col + 2)] * iw * iw
+    };
+    let (lift_h, lift_alpha, moment_h, moment_alpha) = (per(0, 0), per(0, 3), per(1, 0), per(1, 3));
+    let w2 = omega * omega;
+    DMatrix::from_row_slice(
+        2,
+        2,
+        &[
+            k_h - w2 * mass + lift_h,
+            -w2 * s_alpha + lift_alpha,
+            -w2 * s_alpha - moment_h,
+            k_alpha - w2 * i_alpha - moment_alpha,
+        ],
+    )
+}
+
+/// Loewy's model against the independent reference tests/reference/loewy_section_flutter.py
+/// (Python, numpy/scipy: the section's frequency-domain determinant with Theodorsen's loads
+/// and Loewy's C', solved by Newton in (Ω, ω)): the crate's corrected strip and its neutral
+/// point solver (crate::aeroelastic::flutter_equation), started 3 % away from each reference
+/// onset, land on it to 1e-5 of Ω_F and ω_F (the reference's six digits), at the collective
+/// and at n = 2, two of the cases within 0.3/rev of a wake resonance (R3 0.18/rev below 4/rev,
+/// R4b 0.085/rev below 2/rev). A wrong m_n (the index's direction or N_b), a wrong spacing h,
+/// or C' at the wrong k moves these onsets by percents.
+#[test]
+fn loewy_section_flutter_matches_the_independent_reference() {
+    use rotorflutter::aeroelastic::flutter_equation::solve_neutral;
+    for c in &SECTION_CASES {
+        let start = (1.03 * c.omega_f_rad_s, 0.97 * c.frequency_rad_s);
+        let found = solve_neutral(
+            |x, w| Ok(section_flutter_matrix(c, x, w)),
+            start,
+            (0.5 * c.omega_f_rad_s, 2.0 * c.omega_f_rad_s),
+        )
+        .expect("T evaluates")
+        .unwrap_or_else(|e| panic!("{}: no neutral point: {e:?}", c.name));
+        let rel = |a: f64, b: f64| (a - b).abs() / b;
+        assert!(
+            rel(found.value, c.omega_f_rad_s) < 1e-5
+                && rel(found.frequency_rad_s, c.frequency_rad_s) < 1e-5,
+            "{}: Ω_F {:.6} (reference {}), ω_F {:.6} (reference {})",
+            c.name,
+            found.value,
+            c.omega_f_rad_s,
+            found.frequency_rad_s,
+            c.frequency_rad_s
+        );
+        assert!(
+            found.residual < 1e-10,
+            "{}: residual {}",
+            c.name,
+            found.residual
+        );
     }
 }

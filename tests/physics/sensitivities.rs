@@ -220,6 +220,58 @@ fn seven_ad_like_wagner_plus_plus_onset_sensitivities_match_central_differences(
     assert!(worst < 0.01);
 }
 
+/// 7ad-like under Loewy's model at the cyclic index (n = 1): the onset is a neutral point of
+/// the flutter equation, differentiated by the implicit-function theorem on its bordered
+/// scalar (crate::analysis::sweep_sensitivities); d(value) and d(frequency) against central
+/// differences of whole sweeps, to 1 %, for outboard GJ, CG position and mass. (Its modes'
+/// sensitivities are null: the per-mode frequency iteration is not differentiated.)
+#[test]
+fn seven_ad_like_loewy_onset_sensitivities_match_central_differences() {
+    let mut doc = cheap("7ad-like.json", "loewy", "percent_nominal", 130.0, 145.0);
+    doc["blade_phases"] = json!([1]);
+    let variables = json!([
+        {"name": "gj_outboard", "property": "torsion_stiffness", "operation": "scale",
+         "span_range": [0.5, 1.0]},
+        {"name": "cg", "property": "cg_position", "operation": "offset"},
+        {"name": "m", "property": "mass", "operation": "scale"}
+    ]);
+    let steps = [0.01, 1e-4, 0.01];
+    let out = run(with_variables(&doc, &variables));
+    let onset = out
+        .first_onsets
+        .first()
+        .expect("the sweep brackets an onset");
+    assert!(
+        onset.flutter_equation.as_ref().is_some_and(|f| f.solved),
+        "{onset:?}"
+    );
+    let sens = onset.sensitivities.as_ref().expect("sensitivities");
+    for (k, &h) in steps.iter().enumerate() {
+        let plus = run(moved(&doc, &variables, k, h));
+        let minus = run(moved(&doc, &variables, k, -h));
+        let (p, m) = (&plus.first_onsets[0], &minus.first_onsets[0]);
+        assert_eq!((p.mode.as_str(), p.kind), (onset.mode.as_str(), onset.kind));
+        let fd_value = (p.value - m.value) / (2.0 * h);
+        let fd_frequency = (p.frequency_hz - m.frequency_hz) / (2.0 * h);
+        let name = variables[k]["name"].as_str().unwrap();
+        let d_value = sens[k]
+            .d_value
+            .unwrap_or_else(|| panic!("{name}: no d_value"));
+        let d_frequency = sens[k].d_frequency_hz.unwrap();
+        eprintln!(
+            "{name}: d_value {d_value:.6} fd {fd_value:.6}; d_frequency_hz {d_frequency:.6} fd {fd_frequency:.6}"
+        );
+        assert!(
+            relative(d_value, fd_value) < 0.01,
+            "{name}: d_value {d_value} vs {fd_value}"
+        );
+        assert!(
+            relative(d_frequency, fd_frequency) < 0.01,
+            "{name}: d_frequency_hz {d_frequency} vs {fd_frequency}"
+        );
+    }
+}
+
 /// The hingeless rotor under Wagner+ (inflow, P = 1): GJ, CG position, mass and lag EI.
 #[test]
 fn hingeless_wagner_plus_onset_sensitivities_match_central_differences() {
@@ -377,10 +429,11 @@ fn without_design_variables_the_output_is_unchanged() {
 /// CPU seconds (user + sys) of `target/debug/rotorflutter run DOC` (the optimised dev
 /// profile) on the shipped examples with `"discretisation_check": false`, without and with
 /// four design variables (GJ and mass scales, CG offset, flap EI scale), measured with
-/// `/usr/bin/time -f "%U %S"` on the shared 2-core machine.
+/// `/usr/bin/time -f "%U %S"` on the shared 2-core machine (7ad-like again since it sweeps
+/// Loewy's model beside Wagner++).
 const MEASURED_CPU_S: &[(&str, f64, f64)] = &[
     ("goland-wing.json", 1.10, 3.48),
-    ("7ad-like.json", 14.78, 20.98),
+    ("7ad-like.json", 7.85, 15.85),
     ("hingeless.json", 12.08, 18.11),
 ];
 

@@ -134,10 +134,20 @@ fn seven_ad_like_untracked_onset_is_found_again_with_twice_the_strips() {
         doc["sweep"] = json!({"unit": "percent_nominal", "from": 185, "to": 200, "count": 6});
         run_sweep(doc)
     };
+    // the onset at the sweep's own discretisation (the refinement moves it with 4 and 8
+    // more modes; docs/MODEL.md §5.5)
     let near = |out: &FlutterSweepOutput| -> OnsetRecord {
+        let nominal = out.nominal_rotor_speed_rad_s.unwrap();
         out.onsets
             .iter()
-            .find(|o| (190.0..195.0).contains(&o.percent_nominal.unwrap()))
+            .find(|o| {
+                let own = o
+                    .discretisation_check
+                    .as_ref()
+                    .and_then(|c| c.unrefined_value)
+                    .unwrap_or(o.value);
+                (190.0..195.0).contains(&(100.0 * own / nominal))
+            })
             .unwrap_or_else(|| panic!("{:?}", out.onsets))
             .clone()
     };
@@ -156,8 +166,14 @@ fn seven_ad_like_untracked_onset_is_found_again_with_twice_the_strips() {
     );
     let doubled = check.doubled_strips_value.unwrap();
     let nominal = out.nominal_rotor_speed_rad_s.unwrap();
+    let own = |o: &OnsetRecord| {
+        o.discretisation_check
+            .as_ref()
+            .and_then(|c| c.unrefined_value)
+            .unwrap_or(o.value)
+    };
     assert!(
-        (doubled - reference.value).abs() <= onset.bracket_width + reference.bracket_width,
+        (doubled - own(&reference)).abs() <= onset.bracket_width + reference.bracket_width,
         "twice the strips {} %, independent 40-strip sweep {} %",
         100.0 * doubled / nominal,
         reference.percent_nominal.unwrap()

@@ -1,13 +1,15 @@
-//! Each mode's returning-wake iteration at an index n ≠ 0 under Wagner++ (the physics of
-//! docs/MODEL.md §3.6a and crate::aeroelastic::sweep::phases), on both solvers.
+//! Each mode's returning-wake iteration under Loewy's exact wake model (docs/MODEL.md §3.6b;
+//! crate::aeroelastic::sweep::phases), at every inter-blade phase index, on both solvers.
 //!
-//! At an index that does not drive the uniform inflow, every strip's circulatory lift is
-//! corrected by ΔC(ω) = C'(k, h, m_n) − C_J(k), exact at the mode's own damped frequency ω
-//! (crate::aero::strip::ReturningWake, a feed-through). ω is iterated per mode until
-//! Im s(ω) = ω, by the secant on r(ω) = Im s(ω) − ω started by one fixed-point step
-//! ([`FrequencySecant`]): near an integer m_n, where Loewy's W is large and C' turns quickly
-//! with ω, the fixed-point sequence ω ← Im s(ω) oscillates (measured on 7ad-like's L2 at n = 2,
-//! ν ≈ 2.18: not converged in 25 steps); the secant converges superlinearly.
+//! Every strip's circulatory lift is corrected by ΔC(ω) = C'(k, h, m_n) − C_J(k), exact at the
+//! mode's own damped frequency ω (crate::aero::strip::ReturningWake, a feed-through). ω is
+//! iterated per mode until Im s(ω) = ω, by the secant on r(ω) = Im s(ω) − ω started by one
+//! fixed-point step ([`FrequencySecant`]): near an integer m_n, where Loewy's W is large and C'
+//! turns quickly with ω, the fixed-point sequence ω ← Im s(ω) oscillates (measured on
+//! 7ad-like's L2 at n = 2, ν ≈ 2.18: not converged in 25 steps); the secant converges
+//! superlinearly. Where the iteration has no fixed point at all (a branch that ends at a wake
+//! resonance), the onset is not read from it: crate::aeroelastic::flutter_equation solves the
+//! flutter equation itself.
 //!
 //! - **Dense** ([`track_returning_wake`]): each step re-solves the whole eigenproblem of the
 //!   corrected system A(ω) and joins the mode among all its roots.
@@ -32,7 +34,7 @@ use crate::aero::AeroModel;
 use crate::aero::loewy::wake_spacing;
 use crate::aero::strip::ReturningWake;
 use crate::aeroelastic::classification::Root;
-use crate::aeroelastic::problem::setup::{PeriodicityFrequency, PointSetup, RotorContext};
+use crate::aeroelastic::problem::setup::{PointSetup, RotorContext};
 use crate::aeroelastic::problem::solution::{Solution, SolveCounts, solve_system};
 use crate::aeroelastic::problem::solve::solve_shared;
 use crate::aeroelastic::reduced::{NewtonOptions, ReducedSystem, system_norm_frobenius};
@@ -46,21 +48,25 @@ use crate::error::AnalysisError;
 /// Relative change of ω within which the fast path reuses the residual check's ‖A‖_F.
 const NORM_REUSE: f64 = 0.05;
 
-/// Whether `model` at the index of `setup` carries the returning wake of the preceding blades
-/// as a per-mode Loewy correction: Wagner++ at an index n ≠ 0 (module documentation).
+/// Whether `model` at `setup` carries the returning wake of the preceding blades as a
+/// per-mode Loewy correction: Loewy's model on a rotor, at every index (module documentation).
 pub fn has_returning_wake(setup: &PointSetup, model: AeroModel) -> bool {
-    model.has_periodicity() && setup.rotor.is_some_and(|r| !r.drives_uniform_inflow())
+    model.has_returning_wake() && setup.rotor.is_some()
 }
 
-/// Loewy's frequency ratio of index n, m_n = (ν − n)/N_b with ν = ω/Ω under
-/// `periodicity.frequency = mode` and ν = 0 under `trim`: e^{i2πm_n} is the phase by which the
-/// preceding blade's wake lags the motion, and cos(2πm_n) = P_n.
+/// Loewy's frequency ratio of index n, m_n = (ν − n)/N_b with ν = ω/Ω, the motion's own
+/// frequency (C' is exact there and nowhere else, so `periodicity.frequency`, a setting of
+/// Wagner++'s real factor, does not apply): e^{i2πm_n} is the phase by which the preceding
+/// blade's wake lags the motion.
 pub fn loewy_frequency_ratio(rotor: &RotorContext, frequency_rad_s: f64) -> f64 {
-    let nu = match rotor.periodicity_frequency {
-        PeriodicityFrequency::Mode => frequency_rad_s / rotor.rotor_speed_rad_s,
-        PeriodicityFrequency::Trim => 0.0,
-    };
+    let nu = frequency_rad_s / rotor.rotor_speed_rad_s;
     (nu - rotor.blade_phase as f64) / rotor.blade_count as f64
+}
+
+/// cos(2πm_n) at ω: the real part of the returning wake's phase, reported as each mode's
+/// factor under Loewy's model (the value Wagner++'s P_n would take at the mode's frequency).
+pub fn loewy_phase_factor(rotor: &RotorContext, frequency_rad_s: f64) -> f64 {
+    (2.0 * std::f64::consts::PI * loewy_frequency_ratio(rotor, frequency_rad_s)).cos()
 }
 
 /// Each strip's returning-wake correction at ω for `model` at the index of `setup`
@@ -155,8 +161,8 @@ fn rotor_of(setup: &PointSetup) -> Result<RotorContext, AnalysisError> {
         .ok_or_else(|| AnalysisError::numerical("a returning wake needs a rotor"))
 }
 
-/// Tracks `previous` into the system of `setup` for Wagner++ at an index n ≠ 0 by dense
-/// re-solves (module documentation): each mode reports P_n at the frequency of its last solve,
+/// Tracks `previous` into the system of `setup` for Loewy's model by dense
+/// re-solves (module documentation): each mode reports cos 2πm_n at the frequency of its last solve,
 /// the iterations and whether they converged. The aerodynamic lag roots are read at ω = 0,
 /// where the correction vanishes: in Wagner's system. The arguments are those of a
 /// [`TrackContext`] (tests/physics/fast_returning_wake.rs calls it so).
@@ -228,7 +234,7 @@ fn mode_iteration(
         let converged = secant.advance(solution.pairs[j].value.im, tolerance, s_ref);
         result = Some(TrackedMode {
             periodicity: Some(PeriodicityIteration {
-                factor: rotor.periodicity_factor(omega),
+                factor: loewy_phase_factor(&rotor, omega),
                 iterations: iteration,
                 converged,
             }),
@@ -330,7 +336,7 @@ pub(crate) fn track_modes_fast(
                 }
             }
             let converged = secant.advance(s.im, tolerance, s_ref);
-            found = Some((rotor.periodicity_factor(omega), iteration, converged));
+            found = Some((loewy_phase_factor(&rotor, omega), iteration, converged));
             last = Some((sys, scale));
             if converged {
                 break;

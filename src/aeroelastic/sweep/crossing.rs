@@ -82,6 +82,7 @@ pub(crate) fn tracked_crossing(
         from_sweep_start: false,
         periodicity_converged: m.periodicity.map(|p| p.converged),
         damping_jump: false,
+        neutral: None,
         damping_threshold,
     })
 }
@@ -195,6 +196,7 @@ pub(crate) fn counted_crossing(
         from_sweep_start: false,
         periodicity_converged: None,
         damping_jump: false,
+        neutral: None,
         damping_threshold: sweep.settings.damping_threshold,
     })
 }

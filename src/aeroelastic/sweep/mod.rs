@@ -35,6 +35,7 @@
 
 mod crossing;
 mod describe;
+pub mod neutral;
 pub mod phases;
 mod point;
 mod refine;
@@ -52,6 +53,8 @@ pub use self::settings::{
     AerodynamicRoots, Crossing, CrossingKind, Event, ModelSweep, NamedPairWork, PointResult,
     RootCoverage, Solver, SweepResult, SweepSettings, SystemSource,
 };
+use num_complex::Complex64;
+
 use crate::aeroelastic::classification::{CountedRoots, is_real};
 use crate::aeroelastic::problem::setup::SweepProblem;
 use crate::aeroelastic::problem::solution::SolveCounts;
@@ -240,7 +243,14 @@ fn find_crossings(
                 {
                     let (a, b) = (&sweep.points[j], &sweep.points[i]);
                     control.checkpoint()?;
-                    let crossing = refine_tracked(context, (a, b), k, threshold, counts)?;
+                    let mut crossing = refine_tracked(context, (a, b), k, threshold, counts)?;
+                    if context.model.has_returning_wake() && threshold == 0.0 {
+                        let range = (
+                            sweep.points[0].value,
+                            sweep.points[sweep.points.len() - 1].value,
+                        );
+                        solve_flutter_equation(context, (a.value, b.value), range, &mut crossing)?;
+                    }
                     // Unstable on a real root, it is the real-root count's event (reported
                     // there).
                     if !is_real(crossing.eigenvalue, b.neutral_bound.max(a.neutral_bound)) {
@@ -261,4 +271,34 @@ fn find_crossings(
         }
     }
     Ok(crossings)
+}
+
+/// Replaces a Loewy crossing's refined value by the flutter equation's neutral point near it
+/// ([`neutral`]: within half a grid step of the bracket `grid`, or anywhere in the sweep's
+/// `range` from a jump), or records why there is none.
+fn solve_flutter_equation(
+    context: &SweepContext,
+    grid: (f64, f64),
+    range: (f64, f64),
+    crossing: &mut Crossing,
+) -> Result<(), AnalysisError> {
+    let (a, b) = (grid.0.min(grid.1), grid.0.max(grid.1));
+    let window = if crossing.damping_jump {
+        (range.0.min(range.1), range.0.max(range.1))
+    } else {
+        (a - 0.5 * (b - a), b + 0.5 * (b - a))
+    };
+    let search = neutral::neutral_onset(
+        context,
+        window,
+        crossing.value,
+        crossing.eigenvalue.im.abs(),
+    )?;
+    if let Some(p) = search.point() {
+        crossing.value = p.value;
+        crossing.rotor_speed_rad_s = crossing.rotor_speed_rad_s.map(|_| p.value);
+        crossing.eigenvalue = Complex64::new(0.0, p.frequency_rad_s);
+    }
+    crossing.neutral = Some(search);
+    Ok(())
 }

@@ -135,9 +135,10 @@ pub fn all_phases(blade_count: u32) -> Vec<u32> {
 }
 
 /// The model whose system `model` has at an index that does not drive the inflow: without the
-/// inflow state Wagner+ is Wagner; Wagner++ is Wagner's with the returning wake.
+/// inflow state Wagner+ and Wagner++ (whose factor P scales that state alone) are Wagner;
+/// Loewy's model is its own at every index.
 pub fn representative(model: AeroModel, drives_inflow: bool) -> AeroModel {
-    if drives_inflow || model == AeroModel::QuasiSteady || model.has_periodicity() {
+    if drives_inflow || model == AeroModel::QuasiSteady || model.has_returning_wake() {
         model
     } else {
         AeroModel::Wagner
@@ -158,8 +159,8 @@ pub fn solved_models(models: &[AeroModel], drives_inflow: bool) -> Vec<AeroModel
 
 /// The sweep of the solved models (and one item per crossing, e.g. its discretisation
 /// check) reported under every requested model: each requested model gets its
-/// representative's points and crossings under its own name (off the collective Wagner+ gets
-/// Wagner's; Wagner++ is always its own). The eigen-solves are counted once,
+/// representative's points and crossings under its own name (off the collective Wagner+ and
+/// Wagner++ get Wagner's; Loewy's model is always its own). The eigen-solves are counted once,
 /// on the first model reported from each solved sweep. `rotor` names the index; its rotor
 /// speed is replaced by each point's own.
 pub fn expand<T: Clone>(
@@ -215,8 +216,9 @@ pub fn expand<T: Clone>(
 
 /// The models newly solved at each of `phases`; one entry, `models`, off a rotor (no
 /// phases). Off the collective the three Wagner models are one system ([`solved_models`]),
-/// and a model without inflow state (quasi-steady, Wagner) has the same system at every
-/// index, so it is solved at the first index that needs it and reused at the others.
+/// and a model that does not depend on the index (quasi-steady, Wagner: no inflow state, no
+/// returning wake) has the same system at every index, so it is solved at the first index
+/// that needs it and reused at the others.
 pub fn solved_per_phase(models: &[AeroModel], phases: &[u32]) -> Vec<Vec<AeroModel>> {
     if phases.is_empty() {
         return vec![models.to_vec()];
@@ -229,7 +231,7 @@ pub fn solved_per_phase(models: &[AeroModel], phases: &[u32]) -> Vec<Vec<AeroMod
                 .into_iter()
                 .filter(|m| !done.contains(m))
                 .collect();
-            done.extend(new.iter().filter(|m| !m.has_inflow()));
+            done.extend(new.iter().filter(|m| !m.depends_on_blade_phase()));
             new
         })
         .collect()
@@ -245,7 +247,7 @@ pub struct ModelPiece<C, M> {
     pub model_item: M,
 }
 
-/// The pieces of the index-independent models (no inflow state), kept from the index that
+/// The pieces of the index-independent models (no inflow state, no returning wake), kept from the index that
 /// solved them for the indices that reuse them ([`solved_per_phase`]).
 #[derive(Debug)]
 pub struct KeptSweeps<C, M>(Vec<ModelPiece<C, M>>);
@@ -292,7 +294,7 @@ pub fn assemble_index<C: Clone, M: Clone + Default>(
             .or_else(|| kept.0.iter().find(|p| p.sweep.model == m))
             .cloned()
             .ok_or_else(|| AnalysisError::numerical(format!("no sweep of {} was run", m.name())))?;
-        if !m.has_inflow() && !kept.0.iter().any(|p| p.sweep.model == m) {
+        if !m.depends_on_blade_phase() && !kept.0.iter().any(|p| p.sweep.model == m) {
             let mut copy = piece.clone();
             copy.sweep.solves = SolveCounts::default();
             copy.sweep.same_system_as = Some(SystemSource {
@@ -367,25 +369,35 @@ mod tests {
     }
 
     #[test]
-    fn off_the_collective_wagner_plus_is_wagner_and_wagner_plus_plus_its_own() {
-        let all = [
-            AeroModel::QuasiSteady,
-            AeroModel::Wagner,
-            AeroModel::WagnerInflow,
-            AeroModel::WagnerInflowPeriodic,
-        ];
-        assert_eq!(solved_models(&all, true), all.to_vec());
+    fn off_the_collective_the_wagner_models_are_wagner_and_loewy_its_own() {
         assert_eq!(
-            solved_models(&all, false),
-            vec![
-                AeroModel::QuasiSteady,
-                AeroModel::Wagner,
-                AeroModel::WagnerInflowPeriodic
-            ]
+            solved_models(&AeroModel::ALL, true),
+            AeroModel::ALL.to_vec()
         );
         assert_eq!(
-            solved_models(&[AeroModel::WagnerInflow], false),
+            solved_models(&AeroModel::ALL, false),
+            vec![AeroModel::QuasiSteady, AeroModel::Wagner, AeroModel::Loewy]
+        );
+        assert_eq!(
+            solved_models(&[AeroModel::WagnerInflowPeriodic], false),
             vec![AeroModel::Wagner]
+        );
+    }
+
+    #[test]
+    fn loewy_is_solved_at_every_index_and_wagner_once() {
+        let models = [
+            AeroModel::Wagner,
+            AeroModel::WagnerInflowPeriodic,
+            AeroModel::Loewy,
+        ];
+        assert_eq!(
+            solved_per_phase(&models, &[0, 1, 2]),
+            vec![
+                models.to_vec(),
+                vec![AeroModel::Loewy],
+                vec![AeroModel::Loewy]
+            ]
         );
     }
 }

@@ -82,27 +82,27 @@ impl SweepContext<'_> {
 }
 
 /// Whether a point of `model` at `setup` may skip its dense solve under `settings`: the fast
-/// solver under `aerodynamic_roots: "onsets"`, a model without a periodicity factor at this
-/// point (crate::aeroelastic::periodicity::continuation), and not the system that Wagner++
-/// solves densely at this point anyway (its lag roots' and start vectors' system: Wagner+'s
-/// on the collective, Wagner's off it), which shares that solve
-/// (crate::aeroelastic::problem::solution_cache) for nothing.
+/// solver under `aerodynamic_roots: "onsets"`, a model without a periodicity factor or
+/// returning wake (crate::aeroelastic::periodicity::continuation), and not a system that
+/// Wagner++ or Loewy's model solves densely at this point anyway (their lag roots' and start
+/// vectors' system: Wagner+'s on the collective for Wagner++, Wagner's for Loewy), which
+/// shares that solve (crate::aeroelastic::problem::solution_cache) for nothing.
 fn may_certify(setup: &PointSetup, model: AeroModel, settings: &SweepSettings) -> bool {
-    let Some(rotor) = setup.rotor else {
-        return settings.solver == Solver::Fast
-            && settings.aerodynamic_roots == AerodynamicRoots::Onsets;
-    };
-    let periodic_reference = if rotor.drives_uniform_inflow() {
-        AeroModel::WagnerInflow
-    } else {
-        AeroModel::Wagner
-    };
-    let shared_with_periodic =
-        model == periodic_reference && settings.models.iter().any(|m| m.has_periodicity());
-    settings.solver == Solver::Fast
+    let fast_onsets = settings.solver == Solver::Fast
         && settings.aerodynamic_roots == AerodynamicRoots::Onsets
         && !model.has_periodicity()
-        && !shared_with_periodic
+        && !model.has_returning_wake();
+    let Some(rotor) = setup.rotor else {
+        return fast_onsets;
+    };
+    // The systems that another model solves densely at every point anyway: Wagner++'s at
+    // P = 1 on the collective (Wagner+'s), and Loewy's at ω = 0 (Wagner's).
+    let shared_with_periodic = rotor.drives_uniform_inflow()
+        && model == AeroModel::WagnerInflow
+        && settings.models.iter().any(|m| m.has_periodicity());
+    let shared_with_wake =
+        model == AeroModel::Wagner && settings.models.iter().any(|m| m.has_returning_wake());
+    fast_onsets && !shared_with_periodic && !shared_with_wake
 }
 
 /// Tracks `previous` into `point` (identifying first when there is no previous). With a

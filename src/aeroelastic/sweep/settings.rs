@@ -1,6 +1,7 @@
 //! What a sweep is run with ([`SweepSettings`]) and what it gives: each point's tracked modes
 //! and roots, each model's sweep and the refined crossings.
 
+use super::neutral::NeutralSearch;
 use num_complex::Complex64;
 
 use crate::aero::AeroModel;
@@ -192,6 +193,10 @@ pub struct Crossing {
     /// The tracked mode's damping jumps across the threshold inside the final bracket
     /// ([`super::refine::damping_jump`]); false for a counted event and an onset at the sweep's start.
     pub damping_jump: bool,
+    /// Loewy's model at the neutral threshold: the flutter equation's neutral point found
+    /// from this crossing, or why there is none (super::neutral). When found, `value`,
+    /// `rotor_speed_rad_s` and `eigenvalue` are the neutral point's.
+    pub neutral: Option<NeutralSearch>,
     /// The damping ratio the crossing is of: the sweep's threshold, or 0 for a tracked mode
     /// growing beyond the neutral bound under a negative threshold.
     pub damping_threshold: f64,

@@ -1,5 +1,6 @@
-//! The discretisation check of an onset: its bracket solved again with twice the strips and
-//! with [`EXTRA_MODES`] more modes (crate::aeroelastic::sweep::relocate).
+//! The discretisation check of an onset, and its refinement: its bracket solved again with
+//! twice the strips and with [`EXTRA_MODES`] more modes (crate::aeroelastic::sweep::relocate),
+//! and in finer discretisations until the onset has converged ([`discretisation_check`]).
 
 use super::document::*;
 use super::records::*;
@@ -27,24 +28,16 @@ fn with_more_modes(problem: &BladeProblem, extra: usize) -> Option<BladeProblem>
     }
 }
 
-/// The discretisation check's two variants of the blade (twice the strips; more modes),
-/// prepared on first use and shared by every onset's check, at every inter-blade phase index
+/// The blade discretisations of the check and its refinement, each prepared on first use and
+/// shared by every onset's check, at every inter-blade phase index
 /// (crate::aeroelastic::problem::trim::PreparedBladeProblem::at_phase), as the nominal
 /// sweep's problem is.
 pub(super) struct CheckVariants<'a> {
     problem: &'a BladeProblem,
     solver: Solver,
-    doubled: Option<PreparedBladeProblem>,
-    more: MoreModes,
-}
-
-/// The more-modes variant of a [`CheckVariants`].
-enum MoreModes {
-    /// Not asked for yet.
-    Unprepared,
-    /// The blade has no mode count to raise.
-    Unavailable,
-    Prepared(Box<PreparedBladeProblem>),
+    /// (strip count, modes added) and the variant, or `None` where the blade has no mode
+    /// count to raise.
+    prepared: Vec<((usize, usize), Option<PreparedBladeProblem>)>,
 }
 
 impl<'a> CheckVariants<'a> {
@@ -52,8 +45,7 @@ impl<'a> CheckVariants<'a> {
         Self {
             problem,
             solver,
-            doubled: None,
-            more: MoreModes::Unprepared,
+            prepared: Vec::new(),
         }
     }
 
@@ -65,35 +57,32 @@ impl<'a> CheckVariants<'a> {
         })
     }
 
-    /// Twice the strips, at `blade_phase`.
-    fn doubled(&mut self, blade_phase: u32) -> Result<PreparedBladeProblem, AnalysisError> {
-        let prepared = match self.doubled.take() {
-            Some(prepared) => prepared,
-            None => self.prepare(&BladeProblem {
-                strip_count: self.problem.strip_count * 2,
-                ..self.problem.clone()
-            })?,
-        };
-        let at_phase = prepared.at_phase(blade_phase);
-        self.doubled = Some(prepared);
-        Ok(at_phase)
-    }
-
-    /// [`EXTRA_MODES`] more modes at `blade_phase`, if the blade has a mode count.
-    fn more_modes(
+    /// The blade with `strip_count` strips and `extra_modes` more modes at `blade_phase`;
+    /// `None` when modes are asked for and the blade has no mode count.
+    fn variant(
         &mut self,
+        strip_count: usize,
+        extra_modes: usize,
         blade_phase: u32,
     ) -> Result<Option<PreparedBladeProblem>, AnalysisError> {
-        if let MoreModes::Unprepared = self.more {
-            self.more = match with_more_modes(self.problem, EXTRA_MODES) {
-                Some(more) => MoreModes::Prepared(Box::new(self.prepare(&more)?)),
-                None => MoreModes::Unavailable,
+        let key = (strip_count, extra_modes);
+        if !self.prepared.iter().any(|(k, _)| *k == key) {
+            let blade = match extra_modes {
+                0 => Some(self.problem.clone()),
+                extra => with_more_modes(self.problem, extra),
             };
+            let variant = match blade {
+                Some(b) => Some(self.prepare(&BladeProblem { strip_count, ..b })?),
+                None => None,
+            };
+            self.prepared.push((key, variant));
         }
-        Ok(match &self.more {
-            MoreModes::Prepared(p) => Some(p.at_phase(blade_phase)),
-            MoreModes::Unprepared | MoreModes::Unavailable => None,
-        })
+        Ok(self
+            .prepared
+            .iter()
+            .find(|(k, _)| *k == key)
+            .and_then(|(_, p)| p.as_ref())
+            .map(|p| p.at_phase(blade_phase)))
     }
 }
 
@@ -110,14 +99,20 @@ pub(super) struct CheckContext<'a> {
 }
 
 /// Crossing `c` found again with twice the strips and with [`EXTRA_MODES`] more modes
-/// (crate::aeroelastic::sweep::relocate). An onset from the sweep's start is skipped (no bracket);
-/// a variant that fails to build or loses the event gives a `lost` check with its reason and a
-/// warning.
+/// (crate::aeroelastic::sweep::relocate), and refined where either moves it by more than the
+/// warning limit (docs/MODEL.md §5.5): the dimension that moved it is refined again (modes by
+/// [`EXTRA_MODES`] up to [`MAX_MODE_REFINEMENTS`] times, strips doubled up to
+/// [`MAX_STRIP_REFINEMENTS`] times) until its last step moves it by less, and the onset is
+/// solved at both converged counts; that value is written to `refined` and becomes the
+/// onset. A warning says where the budget ran out first and what it reached. An onset from
+/// the sweep's start is skipped (no bracket); a variant that fails to build or loses the
+/// event gives a `lost` check with its reason and a warning.
 pub(super) fn discretisation_check(
     ctx: &CheckContext,
     variants: &mut CheckVariants,
     c: &Crossing,
     warnings: &mut Vec<String>,
+    refined: &mut Option<f64>,
 ) -> Result<Option<DiscretisationCheck>, AnalysisError> {
     let CheckContext {
         problem,
@@ -150,7 +145,7 @@ pub(super) fn discretisation_check(
     };
     // The index is named where the model's result is the index's own: Wagner's (and the
     // quasi-steady) system is the same at every index, and its check stands for all of them.
-    let index_dependent = c.model.has_inflow() || c.model.has_periodicity();
+    let index_dependent = c.model.depends_on_blade_phase();
     let phase = match &problem.operation {
         Operation::Rotor { blade_count, .. } if index_dependent => {
             let phase = BladePhase::new(problem.blade_phase, *blade_count);
@@ -185,6 +180,8 @@ pub(super) fn discretisation_check(
         unit,
         warning_limit,
         warning: false,
+        refinement: Vec::new(),
+        unrefined_value: None,
     };
     if c.from_sweep_start {
         // The event lies at or below the first point: there is no bracket whose event the
@@ -213,7 +210,12 @@ pub(super) fn discretisation_check(
         check.warning = true;
     };
     let phase = problem.blade_phase;
-    match attempt(&variants.doubled(phase)?, "twice the strips")? {
+    let strips = problem.strip_count;
+    let has_mode_count = with_more_modes(problem, EXTRA_MODES).is_some();
+    let doubled = variants
+        .variant(2 * strips, 0, phase)?
+        .ok_or_else(|| AnalysisError::numerical("the doubled-strip variant has no blade"))?;
+    match attempt(&doubled, "twice the strips")? {
         Ok(v) => {
             check.doubled_strips_value = Some(v);
             check.strip_difference = Some((v - c.value) * difference);
@@ -223,7 +225,7 @@ pub(super) fn discretisation_check(
             return Ok(Some(check));
         }
     }
-    match variants.more_modes(phase)? {
+    match variants.variant(strips, EXTRA_MODES, phase)? {
         Some(more) => match attempt(&more, &format!("{EXTRA_MODES} more modes"))? {
             Ok(v) => {
                 check.more_modes_value = Some(v);
@@ -241,13 +243,111 @@ pub(super) fn discretisation_check(
     }
     let strip_difference = check.strip_difference.unwrap_or(0.0);
     let mode_difference = check.mode_difference.unwrap_or(0.0);
-    check.warning = strip_difference.abs() > warning_limit || mode_difference.abs() > warning_limit;
-    if check.warning {
-        warnings.push(format!(
-            "{what}: not converged in the discretisation, twice the strips move it by \
-             {strip_difference:+.2} and {EXTRA_MODES} more modes by {mode_difference:+.2} \
-             {unit_name} (limit {warning_limit:.3})"
-        ));
+    if strip_difference.abs() <= warning_limit && mode_difference.abs() <= warning_limit {
+        return Ok(Some(check));
+    }
+    // The refinement: each dimension that moved the onset by more than the limit is refined
+    // further (modes by EXTRA_MODES, strips doubled) until its last step moves it by less,
+    // or its budget is spent; the onset is then solved at both converged counts together.
+    let moved = |from: f64, to: f64| ((to - from) * difference).abs() > warning_limit;
+    let solve = |variants: &mut CheckVariants,
+                 check: &mut DiscretisationCheck,
+                 strip_count: usize,
+                 extra: usize|
+     -> Result<Option<f64>, AnalysisError> {
+        let value = match variants.variant(strip_count, extra, phase)? {
+            Some(v) => attempt(
+                &v,
+                &format!("{strip_count} strips and {} modes", mode_count + extra),
+            )?
+            .ok(),
+            None => None,
+        };
+        check.refinement.push(RefinementLevel {
+            strip_count,
+            mode_count: mode_count + extra,
+            value,
+        });
+        Ok(value)
+    };
+    let (mut strips_f, mut strips_converged) = (strips, true);
+    if let Some(mut last) = check.doubled_strips_value.filter(|&v| moved(c.value, v)) {
+        strips_f = 2 * strips;
+        strips_converged = false;
+        for _ in 0..MAX_STRIP_REFINEMENTS {
+            let Some(v) = solve(variants, &mut check, 2 * strips_f, 0)? else {
+                break;
+            };
+            strips_f *= 2;
+            strips_converged = !moved(last, v);
+            last = v;
+            if strips_converged {
+                break;
+            }
+        }
+    }
+    let (mut extra_f, mut modes_converged) = (0, true);
+    if let Some(mut last) = check
+        .more_modes_value
+        .filter(|&v| has_mode_count && moved(c.value, v))
+    {
+        extra_f = EXTRA_MODES;
+        modes_converged = false;
+        for _ in 0..MAX_MODE_REFINEMENTS {
+            let Some(v) = solve(variants, &mut check, strips, extra_f + EXTRA_MODES)? else {
+                break;
+            };
+            extra_f += EXTRA_MODES;
+            modes_converged = !moved(last, v);
+            last = v;
+            if modes_converged {
+                break;
+            }
+        }
+    }
+    let converged = strips_converged && modes_converged;
+    let finest = if converged && strips_f != strips && extra_f != 0 {
+        solve(variants, &mut check, strips_f, extra_f)?
+    } else {
+        check
+            .refinement
+            .iter()
+            .rev()
+            .find(|l| l.strip_count == strips_f && l.mode_count == mode_count + extra_f)
+            .and_then(|l| l.value)
+            .or(match (strips_f != strips, extra_f != 0) {
+                (true, false) => check.doubled_strips_value,
+                (false, true) => check.more_modes_value,
+                _ => None,
+            })
+    };
+    match finest {
+        Some(v) if converged => {
+            check.unrefined_value = Some(c.value);
+            check.warning = false;
+            *refined = Some(v);
+        }
+        _ => {
+            check.warning = true;
+            let reached = match finest {
+                Some(v) => format!(
+                    "{} strips and {} modes give {}",
+                    strips_f,
+                    mode_count + extra_f,
+                    match parameter {
+                        SweepParameter::RotorSpeed { nominal_rad_s } =>
+                            format!("{:.3} % of nominal", 100.0 * v / nominal_rad_s),
+                        SweepParameter::Airspeed => format!("{v:.4} m/s"),
+                    }
+                ),
+                None => "the finest discretisation lost the event".into(),
+            };
+            warnings.push(format!(
+                "{what}: not converged in the discretisation within the refinement's budget: \
+                 twice the strips move it by {strip_difference:+.2} and {EXTRA_MODES} more modes \
+                 by {mode_difference:+.2} {unit_name} (limit {warning_limit:.3}); {reached}"
+            ));
+        }
     }
     Ok(Some(check))
 }

@@ -87,8 +87,19 @@ pub const DISCRETISATION_WARNING: f64 = 0.5;
 /// 0.5 points of nominal near a nominal-speed onset.
 pub const DISCRETISATION_WARNING_AIRSPEED_FRACTION: f64 = 0.005;
 
-/// Modes added by the mode-count check.
+/// Modes added by the mode-count check, and by each further step of its refinement.
 pub const EXTRA_MODES: usize = 4;
+
+/// How many times the refinement raises the modes again beyond the check's
+/// [`EXTRA_MODES`], and doubles the strips again beyond the check's doubling, while an onset
+/// still moves by more than the warning limit (crate::analysis::flutter_sweep::discretisation).
+/// Modes are cheap (the system grows by 2 states per mode); a doubling of the strips would
+/// cost the whole sweep's work several times over in its march alone (the system of 4× the
+/// strips is about 50 times as costly to solve at 40 strips and 8 modes), so the strips are
+/// not refined beyond the check: an onset that twice the strips move by more than the limit
+/// keeps its warning (the default 40 strips hold the shipped examples within 0.3 points).
+pub const MAX_MODE_REFINEMENTS: usize = 2;
+pub const MAX_STRIP_REFINEMENTS: usize = 0;
 
 // The bounds the validator enforces; the OpenAPI schema states the same constants
 // (src/service/openapi/bounds.rs).
@@ -118,6 +129,8 @@ pub struct FlutterSweep {
     pub pitch_deg: Option<f64>,
     pub sweep: SweepRange,
     /// Default: wagner, wagner_inflow and wagner_inflow_periodic for a rotor; wagner otherwise.
+    /// On a rotor `loewy` (the exact returning wake) is added wherever
+    /// wagner_inflow_periodic is swept, as its reference.
     pub aero_models: Option<Vec<AeroModel>>,
     /// Number of aerodynamic strips along the span; default [`DEFAULT_STRIP_COUNT`] (1 for a
     /// typical section).
@@ -165,10 +178,22 @@ impl FlutterSweep {
         matches!(self.blade, Some(BladeDefinition::TypicalSection(_)))
     }
 
+    /// The models swept: the document's (default: the paper's three on a rotor, Wagner
+    /// otherwise), with Loewy's exact returning wake added on a rotor wherever Wagner++ is
+    /// asked for, as the reference that each Wagner++ onset is stated against (docs/MODEL.md
+    /// §3.6b).
     pub fn models(&self) -> Vec<AeroModel> {
-        self.aero_models
+        let mut models = self
+            .aero_models
             .clone()
-            .unwrap_or_else(|| AeroModel::defaults(self.rotor.is_some()))
+            .unwrap_or_else(|| AeroModel::defaults(self.rotor.is_some()));
+        if self.rotor.is_some()
+            && models.contains(&AeroModel::WagnerInflowPeriodic)
+            && !models.contains(&AeroModel::Loewy)
+        {
+            models.push(AeroModel::Loewy);
+        }
+        models
     }
 
     /// The inter-blade phase indices analysed: the document's, or all 0 … N_b−1 of a rotor;

@@ -9,6 +9,7 @@ use crate::aeroelastic::classification::{
     CountedRoots, InstabilityKind, is_real, is_unstable, kind_of, verdict_damping_ratio,
 };
 use crate::aeroelastic::problem::setup::SweepParameter;
+use crate::aeroelastic::sweep::neutral::NeutralSearch;
 use crate::aeroelastic::sweep::phases::BladePhase;
 use crate::aeroelastic::sweep::{
     AerodynamicRoots, Crossing, CrossingKind, PointResult, Solver, SweepResult,
@@ -158,15 +159,22 @@ pub(super) fn output(
             scale.stated(c.value)
         ));
     }
+    // A jump of Loewy's frequency iteration whose bracket holds a neutral point of the
+    // flutter equation is no warning: the onset is that point, whatever the iteration did.
     for Row {
         crossing: c, phase, ..
-    } in all.iter().filter(|r| r.crossing.damping_jump)
-    {
-        let wake = c.model.has_periodicity() && phase.as_ref().is_some_and(|p| p.index != 0);
+    } in all.iter().filter(|r| {
+        r.crossing.damping_jump && !matches!(r.crossing.neutral, Some(NeutralSearch::Found(_)))
+    }) {
+        let wake = c.model.has_returning_wake();
+        let reason = match &c.neutral {
+            Some(NeutralSearch::None(why)) => format!("; no neutral point was found: {why}"),
+            _ => String::new(),
+        };
         warnings.push(format!(
             "{}: {}'s damping ratio jumps across {} between {} and {} (to {:.4} at {:.3} Hz) \
              instead of crossing it smoothly: the mode's branch ends there{}, so this {} is \
-             where the jump was found, not a converged crossing (flagged damping_jump)",
+             where the jump was found, not a converged crossing (flagged damping_jump){reason}",
             label(c.model, phase),
             c.mode,
             c.damping_threshold,
@@ -185,11 +193,12 @@ pub(super) fn output(
             }
         ));
     }
-    let onsets: Vec<OnsetRecord> = all
+    let mut onsets: Vec<OnsetRecord> = all
         .iter()
         .filter(|r| r.crossing.kind == CrossingKind::Onset)
         .map(|r| r.record(parameter, scale))
         .collect();
+    attach_exact_wake(&mut onsets);
     let aero_models: Vec<AeroModel> = first_run.result.models.iter().map(|m| m.model).collect();
     let same = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
     let first_onsets = aero_models
@@ -473,6 +482,52 @@ fn onset_record(
         blade_phase: phase.clone(),
         sensitivities: sensitivities.clone(),
         tied_blade_phases: Vec::new(),
+        flutter_equation: c.neutral.as_ref().map(|n| match n {
+            NeutralSearch::Found(p) => FlutterEquationRecord {
+                solved: true,
+                residual: Some(p.residual),
+                iterations: Some(p.iterations),
+                reason: None,
+            },
+            NeutralSearch::None(why) => FlutterEquationRecord {
+                solved: false,
+                residual: None,
+                iterations: None,
+                reason: Some(why.clone()),
+            },
+        }),
+        exact_wake: None,
+    }
+}
+
+/// Gives every Wagner++ onset its counterpart under Loewy's model: the onset of the same mode
+/// at the same index nearest to it.
+fn attach_exact_wake(onsets: &mut [OnsetRecord]) {
+    let loewy: Vec<OnsetRecord> = onsets
+        .iter()
+        .filter(|o| o.aero_model == AeroModel::Loewy)
+        .cloned()
+        .collect();
+    for o in onsets
+        .iter_mut()
+        .filter(|o| o.aero_model == AeroModel::WagnerInflowPeriodic)
+    {
+        let index = o.blade_phase.as_ref().map(|p| p.index);
+        let nearest = loewy
+            .iter()
+            .filter(|l| l.mode == o.mode && l.blade_phase.as_ref().map(|p| p.index) == index)
+            .min_by(|a, b| {
+                (a.value - o.value)
+                    .abs()
+                    .total_cmp(&(b.value - o.value).abs())
+            });
+        o.exact_wake = Some(ExactWakeOnset {
+            value: nearest.map(|l| l.value),
+            percent_nominal: nearest.and_then(|l| l.percent_nominal),
+            frequency_hz: nearest.map(|l| l.frequency_hz),
+            difference_percent_nominal: nearest
+                .and_then(|l| Some(o.percent_nominal? - l.percent_nominal?)),
+        });
     }
 }
 

@@ -185,8 +185,25 @@ pub struct DiscretisationCheck {
     /// The difference above which the check warns, in `unit`: 0.5 points of nominal for a
     /// rotor; 0.5 % of the onset airspeed for an airstream.
     pub warning_limit: f64,
-    /// Either difference exceeds `warning_limit`, or the check lost the event.
+    /// The check or its refinement lost the event, or the refinement stopped at its finest
+    /// discretisation with a difference still above `warning_limit`.
     pub warning: bool,
+    /// Where the check moved the onset by more than `warning_limit`: the finer
+    /// discretisations solved, in order (strips doubled again, modes raised by 4 again, then
+    /// both at their converged counts), each with the onset it gave; empty otherwise.
+    pub refinement: Vec<RefinementLevel>,
+    /// Set when the refinement converged and its value replaced the onset's: the onset at
+    /// the sweep's own discretisation, kept as a diagnostic.
+    pub unrefined_value: Option<f64>,
+}
+
+/// One discretisation the refinement solved an onset in.
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
+pub struct RefinementLevel {
+    pub strip_count: usize,
+    pub mode_count: usize,
+    /// The onset there, in the onset's `value` unit; null where the event was lost.
+    pub value: Option<f64>,
 }
 
 /// A refined onset (or offset: re-stabilisation) of any kind.
@@ -247,6 +264,41 @@ pub struct OnsetRecord {
     /// empty elsewhere.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub tied_blade_phases: Vec<BladePhase>,
+    /// Loewy's model at the neutral threshold: the flutter equation T(iω_F; Ω_F)·q = 0 solved
+    /// from this crossing (docs/MODEL.md §3.6b); `value` and `frequency_hz` are then its
+    /// solution. Absent for the other models.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub flutter_equation: Option<FlutterEquationRecord>,
+    /// Wagner++ only: the same mode's onset at the same index under Loewy's exact returning
+    /// wake, the error of the paper's approximation.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exact_wake: Option<ExactWakeOnset>,
+}
+
+/// The flutter equation solved from a crossing of Loewy's model.
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
+pub struct FlutterEquationRecord {
+    /// Whether a neutral point was found in (or within half a grid step of) the bracket.
+    pub solved: bool,
+    /// ‖T(iω_F; Ω_F)·q‖ / (‖T‖_F·‖q‖) at the neutral point; null when not solved.
+    pub residual: Option<f64>,
+    /// Newton iterations; null when not solved.
+    pub iterations: Option<usize>,
+    /// Why there is no neutral point (the onset is then the refined crossing of the mode's
+    /// frequency iteration); null when solved.
+    pub reason: Option<String>,
+}
+
+/// A Wagner++ onset's counterpart under Loewy's model.
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
+pub struct ExactWakeOnset {
+    /// Rotor speed [rad/s] of the Loewy onset of the same mode at the same index, nearest to
+    /// this one; null when Loewy's model has no onset of this mode there.
+    pub value: Option<f64>,
+    pub percent_nominal: Option<f64>,
+    pub frequency_hz: Option<f64>,
+    /// This onset minus Loewy's, in points of nominal rotor speed.
+    pub difference_percent_nominal: Option<f64>,
 }
 
 /// The result of a `flutter_sweep` analysis.

@@ -84,15 +84,25 @@ impl FlutterSweep {
                     control,
                 };
                 let mut checks = Vec::with_capacity(result.crossings.len());
+                let mut refined_values = Vec::with_capacity(result.crossings.len());
                 for c in &result.crossings {
+                    let mut refined = None;
                     checks.push(
                         if self.discretisation_check && c.kind == CrossingKind::Onset {
-                            discretisation_check(&check_context, &mut variants, c, &mut warnings)?
+                            discretisation_check(
+                                &check_context,
+                                &mut variants,
+                                c,
+                                &mut warnings,
+                                &mut refined,
+                            )?
                         } else {
                             None
                         },
                     );
+                    refined_values.push(refined);
                 }
+
                 // The sensitivities of the models solved here; a reused or copied model
                 // carries its source's (the same system).
                 let sensitivities = match variables {
@@ -105,6 +115,16 @@ impl FlutterSweep {
                     )?),
                     None => None,
                 };
+                // A refined onset is the refinement's converged value (its check keeps the
+                // sweep's own as `unrefined_value`); its sensitivities above are those of the
+                // sweep's own discretisation, where its eigenvector was found.
+                let mut result = result;
+                for (c, v) in result.crossings.iter_mut().zip(&refined_values) {
+                    if let Some(v) = *v {
+                        c.value = v;
+                        c.rotor_speed_rad_s = c.rotor_speed_rad_s.map(|_| v);
+                    }
+                }
                 pieces = pieces_of(result, &checks, sensitivities.as_ref());
             }
             // The index as the sweep saw it (each point has its own rotor speed).

@@ -126,6 +126,12 @@ impl FlutterSweep {
                             ),
                         );
                     }
+                    if m.has_returning_wake() && self.rotor.is_none() {
+                        v.error(
+                            &i.to_string(),
+                            "'loewy' needs a rotor: an airstream has no returning wake",
+                        );
+                    }
                     if models[..i].contains(m) {
                         v.error(&i.to_string(), "is listed twice");
                     }
