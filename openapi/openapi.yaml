@@ -235,6 +235,7 @@ components:
       description: Every analysis kind, tagged by the document's `analysis` field.
       discriminator:
         mapping:
+          calibration: '#/components/schemas/Calibration'
           flutter_sweep: '#/components/schemas/FlutterSweep'
           frequency_response: '#/components/schemas/FrequencyResponse'
           modes: '#/components/schemas/Modes'
@@ -245,6 +246,7 @@ components:
       - $ref: '#/components/schemas/FrequencyResponse'
       - $ref: '#/components/schemas/Modes'
       - $ref: '#/components/schemas/FlutterSweep'
+      - $ref: '#/components/schemas/Calibration'
     AnalysisLinks:
       description: |-
         Links of an analysis; the result links appear once it has succeeded (`onsets` only for
@@ -278,6 +280,7 @@ components:
       - $ref: '#/components/schemas/FrequencyResponseOutput'
       - $ref: '#/components/schemas/ModesOutput'
       - $ref: '#/components/schemas/FlutterSweepOutput'
+      - $ref: '#/components/schemas/CalibrationOutput'
     AnalysisPage:
       properties:
         items:
@@ -393,6 +396,149 @@ components:
       oneOf:
       - $ref: '#/components/schemas/ArticulatedRoot'
       - $ref: '#/components/schemas/HingelessRoot'
+    BoundSide:
+      description: Which bound a fitted value sits at.
+      enum:
+      - lower
+      - upper
+      type: string
+    Calibration:
+      additionalProperties: false
+      description: The `calibration` document.
+      properties:
+        analysis:
+          const: calibration
+          type: string
+        blade:
+          $ref: '#/components/schemas/BladeOrId'
+        collective_deg:
+          description: Collective pitch of the test, degrees (turns the principal axes).
+          format: double
+          type: number
+        design_variables:
+          items:
+            $ref: '#/components/schemas/CalibrationVariable'
+          type: array
+        max_iterations:
+          description: Trial steps of the fit, at most (1 to 200, default 50).
+          minimum: 0
+          type: integer
+        nominal_rad_s:
+          description: Nominal rotor speed of targets given in per cent of it.
+          format: double
+          type:
+          - number
+          - 'null'
+        nominal_rpm:
+          format: double
+          type:
+          - number
+          - 'null'
+        targets:
+          items:
+            $ref: '#/components/schemas/Target'
+          type: array
+      required:
+      - analysis
+      - blade
+      - targets
+      - design_variables
+      type: object
+    CalibrationOutput:
+      description: The `calibration` result.
+      properties:
+        analysis:
+          const: calibration
+          type: string
+        calibrated_document:
+          description: |-
+            A `modes` document of the calibrated blade at the targets' rotor speeds: the variables
+            written into its stations and root, ready for `rotorflutter run`.
+          type: object
+        calibrated_modes:
+          $ref: '#/components/schemas/ModesOutput'
+          description: 'That document''s result: the calibrated blade''s modes at the targets'' speeds.'
+        converged:
+          type: boolean
+        cost:
+          format: double
+          type: number
+        identifiability:
+          $ref: '#/components/schemas/Identifiability'
+        iteration_count:
+          description: Trial steps taken (accepted and rejected).
+          minimum: 0
+          type: integer
+        iterations:
+          items:
+            $ref: '#/components/schemas/IterationRecord'
+          type: array
+        stop_reason:
+          description: Why the fit stopped.
+          type: string
+        targets:
+          items:
+            $ref: '#/components/schemas/TargetResult'
+          type: array
+        variables:
+          items:
+            $ref: '#/components/schemas/FittedVariable'
+          type: array
+        warnings:
+          items:
+            type: string
+          type: array
+      required:
+      - analysis
+      - converged
+      - stop_reason
+      - iteration_count
+      - cost
+      - variables
+      - targets
+      - iterations
+      - identifiability
+      - calibrated_document
+      - calibrated_modes
+      - warnings
+      type: object
+    CalibrationVariable:
+      additionalProperties: false
+      description: A design variable with the bounds the fit keeps it within.
+      properties:
+        bounds:
+          description: '[lower, upper], lower < upper, the start value inside.'
+          items:
+            format: double
+            type: number
+          type: array
+        name:
+          description: '`[A-Za-z0-9_.-]{1,64}`, unique.'
+          pattern: ^[A-Za-z0-9_.-]{1,64}$
+          type: string
+        operation:
+          $ref: '#/components/schemas/DesignOperation'
+        property:
+          $ref: '#/components/schemas/Property'
+        span_range:
+          items:
+            format: double
+            type: number
+          type:
+          - array
+          - 'null'
+        value:
+          description: 'The start value (default 1 for a scale, 0 for an offset): the first-guess blade.'
+          format: double
+          type:
+          - number
+          - 'null'
+      required:
+      - name
+      - property
+      - operation
+      - bounds
+      type: object
     CheckStatus:
       description: Whether a discretisation check was done.
       enum:
@@ -406,6 +552,32 @@ components:
       - percent_nominal
       - m_s
       type: string
+    Combination:
+      description: A combination Σ cₖ·xₖ/(bound widthₖ) of the variables (unit vector c).
+      properties:
+        components:
+          items:
+            $ref: '#/components/schemas/CombinationComponent'
+          type: array
+        relative_singular_value:
+          description: Its singular value over the largest.
+          format: double
+          type: number
+      required:
+      - relative_singular_value
+      - components
+      type: object
+    CombinationComponent:
+      properties:
+        coefficient:
+          format: double
+          type: number
+        design_variable:
+          type: string
+      required:
+      - design_variable
+      - coefficient
+      type: object
     DefinitionLinks:
       properties:
         self:
@@ -717,6 +889,40 @@ components:
       required:
       - pointer
       - message
+      type: object
+    FittedVariable:
+      properties:
+        at_bound:
+          oneOf:
+          - $ref: '#/components/schemas/BoundSide'
+            description: 'Set when the fitted value is at a bound: the bound, not the targets, decided it.'
+          - type: 'null'
+        lower:
+          format: double
+          type: number
+        name:
+          type: string
+        operation:
+          $ref: '#/components/schemas/DesignOperation'
+        property:
+          $ref: '#/components/schemas/Property'
+        start_value:
+          format: double
+          type: number
+        upper:
+          format: double
+          type: number
+        value:
+          format: double
+          type: number
+      required:
+      - name
+      - property
+      - operation
+      - start_value
+      - value
+      - lower
+      - upper
       type: object
     FlutterSweep:
       additionalProperties: false
@@ -1108,6 +1314,13 @@ components:
       - frequency_hz
       - curves
       type: object
+    FrequencyUnit:
+      description: Unit of a target frequency.
+      enum:
+      - hz
+      - rad_s
+      - per_rev
+      type: string
     GridAxis:
       additionalProperties: false
       description: 'One axis of a grid: a design variable and the values it takes.'
@@ -1192,6 +1405,30 @@ components:
       required:
       - type
       type: object
+    Identifiability:
+      properties:
+        relative_threshold:
+          description: '[`IDENTIFIABILITY_THRESHOLD`].'
+          format: double
+          type: number
+        singular_values:
+          description: |-
+            Singular values of the Jacobian of the weighted relative residuals with each column
+            times its variable's bound width, decreasing, one per variable.
+          items:
+            format: double
+            type: number
+          type: array
+        unidentifiable:
+          description: The combinations whose singular value is below the threshold.
+          items:
+            $ref: '#/components/schemas/Combination'
+          type: array
+      required:
+      - relative_threshold
+      - singular_values
+      - unidentifiable
+      type: object
     InputMode:
       additionalProperties: false
       properties:
@@ -1265,6 +1502,48 @@ components:
       - divergence
       - aerodynamic
       type: string
+    IterationRecord:
+      description: One trial step of the fit (iteration 0 is the start point).
+      properties:
+        accepted:
+          type: boolean
+        cost:
+          description: |-
+            ½ Σ (weighted relative residual)² at the trial point (null when it could not be
+            evaluated).
+          format: double
+          type:
+          - number
+          - 'null'
+        damping:
+          description: The Levenberg-Marquardt damping μ after this trial.
+          format: double
+          type: number
+        gain_ratio:
+          format: double
+          type:
+          - number
+          - 'null'
+        iteration:
+          minimum: 0
+          type: integer
+        step_norm_scaled:
+          description: ‖D·s‖ of the step (docs/MODEL.md §5.10).
+          format: double
+          type: number
+        values:
+          description: The trial point's values, in the order of `design_variables`.
+          items:
+            format: double
+            type: number
+          type: array
+      required:
+      - iteration
+      - step_norm_scaled
+      - damping
+      - accepted
+      - values
+      type: object
     LeastDampedRoot:
       description: |-
         The root with the lowest damping ratio ζ = -Re s/|s| at a point (ties: the larger real
@@ -3151,6 +3430,76 @@ components:
           - 'null'
       required:
       - aero_model
+      type: object
+    Target:
+      additionalProperties: false
+      description: One measured frequency.
+      properties:
+        frequency:
+          description: The measured in-vacuo frequency, in `frequency_unit`.
+          format: double
+          type: number
+        frequency_unit:
+          $ref: '#/components/schemas/FrequencyUnit'
+        mode:
+          description: The mode's name as the `modes` analysis gives it at this rotor speed (F1, L1, T1, …).
+          type: string
+        rotor_speed:
+          format: double
+          type: number
+        rotor_speed_unit:
+          $ref: '#/components/schemas/RotorSpeedUnit'
+        weight:
+          description: Weight of the relative residual (default 1).
+          format: double
+          type: number
+      required:
+      - mode
+      - rotor_speed
+      - rotor_speed_unit
+      - frequency
+      - frequency_unit
+      type: object
+    TargetResult:
+      properties:
+        fitted:
+          format: double
+          type: number
+        frequency_unit:
+          $ref: '#/components/schemas/FrequencyUnit'
+        mode:
+          type: string
+        relative_residual:
+          description: (fitted − target)/target.
+          format: double
+          type: number
+        residual:
+          description: fitted − target, in `frequency_unit`.
+          format: double
+          type: number
+        rotor_speed_rad_s:
+          format: double
+          type: number
+        start:
+          format: double
+          type: number
+        target:
+          description: 'In `frequency_unit`: the measured value, the first-guess blade''s and the fitted blade''s.'
+          format: double
+          type: number
+        weight:
+          format: double
+          type: number
+      required:
+      - mode
+      - rotor_speed_rad_s
+      - frequency_unit
+      - weight
+      - target
+      - start
+      - fitted
+      - residual
+      - relative_residual
       type: object
     TypicalSection:
       additionalProperties: false

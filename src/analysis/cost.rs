@@ -594,6 +594,7 @@ pub fn estimate(document: &AnalysisDocument) -> CostEstimate {
     match document {
         AnalysisDocument::FlutterSweep(a) => sweep_cost(a),
         AnalysisDocument::Modes(a) => modes_cost(a),
+        AnalysisDocument::Calibration(a) => a.cost_estimate(),
         AnalysisDocument::FrequencyResponse(a) => {
             let points = document.point_count() as f64;
             let models = a.models().len() as f64;

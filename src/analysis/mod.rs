@@ -14,6 +14,7 @@ use serde_json::Value;
 use crate::error::AnalysisError;
 use crate::validation::{ValidationErrors, Validator};
 
+pub mod calibration;
 pub mod cost;
 pub mod csv;
 pub mod definitions;
@@ -51,6 +52,8 @@ pub enum AnalysisDocument {
     Modes(modes::Modes),
     /// The eigen-sweep over rotor speed (or airspeed) with flutter onsets (paper §3.3).
     FlutterSweep(Box<flutter_sweep::FlutterSweep>),
+    /// Tunes a blade's properties to measured in-vacuo frequencies (docs/MODEL.md §5.10).
+    Calibration(Box<calibration::Calibration>),
 }
 
 /// The result of any analysis kind.
@@ -61,6 +64,7 @@ pub enum AnalysisOutput {
     FrequencyResponse(frequency_response::FrequencyResponseOutput),
     Modes(modes::ModesOutput),
     FlutterSweep(Box<flutter_sweep::FlutterSweepOutput>),
+    Calibration(Box<calibration::CalibrationOutput>),
 }
 
 impl AnalysisDocument {
@@ -95,6 +99,7 @@ impl AnalysisDocument {
             "frequency_response" => Self::FrequencyResponse(parse_body(body)?),
             "modes" => Self::Modes(parse_body(body)?),
             "flutter_sweep" => Self::FlutterSweep(parse_body(body)?),
+            "calibration" => Self::Calibration(parse_body(body)?),
             other => {
                 return Err(ValidationErrors::single(
                     "/analysis",
@@ -113,8 +118,13 @@ impl AnalysisDocument {
         Self::from_value(value)
     }
 
-    pub const KINDS: &'static [&'static str] =
-        &["pitch_step", "frequency_response", "modes", "flutter_sweep"];
+    pub const KINDS: &'static [&'static str] = &[
+        "pitch_step",
+        "frequency_response",
+        "modes",
+        "flutter_sweep",
+        "calibration",
+    ];
 
     /// The document's `analysis` tag.
     pub fn kind(&self) -> &'static str {
@@ -123,6 +133,7 @@ impl AnalysisDocument {
             Self::FrequencyResponse(_) => "frequency_response",
             Self::Modes(_) => "modes",
             Self::FlutterSweep(_) => "flutter_sweep",
+            Self::Calibration(_) => "calibration",
         }
     }
 
@@ -133,6 +144,7 @@ impl AnalysisDocument {
             Self::FrequencyResponse(a) => a.validate(&mut v),
             Self::Modes(a) => a.validate(&mut v),
             Self::FlutterSweep(a) => a.validate(&mut v),
+            Self::Calibration(a) => a.validate(&mut v),
         }
         v.finish()
     }
@@ -143,6 +155,7 @@ impl AnalysisDocument {
             Self::FrequencyResponse(a) => a.point_count(),
             Self::Modes(a) => a.point_count(),
             Self::FlutterSweep(a) => a.point_count(),
+            Self::Calibration(a) => a.point_count(),
         }
     }
 
@@ -152,6 +165,7 @@ impl AnalysisDocument {
             Self::FrequencyResponse(a) => AnalysisOutput::FrequencyResponse(a.run(control)?),
             Self::Modes(a) => AnalysisOutput::Modes(a.run(control)?),
             Self::FlutterSweep(a) => AnalysisOutput::FlutterSweep(Box::new(a.run(control)?)),
+            Self::Calibration(a) => AnalysisOutput::Calibration(Box::new(a.run(control)?)),
         })
     }
 }
@@ -164,13 +178,17 @@ impl AnalysisOutput {
             Self::FrequencyResponse(o) => o.to_csv(),
             Self::Modes(o) => o.to_csv(),
             Self::FlutterSweep(o) => o.to_csv(),
+            Self::Calibration(o) => o.to_csv(),
         }
     }
 
     /// Flutter onsets, for the kinds that have them.
     pub fn onsets(&self) -> Option<Value> {
         match self {
-            Self::PitchStep(_) | Self::FrequencyResponse(_) | Self::Modes(_) => None,
+            Self::PitchStep(_)
+            | Self::FrequencyResponse(_)
+            | Self::Modes(_)
+            | Self::Calibration(_) => None,
             Self::FlutterSweep(o) => serde_json::to_value(&o.onsets).ok(),
         }
     }

@@ -42,6 +42,8 @@ pub fn render_svg(output: &AnalysisOutput) -> String {
     match output {
         AnalysisOutput::FlutterSweep(o) => sweep::render(o),
         AnalysisOutput::Modes(o) => fan::render(o),
+        // the calibrated blade's fan plot at the targets' speeds
+        AnalysisOutput::Calibration(o) => fan::render(&o.calibrated_modes),
         AnalysisOutput::FrequencyResponse(o) => section::render_frequency_response(o),
         AnalysisOutput::PitchStep(o) => section::render_pitch_step(o),
     }

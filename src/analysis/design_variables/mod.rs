@@ -42,13 +42,19 @@ impl DesignVariable {
     /// for the collective). The modal solve is accurate to about 1e-13 relative, so the
     /// difference's rounding (≈1e-9) and its truncation (≈1e-8) are both far below 1 %.
     pub fn step(&self, document: &FlutterSweep) -> f64 {
+        self.step_on(blade_of(document))
+    }
+
+    /// [`Self::step`] for a variable of `blade`.
+    pub fn step_on(&self, blade: Option<&BladeDefinition>) -> f64 {
         let typical = match (self.operation, self.property) {
             (DesignOperation::Scale, _) => 1.0,
             (_, Property::CgPosition | Property::ElasticAxisPosition | Property::HingeOffset) => {
                 0.1
             }
             (_, Property::Collective) => 1.0,
-            _ => magnitude(document, self)
+            _ => blade
+                .and_then(|b| magnitude(b, self))
                 .filter(|m| *m > 0.0)
                 .unwrap_or(1.0),
         };
@@ -88,8 +94,16 @@ fn stations_in(blade: &DistributedBlade, range: [f64; 2]) -> Vec<usize> {
 
 /// Why `property` does not apply to the document's blade or operation (`None`: it does).
 fn inapplicable(document: &FlutterSweep, property: Property) -> Option<String> {
-    let rotor = document.rotor.is_some();
-    let Some(blade) = blade_of(document) else {
+    inapplicable_to(blade_of(document), document.rotor.is_some(), property)
+}
+
+/// Why `property` does not apply to `blade` (on a rotor when `rotor`); `None`: it does.
+pub fn inapplicable_to(
+    blade: Option<&BladeDefinition>,
+    rotor: bool,
+    property: Property,
+) -> Option<String> {
+    let Some(blade) = blade else {
         return Some("the document has no blade".into());
     };
     let name = property.name();
@@ -130,6 +144,16 @@ fn inapplicable(document: &FlutterSweep, property: Property) -> Option<String> {
 
 /// Checks the document's `design_variables` (pointers `/design_variables/i/...`).
 pub fn validate(document: &FlutterSweep, variables: &[DesignVariable], v: &mut Validator) {
+    validate_for(blade_of(document), document.rotor.is_some(), variables, v);
+}
+
+/// [`validate`] for the variables of `blade` (on a rotor when `rotor`).
+pub fn validate_for(
+    blade: Option<&BladeDefinition>,
+    rotor: bool,
+    variables: &[DesignVariable],
+    v: &mut Validator,
+) {
     v.at("design_variables", |v| {
         if variables.is_empty() {
             v.error(
@@ -150,14 +174,13 @@ pub fn validate(document: &FlutterSweep, variables: &[DesignVariable], v: &mut V
                 if variables[..i].iter().any(|o| o.name == dv.name) {
                     v.error("name", format!("'{}' is used twice", dv.name));
                 }
-                if let Some(why) = inapplicable(document, dv.property) {
+                if let Some(why) = inapplicable_to(blade, rotor, dv.property) {
                     v.error("property", why);
                 }
                 if let Some(x) = dv.value {
                     v.finite("value", x);
                 }
-                let section =
-                    matches!(blade_of(document), Some(BladeDefinition::TypicalSection(_)));
+                let section = matches!(blade, Some(BladeDefinition::TypicalSection(_)));
                 if section {
                     match (dv.property, dv.operation) {
                         (
@@ -178,7 +201,7 @@ pub fn validate(document: &FlutterSweep, variables: &[DesignVariable], v: &mut V
                     }
                 }
                 if let Some(range) = dv.span_range {
-                    match blade_of(document) {
+                    match blade {
                         Some(BladeDefinition::Distributed(b)) if dv.property.is_distributed() => {
                             if !(range[0].is_finite()
                                 && range[1].is_finite()
@@ -205,10 +228,15 @@ pub fn validate(document: &FlutterSweep, variables: &[DesignVariable], v: &mut V
     });
     // The blade at the variables' values must itself be valid (a scale of 0 on a stiffness,
     // a CG moved off the chord): reported at /design_variables with the blade's own problems.
-    let values: Vec<f64> = variables.iter().map(DesignVariable::value).collect();
-    if let Ok(d) = applied(document, variables, &values)
-        && let Some(blade) = blade_of(&d)
-    {
+    let Some(mut blade) = blade.cloned() else {
+        return;
+    };
+    let applies = variables.iter().all(|dv| {
+        inapplicable_to(Some(&blade), rotor, dv.property).is_none()
+            && (dv.property == Property::Collective
+                || apply_to_blade(&mut blade, dv, dv.value()).is_ok())
+    });
+    if applies {
         let mut inner = Validator::new();
         blade.validate(&mut inner);
         if let Err(errors) = inner.finish() {
@@ -222,8 +250,7 @@ pub fn validate(document: &FlutterSweep, variables: &[DesignVariable], v: &mut V
 
 /// The mean magnitude of the property over the stations the variable changes (`None` when
 /// it does not apply).
-fn magnitude(document: &FlutterSweep, dv: &DesignVariable) -> Option<f64> {
-    let blade = blade_of(document)?;
+fn magnitude(blade: &BladeDefinition, dv: &DesignVariable) -> Option<f64> {
     match blade {
         BladeDefinition::Distributed(b) => {
             if dv.property.is_distributed() {
@@ -284,10 +311,21 @@ pub fn apply(document: &mut FlutterSweep, dv: &DesignVariable, value: f64) -> Re
         }
         return Ok(());
     }
-    let range = dv.span_range();
     let Some(blade) = blade_of_mut(document) else {
         return Err("the document has no blade".into());
     };
+    apply_to_blade(blade, dv, value)
+}
+
+/// `blade` with `dv` (any property but the collective, an operating condition) applied at
+/// `value`; an inapplicable variable is an error naming it.
+pub fn apply_to_blade(
+    blade: &mut BladeDefinition,
+    dv: &DesignVariable,
+    value: f64,
+) -> Result<(), String> {
+    let op = dv.operation;
+    let range = dv.span_range();
     match blade {
         BladeDefinition::TypicalSection(t) => match dv.property {
             // K = m·ω²: a stiffness scale s multiplies the uncoupled frequency by √s.

@@ -292,6 +292,7 @@ fn references(doc: &mut Value) -> Result<(), GenerateError> {
         ("FlutterSweep", "rotor", "RotorOrId"),
         ("FlutterSweep", "blade", "BladeOrId"),
         ("Modes", "blade", "BladeOrId"),
+        ("Calibration", "blade", "BladeOrId"),
         ("Rotor", "blade", "BladeOrId"),
     ] {
         let property = schema_mut(doc, schema)?
@@ -400,6 +401,7 @@ fn outputs(doc: &mut Value) -> Result<(), GenerateError> {
         ("PitchStepOutput", "pitch_step"),
         ("FrequencyResponseOutput", "frequency_response"),
         ("FlutterSweepOutput", "flutter_sweep"),
+        ("CalibrationOutput", "calibration"),
     ] {
         let output = schema_mut(doc, schema)?;
         let analysis = output

@@ -1,0 +1,863 @@
+//! `calibration`: tunes a first-guess distributed blade until its in-vacuo frequencies match
+//! measured ones (shake-test frequencies of named modes at given rotor speeds), by bounded
+//! least squares on the analytic frequency sensitivities (docs/MODEL.md §5.10).
+//!
+//! The variables are `design_variables` (crate::analysis::design_variables: which property,
+//! scale or offset, span range) with bounds; the targets are frequencies of modes named as the
+//! `modes` analysis names them (F1, L1, T1, …) at rotor speeds in rad/s, rpm or per cent of a
+//! nominal speed. [`evaluate`] gives the frequencies and their derivatives, [`fit`] the
+//! Levenberg-Marquardt iteration with its equations. The answer holds the fitted values (flagged
+//! at a bound), every target's residual, the iterations, the Jacobian's singular values with the
+//! variable combinations the targets cannot identify, and the calibrated blade as a `modes`
+//! document ready to run.
+//!
+//! **Identifiability.** At the solution, the Jacobian of the weighted relative residuals with
+//! each column multiplied by its variable's bound width (the effect of moving the variable
+//! across its whole allowed range) is decomposed, J̃ = U Σ Vᵀ. A right singular vector whose
+//! singular value is below [`IDENTIFIABILITY_THRESHOLD`] times the largest is a combination of
+//! the variables that changes no target to first order: the targets cannot tell its
+//! components apart (a stiffness and a mass scale seen only through non-rotating frequencies of
+//! one family, ω² ∝ EI/m). With fewer targets than variables the missing singular values are
+//! zero and their vectors are reported too.
+
+pub mod evaluate;
+pub mod fit;
+
+use std::f64::consts::PI;
+
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+use serde_json::{Value, json};
+
+use self::evaluate::{EvaluationError, blade_at, evaluate};
+use self::fit::{Point, Residuals, Stop};
+use super::cost::{BEAM_MODEL_S_PER_ELEMENT, BEAM_SOLVE_S_PER_N3, CostEstimate, Driver};
+use super::csv::{CsvTable, number};
+use super::design_variables::{
+    DesignOperation, DesignVariable, Property, apply_to_blade, validate_for,
+};
+use super::modes::{COLLECTIVE_DEG, Modes, ModesOutput, RotorSpeedUnit, RotorSpeeds};
+use super::{Analysis, RunControl, with_silent_control};
+use crate::error::AnalysisError;
+use crate::structure::BladeDefinition;
+use crate::validation::Validator;
+
+/// Largest number of targets of one document.
+pub const MAX_TARGETS: usize = 200;
+/// Largest number of variables of one document.
+pub const MAX_VARIABLES: usize = 20;
+/// Bound of `max_iterations` (trial steps of the fit).
+pub const MAX_ITERATIONS: usize = 200;
+pub const DEFAULT_MAX_ITERATIONS: usize = 50;
+/// Singular values of the scaled Jacobian below this fraction of the largest name an
+/// unidentifiable combination: the analytic derivatives are accurate to about 1e-8 relative
+/// (crate::analysis::design_variables's step), so a smaller ratio is indistinguishable from a
+/// combination that the targets do not see at all.
+pub const IDENTIFIABILITY_THRESHOLD: f64 = 1e-6;
+/// A fitted value within this fraction of its bound width from a bound is flagged as at it.
+pub const AT_BOUND_FRACTION: f64 = 1e-9;
+
+/// Unit of a target frequency.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, utoipa::ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum FrequencyUnit {
+    Hz,
+    RadS,
+    /// Multiples of the target's rotor speed (not at Ω = 0).
+    PerRev,
+}
+
+/// One measured frequency.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Target {
+    /// The mode's name as the `modes` analysis gives it at this rotor speed (F1, L1, T1, …).
+    pub mode: String,
+    pub rotor_speed: f64,
+    pub rotor_speed_unit: RotorSpeedUnit,
+    /// The measured in-vacuo frequency, in `frequency_unit`.
+    pub frequency: f64,
+    pub frequency_unit: FrequencyUnit,
+    /// Weight of the relative residual (default 1).
+    #[serde(default = "one")]
+    pub weight: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+impl Target {
+    /// E.g. "F1 at 0.5 rad_s".
+    pub fn label(&self) -> String {
+        let unit = serde_json::to_value(self.rotor_speed_unit)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_string))
+            .unwrap_or_default();
+        format!("{} at {} {unit}", self.mode, self.rotor_speed)
+    }
+}
+
+/// A design variable with the bounds the fit keeps it within.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CalibrationVariable {
+    /// `[A-Za-z0-9_.-]{1,64}`, unique.
+    #[schema(pattern = "^[A-Za-z0-9_.-]{1,64}$")]
+    pub name: String,
+    pub property: Property,
+    pub operation: DesignOperation,
+    /// The start value (default 1 for a scale, 0 for an offset): the first-guess blade.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub value: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub span_range: Option<[f64; 2]>,
+    /// [lower, upper], lower < upper, the start value inside.
+    pub bounds: [f64; 2],
+}
+
+impl CalibrationVariable {
+    pub fn design_variable(&self) -> DesignVariable {
+        DesignVariable {
+            name: self.name.clone(),
+            property: self.property,
+            operation: self.operation,
+            value: self.value,
+            span_range: self.span_range,
+        }
+    }
+}
+
+fn default_max_iterations() -> usize {
+    DEFAULT_MAX_ITERATIONS
+}
+
+/// The `calibration` document.
+#[derive(Debug, Clone, Deserialize, utoipa::ToSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Calibration {
+    /// The first-guess blade: a distributed blade (the derivatives are the beam's).
+    pub blade: BladeDefinition,
+    /// Collective pitch of the test, degrees (turns the principal axes).
+    #[serde(default)]
+    pub collective_deg: f64,
+    /// Nominal rotor speed of targets given in per cent of it.
+    #[serde(default)]
+    pub nominal_rad_s: Option<f64>,
+    #[serde(default)]
+    pub nominal_rpm: Option<f64>,
+    pub targets: Vec<Target>,
+    pub design_variables: Vec<CalibrationVariable>,
+    /// Trial steps of the fit, at most (1 to 200, default 50).
+    #[serde(default = "default_max_iterations")]
+    pub max_iterations: usize,
+}
+
+impl Calibration {
+    pub fn design_variables(&self) -> Vec<DesignVariable> {
+        self.design_variables
+            .iter()
+            .map(CalibrationVariable::design_variable)
+            .collect()
+    }
+
+    pub fn nominal_rad_s(&self) -> Option<f64> {
+        self.nominal_rad_s
+            .or(self.nominal_rpm.map(|n| n * 2.0 * PI / 60.0))
+    }
+
+    /// A target's rotor speed [rad/s].
+    pub fn rotor_speed_rad_s(&self, t: &Target) -> f64 {
+        match t.rotor_speed_unit {
+            RotorSpeedUnit::RadS => t.rotor_speed,
+            RotorSpeedUnit::Rpm => t.rotor_speed * 2.0 * PI / 60.0,
+            RotorSpeedUnit::PercentNominal => {
+                0.01 * t.rotor_speed * self.nominal_rad_s().unwrap_or(f64::NAN)
+            }
+        }
+    }
+
+    /// The distinct rotor speeds of the targets, increasing [rad/s].
+    pub fn speeds_rad_s(&self) -> Vec<f64> {
+        let mut speeds: Vec<f64> = self
+            .targets
+            .iter()
+            .map(|t| self.rotor_speed_rad_s(t))
+            .collect();
+        speeds.sort_by(f64::total_cmp);
+        speeds.dedup();
+        speeds
+    }
+
+    /// Index of `t`'s rotor speed in [`Self::speeds_rad_s`].
+    pub fn speed_index(&self, t: &Target) -> usize {
+        let omega = self.rotor_speed_rad_s(t);
+        self.speeds_rad_s()
+            .iter()
+            .position(|&s| s == omega)
+            .unwrap_or(0)
+    }
+
+    /// A target's frequency [rad/s].
+    pub fn target_rad_s(&self, t: &Target) -> f64 {
+        from_rad_s_factor(t.frequency_unit, self.rotor_speed_rad_s(t)).recip() * t.frequency
+    }
+}
+
+/// The factor that turns rad/s into `unit` at rotor speed `omega`.
+fn from_rad_s_factor(unit: FrequencyUnit, omega: f64) -> f64 {
+    match unit {
+        FrequencyUnit::RadS => 1.0,
+        FrequencyUnit::Hz => 1.0 / (2.0 * PI),
+        FrequencyUnit::PerRev => 1.0 / omega,
+    }
+}
+
+/// Which bound a fitted value sits at.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, utoipa::ToSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum BoundSide {
+    Lower,
+    Upper,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
+pub struct FittedVariable {
+    pub name: String,
+    pub property: Property,
+    pub operation: DesignOperation,
+    pub start_value: f64,
+    pub value: f64,
+    pub lower: f64,
+    pub upper: f64,
+    /// Set when the fitted value is at a bound: the bound, not the targets, decided it.
+    pub at_bound: Option<BoundSide>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
+pub struct TargetResult {
+    pub mode: String,
+    pub rotor_speed_rad_s: f64,
+    pub frequency_unit: FrequencyUnit,
+    pub weight: f64,
+    /// In `frequency_unit`: the measured value, the first-guess blade's and the fitted blade's.
+    pub target: f64,
+    pub start: f64,
+    pub fitted: f64,
+    /// fitted − target, in `frequency_unit`.
+    pub residual: f64,
+    /// (fitted − target)/target.
+    pub relative_residual: f64,
+}
+
+/// One trial step of the fit (iteration 0 is the start point).
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
+pub struct IterationRecord {
+    pub iteration: usize,
+    /// ½ Σ (weighted relative residual)² at the trial point (null when it could not be
+    /// evaluated).
+    pub cost: Option<f64>,
+    /// ‖D·s‖ of the step (docs/MODEL.md §5.10).
+    pub step_norm_scaled: f64,
+    /// The Levenberg-Marquardt damping μ after this trial.
+    pub damping: f64,
+    pub gain_ratio: Option<f64>,
+    pub accepted: bool,
+    /// The trial point's values, in the order of `design_variables`.
+    pub values: Vec<f64>,
+}
+
+/// A combination Σ cₖ·xₖ/(bound widthₖ) of the variables (unit vector c).
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
+pub struct Combination {
+    /// Its singular value over the largest.
+    pub relative_singular_value: f64,
+    pub components: Vec<CombinationComponent>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
+pub struct CombinationComponent {
+    pub design_variable: String,
+    pub coefficient: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
+pub struct Identifiability {
+    /// [`IDENTIFIABILITY_THRESHOLD`].
+    pub relative_threshold: f64,
+    /// Singular values of the Jacobian of the weighted relative residuals with each column
+    /// times its variable's bound width, decreasing, one per variable.
+    pub singular_values: Vec<f64>,
+    /// The combinations whose singular value is below the threshold.
+    pub unidentifiable: Vec<Combination>,
+}
+
+/// The `calibration` result.
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
+pub struct CalibrationOutput {
+    pub analysis: &'static str,
+    pub converged: bool,
+    /// Why the fit stopped.
+    pub stop_reason: String,
+    /// Trial steps taken (accepted and rejected).
+    pub iteration_count: usize,
+    pub cost: f64,
+    pub variables: Vec<FittedVariable>,
+    pub targets: Vec<TargetResult>,
+    pub iterations: Vec<IterationRecord>,
+    pub identifiability: Identifiability,
+    /// A `modes` document of the calibrated blade at the targets' rotor speeds: the variables
+    /// written into its stations and root, ready for `rotorflutter run`.
+    #[schema(value_type = Object)]
+    pub calibrated_document: Value,
+    /// That document's result: the calibrated blade's modes at the targets' speeds.
+    pub calibrated_modes: ModesOutput,
+    pub warnings: Vec<String>,
+}
+
+impl Analysis for Calibration {
+    type Output = CalibrationOutput;
+
+    fn validate(&self, v: &mut Validator) {
+        v.at("blade", |v| self.blade.validate(v));
+        if !matches!(self.blade, BladeDefinition::Distributed(_)) {
+            v.error(
+                "blade",
+                "a calibration tunes a distributed blade (its frequencies' derivatives are the \
+                 finite-element beam's)",
+            );
+        }
+        v.in_range(
+            "collective_deg",
+            self.collective_deg,
+            *COLLECTIVE_DEG.start(),
+            *COLLECTIVE_DEG.end(),
+        );
+        match (self.nominal_rad_s, self.nominal_rpm) {
+            (Some(_), Some(_)) => {
+                v.error("nominal_rpm", "give nominal_rad_s or nominal_rpm, not both")
+            }
+            (Some(n), None) => v.positive("nominal_rad_s", n),
+            (None, Some(n)) => v.positive("nominal_rpm", n),
+            (None, None) => {}
+        }
+        if !(1..=MAX_ITERATIONS).contains(&self.max_iterations) {
+            v.error(
+                "max_iterations",
+                format!("must lie in [1, {MAX_ITERATIONS}]"),
+            );
+        }
+        v.at("targets", |v| {
+            if self.targets.is_empty() || self.targets.len() > MAX_TARGETS {
+                v.error("", format!("needs 1 to {MAX_TARGETS} targets"));
+            }
+            for (i, t) in self.targets.iter().enumerate() {
+                v.at(i, |v| self.validate_target(t, v));
+            }
+        });
+        let variables = self.design_variables();
+        if self.design_variables.len() > MAX_VARIABLES {
+            v.error(
+                "design_variables",
+                format!("at most {MAX_VARIABLES} variables"),
+            );
+        }
+        validate_for(Some(&self.blade), false, &variables, v);
+        v.at("design_variables", |v| {
+            for (k, cv) in self.design_variables.iter().enumerate() {
+                v.at(k, |v| self.validate_bounds(k, cv, v));
+            }
+        });
+    }
+
+    fn point_count(&self) -> u64 {
+        self.max_iterations as u64 + 1
+    }
+
+    fn run(&self, control: &RunControl) -> Result<CalibrationOutput, AnalysisError> {
+        let variables = self.design_variables();
+        let start: Vec<f64> = variables.iter().map(DesignVariable::value).collect();
+        let lower: Vec<f64> = self.design_variables.iter().map(|c| c.bounds[0]).collect();
+        let upper: Vec<f64> = self.design_variables.iter().map(|c| c.bounds[1]).collect();
+        let targets_rad_s: Vec<f64> = self.targets.iter().map(|t| self.target_rad_s(t)).collect();
+        let mut problem = Problem {
+            document: self,
+            control,
+            targets_rad_s: &targets_rad_s,
+            failure: None,
+            trials: 0,
+        };
+        let start_frequencies = evaluate(self, &start, false, &|| control.checkpoint())
+            .map_err(|e| failure(e, self))?
+            .frequencies_rad_s;
+        let result = fit::fit(&mut problem, &start, &lower, &upper, self.max_iterations).map_err(
+            |Stop(message)| match problem.failure.take() {
+                Some(EvaluationError::Cancelled) => AnalysisError::Cancelled,
+                Some(e) => failure(e, self),
+                None => AnalysisError::numerical(message),
+            },
+        )?;
+        let fitted = evaluate(self, &result.values, false, &|| control.checkpoint())
+            .map_err(|e| failure(e, self))?;
+
+        let mut warnings = Vec::new();
+        let fitted_variables: Vec<FittedVariable> = self
+            .design_variables
+            .iter()
+            .enumerate()
+            .map(|(k, cv)| {
+                let x = result.values[k];
+                let width = upper[k] - lower[k];
+                let at_bound = if x <= lower[k] + AT_BOUND_FRACTION * width {
+                    Some(BoundSide::Lower)
+                } else if x >= upper[k] - AT_BOUND_FRACTION * width {
+                    Some(BoundSide::Upper)
+                } else {
+                    None
+                };
+                if let Some(side) = at_bound {
+                    warnings.push(format!(
+                        "design variable '{}' ended at its {} bound ({x}): the bound, not the \
+                         targets, decided its value",
+                        cv.name,
+                        if side == BoundSide::Lower {
+                            "lower"
+                        } else {
+                            "upper"
+                        }
+                    ));
+                }
+                FittedVariable {
+                    name: cv.name.clone(),
+                    property: cv.property,
+                    operation: cv.operation,
+                    start_value: start[k],
+                    value: x,
+                    lower: lower[k],
+                    upper: upper[k],
+                    at_bound,
+                }
+            })
+            .collect();
+        let targets: Vec<TargetResult> = self
+            .targets
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                let omega = self.rotor_speed_rad_s(t);
+                let factor = from_rad_s_factor(t.frequency_unit, omega);
+                let f = fitted.frequencies_rad_s[i];
+                TargetResult {
+                    mode: t.mode.clone(),
+                    rotor_speed_rad_s: omega,
+                    frequency_unit: t.frequency_unit,
+                    weight: t.weight,
+                    target: t.frequency,
+                    start: start_frequencies[i] * factor,
+                    fitted: f * factor,
+                    residual: f * factor - t.frequency,
+                    relative_residual: (f - targets_rad_s[i]) / targets_rad_s[i],
+                }
+            })
+            .collect();
+        let jacobian = result
+            .point
+            .jacobian
+            .clone()
+            .unwrap_or_else(|| DMatrix::zeros(self.targets.len(), variables.len()));
+        let widths: Vec<f64> = (0..variables.len()).map(|k| upper[k] - lower[k]).collect();
+        let identifiability = identifiability(&jacobian, &widths, &variables);
+        for c in &identifiability.unidentifiable {
+            let parts: Vec<String> = c
+                .components
+                .iter()
+                .filter(|p| p.coefficient.abs() >= 1e-3)
+                .map(|p| format!("{:+.3}·{}", p.coefficient, p.design_variable))
+                .collect();
+            warnings.push(format!(
+                "the targets cannot identify the combination {} (relative singular value {:.1e}): \
+                 its components are not determined separately",
+                parts.join(" "),
+                c.relative_singular_value
+            ));
+        }
+        if !result.outcome.converged() {
+            warnings.push(format!(
+                "the fit did not converge ({}); the values are where it stopped",
+                result.outcome.describe()
+            ));
+        }
+
+        let speeds = self.speeds_rad_s();
+        let blade =
+            blade_at(&self.blade, &variables, &result.values).map_err(AnalysisError::numerical)?;
+        let modes = Modes {
+            blade: blade.clone(),
+            rotor_speeds: RotorSpeeds {
+                unit: RotorSpeedUnit::RadS,
+                nominal_rad_s: self.nominal_rad_s(),
+                nominal_rpm: None,
+                from: None,
+                to: None,
+                count: None,
+                values: Some(speeds.clone()),
+            },
+            collective_deg: self.collective_deg,
+            air_density_kg_m3: None,
+            mode_shapes: false,
+        };
+        control.checkpoint()?;
+        let calibrated_modes = with_silent_control(|c| modes.run(c))?;
+        let mut calibrated_document = json!({
+            "analysis": "modes",
+            "blade": blade,
+            "rotor_speeds": { "unit": "rad_s", "values": speeds },
+            "collective_deg": self.collective_deg,
+        });
+        if let Some(n) = self.nominal_rad_s() {
+            calibrated_document["rotor_speeds"]["nominal_rad_s"] = json!(n);
+        }
+        control.progress(self.point_count(), self.point_count());
+        Ok(CalibrationOutput {
+            analysis: "calibration",
+            converged: result.outcome.converged(),
+            stop_reason: result.outcome.describe().to_string(),
+            iteration_count: result.trials.len() - 1,
+            cost: result
+                .trials
+                .iter()
+                .rev()
+                .find(|t| t.accepted)
+                .map_or(f64::NAN, |t| t.cost),
+            variables: fitted_variables,
+            targets,
+            iterations: result
+                .trials
+                .iter()
+                .enumerate()
+                .map(|(i, t)| IterationRecord {
+                    iteration: i,
+                    cost: t.cost.is_finite().then_some(t.cost),
+                    step_norm_scaled: t.step_norm_scaled,
+                    damping: t.damping,
+                    gain_ratio: t.gain_ratio,
+                    accepted: t.accepted,
+                    values: t.values.clone(),
+                })
+                .collect(),
+            identifiability,
+            calibrated_document,
+            calibrated_modes,
+            warnings,
+        })
+    }
+}
+
+impl Calibration {
+    fn validate_target(&self, t: &Target, v: &mut Validator) {
+        if t.mode.is_empty() || t.mode.len() > 16 {
+            v.error(
+                "mode",
+                "must be a mode name of 1 to 16 characters (F1, L1, T1, …)",
+            );
+        }
+        v.non_negative("rotor_speed", t.rotor_speed);
+        if t.rotor_speed_unit == RotorSpeedUnit::PercentNominal && self.nominal_rad_s().is_none() {
+            v.error(
+                "rotor_speed_unit",
+                "per-cent rotor speeds need nominal_rpm or nominal_rad_s",
+            );
+        }
+        v.positive("frequency", t.frequency);
+        if t.frequency_unit == FrequencyUnit::PerRev && t.rotor_speed == 0.0 {
+            v.error(
+                "frequency_unit",
+                "a frequency per rev needs a rotor speed above zero",
+            );
+        }
+        v.positive("weight", t.weight);
+        if self
+            .targets
+            .iter()
+            .take_while(|o| !std::ptr::eq(*o, t))
+            .any(|o| o.mode == t.mode && self.rotor_speed_rad_s(o) == self.rotor_speed_rad_s(t))
+        {
+            v.error("mode", "this mode at this rotor speed is a target twice");
+        }
+    }
+
+    fn validate_bounds(&self, k: usize, cv: &CalibrationVariable, v: &mut Validator) {
+        if cv.property == Property::Collective {
+            v.error(
+                "property",
+                "the collective is a condition of the test: give collective_deg",
+            );
+            return;
+        }
+        let [lower, upper] = cv.bounds;
+        if !(v.finite("bounds", lower) && v.finite("bounds", upper)) {
+            return;
+        }
+        if lower >= upper {
+            v.error("bounds", "must be [lower, upper] with lower < upper");
+            return;
+        }
+        let start = cv.design_variable().value();
+        if !(lower..=upper).contains(&start) {
+            v.error(
+                "value",
+                format!("the start value {start} lies outside the bounds [{lower}, {upper}]"),
+            );
+        }
+        // The blade must be valid with this variable anywhere in its bounds (a scale of 0 on a
+        // stiffness, a CG moved off the chord): checked at both ends, the others at their
+        // start values.
+        let variables = self.design_variables();
+        for end in [lower, upper] {
+            let mut blade = self.blade.clone();
+            let applied = variables.iter().enumerate().all(|(o, dv)| {
+                let x = if o == k { end } else { dv.value() };
+                apply_to_blade(&mut blade, dv, x).is_ok()
+            });
+            if !applied {
+                return;
+            }
+            let mut inner = Validator::new();
+            blade.validate(&mut inner);
+            if let Err(errors) = inner.finish() {
+                v.error(
+                    "bounds",
+                    format!("at the bound {end} the blade is not valid: {errors}"),
+                );
+            }
+        }
+    }
+
+    /// The admission estimate: every trial step solves the blade at each distinct rotor speed
+    /// twice (the named modes, and the assembled beam's eigenvectors for the derivatives) and
+    /// assembles it twice more per variable; `max_iterations` + 2 evaluations at most (the start
+    /// and the final report besides the trials).
+    pub fn cost_estimate(&self) -> CostEstimate {
+        let (dof, elements, modes) = match &self.blade {
+            BladeDefinition::Distributed(b) => (
+                5.0 * b.element_count as f64,
+                b.element_count as f64,
+                b.mode_count as f64,
+            ),
+            _ => (0.0, 0.0, 0.0),
+        };
+        let speeds = self.speeds_rad_s().len() as f64;
+        let variables = self.design_variables.len() as f64;
+        let evaluations = self.max_iterations as f64 + 2.0;
+        let solve = BEAM_SOLVE_S_PER_N3 * dof.powi(3);
+        let per_speed = 2.0 * solve + BEAM_MODEL_S_PER_ELEMENT * elements * (2.0 + 2.0 * variables);
+        let drivers = vec![
+            Driver {
+                pointer: "/max_iterations".into(),
+                value: self.max_iterations as f64,
+            },
+            Driver {
+                pointer: "/targets".into(),
+                value: speeds,
+            },
+            Driver {
+                pointer: "/design_variables".into(),
+                value: variables,
+            },
+            Driver {
+                pointer: "/blade/element_count".into(),
+                value: elements,
+            },
+        ];
+        let records = evaluations * (ITERATION_BYTES + VALUE_BYTES * variables);
+        let stations = match &self.blade {
+            BladeDefinition::Distributed(b) => b.stations.len() as f64,
+            _ => 0.0,
+        };
+        CostEstimate {
+            work_s: evaluations * speeds * per_speed,
+            work_drivers: drivers.clone(),
+            largest_solve_s: solve,
+            solve_drivers: vec![drivers[3].clone()],
+            output_bytes: records
+                + self.targets.len() as f64 * TARGET_BYTES
+                + stations * STATION_BYTES
+                + speeds * modes * MODE_BYTES,
+            output_drivers: drivers,
+        }
+    }
+}
+
+/// Stored bytes of one iteration record (JSON and CSV row) besides its values.
+const ITERATION_BYTES: f64 = 250.0;
+/// Stored bytes of one value in an iteration record (JSON and CSV).
+const VALUE_BYTES: f64 = 45.0;
+/// Stored bytes of one target's result.
+const TARGET_BYTES: f64 = 250.0;
+/// Stored bytes of one station of the calibrated blade.
+const STATION_BYTES: f64 = 400.0;
+/// Stored bytes of one mode at one speed of the calibrated modes (JSON and the plot).
+const MODE_BYTES: f64 = 400.0;
+
+/// The failure of an evaluation outside the fit's trials, as the analysis's answer.
+fn failure(e: EvaluationError, document: &Calibration) -> AnalysisError {
+    match e {
+        EvaluationError::Cancelled => AnalysisError::Cancelled,
+        other => AnalysisError::numerical(other.message(&document.targets)),
+    }
+}
+
+/// The fit's view of the document: weighted relative residuals and their Jacobian.
+struct Problem<'a> {
+    document: &'a Calibration,
+    control: &'a RunControl<'a>,
+    targets_rad_s: &'a [f64],
+    /// The last evaluation's failure (the start point's is the answer).
+    failure: Option<EvaluationError>,
+    trials: u64,
+}
+
+impl Residuals for Problem<'_> {
+    fn at(&mut self, x: &[f64], jacobian: bool) -> Result<Option<Point>, Stop> {
+        let control = self.control;
+        let evaluated = evaluate(self.document, x, jacobian, &|| control.checkpoint());
+        self.trials += 1;
+        control.progress(
+            self.trials.min(self.document.point_count()),
+            self.document.point_count(),
+        );
+        match evaluated {
+            Ok(e) => {
+                let targets = &self.document.targets;
+                let scale: Vec<f64> = (0..targets.len())
+                    .map(|i| targets[i].weight / self.targets_rad_s[i].abs())
+                    .collect();
+                let residuals = DVector::from_iterator(
+                    targets.len(),
+                    (0..targets.len())
+                        .map(|i| scale[i] * (e.frequencies_rad_s[i] - self.targets_rad_s[i])),
+                );
+                let jacobian = jacobian.then(|| {
+                    DMatrix::from_fn(targets.len(), x.len(), |i, k| {
+                        scale[i] * e.jacobian_rad_s[i][k]
+                    })
+                });
+                Ok(Some(Point {
+                    residuals,
+                    jacobian,
+                }))
+            }
+            Err(EvaluationError::Cancelled) => {
+                self.failure = Some(EvaluationError::Cancelled);
+                Err(Stop("cancelled".into()))
+            }
+            Err(e) => {
+                if self.trials == 1 {
+                    let message = e.message(&self.document.targets);
+                    self.failure = Some(e);
+                    return Err(Stop(message));
+                }
+                self.failure = Some(e);
+                Ok(None)
+            }
+        }
+    }
+}
+
+/// The scaled Jacobian's singular values and its unidentifiable combinations (module doc).
+pub fn identifiability(
+    jacobian: &DMatrix<f64>,
+    widths: &[f64],
+    variables: &[DesignVariable],
+) -> Identifiability {
+    let n = variables.len();
+    let rows = jacobian.nrows().max(n);
+    // padded with zero rows to at least n, so that V is square: with fewer targets than
+    // variables the missing singular values are zeros
+    let scaled = DMatrix::from_fn(rows, n, |i, k| {
+        if i < jacobian.nrows() {
+            jacobian[(i, k)] * widths[k]
+        } else {
+            0.0
+        }
+    });
+    let svd = scaled.svd(false, true);
+    let v_t = svd.v_t.unwrap_or_else(|| DMatrix::identity(n, n));
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| svd.singular_values[b].total_cmp(&svd.singular_values[a]));
+    let singular_values: Vec<f64> = order.iter().map(|&i| svd.singular_values[i]).collect();
+    let largest = singular_values.first().copied().unwrap_or(0.0);
+    let unidentifiable = order
+        .iter()
+        .filter(|&&i| {
+            svd.singular_values[i] < IDENTIFIABILITY_THRESHOLD * largest || largest == 0.0
+        })
+        .map(|&i| {
+            let row = v_t.row(i);
+            // sign: the largest component positive
+            let sign = if row
+                .iter()
+                .fold(0.0f64, |a, &c| if c.abs() > a.abs() { c } else { a })
+                < 0.0
+            {
+                -1.0
+            } else {
+                1.0
+            };
+            Combination {
+                relative_singular_value: if largest > 0.0 {
+                    svd.singular_values[i] / largest
+                } else {
+                    0.0
+                },
+                components: variables
+                    .iter()
+                    .enumerate()
+                    .map(|(k, dv)| CombinationComponent {
+                        design_variable: dv.name.clone(),
+                        coefficient: sign * row[k],
+                    })
+                    .collect(),
+            }
+        })
+        .collect();
+    Identifiability {
+        relative_threshold: IDENTIFIABILITY_THRESHOLD,
+        singular_values,
+        unidentifiable,
+    }
+}
+
+impl CalibrationOutput {
+    /// The iterations: one row per trial step, the variables' values in columns
+    /// `value_<name>`.
+    pub fn to_csv(&self) -> String {
+        let mut header: Vec<String> = [
+            "iteration",
+            "accepted",
+            "cost",
+            "step_norm_scaled",
+            "damping",
+            "gain_ratio",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        header.extend(self.variables.iter().map(|v| format!("value_{}", v.name)));
+        let columns: Vec<&str> = header.iter().map(String::as_str).collect();
+        let mut t = CsvTable::with_header(&columns);
+        for r in &self.iterations {
+            let mut row = vec![
+                r.iteration.to_string(),
+                r.accepted.to_string(),
+                number(r.cost),
+                number(Some(r.step_norm_scaled)),
+                number(Some(r.damping)),
+                number(r.gain_ratio),
+            ];
+            row.extend(r.values.iter().map(|x| number(Some(*x))));
+            t.push_row(row);
+        }
+        t.finish()
+    }
+}
