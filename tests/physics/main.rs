@@ -6,6 +6,7 @@
 mod common;
 
 mod blade_phase;
+mod calibration;
 mod cancellation;
 mod collective;
 mod fast_dense_sweep;

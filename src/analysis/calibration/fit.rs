@@ -29,7 +29,12 @@
 //!   met);
 //! - the scaled projected gradient max over free k of |gₖ|/dₖ ≤ [`GRADIENT_TOLERANCE`]·‖r‖
 //!   (a stationary point: the best fit in the box);
-//! - an accepted step ‖D s‖ ≤ [`STEP_TOLERANCE`]·(‖D x‖ + STEP_TOLERANCE).
+//! - a trial step, accepted or not, ‖D s‖ ≤ [`STEP_TOLERANCE`]·(‖D x‖ + STEP_TOLERANCE)
+//!   (MINPACK's xtol test: rejected trials raise μ and shrink the step, so a point the cost's
+//!   round-off keeps the fit from improving ends here);
+//! - a trial whose predicted and actual cost reductions are both at most
+//!   [`REDUCTION_TOLERANCE`]·C (MINPACK's ftol test: the cost is at its least-squares minimum
+//!   to the accuracy the frequencies are computed to).
 //!
 //! The fit stops unconverged at `max_iterations` trial steps, or when μ exceeds
 //! [`MAX_DAMPING`] (no step that the model trusts reduces the cost); the answer says where.
@@ -41,10 +46,18 @@ pub const ACCEPT_GAIN: f64 = 1e-4;
 pub const INITIAL_DAMPING: f64 = 1e-3;
 pub const MAX_DAMPING: f64 = 1e16;
 /// Relative residual at which a target counts as met: far below any measurement's accuracy and
-/// above the frequencies' round-off (about 1e-13 relative).
+/// above the frequencies' round-off (about 1e-11 relative).
 pub const RESIDUAL_TOLERANCE: f64 = 1e-10;
-pub const GRADIENT_TOLERANCE: f64 = 1e-10;
-pub const STEP_TOLERANCE: f64 = 1e-12;
+/// Relative to ‖r‖, the cosine between the residuals and a scaled Jacobian column: the analytic
+/// derivatives are accurate to about 1e-8 (crate::analysis::design_variables's step).
+pub const GRADIENT_TOLERANCE: f64 = 1e-8;
+/// Relative cost reduction below which a trial counts as no reduction: √ε, MINPACK's default
+/// ftol. The frequencies carry about 1e-11 relative round-off (measured by differencing whole
+/// solves, tests/physics/calibration.rs), so a cost of residuals ‖r‖ ≈ 0.02 is only known to
+/// about 1e-9 of itself.
+pub const REDUCTION_TOLERANCE: f64 = 1.5e-8;
+/// √ε, MINPACK's default xtol: the values are then known to about 1e-8 of themselves.
+pub const STEP_TOLERANCE: f64 = 1.5e-8;
 
 /// The problem as the fit sees it: residuals and their Jacobian at a point, or `None` where the
 /// model cannot be evaluated (the trial is then rejected). `jacobian` asks for J.
@@ -80,13 +93,17 @@ pub enum Outcome {
     TargetsMet,
     Stationary,
     SmallStep,
+    SmallReduction,
     IterationLimit,
     DampingLimit,
 }
 
 impl Outcome {
     pub fn converged(self) -> bool {
-        matches!(self, Self::TargetsMet | Self::Stationary | Self::SmallStep)
+        matches!(
+            self,
+            Self::TargetsMet | Self::Stationary | Self::SmallStep | Self::SmallReduction
+        )
     }
 
     pub fn describe(self) -> &'static str {
@@ -96,6 +113,10 @@ impl Outcome {
                 "the projected gradient vanishes: the best fit within the bounds, targets not all met"
             }
             Self::SmallStep => "the step fell below the step tolerance",
+            Self::SmallReduction => {
+                "the predicted and actual cost reductions fell below the tolerance: the best fit \
+                 within the bounds, targets not all met"
+            }
             Self::IterationLimit => "not converged: the iteration limit was reached",
             Self::DampingLimit => {
                 "not converged: no step the linear model trusts reduces the cost (damping limit)"
@@ -190,6 +211,8 @@ pub fn fit(
             .collect();
         let s = DVector::from_iterator(n, (0..n).map(|k| trial[k] - x[k]));
         let scaled_step = DVector::from_iterator(n, (0..n).map(|k| d[k] * s[k])).norm();
+        let scaled_x = DVector::from_iterator(n, (0..n).map(|k| d[k] * x[k])).norm();
+        let small_step = scaled_step <= STEP_TOLERANCE * (scaled_x + STEP_TOLERANCE);
         let predicted = c - cost(&(r + &j * &s));
         let evaluated = if predicted > 0.0 {
             problem.at(&trial, true)?
@@ -203,11 +226,24 @@ pub fn fit(
             }
             None => (false, None),
         };
+        let actual = evaluated.as_ref().map(|p| c - cost(&p.residuals));
+        let negligible = |x: f64| x.abs() <= REDUCTION_TOLERANCE * c;
+        if predicted >= 0.0 && negligible(predicted) && actual.is_some_and(negligible) {
+            trials.push(Trial {
+                cost: c - actual.unwrap_or(0.0),
+                step_norm_scaled: scaled_step,
+                damping: mu,
+                gain_ratio: gain,
+                accepted: false,
+                values: trial,
+            });
+            outcome = Some(Outcome::SmallReduction);
+            break;
+        }
         if accepted {
             let rho = gain.unwrap_or(1.0);
             mu *= (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / 3.0);
             nu = 2.0;
-            let dx = DVector::from_iterator(n, (0..n).map(|k| d[k] * x[k])).norm();
             x = trial;
             point = evaluated.expect("an accepted trial was evaluated");
             c = cost(&point.residuals);
@@ -220,7 +256,7 @@ pub fn fit(
                 accepted: true,
                 values: x.clone(),
             });
-            if scaled_step <= STEP_TOLERANCE * (dx + STEP_TOLERANCE) {
+            if small_step {
                 outcome = Some(Outcome::SmallStep);
             }
         } else {
@@ -234,6 +270,9 @@ pub fn fit(
                 accepted: false,
                 values: trial,
             });
+            if small_step {
+                outcome = Some(Outcome::SmallStep);
+            }
         }
     }
     Ok(FitResult {

@@ -16,9 +16,10 @@
 //! across its whole allowed range) is decomposed, J̃ = U Σ Vᵀ. A right singular vector whose
 //! singular value is below [`IDENTIFIABILITY_THRESHOLD`] times the largest is a combination of
 //! the variables that changes no target to first order: the targets cannot tell its
-//! components apart (a stiffness and a mass scale seen only through non-rotating frequencies of
-//! one family, ω² ∝ EI/m). With fewer targets than variables the missing singular values are
-//! zero and their vectors are reported too.
+//! components apart (a flap-stiffness and a mass scale seen only through flap frequencies of a
+//! blade with its CG on the elastic axis: ω² = (EI/m)·a + Ω²·b at any rotor speed). With fewer
+//! targets than variables the missing singular values are zero and their vectors are reported
+//! too.
 
 pub mod evaluate;
 pub mod fit;

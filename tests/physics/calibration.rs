@@ -1,0 +1,372 @@
+//! The `calibration` analysis (docs/MODEL.md §5.10): a blade with known property changes is
+//! recovered from its frequencies, an unidentifiable pair is named, the analytic Jacobian
+//! agrees with central differences of whole modal solves, and the fit's failure modes are
+//! answers. The blades are the shipped examples' at 12 elements (a solve takes milliseconds).
+
+use rotorflutter::analysis::calibration::evaluate::evaluate;
+use rotorflutter::analysis::calibration::{BoundSide, Calibration, CalibrationOutput};
+use rotorflutter::analysis::{AnalysisDocument, AnalysisOutput, with_silent_control};
+use rotorflutter::error::AnalysisError;
+use serde_json::{Value, json};
+
+use crate::common::example;
+
+const NOMINAL_RPM: f64 = 382.0;
+const PERCENTS: [f64; 3] = [0.0, 60.0, 100.0];
+/// The changes the synthetic recovery must find: EI_flap ×1.15, GJ ×0.90, m ×1.05.
+const TRUE_SCALES: [f64; 3] = [1.15, 0.90, 1.05];
+
+/// The full-scale hingeless blade of hingeless-rotor-flutter.json, coarsened to 12 elements.
+fn hingeless_blade() -> Value {
+    let mut blade = example("hingeless-rotor-flutter.json")["rotor"]["blade"].clone();
+    blade["element_count"] = json!(12);
+    blade
+}
+
+fn scaled(blade: &Value, scales: [f64; 3]) -> Value {
+    let mut b = blade.clone();
+    for s in b["stations"].as_array_mut().unwrap() {
+        for (field, k) in [
+            ("flap_stiffness_n_m2", scales[0]),
+            ("torsion_stiffness_n_m2", scales[1]),
+            ("mass_per_length_kg_m", scales[2]),
+        ] {
+            s[field] = json!(s[field].as_f64().unwrap() * k);
+        }
+    }
+    b
+}
+
+fn run(value: Value) -> Result<CalibrationOutput, AnalysisError> {
+    let doc = AnalysisDocument::from_value(value).unwrap_or_else(|e| panic!("{e}"));
+    with_silent_control(|c| doc.run(c)).map(|o| match o {
+        AnalysisOutput::Calibration(o) => *o,
+        _ => panic!("not a calibration"),
+    })
+}
+
+fn parsed(value: Value) -> Calibration {
+    match AnalysisDocument::from_value(value).unwrap_or_else(|e| panic!("{e}")) {
+        AnalysisDocument::Calibration(c) => *c,
+        _ => panic!("not a calibration"),
+    }
+}
+
+/// The named modes of `blade` at `percents` of nominal as hz targets.
+fn targets_of(blade: &Value, percents: &[f64], names: &[&str]) -> Vec<Value> {
+    let doc = json!({
+        "analysis": "modes",
+        "blade": blade,
+        "rotor_speeds": {"unit": "percent_nominal", "nominal_rpm": NOMINAL_RPM, "values": percents},
+    });
+    let doc = AnalysisDocument::from_value(doc).unwrap();
+    let AnalysisOutput::Modes(out) = with_silent_control(|c| doc.run(c)).unwrap() else {
+        panic!("not modes");
+    };
+    let mut targets = Vec::new();
+    for (point, &pct) in out.points.iter().zip(percents) {
+        for m in point
+            .modes
+            .iter()
+            .filter(|m| names.contains(&m.name.as_str()))
+        {
+            targets.push(json!({
+                "mode": m.name, "rotor_speed": pct, "rotor_speed_unit": "percent_nominal",
+                "frequency": m.frequency_hz, "frequency_unit": "hz",
+            }));
+        }
+    }
+    targets
+}
+
+fn three_scales() -> Value {
+    json!([
+        {"name": "ei_flap", "property": "flap_stiffness", "operation": "scale", "bounds": [0.5, 2.0]},
+        {"name": "gj", "property": "torsion_stiffness", "operation": "scale", "bounds": [0.5, 2.0]},
+        {"name": "mass", "property": "mass", "operation": "scale", "bounds": [0.5, 2.0]},
+    ])
+}
+
+fn synthetic_document() -> Value {
+    let blade = hingeless_blade();
+    let truth = scaled(&blade, TRUE_SCALES);
+    json!({
+        "analysis": "calibration",
+        "blade": blade,
+        "nominal_rpm": NOMINAL_RPM,
+        "targets": targets_of(&truth, &PERCENTS, &["F1", "F2", "L1", "T1"]),
+        "design_variables": three_scales(),
+    })
+}
+
+#[test]
+fn synthetic_recovery_finds_three_property_changes_to_one_percent_in_at_most_six_iterations() {
+    let doc = synthetic_document();
+    assert_eq!(doc["targets"].as_array().unwrap().len(), 12);
+    let out = run(doc).unwrap();
+    assert!(out.converged, "{}", out.stop_reason);
+    // measured: 4 trial steps, all accepted, relative residuals ≈ 1e-11
+    assert!(
+        out.iteration_count <= 6,
+        "{} iterations",
+        out.iteration_count
+    );
+    for (v, truth) in out.variables.iter().zip(TRUE_SCALES) {
+        let error = (v.value - truth).abs() / (truth - 1.0).abs();
+        assert!(
+            error <= 0.01,
+            "{}: {} for {truth} ({:.2e} of the change)",
+            v.name,
+            v.value,
+            error
+        );
+        assert_eq!(v.at_bound, None);
+    }
+    // the first guess was far off (so the fit had something to do), the fitted blade is not
+    let start = out
+        .targets
+        .iter()
+        .map(|t| (t.start - t.target).abs() / t.target);
+    assert!(start.fold(0.0, f64::max) > 0.04);
+    for t in &out.targets {
+        assert!(t.relative_residual.abs() < 1e-8, "{t:?}");
+    }
+    // the path: the cost falls at every accepted step, and the linear model predicts the fall
+    // (a gain ratio near 1: a wrong Jacobian would not)
+    let accepted: Vec<_> = out.iterations.iter().filter(|i| i.accepted).collect();
+    for pair in accepted.windows(2) {
+        assert!(pair[1].cost.unwrap() < pair[0].cost.unwrap());
+    }
+    for i in accepted.iter().skip(1).take(3) {
+        let rho = i.gain_ratio.unwrap();
+        assert!(
+            (rho - 1.0).abs() < 0.05,
+            "gain ratio {rho} at {}",
+            i.iteration
+        );
+    }
+    assert!(out.identifiability.unidentifiable.is_empty());
+    assert_eq!(out.identifiability.singular_values.len(), 3);
+    // the calibrated document runs and reproduces the targets
+    let calibrated = AnalysisDocument::from_value(out.calibrated_document.clone()).unwrap();
+    let AnalysisOutput::Modes(modes) = with_silent_control(|c| calibrated.run(c)).unwrap() else {
+        panic!("the calibrated document is not a modes document");
+    };
+    assert_eq!(modes, out.calibrated_modes);
+    let f1_nominal = modes.points[2]
+        .modes
+        .iter()
+        .find(|m| m.name == "F1")
+        .unwrap();
+    let target = out
+        .targets
+        .iter()
+        .find(|t| t.mode == "F1" && (t.rotor_speed_rad_s - 40.003).abs() < 1e-3)
+        .unwrap();
+    assert!((f1_nominal.frequency_hz - target.target).abs() < 1e-8 * target.target);
+    // the CSV: one row per trial with each variable's value
+    let csv = AnalysisOutput::Calibration(Box::new(out.clone())).to_csv();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(
+        lines[0],
+        "iteration,accepted,cost,step_norm_scaled,damping,gain_ratio,value_ei_flap,value_gj,value_mass"
+    );
+    assert_eq!(lines.len(), out.iterations.len() + 1);
+}
+
+/// The flap frequencies of a uniform blade with its CG on the elastic axis obey
+/// ω² = (EI/m)·a + Ω²·b (the centrifugal stiffness is proportional to m, as the inertia is), at
+/// any rotor speed: a flap-stiffness and a mass scale cannot be told apart by them. A lag
+/// frequency (EI_lag known) separates them.
+#[test]
+fn a_stiffness_and_a_mass_seen_only_through_flap_frequencies_are_named_unidentifiable() {
+    let mut blade = example("uniform-rotating-beam.json")["blade"].clone();
+    blade["element_count"] = json!(12);
+    let mut truth = blade.clone();
+    for s in truth["stations"].as_array_mut().unwrap() {
+        s["flap_stiffness_n_m2"] = json!(1.2);
+    }
+    let variables = json!([
+        {"name": "ei_flap", "property": "flap_stiffness", "operation": "scale", "bounds": [0.5, 2.0]},
+        {"name": "mass", "property": "mass", "operation": "scale", "bounds": [0.5, 2.0]},
+    ]);
+    let flap_only = json!({
+        "analysis": "calibration",
+        "blade": blade,
+        "nominal_rad_s": 10.0,
+        "targets": targets_of_rad_s(&truth, &[0.0, 10.0], &["F1", "F2"]),
+        "design_variables": variables,
+    });
+    let out = run(flap_only.clone()).unwrap();
+    let pairs = &out.identifiability.unidentifiable;
+    assert_eq!(pairs.len(), 1, "{:?}", out.identifiability);
+    let c = &pairs[0];
+    assert!(c.relative_singular_value < 1e-6);
+    // d ln ω = (d EI/EI − d m/m)/2: the null combination is (EI, m)/|(EI, m)| at the fitted
+    // values, and they lie on EI/m = 1.2
+    let (ei, m) = (out.variables[0].value, out.variables[1].value);
+    assert!((ei / m - 1.2).abs() < 1e-6, "EI {ei}, m {m}");
+    let norm = ei.hypot(m);
+    assert!(
+        (c.components[0].coefficient - ei / norm).abs() < 1e-4,
+        "{c:?}"
+    );
+    assert!(
+        (c.components[1].coefficient - m / norm).abs() < 1e-4,
+        "{c:?}"
+    );
+    assert!(
+        out.warnings
+            .iter()
+            .any(|w| w.contains("cannot identify") && w.contains("ei_flap") && w.contains("mass"))
+    );
+
+    let mut with_lag = flap_only;
+    with_lag["targets"] = json!(targets_of_rad_s(&truth, &[0.0, 10.0], &["F1", "F2", "L1"]));
+    let out = run(with_lag).unwrap();
+    assert!(out.identifiability.unidentifiable.is_empty());
+    assert!(out.converged, "{}", out.stop_reason);
+    assert!((out.variables[0].value - 1.2).abs() < 1e-6);
+    assert!((out.variables[1].value - 1.0).abs() < 1e-6);
+}
+
+fn targets_of_rad_s(blade: &Value, speeds: &[f64], names: &[&str]) -> Vec<Value> {
+    let doc = json!({
+        "analysis": "modes",
+        "blade": blade,
+        "rotor_speeds": {"unit": "rad_s", "values": speeds},
+    });
+    let doc = AnalysisDocument::from_value(doc).unwrap();
+    let AnalysisOutput::Modes(out) = with_silent_control(|c| doc.run(c)).unwrap() else {
+        panic!("not modes");
+    };
+    let mut targets = Vec::new();
+    for (point, &w) in out.points.iter().zip(speeds) {
+        for m in point
+            .modes
+            .iter()
+            .filter(|m| names.contains(&m.name.as_str()))
+        {
+            targets.push(json!({
+                "mode": m.name, "rotor_speed": w, "rotor_speed_unit": "rad_s",
+                "frequency": m.frequency_rad_s, "frequency_unit": "rad_s",
+            }));
+        }
+    }
+    targets
+}
+
+/// The Jacobian the fit uses, against central differences of the whole modal solves (the
+/// frequencies at values ± h): scales, a scale over part of the span and an offset.
+#[test]
+fn the_analytic_jacobian_agrees_with_central_differences_of_whole_modal_solves() {
+    let mut doc = synthetic_document();
+    doc["design_variables"] = json!([
+        {"name": "ei_flap_inboard", "property": "flap_stiffness", "operation": "scale", "span_range": [0.0, 0.5], "bounds": [0.5, 2.0]},
+        {"name": "gj", "property": "torsion_stiffness", "operation": "scale", "bounds": [0.5, 2.0]},
+        {"name": "mass", "property": "mass", "operation": "scale", "value": 1.05, "bounds": [0.5, 2.0]},
+        {"name": "cg", "property": "cg_position", "operation": "offset", "value": 0.01, "bounds": [-0.03, 0.03]},
+    ]);
+    let calibration = parsed(doc);
+    let values = [1.0, 1.0, 1.05, 0.01];
+    // small enough for the near-veering of L1 and F1 at 100 % (7.0 and 7.2 Hz)
+    let steps = [1e-4, 1e-4, 1e-4, 1e-4];
+    let never = || Ok(());
+    let at = |v: &[f64], jacobian: bool| {
+        evaluate(&calibration, v, jacobian, &never).unwrap_or_else(|e| panic!("{e:?}"))
+    };
+    let base = at(&values, true);
+    for k in 0..values.len() {
+        let (mut plus, mut minus) = (values.to_vec(), values.to_vec());
+        plus[k] += steps[k];
+        minus[k] -= steps[k];
+        let (fp, fm) = (at(&plus, false), at(&minus, false));
+        for i in 0..calibration.targets.len() {
+            let difference = (fp.frequencies_rad_s[i] - fm.frequencies_rad_s[i]) / (2.0 * steps[k]);
+            let analytic = base.jacobian_rad_s[i][k];
+            // the difference's truncation is below 1e-6 of it; the frequencies' round-off of
+            // about 1e-11 relative makes its noise ~1e-7 of the frequency (measured)
+            let tolerance = 1e-4 * difference.abs() + 1e-6 * base.frequencies_rad_s[i];
+            assert!(
+                (analytic - difference).abs() <= tolerance,
+                "target {i}, variable {k}: analytic {analytic}, difference {difference}"
+            );
+        }
+    }
+    // every variable moves some target (so the comparison is not of zeros)
+    for k in 0..values.len() {
+        assert!(base.jacobian_rad_s.iter().any(|row| row[k].abs() > 1e-3));
+    }
+}
+
+#[test]
+fn a_variable_held_by_its_bound_is_flagged_and_the_others_fit_the_rest() {
+    let mut doc = synthetic_document();
+    doc["design_variables"][0]["bounds"] = json!([0.5, 1.1]);
+    let out = run(doc).unwrap();
+    assert_eq!(out.variables[0].at_bound, Some(BoundSide::Upper));
+    assert_eq!(out.variables[0].value, 1.1);
+    assert!(out.variables[1..].iter().all(|v| v.at_bound.is_none()));
+    assert!(out.converged, "{}", out.stop_reason);
+    assert!(out.stop_reason.contains("the best fit within the bounds"));
+    assert!(
+        out.warnings
+            .iter()
+            .any(|w| w.contains("'ei_flap' ended at its upper bound"))
+    );
+}
+
+#[test]
+fn a_fit_stopped_by_its_iteration_limit_says_so_and_where() {
+    let mut doc = synthetic_document();
+    doc["max_iterations"] = json!(1);
+    let out = run(doc).unwrap();
+    assert!(!out.converged);
+    assert!(out.stop_reason.contains("iteration limit"));
+    assert_eq!(out.iterations.len(), 2);
+    assert_eq!(out.iteration_count, 1);
+    let last = out.iterations.last().unwrap();
+    for (v, x) in out.variables.iter().zip(&last.values) {
+        assert_eq!(v.value, *x);
+    }
+    assert!(out.warnings.iter().any(|w| w.contains("did not converge")));
+}
+
+#[test]
+fn a_target_mode_that_is_not_retained_fails_the_analysis_naming_the_target() {
+    let mut doc = synthetic_document();
+    doc["targets"][3]["mode"] = json!("T4");
+    let message = run(doc).unwrap_err().to_string();
+    assert!(
+        message.contains("target 3 (T4 at 0 percent_nominal)"),
+        "{message}"
+    );
+    assert!(message.contains("no mode named 'T4'"), "{message}");
+}
+
+#[test]
+fn bounds_and_targets_that_cannot_be_met_are_refused_at_their_fields() {
+    let mut doc = synthetic_document();
+    doc["design_variables"][0]["bounds"] = json!([1.2, 1.1]);
+    doc["design_variables"][1]["value"] = json!(3.0);
+    doc["design_variables"][2]["bounds"] = json!([0.0, 2.0]);
+    doc["targets"][0]["frequency"] = json!(-1.0);
+    doc["targets"][1]["frequency_unit"] = json!("per_rev");
+    doc["targets"][2]["rotor_speed_unit"] = json!("percent_nominal");
+    doc.as_object_mut().unwrap().remove("nominal_rpm");
+    let errors = AnalysisDocument::from_value(doc).unwrap_err();
+    let pointers: Vec<&str> = errors.0.iter().map(|e| e.pointer.as_str()).collect();
+    for expected in [
+        "/design_variables/0/bounds",
+        "/design_variables/1/value",
+        "/design_variables/2/bounds",
+        "/targets/0/frequency",
+        "/targets/1/frequency_unit",
+        "/targets/2/rotor_speed_unit",
+    ] {
+        assert!(
+            pointers.contains(&expected),
+            "{expected} not in {pointers:?}"
+        );
+    }
+}
