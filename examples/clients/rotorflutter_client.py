@@ -15,11 +15,17 @@ Retries are safe: every submission carries an Idempotency-Key, so a retry after 
 dropped connection answers the analysis of the first attempt instead of queueing a second one;
 a full queue (503) is retried after its Retry-After.
 
+A `calibration` document (docs/MODEL.md §5.10) is run by `Client.calibrate`, which returns
+the fitted design-variable values with how the fit ended, the variables held at a bound, the
+combinations the targets cannot identify and the calibrated blade's `modes` document.
+
 Command line:
 
     python3 rotorflutter_client.py --url http://127.0.0.1:8080 rotor-sweep.json
 
-prints the margin (a number) on stdout and the onsets on stderr.
+prints the margin (a number) on stdout and the onsets on stderr; given a calibration document it
+prints the fitted values as a JSON object on stdout and the targets' residuals on stderr, and
+exits with 3 when the fit did not converge.
 """
 
 from __future__ import annotations
@@ -67,6 +73,27 @@ class FlutterMargin:
     onset, when the document names `design_variables` (docs/MODEL.md §5.8). Empty without
     them; zero for every variable when `bounded` (no onset in range: the margin does not move
     with the design until one enters the range)."""
+
+
+@dataclass
+class Calibration:
+    """The result of one calibration."""
+
+    values: dict
+    """The fitted value by design-variable name."""
+    converged: bool
+    stop_reason: str
+    analysis_id: str
+    at_bound: dict = field(default_factory=dict)
+    """"lower" or "upper" by the name of each variable that ended at a bound."""
+    unidentifiable: list = field(default_factory=list)
+    """Each combination the targets cannot identify, as {variable name: coefficient}."""
+    targets: list = field(default_factory=list)
+    """Each target's result (mode, rotor_speed_rad_s, target, start, fitted, residual,
+    relative_residual), as the service reports it."""
+    calibrated_document: dict = field(default_factory=dict)
+    """A `modes` document of the calibrated blade, ready to submit."""
+    warnings: list = field(default_factory=list)
 
 
 class Client:
@@ -217,6 +244,37 @@ class Client:
         return FlutterMargin(max(swept) - 100.0, True, analysis_id, [], {n: 0.0 for n in names})
 
 
+    def calibrate(self, document: dict, timeout_s: float = 3600.0) -> Calibration:
+        """Runs a `calibration` document and returns its fitted values.
+
+        A fit that did not converge is a result (`converged` False, `stop_reason` says where
+        it stopped), not an error; a failed analysis (a target's mode not found) raises.
+        """
+        if document.get("analysis") != "calibration":
+            raise ValueError("calibrate needs a calibration document")
+        analysis_id = self.submit(document)["id"]
+        analysis = self.wait(analysis_id, timeout_s=timeout_s)
+        if analysis["status"] != "succeeded":
+            raise ServiceError(
+                f"analysis {analysis_id} {analysis['status']}: {analysis.get('error')}"
+            )
+        out = self.results(analysis_id)
+        return Calibration(
+            values={v["name"]: float(v["value"]) for v in out["variables"]},
+            converged=bool(out["converged"]),
+            stop_reason=out["stop_reason"],
+            analysis_id=analysis_id,
+            at_bound={v["name"]: v["at_bound"] for v in out["variables"] if v.get("at_bound")},
+            unidentifiable=[
+                {c["design_variable"]: c["coefficient"] for c in combination["components"]}
+                for combination in out["identifiability"]["unidentifiable"]
+            ],
+            targets=out["targets"],
+            calibrated_document=out["calibrated_document"],
+            warnings=out.get("warnings", []),
+        )
+
+
 def _json_or_empty(payload: bytes) -> dict:
     try:
         value = json.loads(payload)
@@ -234,7 +292,9 @@ def flutter_margin(document: dict, base_url: str = "http://127.0.0.1:8080", **kw
 
 def main(argv: Optional[list] = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("document", help="a flutter_sweep analysis document (JSON file)")
+    parser.add_argument(
+        "document", help="a flutter_sweep or calibration analysis document (JSON file)"
+    )
     parser.add_argument(
         "--url",
         default=os.environ.get("ROTORFLUTTER_URL", "http://127.0.0.1:8080"),
@@ -246,6 +306,8 @@ def main(argv: Optional[list] = None) -> int:
     with open(args.document, encoding="utf-8") as f:
         document = json.load(f)
     client = Client(args.url, token=os.environ.get("ROTORFLUTTER_TOKEN"))
+    if document.get("analysis") == "calibration":
+        return _calibrate(client, document, args.timeout)
     try:
         result = client.flutter_margin(document, aero_model=args.aero_model, timeout_s=args.timeout)
     except ServiceError as e:
@@ -265,6 +327,29 @@ def main(argv: Optional[list] = None) -> int:
     if result.bounded:
         print("no flutter onset in the swept range: the margin is a lower bound", file=sys.stderr)
     print(f"{result.margin_percent:.3f}")
+    return 0
+
+
+def _calibrate(client: Client, document: dict, timeout_s: float) -> int:
+    try:
+        result = client.calibrate(document, timeout_s=timeout_s)
+    except ServiceError as e:
+        print(f"error: {e}", file=sys.stderr)
+        for error in e.problem.get("errors", []):
+            print(f"  {error.get('pointer') or '/'}: {error.get('message')}", file=sys.stderr)
+        return 1
+    for t in result.targets:
+        print(
+            f"{t['mode']} at {t['rotor_speed_rad_s']:.3f} rad/s: target {t['target']:.6g}, "
+            f"fitted {t['fitted']:.6g} ({t['relative_residual']:+.2e})",
+            file=sys.stderr,
+        )
+    for w in result.warnings:
+        print(f"warning: {w}", file=sys.stderr)
+    print(json.dumps(result.values))
+    if not result.converged:
+        print(f"not converged: {result.stop_reason}", file=sys.stderr)
+        return 3
     return 0
 
 

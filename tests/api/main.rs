@@ -4,6 +4,7 @@
 
 mod auth;
 mod bounded;
+mod calibration;
 mod cancel;
 mod csv;
 mod definitions;

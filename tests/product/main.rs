@@ -8,6 +8,7 @@ mod common;
 #[path = "../api/spawn.rs"]
 mod spawn;
 
+mod calibration;
 mod cost_estimate;
 mod load;
 mod openapi_drift;

@@ -636,8 +636,9 @@ impl Calibration {
 
     /// The admission estimate: every trial step solves the blade at each distinct rotor speed
     /// twice (the named modes, and the assembled beam's eigenvectors for the derivatives) and
-    /// assembles it twice more per variable; `max_iterations` + 2 evaluations at most (the start
-    /// and the final report besides the trials).
+    /// assembles it twice more per variable; `max_iterations` + 3 evaluations at most (besides the
+    /// trials, the start twice, once without derivatives, and the final report). An upper bound: the fit usually stops after a
+    /// few trials (4 of the 50 allowed on examples/calibration-hingeless-synthetic.json).
     pub fn cost_estimate(&self) -> CostEstimate {
         let (dof, elements, modes) = match &self.blade {
             BladeDefinition::Distributed(b) => (
@@ -649,7 +650,7 @@ impl Calibration {
         };
         let speeds = self.speeds_rad_s().len() as f64;
         let variables = self.design_variables.len() as f64;
-        let evaluations = self.max_iterations as f64 + 2.0;
+        let evaluations = self.max_iterations as f64 + 3.0;
         let solve = BEAM_SOLVE_S_PER_N3 * dof.powi(3);
         let per_speed = 2.0 * solve + BEAM_MODEL_S_PER_ELEMENT * elements * (2.0 + 2.0 * variables);
         let drivers = vec![
@@ -689,16 +690,18 @@ impl Calibration {
     }
 }
 
-/// Stored bytes of one iteration record (JSON and CSV row) besides its values.
-const ITERATION_BYTES: f64 = 250.0;
-/// Stored bytes of one value in an iteration record (JSON and CSV).
+// Stored sizes measured on examples/calibration-hingeless-synthetic.json (3 variables, 12
+// targets, 6 stations, 3 speeds × 6 modes; compact JSON, CSV and SVG).
+/// One iteration record besides its values: JSON ≈ 160 B, CSV row ≈ 70 B.
+const ITERATION_BYTES: f64 = 230.0;
+/// One value in an iteration record: JSON ≈ 23 B, CSV ≈ 22 B.
 const VALUE_BYTES: f64 = 45.0;
-/// Stored bytes of one target's result.
-const TARGET_BYTES: f64 = 250.0;
-/// Stored bytes of one station of the calibrated blade.
-const STATION_BYTES: f64 = 400.0;
-/// Stored bytes of one mode at one speed of the calibrated modes (JSON and the plot).
-const MODE_BYTES: f64 = 400.0;
+/// One target's result (JSON ≈ 231 B).
+const TARGET_BYTES: f64 = 230.0;
+/// One station of the calibrated document's blade (2785 B for 6).
+const STATION_BYTES: f64 = 465.0;
+/// One mode at one speed of the calibrated modes: JSON ≈ 281 B, the fan plot ≈ 550 B.
+const MODE_BYTES: f64 = 830.0;
 
 /// The failure of an evaluation outside the fit's trials, as the analysis's answer.
 fn failure(e: EvaluationError, document: &Calibration) -> AnalysisError {

@@ -1,0 +1,70 @@
+//! A `calibration` through the service: submitted, polled, its JSON and CSV fetched as the
+//! library computes them; a document the validator refuses is a 422 naming the field.
+
+use std::path::Path;
+use std::time::Duration;
+
+use rotorflutter::analysis::{AnalysisDocument, with_silent_control};
+use serde_json::{Value, json};
+
+use crate::helpers::{expect_problem, spawn_app};
+
+fn synthetic() -> Value {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/calibration-hingeless-synthetic.json");
+    let mut document: Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    // coarse: the round trip, not the physics, is under test here
+    document["blade"]["element_count"] = json!(12);
+    document
+}
+
+#[tokio::test]
+async fn a_calibration_is_queued_run_and_read_back_as_json_and_csv() {
+    let app = spawn_app();
+    let document = synthetic();
+    let id = app.submit(&document).await["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let finished = app.wait_terminal(&id, Duration::from_secs(60)).await;
+    assert_eq!(finished["status"], "succeeded", "{finished}");
+
+    let parsed = AnalysisDocument::from_value(document).unwrap();
+    let expected = with_silent_control(|c| parsed.run(c)).unwrap();
+    let response = app.get(&format!("/v1/analyses/{id}/results")).await;
+    assert_eq!(response.status(), 200);
+    let stored: Value = response.json().await.unwrap();
+    assert_eq!(stored, serde_json::to_value(&expected).unwrap());
+    assert_eq!(stored["analysis"], "calibration");
+    assert_eq!(stored["converged"], true);
+    assert_eq!(stored["variables"].as_array().unwrap().len(), 3);
+
+    let csv = app.get(&format!("/v1/analyses/{id}/results.csv")).await;
+    assert_eq!(csv.status(), 200);
+    let text = csv.text().await.unwrap();
+    assert_eq!(text, expected.to_csv());
+    assert!(text.starts_with(
+        "iteration,accepted,cost,step_norm_scaled,damping,gain_ratio,value_flap_stiffness_scale,"
+    ));
+    assert_eq!(
+        text.lines().count(),
+        stored["iterations"].as_array().unwrap().len() + 1
+    );
+}
+
+#[tokio::test]
+async fn a_calibration_with_crossed_bounds_is_refused_naming_the_field() {
+    let app = spawn_app();
+    let mut document = synthetic();
+    document["design_variables"][1]["bounds"] = json!([1.5, 0.5]);
+    let response = app.post_json("/v1/analyses", &document).await;
+    let problem = expect_problem(response, 422).await;
+    let pointers: Vec<&str> = problem["errors"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|e| e["pointer"].as_str())
+        .collect();
+    assert_eq!(pointers, ["/design_variables/1/bounds"], "{problem}");
+}

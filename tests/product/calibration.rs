@@ -1,0 +1,56 @@
+//! The shipped calibration example (examples/calibration-hingeless-synthetic.json, docs/MODEL.md
+//! §5.10): run as `rotorflutter run` runs it, it recovers the three scales its targets were
+//! made with, and its admission estimate bounds what it costs and stores.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use rotorflutter::analysis::cost;
+use rotorflutter::analysis::{AnalysisDocument, AnalysisOutput, with_silent_control};
+use serde_json::{Value, json};
+
+fn example() -> Value {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("examples/calibration-hingeless-synthetic.json");
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// The example's targets are the frequencies of the hingeless-rotor-flutter blade with
+/// EI_flap ×1.15, GJ ×0.90 and m ×1.05, rounded to 1e-6 Hz as a shake test would print them.
+#[test]
+fn the_calibration_example_recovers_its_three_scales_within_its_estimate() {
+    let document = AnalysisDocument::from_value(example()).unwrap();
+    let estimate = cost::estimate(&document);
+    let started = Instant::now();
+    let output = with_silent_control(|c| document.run(c)).unwrap();
+    let elapsed_s = started.elapsed().as_secs_f64();
+    let AnalysisOutput::Calibration(out) = &output else {
+        panic!("not a calibration");
+    };
+    assert!(out.converged, "{}", out.stop_reason);
+    for (v, truth) in out.variables.iter().zip([1.15, 0.90, 1.05]) {
+        // the targets' rounding to 1e-6 Hz leaves the scales a few 1e-8 off
+        assert!((v.value - truth).abs() < 1e-6, "{}: {}", v.name, v.value);
+    }
+    assert!(out.iteration_count <= 6, "{} trials", out.iteration_count);
+    let stored = serde_json::to_string(&output).unwrap().len()
+        + output.to_csv().len()
+        + rotorflutter::plot::render_svg(&output).len();
+    // an upper bound: the estimate counts every allowed iteration's record
+    eprintln!(
+        "estimated {:.0} B and {:.2} s, stored {stored} B in {elapsed_s:.2} s",
+        estimate.output_bytes, estimate.work_s
+    );
+    assert!(estimate.output_bytes >= stored as f64);
+    assert!(estimate.output_bytes <= 3.0 * stored as f64);
+    assert!(estimate.work_s >= elapsed_s);
+}
+
+#[test]
+fn more_iterations_than_the_bound_are_refused_at_max_iterations() {
+    let mut value = example();
+    value["max_iterations"] = json!(201);
+    let errors = AnalysisDocument::from_value(value).unwrap_err();
+    assert_eq!(errors.0.len(), 1, "{errors}");
+    assert_eq!(errors.0[0].pointer, "/max_iterations");
+}
