@@ -54,3 +54,44 @@ fn more_iterations_than_the_bound_are_refused_at_max_iterations() {
     assert_eq!(errors.0.len(), 1, "{errors}");
     assert_eq!(errors.0[0].pointer, "/max_iterations");
 }
+
+/// The stdlib Python client (examples/clients/rotorflutter_client.py) against a live
+/// `rotorflutter serve`: it prints the fitted values the library computes.
+#[test]
+fn the_python_client_prints_the_librarys_fitted_values() {
+    let mut value = example();
+    value["blade"]["element_count"] = json!(12);
+    let document = AnalysisDocument::from_value(value.clone()).unwrap();
+    let AnalysisOutput::Calibration(expected) = with_silent_control(|c| document.run(c)).unwrap()
+    else {
+        panic!("not a calibration");
+    };
+
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("calibration.json");
+    std::fs::write(&file, value.to_string()).unwrap();
+    let server = crate::spawn::Binary::start(&dir.path().join("rf.db"), &[], None);
+    let script =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples/clients/rotorflutter_client.py");
+    let out = std::process::Command::new("python3")
+        .current_dir(dir.path())
+        .arg(script)
+        .args(["--url", &server.address])
+        .arg(&file)
+        .output()
+        .expect("python3 is needed for the client tests");
+    assert!(
+        out.status.success(),
+        "{}\n{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let printed: Value = serde_json::from_slice(&out.stdout).expect("a JSON object");
+    // the server's result differs from this thread's run in the last bits (measured: an ulp)
+    for v in &expected.variables {
+        let value = printed[&v.name].as_f64().expect("a number per variable");
+        assert!((value - v.value).abs() < 1e-9 * v.value.abs(), "{printed}");
+    }
+    assert_eq!(printed.as_object().unwrap().len(), expected.variables.len());
+    drop(server);
+}
