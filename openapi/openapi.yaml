@@ -1408,7 +1408,7 @@ components:
     Identifiability:
       properties:
         relative_threshold:
-          description: '[`IDENTIFIABILITY_THRESHOLD`].'
+          description: Singular values below this fraction of the largest name an unidentifiable combination.
           format: double
           type: number
         singular_values:

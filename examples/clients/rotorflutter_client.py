@@ -311,10 +311,7 @@ def main(argv: Optional[list] = None) -> int:
     try:
         result = client.flutter_margin(document, aero_model=args.aero_model, timeout_s=args.timeout)
     except ServiceError as e:
-        print(f"error: {e}", file=sys.stderr)
-        for error in e.problem.get("errors", []):
-            print(f"  {error.get('pointer') or '/'}: {error.get('message')}", file=sys.stderr)
-        return 1
+        return _report(e)
     except ValueError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
@@ -330,14 +327,19 @@ def main(argv: Optional[list] = None) -> int:
     return 0
 
 
+def _report(e: ServiceError) -> int:
+    """Prints a refusal with every offending field; the exit status 1."""
+    print(f"error: {e}", file=sys.stderr)
+    for error in e.problem.get("errors", []):
+        print(f"  {error.get('pointer') or '/'}: {error.get('message')}", file=sys.stderr)
+    return 1
+
+
 def _calibrate(client: Client, document: dict, timeout_s: float) -> int:
     try:
         result = client.calibrate(document, timeout_s=timeout_s)
     except ServiceError as e:
-        print(f"error: {e}", file=sys.stderr)
-        for error in e.problem.get("errors", []):
-            print(f"  {error.get('pointer') or '/'}: {error.get('message')}", file=sys.stderr)
-        return 1
+        return _report(e)
     for t in result.targets:
         print(
             f"{t['mode']} at {t['rotor_speed_rad_s']:.3f} rad/s: target {t['target']:.6g}, "

@@ -52,26 +52,27 @@ fn parsed(value: Value) -> Calibration {
     }
 }
 
-/// The named modes of `blade` at `percents` of nominal as hz targets.
-fn targets_of(blade: &Value, percents: &[f64], names: &[&str]) -> Vec<Value> {
+/// The named modes of `blade` at `speeds` in `unit` (`percent_nominal` of [`NOMINAL_RPM`] or
+/// `rad_s`) as targets in Hz.
+fn targets_of(blade: &Value, unit: &str, speeds: &[f64], names: &[&str]) -> Vec<Value> {
     let doc = json!({
         "analysis": "modes",
         "blade": blade,
-        "rotor_speeds": {"unit": "percent_nominal", "nominal_rpm": NOMINAL_RPM, "values": percents},
+        "rotor_speeds": {"unit": unit, "nominal_rpm": NOMINAL_RPM, "values": speeds},
     });
     let doc = AnalysisDocument::from_value(doc).unwrap();
     let AnalysisOutput::Modes(out) = with_silent_control(|c| doc.run(c)).unwrap() else {
         panic!("not modes");
     };
     let mut targets = Vec::new();
-    for (point, &pct) in out.points.iter().zip(percents) {
+    for (point, &speed) in out.points.iter().zip(speeds) {
         for m in point
             .modes
             .iter()
             .filter(|m| names.contains(&m.name.as_str()))
         {
             targets.push(json!({
-                "mode": m.name, "rotor_speed": pct, "rotor_speed_unit": "percent_nominal",
+                "mode": m.name, "rotor_speed": speed, "rotor_speed_unit": unit,
                 "frequency": m.frequency_hz, "frequency_unit": "hz",
             }));
         }
@@ -94,7 +95,7 @@ fn synthetic_document() -> Value {
         "analysis": "calibration",
         "blade": blade,
         "nominal_rpm": NOMINAL_RPM,
-        "targets": targets_of(&truth, &PERCENTS, &["F1", "F2", "L1", "T1"]),
+        "targets": targets_of(&truth, "percent_nominal", &PERCENTS, &["F1", "F2", "L1", "T1"]),
         "design_variables": three_scales(),
     })
 }
@@ -194,7 +195,7 @@ fn a_stiffness_and_a_mass_seen_only_through_flap_frequencies_are_named_unidentif
         "analysis": "calibration",
         "blade": blade,
         "nominal_rad_s": 10.0,
-        "targets": targets_of_rad_s(&truth, &[0.0, 10.0], &["F1", "F2"]),
+        "targets": targets_of(&truth, "rad_s", &[0.0, 10.0], &["F1", "F2"]),
         "design_variables": variables,
     });
     let out = run(flap_only.clone()).unwrap();
@@ -222,38 +223,17 @@ fn a_stiffness_and_a_mass_seen_only_through_flap_frequencies_are_named_unidentif
     );
 
     let mut with_lag = flap_only;
-    with_lag["targets"] = json!(targets_of_rad_s(&truth, &[0.0, 10.0], &["F1", "F2", "L1"]));
+    with_lag["targets"] = json!(targets_of(
+        &truth,
+        "rad_s",
+        &[0.0, 10.0],
+        &["F1", "F2", "L1"]
+    ));
     let out = run(with_lag).unwrap();
     assert!(out.identifiability.unidentifiable.is_empty());
     assert!(out.converged, "{}", out.stop_reason);
     assert!((out.variables[0].value - 1.2).abs() < 1e-6);
     assert!((out.variables[1].value - 1.0).abs() < 1e-6);
-}
-
-fn targets_of_rad_s(blade: &Value, speeds: &[f64], names: &[&str]) -> Vec<Value> {
-    let doc = json!({
-        "analysis": "modes",
-        "blade": blade,
-        "rotor_speeds": {"unit": "rad_s", "values": speeds},
-    });
-    let doc = AnalysisDocument::from_value(doc).unwrap();
-    let AnalysisOutput::Modes(out) = with_silent_control(|c| doc.run(c)).unwrap() else {
-        panic!("not modes");
-    };
-    let mut targets = Vec::new();
-    for (point, &w) in out.points.iter().zip(speeds) {
-        for m in point
-            .modes
-            .iter()
-            .filter(|m| names.contains(&m.name.as_str()))
-        {
-            targets.push(json!({
-                "mode": m.name, "rotor_speed": w, "rotor_speed_unit": "rad_s",
-                "frequency": m.frequency_rad_s, "frequency_unit": "rad_s",
-            }));
-        }
-    }
-    targets
 }
 
 /// The Jacobian the fit uses, against central differences of the whole modal solves (the

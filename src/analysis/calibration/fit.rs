@@ -169,10 +169,9 @@ pub fn fit(
     let mut outcome = None;
     let mut fresh = true;
     while outcome.is_none() {
-        let j = point
-            .jacobian
-            .clone()
-            .expect("accepted points carry their Jacobian");
+        let Some(j) = point.jacobian.clone() else {
+            return Err(Stop("an accepted point came without its Jacobian".into()));
+        };
         let r = &point.residuals;
         if fresh {
             for (k, dk) in d.iter_mut().enumerate() {
@@ -195,7 +194,7 @@ pub fn fit(
                 break;
             }
         }
-        if trials.len() - 1 >= max_iterations {
+        if trials.len() > max_iterations {
             outcome = Some(Outcome::IterationLimit);
             break;
         }
@@ -226,11 +225,12 @@ pub fn fit(
             }
             None => (false, None),
         };
-        let actual = evaluated.as_ref().map(|p| c - cost(&p.residuals));
+        let trial_cost = evaluated.as_ref().map_or(f64::NAN, |p| cost(&p.residuals));
+        let actual = evaluated.as_ref().map(|_| c - trial_cost);
         let negligible = |x: f64| x.abs() <= REDUCTION_TOLERANCE * c;
         if predicted >= 0.0 && negligible(predicted) && actual.is_some_and(negligible) {
             trials.push(Trial {
-                cost: c - actual.unwrap_or(0.0),
+                cost: trial_cost,
                 step_norm_scaled: scaled_step,
                 damping: mu,
                 gain_ratio: gain,
@@ -240,12 +240,12 @@ pub fn fit(
             outcome = Some(Outcome::SmallReduction);
             break;
         }
-        if accepted {
+        if let Some(p) = evaluated.filter(|_| accepted) {
             let rho = gain.unwrap_or(1.0);
             mu *= (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / 3.0);
             nu = 2.0;
             x = trial;
-            point = evaluated.expect("an accepted trial was evaluated");
+            point = p;
             c = cost(&point.residuals);
             fresh = true;
             trials.push(Trial {
@@ -263,7 +263,7 @@ pub fn fit(
             mu *= nu;
             nu *= 2.0;
             trials.push(Trial {
-                cost: evaluated.as_ref().map_or(f64::NAN, |p| cost(&p.residuals)),
+                cost: trial_cost,
                 step_norm_scaled: scaled_step,
                 damping: mu,
                 gain_ratio: gain,

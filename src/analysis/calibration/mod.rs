@@ -99,6 +99,8 @@ impl Target {
     }
 }
 
+// A type of its own rather than a DesignVariable flattened in: serde's `flatten` cannot be
+// combined with `deny_unknown_fields`, and a misspelt field must be refused.
 /// A design variable with the bounds the fit keeps it within.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
@@ -284,7 +286,7 @@ pub struct CombinationComponent {
 
 #[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
 pub struct Identifiability {
-    /// [`IDENTIFIABILITY_THRESHOLD`].
+    /// Singular values below this fraction of the largest name an unidentifiable combination.
     pub relative_threshold: f64,
     /// Singular values of the Jacobian of the weighted relative residuals with each column
     /// times its variable's bound width, decreasing, one per variable.
