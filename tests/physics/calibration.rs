@@ -333,6 +333,8 @@ fn bounds_and_targets_that_cannot_be_met_are_refused_at_their_fields() {
     doc["targets"][0]["frequency"] = json!(-1.0);
     doc["targets"][1]["frequency_unit"] = json!("per_rev");
     doc["targets"][2]["rotor_speed_unit"] = json!("percent_nominal");
+    doc["targets"][4]["mode"] = json!("F7");
+    doc["targets"][5]["mode"] = json!("first flap");
     doc.as_object_mut().unwrap().remove("nominal_rpm");
     let errors = AnalysisDocument::from_value(doc).unwrap_err();
     let pointers: Vec<&str> = errors.0.iter().map(|e| e.pointer.as_str()).collect();
@@ -343,6 +345,8 @@ fn bounds_and_targets_that_cannot_be_met_are_refused_at_their_fields() {
         "/targets/0/frequency",
         "/targets/1/frequency_unit",
         "/targets/2/rotor_speed_unit",
+        "/targets/4/mode",
+        "/targets/5/mode",
     ] {
         assert!(
             pointers.contains(&expected),

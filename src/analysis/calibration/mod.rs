@@ -558,11 +558,26 @@ impl Analysis for Calibration {
 
 impl Calibration {
     fn validate_target(&self, t: &Target, v: &mut Validator) {
-        if t.mode.is_empty() || t.mode.len() > 16 {
-            v.error(
+        // A distributed blade's modes are F, L or T with their number in the family
+        // (crate::structure::naming); a number beyond the retained modes is never found.
+        let number = t
+            .mode
+            .strip_prefix(['F', 'L', 'T'])
+            .filter(|n| !n.starts_with('0'))
+            .and_then(|n| n.parse::<usize>().ok());
+        match (number, &self.blade) {
+            (None, _) => v.error(
                 "mode",
-                "must be a mode name of 1 to 16 characters (F1, L1, T1, …)",
-            );
+                "must name a mode as the modes analysis does: F, L or T and its number (F1, L2, T1)",
+            ),
+            (Some(n), BladeDefinition::Distributed(b)) if n > b.mode_count => v.error(
+                "mode",
+                format!(
+                    "the blade retains {} modes (mode_count), so it has no '{}'",
+                    b.mode_count, t.mode
+                ),
+            ),
+            _ => {}
         }
         v.non_negative("rotor_speed", t.rotor_speed);
         if t.rotor_speed_unit == RotorSpeedUnit::PercentNominal && self.nominal_rad_s().is_none() {
