@@ -228,19 +228,9 @@ pub fn fit(
         let trial_cost = evaluated.as_ref().map_or(f64::NAN, |p| cost(&p.residuals));
         let actual = evaluated.as_ref().map(|_| c - trial_cost);
         let negligible = |x: f64| x.abs() <= REDUCTION_TOLERANCE * c;
-        if predicted >= 0.0 && negligible(predicted) && actual.is_some_and(negligible) {
-            trials.push(Trial {
-                cost: trial_cost,
-                step_norm_scaled: scaled_step,
-                damping: mu,
-                gain_ratio: gain,
-                accepted: false,
-                values: trial,
-            });
-            outcome = Some(Outcome::SmallReduction);
-            break;
-        }
-        if let Some(p) = evaluated.filter(|_| accepted) {
+        let no_reduction =
+            predicted >= 0.0 && negligible(predicted) && actual.is_some_and(negligible);
+        if let Some(p) = evaluated.filter(|_| accepted && !no_reduction) {
             let rho = gain.unwrap_or(1.0);
             mu *= (1.0 - (2.0 * rho - 1.0).powi(3)).max(1.0 / 3.0);
             nu = 2.0;
@@ -256,12 +246,11 @@ pub fn fit(
                 accepted: true,
                 values: x.clone(),
             });
-            if small_step {
-                outcome = Some(Outcome::SmallStep);
-            }
         } else {
-            mu *= nu;
-            nu *= 2.0;
+            if !no_reduction {
+                mu *= nu;
+                nu *= 2.0;
+            }
             trials.push(Trial {
                 cost: trial_cost,
                 step_norm_scaled: scaled_step,
@@ -270,9 +259,11 @@ pub fn fit(
                 accepted: false,
                 values: trial,
             });
-            if small_step {
-                outcome = Some(Outcome::SmallStep);
-            }
+        }
+        if no_reduction {
+            outcome = Some(Outcome::SmallReduction);
+        } else if small_step {
+            outcome = Some(Outcome::SmallStep);
         }
     }
     Ok(FitResult {
