@@ -352,7 +352,9 @@ pub fn render(output: &FlutterSweepOutput) -> String {
     let colours = mode_colours(&names);
     let shown = output.plotted_results();
     let columns = shown.len().max(1);
-    let panel_width = if columns <= 2 { 420.0 } else { 330.0 };
+    // 360 px leaves a caption 420 px: "Wagner++ (wagner_inflow_periodic), n = 1 cyclic," on
+    // its line (the paper's three models and Loewy's are four columns)
+    let panel_width = if columns <= 2 { 420.0 } else { 360.0 };
     let stride = panel_width + GUTTER_PX + AXIS_ROOM_PX;
     let width = LEFT_MARGIN_PX + columns as f64 * stride - AXIS_ROOM_PX + 10.0;
     // A caption may take two lines, from its panel's left edge to the next column's tick labels.
