@@ -5,10 +5,14 @@
 //!    the definitions, read from the database.
 //! 2. [`admit`], on the blocking pool: the document parsed and validated once by the engine,
 //!    which estimates its cost from that same parse; the estimate bounded by the per-analysis
-//!    limits; and its queue row built from its canonical text, whose SHA-256 is the input hash.
+//!    limits; and its queue row. The input hash is the SHA-256 of the resolved document's
+//!    canonical text; the row stores the canonical text of the document as submitted, its
+//!    references to stored definitions kept, so that N analyses of one large stored blade store
+//!    the blade once (in `blades`), not N times.
 //!
 //! The worker that runs it (this instance or another one on a shared PostgreSQL) reads the
-//! stored canonical text, not this parse.
+//! stored text and resolves its references again at claim time ([`resolve`]): stored
+//! definitions are never changed nor deleted, so it runs the document that was admitted.
 
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -77,11 +81,13 @@ pub async fn resolve(
 }
 
 /// Accepts a resolved document: parsed and validated once, its cost estimated from that parse
-/// and bounded by the per-analysis limits, and its queue row. CPU-bound: call it on the
-/// blocking pool.
+/// and bounded by the per-analysis limits, and its queue row, which stores `submitted` (the
+/// canonical text of the document before [`resolve`]) when that is the shorter: a reference
+/// instead of a copy of the definition. CPU-bound: call it on the blocking pool.
 pub fn admit(
     shared: &Shared,
     document: &Value,
+    submitted: String,
     created_at: i64,
 ) -> Result<Admitted, ValidationErrors> {
     let accepted = shared.engine.accept(document)?;
@@ -90,13 +96,19 @@ pub fn admit(
         shared.config.limits.check(estimate)?;
     }
     let text = canonical(document);
+    let input_hash = sha256_hex(text.as_bytes());
+    let stored = if submitted.len() < text.len() {
+        submitted
+    } else {
+        text
+    };
     let work_s = accepted.estimate.as_ref().map_or(0.0, |e| e.work_s);
     Ok(Admitted {
         analysis: NewAnalysis {
             id: uuid::Uuid::now_v7().to_string(),
             kind: accepted.kind,
-            input_hash: sha256_hex(text.as_bytes()),
-            document: text,
+            input_hash,
+            document: stored,
             points_total: i64::try_from(accepted.point_count).unwrap_or(i64::MAX),
             created_at,
             estimated_ms: (work_s * 1e3).ceil() as i64,

@@ -198,8 +198,78 @@ pub fn stored_document(new: &NewAnalysis, reused: bool) -> &str {
     if reused { "" } else { &new.document }
 }
 
-/// Commits a submission: the idempotency key check, result reuse, the capacity check and the
-/// insert happen in one write transaction.
+/// Whether an input's result is stored already (a new row with that input reuses it).
+async fn is_reusable(conn: &mut Conn, input_hash: &str) -> Result<bool, sqlx::Error> {
+    Ok(
+        sqlx::query("SELECT 1 AS present FROM results WHERE input_hash = $1")
+            .bind(input_hash)
+            .fetch_optional(&mut *conn)
+            .await?
+            .is_some(),
+    )
+}
+
+/// The rows one submission creates, as [`insert_rows`] decided them.
+pub struct Inserted {
+    /// Whether each row reused a stored result (in the order given).
+    pub reused: Vec<bool>,
+}
+
+/// The one way an analysis row is created, for `POST /v1/analyses` and every member of a
+/// study alike: the queue's capacity is checked for all the rows of the submission at once, then
+/// each is inserted (queued, or succeeded at once when its result is stored). Every row counts:
+/// one that reuses a stored result too, so that a flood of repeats is held by the same cap as a
+/// flood of new work, not only by the size quota. Runs in the caller's transaction, under
+/// the submission lock of [`super::db::begin_serialised`]; `None` when the queue has no room
+/// (nothing is written).
+pub async fn insert_rows(
+    tx: &mut Conn,
+    rows: &[&NewAnalysis],
+    capacity: u32,
+) -> Result<Option<Inserted>, sqlx::Error> {
+    let unfinished: i64 =
+        sqlx::query("SELECT COUNT(*) AS n FROM analyses WHERE status IN ('queued', 'running')")
+            .fetch_one(&mut *tx)
+            .await?
+            .try_get("n")?;
+    let wanted = unfinished.saturating_add(i64::try_from(rows.len()).unwrap_or(i64::MAX));
+    if wanted > i64::from(capacity) {
+        return Ok(None);
+    }
+    let mut reused = Vec::with_capacity(rows.len());
+    for new in rows {
+        let reusable = is_reusable(tx, &new.input_hash).await?;
+        let (status, at) = if reusable {
+            (Status::Succeeded, Some(new.created_at))
+        } else {
+            (Status::Queued, None)
+        };
+        sqlx::query(
+            "INSERT INTO analyses (id, kind, status, document, input_hash, points_total, \
+             points_done, reused_result, created_at, started_at, finished_at, estimated_ms) \
+             VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12)",
+        )
+        .bind(&new.id)
+        .bind(&new.kind)
+        .bind(status.as_str())
+        .bind(stored_document(new, reusable))
+        .bind(&new.input_hash)
+        .bind(new.points_total)
+        .bind(if reusable { new.points_total } else { 0 })
+        .bind(i64::from(reusable))
+        .bind(new.created_at)
+        .bind(at)
+        .bind(at)
+        .bind(new.estimated_ms.max(0))
+        .execute(&mut *tx)
+        .await?;
+        reused.push(reusable);
+    }
+    Ok(Some(Inserted { reused }))
+}
+
+/// Commits a submission: the idempotency key check and the row ([`insert_rows`]: the
+/// capacity check, result reuse and the insert) happen in one write transaction.
 pub async fn submit(
     pool: &Pool,
     new: NewAnalysis,
@@ -214,46 +284,10 @@ pub async fn submit(
         tx.rollback().await?;
         return Ok(outcome);
     }
-    let reusable = sqlx::query("SELECT 1 AS present FROM results WHERE input_hash = $1")
-        .bind(&new.input_hash)
-        .fetch_optional(&mut *tx)
-        .await?
-        .is_some();
-    if !reusable {
-        let unfinished: i64 =
-            sqlx::query("SELECT COUNT(*) AS n FROM analyses WHERE status IN ('queued', 'running')")
-                .fetch_one(&mut *tx)
-                .await?
-                .try_get("n")?;
-        if unfinished >= i64::from(capacity) {
-            tx.rollback().await?;
-            return Ok(SubmitOutcome::QueueFull);
-        }
+    if insert_rows(&mut tx, &[&new], capacity).await?.is_none() {
+        tx.rollback().await?;
+        return Ok(SubmitOutcome::QueueFull);
     }
-    let (status, at) = if reusable {
-        (Status::Succeeded, Some(new.created_at))
-    } else {
-        (Status::Queued, None)
-    };
-    sqlx::query(
-        "INSERT INTO analyses (id, kind, status, document, input_hash, points_total, points_done, \
-         reused_result, created_at, started_at, finished_at, estimated_ms) \
-         VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12)",
-    )
-    .bind(&new.id)
-    .bind(&new.kind)
-    .bind(status.as_str())
-    .bind(stored_document(&new, reusable))
-    .bind(&new.input_hash)
-    .bind(new.points_total)
-    .bind(if reusable { new.points_total } else { 0 })
-    .bind(i64::from(reusable))
-    .bind(new.created_at)
-    .bind(at)
-    .bind(at)
-    .bind(new.estimated_ms.max(0))
-    .execute(&mut *tx)
-    .await?;
     if let Some(key) = key {
         sqlx::query(
             "INSERT INTO idempotency_keys (idempotency_key, request_hash, analysis_id, created_at) \
@@ -273,6 +307,7 @@ pub async fn submit(
     Ok(SubmitOutcome::Created(row))
 }
 
+/// One analysis by id.
 pub async fn get(pool: &Pool, id: &str) -> Result<Option<AnalysisRow>, sqlx::Error> {
     let mut conn = pool.acquire().await?;
     row_by_id(&mut conn, id).await

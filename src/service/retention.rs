@@ -7,7 +7,8 @@
 //! - **Quota.** On SQLite the database's content is `(page_count - freelist_count) x page_size`
 //!   (pages in use; SQLite reuses freed pages, so the file stops growing at about the quota). On
 //!   PostgreSQL it is the stored size (`pg_column_size`, after compression) of what grows with
-//!   use: the results' four forms and the analyses' documents. Not `pg_database_size`: a
+//!   use: the results' four forms, the analyses' documents, the stored blades' and rotors'
+//!   definitions and the studies' variants and axes. Not `pg_database_size`: a
 //!   DELETE there leaves dead tuples whose space is reused but never returned, so the size would
 //!   not fall after an eviction and every finished analysis would be evicted; measured by live
 //!   rows, eviction stops at the target and (with autovacuum reusing the space) the database
@@ -15,8 +16,8 @@
 //!   exceeds `quota_bytes` the oldest finished analyses are evicted, as above, in batches of
 //!   [`EVICTION_BATCH`], until it is below [`QUOTA_TARGET`] of the quota; when nothing finished is
 //!   left to evict, new work is answered `507 storage-full` with `Retry-After` (the queue's own
-//!   analyses then finish and become evictable). The check runs before every write of new work and
-//!   in the background task.
+//!   analyses then finish and become evictable). The check runs before every write of new work,
+//!   counting what that write adds ([`ensure_room`]), and in the background task.
 //! - **DELETE** of a succeeded or failed analysis removes it the same way at once.
 //!
 //! Unfinished analyses (queued, running) and stored blades and rotors are never deleted.
@@ -58,7 +59,11 @@ pub async fn used_bytes(pool: &Pool) -> Result<u64, sqlx::Error> {
              (SELECT COALESCE(SUM(pg_column_size(output_json) + pg_column_size(output_csv) \
                  + COALESCE(pg_column_size(onsets_json), 0) \
                  + COALESCE(pg_column_size(output_svg), 0)), 0) FROM results) \
-             + (SELECT COALESCE(SUM(pg_column_size(document)), 0) FROM analyses) AS used"
+             + (SELECT COALESCE(SUM(pg_column_size(document)), 0) FROM analyses) \
+             + (SELECT COALESCE(SUM(pg_column_size(definition)), 0) FROM blades) \
+             + (SELECT COALESCE(SUM(pg_column_size(definition)), 0) FROM rotors) \
+             + (SELECT COALESCE(SUM(pg_column_size(variant)), 0) FROM study_members) \
+             + (SELECT COALESCE(SUM(pg_column_size(axes)), 0) FROM studies) AS used"
         }
     };
     let rows = sqlx::query(sql).fetch_all(pool).await?;
@@ -155,19 +160,44 @@ pub async fn enforce_quota(pool: &Pool, quota_bytes: u64) -> Result<(u64, usize)
     Ok((used, evicted))
 }
 
-/// Before new work is written: room on the file system, the same database file, and content
-/// within the quota (evicting the oldest finished analyses if need be).
-pub async fn ensure_room(shared: &Shared) -> Result<(), Problem> {
+/// The bytes a row is counted at besides its text: its id, hash, timestamps and the index
+/// entries (about 200 bytes on both engines), so that rows with no document (a reused result)
+/// count too.
+pub const ROW_OVERHEAD_BYTES: u64 = 256;
+
+/// What a submission writes, as the quota counts it: the texts of its rows and
+/// [`ROW_OVERHEAD_BYTES`] per row.
+pub fn incoming_bytes<'a>(texts: impl IntoIterator<Item = &'a str>) -> u64 {
+    texts.into_iter().fold(0u64, |sum, text| {
+        sum.saturating_add(text.len() as u64)
+            .saturating_add(ROW_OVERHEAD_BYTES)
+    })
+}
+
+/// Before new work is written: room on the file system, the same database file, and room within
+/// the quota for the `incoming` bytes it writes (evicting the oldest finished analyses if need
+/// be). Every path that creates rows (an analysis, a study and its members, a stored
+/// definition) calls it with what it is about to write, so that the quota holds after the
+/// write, not only before it.
+pub async fn ensure_room(shared: &Shared, incoming: u64) -> Result<(), Problem> {
     shared.storage.check_writable()?;
     let quota = shared.config.quota_bytes;
-    let (used, _) = enforce_quota(&shared.pool, quota).await?;
-    if used > quota {
-        let detail = format!(
-            "the database holds {used} bytes, more than its quota of {quota}, and nothing \
-             finished is left to evict; retry when queued analyses have finished"
-        );
+    let storage_full = |detail: String| {
         shared.storage.note_failure(&detail);
-        return Err(Problem::new(Kind::StorageFull, detail).retry_after(STORAGE_RETRY_AFTER_S));
+        Problem::new(Kind::StorageFull, detail).retry_after(STORAGE_RETRY_AFTER_S)
+    };
+    if incoming > quota {
+        return Err(storage_full(format!(
+            "this request writes about {incoming} bytes, more than the database's quota of {quota}"
+        )));
+    }
+    let (used, _) = enforce_quota(&shared.pool, quota - incoming).await?;
+    if used + incoming > quota {
+        return Err(storage_full(format!(
+            "the database holds {used} bytes and this request writes about {incoming} more, \
+             above its quota of {quota}, and nothing finished is left to evict; retry when \
+             queued analyses have finished"
+        )));
     }
     Ok(())
 }

@@ -3,8 +3,9 @@
 //!
 //! A study is committed in one transaction under the submission lock of
 //! [`super::db::begin_serialised`]: the key check, each member's result reuse, the queue's
-//! capacity (for the members that will be queued) and every insert, so that a study is queued
-//! whole or not at all. The member rows are written as [`super::queue::submit`] writes one.
+//! capacity (every member counts, as every submission does) and every insert, so that a study is
+//! queued whole or not at all. The member rows are written by [`super::queue::insert_rows`], the
+//! one way an analysis row is created.
 
 use sqlx::Row;
 
@@ -134,28 +135,12 @@ pub async fn submit(
         tx.rollback().await?;
         return Ok(outcome);
     }
-    let mut reusable = Vec::with_capacity(study.members.len());
-    for member in &study.members {
-        let found = sqlx::query("SELECT 1 AS present FROM results WHERE input_hash = $1")
-            .bind(&member.analysis.input_hash)
-            .fetch_optional(&mut *tx)
-            .await?
-            .is_some();
-        reusable.push(found);
-    }
-    let queued = reusable.iter().filter(|r| !**r).count();
-    if queued > 0 {
-        let unfinished: i64 =
-            sqlx::query("SELECT COUNT(*) AS n FROM analyses WHERE status IN ('queued', 'running')")
-                .fetch_one(&mut *tx)
-                .await?
-                .try_get("n")?;
-        let wanted = unfinished.saturating_add(i64::try_from(queued).unwrap_or(i64::MAX));
-        if wanted > i64::from(capacity) {
-            tx.rollback().await?;
-            return Ok(StudyOutcome::QueueFull);
-        }
-    }
+    let rows: Vec<&NewAnalysis> = study.members.iter().map(|m| &m.analysis).collect();
+    let Some(inserted) = super::queue::insert_rows(&mut tx, &rows, capacity).await? else {
+        tx.rollback().await?;
+        return Ok(StudyOutcome::QueueFull);
+    };
+    let queued = inserted.reused.iter().filter(|r| !**r).count();
     let member_count = i64::try_from(study.members.len()).unwrap_or(i64::MAX);
     sqlx::query(
         "INSERT INTO studies (id, variant_form, axes, member_count, created_at) \
@@ -168,40 +153,14 @@ pub async fn submit(
     .bind(study.created_at)
     .execute(&mut *tx)
     .await?;
-    for (member, reused) in study.members.iter().zip(&reusable) {
-        let new = &member.analysis;
-        let (status, at) = if *reused {
-            (Status::Succeeded, Some(new.created_at))
-        } else {
-            (Status::Queued, None)
-        };
-        // the statement of queue::submit: a member is an ordinary analysis
-        sqlx::query(
-            "INSERT INTO analyses (id, kind, status, document, input_hash, points_total, \
-             points_done, reused_result, created_at, started_at, finished_at, estimated_ms) \
-             VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11, $12)",
-        )
-        .bind(&new.id)
-        .bind(&new.kind)
-        .bind(status.as_str())
-        .bind(super::queue::stored_document(new, *reused))
-        .bind(&new.input_hash)
-        .bind(new.points_total)
-        .bind(if *reused { new.points_total } else { 0 })
-        .bind(i64::from(*reused))
-        .bind(new.created_at)
-        .bind(at)
-        .bind(at)
-        .bind(new.estimated_ms.max(0))
-        .execute(&mut *tx)
-        .await?;
+    for member in &study.members {
         sqlx::query(
             "INSERT INTO study_members (study_id, variant_index, analysis_id, variant) \
              VALUES ($1, $2, $3, $4)",
         )
         .bind(&study.id)
         .bind(member.index)
-        .bind(&new.id)
+        .bind(&member.analysis.id)
         .bind(&member.variant)
         .execute(&mut *tx)
         .await?;

@@ -29,6 +29,7 @@ use std::time::{Duration, Instant};
 use serde_json::Value;
 use tokio::runtime::Handle;
 
+use super::admission::{self, Definitions};
 use super::config::MAX_WORKERS;
 use super::engine::Finished;
 use super::queue::{self, Claimed, Lease, Status, StoredResult};
@@ -175,7 +176,10 @@ fn run_one(shared: &Shared, rt: &Handle, job: Claimed) {
 
     let ending = match serde_json::from_str::<Value>(&job.document) {
         Err(e) => Ending::Failed(format!("the stored document cannot be read: {e}")),
-        Ok(document) => execute(shared, rt, &job, &handle, &document),
+        Ok(mut document) => match resolve_stored(shared, rt, &mut document) {
+            Err(reason) => Ending::Failed(reason),
+            Ok(()) => execute(shared, rt, &job, &handle, &document),
+        },
     };
     // What a poll showed last (the worker's counters, fresher than the row): a failed or
     // cancelled analysis keeps it instead of stepping back to the row's last write. The run
@@ -283,6 +287,23 @@ fn run_one(shared: &Shared, rt: &Handle, job: Claimed) {
         Err(error) => tracing::error!(outcome, %error, "cannot record the end of an analysis"),
     }
     shared.announce();
+}
+
+/// A row stores its document as submitted, with references to stored definitions
+/// (crate::service::admission): they are resolved here, at claim time, into the document that
+/// was admitted (stored definitions never change).
+fn resolve_stored(shared: &Shared, rt: &Handle, document: &mut Value) -> Result<(), String> {
+    let mut known = Definitions::default();
+    match rt.block_on(admission::resolve(shared, &mut known, document)) {
+        Ok(Ok(())) => Ok(()),
+        Ok(Err(errors)) => Err(format!(
+            "a stored definition the document references cannot be resolved: {}",
+            errors
+        )),
+        Err(e) => Err(format!(
+            "the stored definitions the document references cannot be read: {e}"
+        )),
+    }
 }
 
 fn execute(

@@ -5,6 +5,7 @@
 mod auth;
 mod bounded;
 mod cancel;
+mod counted;
 mod csv;
 mod definitions;
 mod docs;

@@ -1,7 +1,10 @@
 //! A bounded queue: when `queue_capacity` analyses are queued or running, a submission gets 503
-//! with Retry-After, and is accepted again once there is room.
+//! with Retry-After (every submission: one that would reuse a stored result and a study's
+//! members too), and is accepted again once there is room.
 
 use std::time::Duration;
+
+use serde_json::json;
 
 use crate::docs;
 use crate::helpers::{expect_problem, spawn_app_configured};
@@ -30,10 +33,13 @@ async fn a_full_queue_answers_503_with_retry_after() {
     let problem = expect_problem(response, 503).await;
     assert_eq!(problem["type"], "urn:rotorflutter:problem:queue-full");
 
-    // a stored result needs no room: an input identical to a succeeded one is still accepted
-    let reused = app.submit(&docs::quick()).await;
-    assert_eq!(reused["status"], "succeeded");
-    assert_eq!(reused["reused_result"], true);
+    // every submission counts against the cap, one that would reuse a stored result too (it
+    // creates a row all the same), alone or as a study's member
+    let problem = expect_problem(app.post_json("/v1/analyses", &docs::quick()).await, 503).await;
+    assert_eq!(problem["type"], "urn:rotorflutter:problem:queue-full");
+    let study = json!({ "base": docs::quick(), "variants": [{}] });
+    let problem = expect_problem(app.post_json("/v1/studies", &study).await, 503).await;
+    assert_eq!(problem["type"], "urn:rotorflutter:problem:queue-full");
 
     // cancelling makes room
     let b_id = b["id"].as_str().unwrap();
@@ -44,6 +50,10 @@ async fn a_full_queue_answers_503_with_retry_after() {
         .await
         .unwrap();
     assert!(response.status().is_success());
+    // with room, the same resubmission reuses the stored result
+    let reused = app.submit(&docs::quick()).await;
+    assert_eq!(reused["status"], "succeeded");
+    assert_eq!(reused["reused_result"], true);
     let c = app.submit(&docs::slow(32)).await;
     for x in [&a, &c] {
         let id = x["id"].as_str().unwrap();

@@ -13,6 +13,7 @@ use tokio::time::Instant;
 
 use super::{PageParams, idempotency, parse_id};
 use crate::service::admission::{self, Definitions};
+use crate::service::digest::canonical;
 use crate::service::extract::{JsonBody, QueryParams};
 use crate::service::integrity::{self, ReadFailure};
 use crate::service::problem::{Kind, Problem};
@@ -66,14 +67,16 @@ fn view(shared: &Shared, row: &AnalysisRow) -> Value {
 /// The document resolved on the runtime, then admitted on the blocking pool (its one parse);
 /// its problems answered as a validation failure.
 async fn prepare(shared: &Arc<Shared>, mut document: Value) -> Result<NewAnalysis, Problem> {
+    let submitted = canonical(&document);
     admission::resolve(shared, &mut Definitions::default(), &mut document)
         .await?
         .map_err(Problem::validation)?;
     let shared = Arc::clone(shared);
-    let admitted =
-        tokio::task::spawn_blocking(move || admission::admit(&shared, &document, now_ms()))
-            .await
-            .map_err(Problem::internal)?;
+    let admitted = tokio::task::spawn_blocking(move || {
+        admission::admit(&shared, &document, submitted, now_ms())
+    })
+    .await
+    .map_err(Problem::internal)?;
     admitted.map(|a| a.analysis).map_err(Problem::validation)
 }
 
@@ -135,7 +138,7 @@ pub async fn submit(
     }
     let new = prepare(&shared, body).await?;
     // the file, the free space and the quota, just before the write
-    retention::ensure_room(&shared).await?;
+    retention::ensure_room(&shared, retention::incoming_bytes([new.document.as_str()])).await?;
     let outcome = queue::submit(
         &shared.pool,
         new,

@@ -12,6 +12,7 @@ use serde_json::{Value, json};
 use super::{PageParams, parse_id};
 use crate::service::engine::Definition;
 use crate::service::problem::Problem;
+use crate::service::retention;
 use crate::service::state::Shared;
 use crate::service::store::{self, DefinitionRow, DefinitionSummary, MAX_NAME_CHARS};
 use crate::service::time::{now_ms, rfc3339};
@@ -110,7 +111,8 @@ pub async fn create(
         definition: body.to_string(),
         created_at: now_ms(),
     };
-    crate::service::retention::ensure_room(&shared).await?;
+    let incoming = retention::incoming_bytes([row.definition.as_str()]);
+    retention::ensure_room(&shared, incoming).await?;
     store::insert(&shared.pool, kind, &row).await?;
     let location = format!("{}/{}", base(kind), row.id);
     let mut response = (StatusCode::CREATED, Json(view(kind, &row))).into_response();

@@ -13,6 +13,7 @@ use serde_json::Value;
 
 use super::{PageParams, idempotency, parse_id};
 use crate::service::admission::{self, Definitions};
+use crate::service::digest::canonical;
 use crate::service::extract::{JsonBody, QueryParams};
 use crate::service::integrity::{self, ReadFailure};
 use crate::service::problem::Problem;
@@ -211,7 +212,9 @@ async fn prepare(shared: &Arc<Shared>, body: Value) -> Result<NewStudy, Problem>
     let mut known = Definitions::default();
     let mut resolved = Vec::with_capacity(expanded.members.len());
     for draft in &mut expanded.members {
-        resolved.push(admission::resolve(shared, &mut known, &mut draft.document).await?);
+        let submitted = canonical(&draft.document);
+        let outcome = admission::resolve(shared, &mut known, &mut draft.document).await?;
+        resolved.push(outcome.map(|()| submitted));
     }
     let shared = Arc::clone(shared);
     tokio::task::spawn_blocking(move || {
@@ -221,7 +224,10 @@ async fn prepare(shared: &Arc<Shared>, body: Value) -> Result<NewStudy, Problem>
         let mut members = Vec::with_capacity(expanded.members.len());
         let mut total_work_s = 0.0;
         for (draft, resolved) in expanded.members.iter().zip(resolved) {
-            match resolved.and_then(|()| admission::admit(&shared, &draft.document, created_at)) {
+            let admitted = resolved.and_then(|submitted| {
+                admission::admit(&shared, &draft.document, submitted, created_at)
+            });
+            match admitted {
                 Ok(admitted) => {
                     total_work_s += admitted.work_s;
                     members.push(NewMember {
@@ -331,7 +337,15 @@ pub async fn submit(
         return respond(&shared, outcome).await;
     }
     let new = prepare(&shared, body).await?;
-    retention::ensure_room(&shared).await?;
+    let texts = new
+        .members
+        .iter()
+        .flat_map(|m| [m.analysis.document.as_str(), &m.variant]);
+    retention::ensure_room(
+        &shared,
+        retention::incoming_bytes(texts.chain([new.axes.as_str()])),
+    )
+    .await?;
     let outcome = study_store::submit(
         &shared.pool,
         new,

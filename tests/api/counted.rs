@@ -1,0 +1,158 @@
+//! Stored bytes counted where they are created (docs/OPERATIONS.md, "Slow clients, disks,
+//! integrity and retention"): every path that creates rows checks the size quota with what it is
+//! about to write, and a queued analysis stores its references to stored definitions, not a
+//! copy of each, resolving them when it is claimed. On both backends.
+
+use std::time::Duration;
+
+use serde_json::{Value, json};
+use sqlx::Row;
+
+use crate::helpers::{TestApp, connect, expect_problem, spawn_app_configured};
+
+/// The articulated blade of `examples/articulated-blade.json` with `n` stations from root to
+/// tip (the first station's properties): about 270 bytes a station.
+fn blade_of_stations(n: usize) -> Value {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples")
+        .join("articulated-blade.json");
+    let text = std::fs::read_to_string(path).expect("example");
+    let mut blade = serde_json::from_str::<Value>(&text).expect("json")["blade"].clone();
+    let first = blade["stations"][0].clone();
+    let (root, tip) = (0.25, 5.0);
+    let stations: Vec<Value> = (0..n)
+        .map(|i| {
+            let mut s = first.clone();
+            s["radius_m"] = json!(root + (tip - root) * i as f64 / (n - 1) as f64);
+            s
+        })
+        .collect();
+    blade["stations"] = json!(stations);
+    blade
+}
+
+/// A three-point sweep of a four-bladed rotor of `blade` (inline or an id); `to` makes it
+/// distinct.
+fn sweep(blade: Value, to: f64) -> Value {
+    json!({
+        "analysis": "flutter_sweep",
+        "rotor": {
+            "blade": blade,
+            "blade_count": 4,
+            "nominal_rotor_speed_rad_s": 40.0,
+            "collective_deg": 8.0
+        },
+        "sweep": { "unit": "percent_nominal", "from": 80, "to": to, "count": 3 },
+        "strip_count": 4
+    })
+}
+
+/// The bytes of the analyses' stored documents.
+async fn document_bytes(app: &TestApp) -> i64 {
+    let pool = connect(&app.database).await;
+    let n: i64 =
+        sqlx::query("SELECT CAST(COALESCE(SUM(LENGTH(document)), 0) AS BIGINT) AS n FROM analyses")
+            .fetch_one(&pool)
+            .await
+            .unwrap()
+            .try_get("n")
+            .unwrap();
+    pool.close().await;
+    n
+}
+
+#[tokio::test]
+async fn a_write_larger_than_the_room_left_in_the_quota_is_507_on_every_path() {
+    let quota_bytes = 512 * 1024;
+    let app = spawn_app_configured(|c| {
+        c.workers = 1;
+        c.quota_bytes = quota_bytes;
+    });
+    // a 577 kB definition: the database held less than the quota before it, more after
+    let big = blade_of_stations(2000);
+    let problem = expect_problem(app.post_json("/v1/blades", &big).await, 507).await;
+    assert_eq!(problem["type"], "urn:rotorflutter:problem:storage-full");
+
+    // a 270 kB request whose three members would write 810 kB
+    let blade = blade_of_stations(1000);
+    let study = json!({
+        "base": sweep(blade.clone(), 110.0),
+        "variants": [{}, { "sweep": { "to": 111 } }, { "sweep": { "to": 112 } }]
+    });
+    let problem = expect_problem(app.post_json("/v1/studies", &study).await, 507).await;
+    assert_eq!(problem["type"], "urn:rotorflutter:problem:storage-full");
+    assert!(
+        problem["detail"].as_str().unwrap().contains("quota"),
+        "{problem}"
+    );
+    let studies: Value = app.get("/v1/studies").await.json().await.unwrap();
+    assert_eq!(
+        studies["items"],
+        json!([]),
+        "nothing of the study is stored"
+    );
+    assert_eq!(document_bytes(&app).await, 0);
+
+    // what fits is accepted
+    let response = app.post_json("/v1/blades", &blade).await;
+    assert_eq!(response.status(), 201);
+}
+
+#[tokio::test]
+async fn queued_analyses_of_one_stored_blade_store_the_reference_and_run_it() {
+    let app = spawn_app_configured(|c| c.workers = 1);
+    let blade = blade_of_stations(2000);
+    let response = app.post_json("/v1/blades", &blade).await;
+    assert_eq!(response.status(), 201);
+    let stored: Value = response.json().await.unwrap();
+    let definition = stored["definition"].to_string().len() as i64;
+    let blade_id = stored["id"].clone();
+
+    let submissions = 5;
+    let mut ids = Vec::new();
+    for k in 0..submissions {
+        let queued = app
+            .submit(&sweep(blade_id.clone(), 110.0 + f64::from(k)))
+            .await;
+        assert_eq!(queued["reused_result"], false);
+        ids.push(queued["id"].as_str().unwrap().to_string());
+    }
+    let bytes = document_bytes(&app).await;
+    eprintln!(
+        "{submissions} queued analyses of one {definition}-byte stored blade: {bytes} bytes of \
+         documents, {} a row",
+        bytes / i64::from(submissions)
+    );
+    assert!(
+        bytes < definition / 10,
+        "{bytes} bytes of documents for one {definition}-byte definition"
+    );
+
+    // the first runs on the blade it references, resolved when claimed; the rest are cancelled
+    for id in &ids[1..] {
+        app.client
+            .delete(app.url(&format!("/v1/analyses/{id}")))
+            .send()
+            .await
+            .unwrap();
+    }
+    let done = app.wait_terminal(&ids[0], Duration::from_secs(120)).await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+    // its input is the resolved document: the same sweep with the blade inline reuses its result
+    let inline = app.submit(&sweep(blade, 110.0)).await;
+    assert_eq!(inline["reused_result"], true, "{inline}");
+    let by_reference: Value = app
+        .get(&format!("/v1/analyses/{}/results", ids[0]))
+        .await
+        .json()
+        .await
+        .unwrap();
+    let inline_id = inline["id"].as_str().unwrap();
+    let reused: Value = app
+        .get(&format!("/v1/analyses/{inline_id}/results"))
+        .await
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(by_reference, reused);
+}
