@@ -1231,6 +1231,8 @@ components:
             type: number
           type: array
         name:
+          description: At most 32 characters (crate::validation::MAX_MODE_NAME_CHARS), no control characters.
+          maxLength: 32
           type:
           - string
           - 'null'

@@ -12,6 +12,13 @@ pub const MAX_LISTED_ERRORS: usize = 100;
 /// out; the rest are counted ("... and 12345 more").
 pub const MAX_DISPLAYED_ERRORS: usize = 10;
 
+/// The longest name a user may give a mode (a modal blade's `modes[].name`), in characters.
+/// The output copies a mode's name into every record of that mode (each sweep point's mode
+/// record and CSV row, the least-damped root, every onset's participation lists and work
+/// pairs), so the admission estimate counts the names' lengths (crate::analysis::cost) and
+/// this bound keeps each copy small.
+pub const MAX_MODE_NAME_CHARS: usize = 32;
+
 /// The largest magnitude a quantity may have, by the unit its name ends with (names carry
 /// their SI units): every number the validators take as positive or non-negative is also
 /// bounded above by its unit, and a positive one below by [`SMALLEST_FRACTION`] of that, so
@@ -354,6 +361,16 @@ impl Validator {
     /// Merges errors found by another validator.
     pub fn extend(&mut self, other: ValidationErrors) {
         self.errors.extend(other.0);
+    }
+
+    /// A user's name that the output copies: at most `max_chars` characters and no control
+    /// character (each would be escaped to six bytes in the JSON).
+    pub fn short_name(&mut self, field: &str, name: &str, max_chars: usize) {
+        if name.chars().count() > max_chars {
+            self.error(field, format!("must have at most {max_chars} characters"));
+        } else if name.chars().any(char::is_control) {
+            self.error(field, "must not contain control characters");
+        }
     }
 
     pub fn finish(self) -> Result<(), ValidationErrors> {

@@ -87,8 +87,16 @@
 //! model (a strip's closed-form harmonic response), a pitch step a time-marching of at most
 //! [`PITCH_STEP_MAX_S`] (the most its step count allows; the estimate does not refine it).
 //!
-//! Output: the stored JSON, CSV and SVG, from per-record sizes measured on the examples (a mode
-//! record with its CSV row and plot segments, a root, a mode shape's station point).
+//! Output: the stored JSON, CSV, SVG and onsets listing, from per-record sizes measured on the
+//! examples (a mode record with its CSV row and plot segments, a point's own fields, a root, an
+//! onset with its participation lists and work pairs, a mode shape's station point, a design
+//! variable's sensitivity), plus every user-supplied string each record copies, counted at its
+//! escaped length: a modal blade's mode names ([`MAX_MODE_NAME_CHARS`] at most) in every mode
+//! record, CSV row, least-damped root and onset, and the design variables' names (64 characters
+//! at most) in every sensitivity. The other strings the output carries are the service's own.
+//! Onsets are counted at [`ASSUMED_CROSSINGS_PER_MODEL`] per model and index, as for the work.
+//! `tests/product/cost_estimate.rs` holds the estimate between the stored size and four times
+//! it across random documents of every kind.
 //!
 //! The solve constants are seconds on the reference machine (the service's 2-core host, one
 //! thread per solve); docs/PERFORMANCE.md lists estimate against measured time on the examples.
@@ -100,6 +108,8 @@ use crate::analysis::flutter_sweep::{EXTRA_MODES, FlutterSweep};
 use crate::analysis::modes::Modes;
 use crate::structure::BladeDefinition;
 use crate::validation::{FieldError, ValidationErrors};
+
+pub use crate::validation::MAX_MODE_NAME_CHARS;
 
 /// Seconds per n³ of the beam's symmetric generalised eigen-solve (Cholesky, reduction, full
 /// self-adjoint EVD with vectors); measured 0.12 s at n = 500, 0.85 s at n = 1000, 6.0 s at
@@ -161,11 +171,30 @@ const SWEEP_ROOT_BYTES: f64 = 125.0;
 /// One mode at one rotor speed of a `modes` result (JSON, CSV row, plot).
 const MODES_MODE_BYTES: f64 = 450.0;
 /// One station point of a reported mode shape (measured: 342 MB for 60 speeds × 500 modes ×
-/// 101 stations).
-const SHAPE_POINT_BYTES: f64 = 113.0;
-/// One frequency of one response curve (JSON, CSV, plot; measured 557 B on the Figure 5
-/// example).
-const RESPONSE_POINT_BYTES: f64 = 550.0;
+/// 101 stations, 113 B; 120 keeps the estimate above the examples' shorter numbers' variations).
+const SHAPE_POINT_BYTES: f64 = 120.0;
+/// One sweep point's own fields besides its modes and roots (value, speeds, stability, the
+/// least-damped root, the blade phase) in the JSON.
+const SWEEP_POINT_BYTES: f64 = 330.0;
+/// One onset record's own fields (speeds, frequency, threshold, content, the discretisation
+/// check) besides its names, participation lists and work pairs.
+const ONSET_BYTES: f64 = 2600.0;
+/// Copies of each onset: the result's `onsets` and `first_onsets`, and the onsets listing.
+const ONSET_COPIES: f64 = 3.0;
+/// One mode's share in one of an onset's two participation lists, besides its name.
+const PARTICIPATION_BYTES: f64 = 32.0;
+/// One pair of modes in an onset's work pairs, besides the two names.
+const WORK_PAIR_BYTES: f64 = 64.0;
+/// One design variable's sensitivities in one mode record, besides its name.
+const SENSITIVITY_BYTES: f64 = 90.0;
+/// A generated mode name (`F1`, `T12`, `1st flap`) as a JSON string and a CSV field.
+const GENERATED_NAME_BYTES: f64 = 12.0;
+/// What every result holds whatever its size: the JSON's header fields, the CSV's header and
+/// the picture's axes, labels and legend.
+const RESULT_FIXED_BYTES: f64 = 16_000.0;
+/// One frequency of one response curve (JSON, CSV, plot; measured 557 to 565 B on the
+/// Figure 5 example and its variants, besides the fixed part).
+const RESPONSE_POINT_BYTES: f64 = 620.0;
 /// One output sample of a pitch step (eight series: JSON, CSV and plot).
 const PITCH_STEP_SAMPLE_BYTES: f64 = 300.0;
 
@@ -325,6 +354,32 @@ fn blade_size(blade: &BladeDefinition, at: &str) -> BladeSize {
             beam_drivers: Vec::new(),
             mode_driver: Driver::new(at.to_string(), 2.0),
         },
+    }
+}
+
+/// A string's bytes as a JSON string (quotes and escapes) and as a CSV field (quoted, quotes
+/// doubled), the two forms every record stores it in.
+fn copied_bytes(text: &str) -> f64 {
+    let quotes = text.chars().filter(|&c| c == '"').count();
+    let backslashes = text.chars().filter(|&c| c == '\\').count();
+    let json = text.len() + 2 + quotes + backslashes;
+    let csv = text.len() + 2 + quotes;
+    (json + csv) as f64
+}
+
+/// The mean bytes of one copy of a mode's name in a record (its JSON string and CSV field): the
+/// user's names of a modal blade, counted as given; generated names otherwise.
+fn mode_name_bytes(blade: &BladeDefinition) -> f64 {
+    match blade {
+        BladeDefinition::Modal(b) if !b.modes.is_empty() => {
+            let total: f64 = b
+                .modes
+                .iter()
+                .map(|m| m.name.as_deref().map_or(GENERATED_NAME_BYTES, copied_bytes))
+                .sum();
+            total / b.modes.len() as f64
+        }
+        _ => GENERATED_NAME_BYTES,
     }
 }
 
@@ -540,8 +595,27 @@ fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
         }
         (largest_system, drivers)
     };
-    let output_bytes =
-        points * reported_count * size.modes * SWEEP_MODE_BYTES + roots * SWEEP_ROOT_BYTES;
+    // every copy of a user's string: the mode names in each mode record and CSV row, the
+    // least-damped root and each onset, and the design variables' names in each sensitivity
+    let name = mode_name_bytes(blade);
+    let variable_names: f64 = a
+        .design_variables
+        .iter()
+        .flatten()
+        .map(|v| SENSITIVITY_BYTES + copied_bytes(&v.name))
+        .sum();
+    let mode_record = SWEEP_MODE_BYTES + name + variable_names;
+    let point = SWEEP_POINT_BYTES + name + size.modes * mode_record;
+    let pairs = size.modes * (size.modes + 1.0) / 2.0;
+    let onset = ONSET_BYTES
+        + 2.0 * name
+        + 2.0 * size.modes * (PARTICIPATION_BYTES + name)
+        + pairs * (WORK_PAIR_BYTES + 2.0 * name);
+    let onsets = ASSUMED_CROSSINGS_PER_MODEL * reported_count;
+    let output_bytes = RESULT_FIXED_BYTES
+        + points * reported_count * point
+        + roots * SWEEP_ROOT_BYTES
+        + onsets * ONSET_COPIES * onset;
     CostEstimate {
         work_s,
         work_drivers,
@@ -584,7 +658,8 @@ fn modes_cost(a: &Modes) -> CostEstimate {
         work_drivers,
         largest_solve_s: beam_solve,
         solve_drivers: size.beam_drivers.clone(),
-        output_bytes: speeds * size.modes * (MODES_MODE_BYTES + shape),
+        output_bytes: RESULT_FIXED_BYTES
+            + speeds * size.modes * (MODES_MODE_BYTES + mode_name_bytes(&a.blade) + shape),
         output_drivers,
     }
 }
@@ -608,7 +683,7 @@ pub fn estimate(document: &AnalysisDocument) -> CostEstimate {
                 work_drivers: drivers.clone(),
                 largest_solve_s: 0.0,
                 solve_drivers: Vec::new(),
-                output_bytes: points * curves * RESPONSE_POINT_BYTES,
+                output_bytes: RESULT_FIXED_BYTES + points * curves * RESPONSE_POINT_BYTES,
                 output_drivers: drivers,
             }
         }
@@ -617,7 +692,7 @@ pub fn estimate(document: &AnalysisDocument) -> CostEstimate {
             work_drivers: vec![Driver::new("/duration_s", a.duration_s.unwrap_or(0.0))],
             largest_solve_s: 0.0,
             solve_drivers: Vec::new(),
-            output_bytes: a.output_samples as f64 * PITCH_STEP_SAMPLE_BYTES,
+            output_bytes: RESULT_FIXED_BYTES + a.output_samples as f64 * PITCH_STEP_SAMPLE_BYTES,
             output_drivers: vec![Driver::new("/output_samples", a.output_samples as f64)],
         },
     }

@@ -47,7 +47,9 @@ pub struct FrequencyPoint {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct InputMode {
+    /// At most 32 characters (crate::validation::MAX_MODE_NAME_CHARS), no control characters.
     #[serde(default)]
+    #[schema(max_length = 32)]
     pub name: Option<String>,
     #[serde(default)]
     pub family: Option<ModeFamily>,
@@ -314,6 +316,9 @@ fn tributary(r: &[f64], i: usize) -> f64 {
 }
 
 fn validate_mode(m: &InputMode, stations: usize, v: &mut Validator) {
+    if let Some(name) = &m.name {
+        v.short_name("name", name, crate::validation::MAX_MODE_NAME_CHARS);
+    }
     v.positive("generalized_mass_kg", m.generalized_mass_kg);
     let damping = &crate::structure::distributed::DAMPING_RATIO;
     v.in_range(

@@ -156,3 +156,56 @@ async fn queued_analyses_of_one_stored_blade_store_the_reference_and_run_it() {
         .unwrap();
     assert_eq!(by_reference, reused);
 }
+
+/// A `modes` analysis of a two-mode modal blade whose first mode is called `name`.
+fn named_modes(name: &str) -> Value {
+    json!({
+        "analysis": "modes",
+        "blade": {
+            "type": "modal",
+            "stations": [
+                {"radius_m": 0.1, "chord_m": 0.1, "elastic_axis_chord_fraction": 0.25},
+                {"radius_m": 1.0, "chord_m": 0.1, "elastic_axis_chord_fraction": 0.25}
+            ],
+            "modes": [
+                {"name": name, "nonrotating_frequency_rad_s": 5.0, "southwell_coefficient": 1.0,
+                 "generalized_mass_kg": 1.0, "flap_m": [0.0, 1.0], "pitch_rad": [0.0, 0.0]},
+                {"nonrotating_frequency_rad_s": 20.0, "generalized_mass_kg": 1.0,
+                 "flap_m": [0.0, 0.0], "pitch_rad": [0.0, 1.0]}
+            ]
+        },
+        "rotor_speeds": {"unit": "rad_s", "from": 0.0, "to": 10.0, "count": 3}
+    })
+}
+
+/// A mode's name is copied into every record of that mode: the contract bounds it (32
+/// characters, no control character) and the estimate counts it (tests/product/cost_estimate.rs).
+#[tokio::test]
+async fn a_mode_name_the_output_would_copy_is_bounded_at_its_field() {
+    let app = spawn_app_configured(|c| c.workers = 1);
+    let longest = "ψ".repeat(rotorflutter::validation::MAX_MODE_NAME_CHARS);
+    let accepted = app.submit(&named_modes(&longest)).await;
+    let done = app
+        .wait_terminal(accepted["id"].as_str().unwrap(), Duration::from_secs(30))
+        .await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+    let result: Value = app
+        .get(&format!(
+            "/v1/analyses/{}/results",
+            accepted["id"].as_str().unwrap()
+        ))
+        .await
+        .json()
+        .await
+        .unwrap();
+    assert_eq!(result["points"][0]["modes"][0]["name"], longest.as_str());
+
+    for name in [format!("{longest}x"), "flap\n1".to_string()] {
+        let response = app.post_json("/v1/analyses", &named_modes(&name)).await;
+        let problem = expect_problem(response, 422).await;
+        assert_eq!(
+            problem["errors"][0]["pointer"], "/blade/modes/0/name",
+            "{problem}"
+        );
+    }
+}

@@ -1,6 +1,7 @@
 //! The admission estimate (crate::analysis::cost) against the runs it estimates: the system size
-//! it counts is the one the sweep reports, the output estimate is within a factor of two of
-//! the stored result, every example is admitted under the service's default limits, and the
+//! it counts is the one the sweep reports, the output estimate lies between the stored result
+//! (JSON, CSV, SVG and onsets) and four times it, on the examples and across random documents
+//! of every kind (user mode names up to their bound included), it counts the names, every example is admitted under the service's default limits, and the
 //! single-field maxima are refused at the fields that drive them, the discretisation check's
 //! re-solves are counted, and the sweep's work estimate is an upper bound of the release
 //! binary's measured CPU time within a factor of 4. `calibration` (ignored: it takes a minute
@@ -61,7 +62,7 @@ fn the_system_size_counted_is_the_one_each_sweep_reports() {
 }
 
 #[test]
-fn the_output_estimate_is_within_a_factor_two_of_the_stored_result() {
+fn the_output_estimate_bounds_the_examples_stored_results_within_a_factor_four() {
     let mut shapes = example_value("uniform-rotating-beam.json");
     shapes["mode_shapes"] = json!(true);
     let cases = [
@@ -89,10 +90,10 @@ fn the_output_estimate_is_within_a_factor_two_of_the_stored_result() {
     for (name, value) in cases {
         let document = parse(value);
         let estimate = cost::estimate(&document).output_bytes;
-        let actual = stored_bytes(&run(&document)) as f64;
+        let actual = stored_bytes_with_onsets(&run(&document)) as f64;
         let ratio = estimate / actual;
         eprintln!("{name}: estimated {estimate:.0} B, stored {actual:.0} B, ratio {ratio:.2}");
-        assert!((0.5..=2.0).contains(&ratio), "{name}: ratio {ratio:.2}");
+        assert!((1.0..=4.0).contains(&ratio), "{name}: ratio {ratio:.2}");
     }
 }
 
@@ -357,4 +358,207 @@ fn calibration() {
             estimate / measured
         );
     }
+}
+
+/// What the service stores for a result: compact JSON, CSV, SVG and the onsets listing.
+fn stored_bytes_with_onsets(output: &AnalysisOutput) -> usize {
+    stored_bytes(output) + output.onsets().map_or(0, |o| o.to_string().len())
+}
+
+/// A mode name of `len` characters, at most the contract's bound, each drawn from a few
+/// multi-byte and ASCII letters (the estimate counts bytes, JSON and CSV escapes included).
+fn mode_name(len: usize, seed: u64) -> String {
+    const LETTERS: [char; 8] = ['a', 'Z', '9', ' ', 'é', '"', ',', 'ψ'];
+    (0..len)
+        .map(|i| LETTERS[((seed >> (i % 16 * 4)) as usize + i) % LETTERS.len()])
+        .collect()
+}
+
+/// A user's modal blade of `modes` modes named by `names` (None: the generated names).
+fn modal_blade(modes: usize, names: &[Option<String>]) -> Value {
+    let stations = 5;
+    let modes: Vec<Value> = (0..modes)
+        .map(|k| {
+            let shape = |phase: f64| -> Vec<f64> {
+                (0..stations)
+                    .map(|i| {
+                        let r = i as f64 / (stations - 1) as f64;
+                        (phase + (k as f64 + 1.0) * r).sin() * r
+                    })
+                    .collect()
+            };
+            let (flap, pitch) = if k % 2 == 0 {
+                (shape(0.0), vec![0.0; stations])
+            } else {
+                (vec![0.0; stations], shape(0.3))
+            };
+            let mut m = json!({
+                "nonrotating_frequency_rad_s": 8.0 + 9.0 * k as f64,
+                "southwell_coefficient": 1.0,
+                "generalized_mass_kg": 1.0,
+                "damping_ratio": 0.01,
+                "flap_m": flap,
+                "pitch_rad": pitch
+            });
+            if let Some(Some(name)) = names.get(k) {
+                m["name"] = json!(name);
+            }
+            m
+        })
+        .collect();
+    let stations: Vec<Value> = (0..stations)
+        .map(|i| {
+            json!({
+                "radius_m": 0.5 + 4.5 * i as f64 / (stations - 1) as f64,
+                "chord_m": 0.3,
+                "elastic_axis_chord_fraction": 0.25
+            })
+        })
+        .collect();
+    json!({ "type": "modal", "stations": stations, "modes": modes })
+}
+
+/// A document of one of the kinds, small enough to run in a fraction of a second, from the
+/// drawn numbers.
+fn random_document(kind: u8, a: usize, b: usize, c: usize, flags: u8, seed: u64) -> Value {
+    let models = |choices: &[&str]| -> Vec<String> {
+        let picked: Vec<String> = choices
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| flags >> i & 1 == 1)
+            .map(|(_, m)| m.to_string())
+            .collect();
+        if picked.is_empty() {
+            vec![choices[0].to_string()]
+        } else {
+            picked
+        }
+    };
+    let names: Vec<Option<String>> = (0..6)
+        .map(|k| {
+            (flags >> (3 + k % 4) & 1 == 1).then(|| {
+                mode_name(
+                    (seed as usize >> (k * 5)) % (cost::MAX_MODE_NAME_CHARS + 1),
+                    seed ^ k as u64,
+                )
+            })
+        })
+        .collect();
+    match kind {
+        0 => {
+            let mut d = example_value("typical-section-hp1.json");
+            d["sweep"]["count"] = json!(3 + a % 14);
+            d["aero_models"] = json!(models(&["quasi_steady", "wagner"]));
+            d
+        }
+        1 => json!({
+            "analysis": "modes",
+            "blade": modal_blade(1 + b % 6, &names),
+            "rotor_speeds": { "unit": "rad_s", "from": 0.0, "to": 40.0, "count": 1 + a % 20 },
+            "mode_shapes": flags & 0x80 != 0
+        }),
+        2 => {
+            let mut d = example_value("uniform-rotating-beam.json");
+            d["rotor_speeds"]["count"] = json!(1 + a % 6);
+            d["blade"]["element_count"] = json!(4 + b % 12);
+            d["blade"]["mode_count"] = json!(1 + c % 6);
+            d["mode_shapes"] = json!(flags & 0x80 != 0);
+            d
+        }
+        3 => {
+            let mut d = example_value("seed-figure5.json");
+            d["frequencies"]["count"] = json!(2 + a * 7 % 300);
+            d
+        }
+        4 => json!({
+            "analysis": "pitch_step",
+            "section": { "semichord_m": 0.05, "elastic_axis_a_h": -0.5 },
+            "airspeed_m_s": 60.0,
+            "pitch_step_deg": 2.0,
+            "duration_s": 0.2,
+            "output_samples": 10 + a * 13 % 500
+        }),
+        _ => json!({
+            "analysis": "flutter_sweep",
+            "blade": modal_blade(2 + b % 4, &names),
+            "density_kg_m3": 1.225,
+            "sweep": { "unit": "m_s", "from": 20.0, "to": 20.0 + 40.0 * (1 + c % 5) as f64,
+                       "count": 3 + a % 10 },
+            "aero_models": models(&["quasi_steady", "wagner"]),
+            "strip_count": 2 + c % 4,
+            "discretisation_check": flags & 0x80 != 0
+        }),
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig {
+        cases: std::env::var("PROPTEST_CASES").ok().and_then(|n| n.parse().ok()).unwrap_or(48),
+        failure_persistence: None,
+        .. proptest::prelude::ProptestConfig::default()
+    })]
+
+    /// Across random documents within the contract's bounds (each kind, user mode names up to
+    /// their length bound), the estimated result is never below what is stored, and at most
+    /// four times it.
+    #[test]
+    fn the_output_estimate_bounds_the_stored_result_within_a_factor_four(
+        kind in 0u8..6,
+        a in 0usize..1000,
+        b in 0usize..1000,
+        c in 0usize..1000,
+        flags in proptest::prelude::any::<u8>(),
+        seed in proptest::prelude::any::<u64>(),
+    ) {
+        let value = random_document(kind, a, b, c, flags, seed);
+        let document = AnalysisDocument::from_value(value.clone())
+            .map_err(|e| proptest::test_runner::TestCaseError::fail(format!("{e}: {value}")))?;
+        let estimate = cost::estimate(&document).output_bytes;
+        let output = with_silent_control(|control| document.run(control));
+        let Ok(output) = output else {
+            // a document the core cannot solve stores no result
+            return Ok(());
+        };
+        let actual = stored_bytes_with_onsets(&output) as f64;
+        let ratio = estimate / actual;
+        eprintln!(
+            "kind {kind}: estimated {estimate:.0} B, stored {actual:.0} B (JSON {}, CSV {}, SVG {}, \
+             onsets {}), ratio {ratio:.2}",
+            serde_json::to_string(&output).unwrap().len(),
+            output.to_csv().len(),
+            rotorflutter::plot::render_svg(&output).len(),
+            output.onsets().map_or(0, |o| o.to_string().len()),
+        );
+        proptest::prop_assert!(
+            (1.0..=4.0).contains(&ratio),
+            "estimated {estimate:.0} B, stored {actual:.0} B (ratio {ratio:.2}): {value}"
+        );
+    }
+}
+
+/// The names a record copies are counted: a modal blade whose modes carry names of the longest
+/// length the contract allows is estimated larger, by at least one copy of each name per mode
+/// record, than the same blade with generated names.
+#[test]
+fn the_output_estimate_counts_the_users_mode_names() {
+    let long: Vec<Option<String>> = (0..4)
+        .map(|k| Some(mode_name(cost::MAX_MODE_NAME_CHARS, k)))
+        .collect();
+    let sweep = |names: &[Option<String>]| {
+        parse(json!({
+            "analysis": "flutter_sweep",
+            "blade": modal_blade(4, names),
+            "density_kg_m3": 1.225,
+            "sweep": { "unit": "m_s", "from": 20.0, "to": 60.0, "count": 50 },
+            "aero_models": ["wagner"],
+            "strip_count": 4
+        }))
+    };
+    let named = cost::estimate(&sweep(&long)).output_bytes;
+    let generated = cost::estimate(&sweep(&[])).output_bytes;
+    let copies = 50.0 * 4.0 * cost::MAX_MODE_NAME_CHARS as f64;
+    assert!(
+        named - generated >= copies,
+        "named {named:.0} B, generated {generated:.0} B"
+    );
 }
