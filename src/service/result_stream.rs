@@ -1,5 +1,5 @@
-//! A stored result's JSON, CSV or SVG sent from the database in bounded chunks, so that a
-//! connection holds one chunk of a large result, not the whole of it.
+//! A stored result's JSON, CSV, SVG or onsets sent from the database in bounded chunks, so that
+//! a connection holds one chunk of a large result, not the whole of it.
 //!
 //! Each chunk is read by its own query (no connection is held between chunks), in chunks of
 //! [`chunk_units`] units (64 Ki, or a sixteenth of the form when that is more):
@@ -23,8 +23,11 @@
 //! passes: a chunk that is then missing, or bytes that do not match the verified length and
 //! checksum, end the stream with an error.
 //!
-//! Results stored before checksums are read whole as before ([`integrity::read_result`]): their
-//! JSON is checked to be JSON, which needs all of it.
+//! The onsets listing is sent the same way. A form stored before checksums has nothing to be
+//! verified against: it is measured the same way and, when it is at most one chunk
+//! ([`MIN_CHUNK`]), read whole so that its JSON is checked to be JSON
+//! ([`integrity::read_result`]); a larger one is streamed like the others (the second pass
+//! holds it to the first pass's length and SHA-256), never held whole.
 
 use axum::body::{Body, Bytes};
 use axum::http::{HeaderValue, header};
@@ -286,10 +289,6 @@ pub async fn open(
     let Some(expected) = checksum(pool, input_hash, form).await? else {
         return Ok(None);
     };
-    let Some(expected) = expected else {
-        let whole = integrity::read_result(pool, input_hash, form).await?;
-        return Ok(whole.map(|form| form.map(Payload::Whole)));
-    };
     let (column, _) = columns(form);
     let measured = match Backend::of(pool) {
         Backend::Sqlite => measure_by_chunks(pool, input_hash, form).await?,
@@ -298,6 +297,8 @@ pub async fn open(
     let (len, sha256) = match measured {
         // deleted meanwhile
         None => return Ok(None),
+        // a form the result does not have (the onsets of another kind)
+        Some(None) if expected.is_none() => return Ok(Some(None)),
         Some(None) => {
             return Err(ReadFailure::Damaged(format!(
                 "{column} is missing but has a checksum"
@@ -305,10 +306,20 @@ pub async fn open(
         }
         Some(Some(measured)) => measured,
     };
-    if sha256 != expected {
-        return Err(ReadFailure::Damaged(format!(
-            "{column} does not match its SHA-256"
-        )));
+    match expected {
+        Some(expected) if sha256 != expected => {
+            return Err(ReadFailure::Damaged(format!(
+                "{column} does not match its SHA-256"
+            )));
+        }
+        Some(_) => {}
+        // stored before checksums: nothing to verify against but that its JSON is JSON, which
+        // needs the whole, so only a form of at most one chunk is read whole for that
+        None if len <= MIN_CHUNK as u64 => {
+            let whole = integrity::read_result(pool, input_hash, form).await?;
+            return Ok(whole.map(|form| form.map(Payload::Whole)));
+        }
+        None => {}
     }
     Ok(Some(Some(Payload::Streamed(Chunks {
         pool: pool.clone(),

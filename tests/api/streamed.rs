@@ -80,6 +80,13 @@ async fn a_result_deleted_while_it_is_sent_is_a_truncated_transfer() {
     let done = app.wait_terminal(&id, Duration::from_secs(30)).await;
     assert_eq!(done["status"], "succeeded", "{done}");
 
+    assert_truncated_when_deleted(&app, &id, "results.csv").await;
+}
+
+/// Requests `path` of analysis `id` over a small receive window, deletes the analysis once the
+/// headers arrived, and requires the body to end short of its Content-Length: a body read
+/// whole before it was sent would arrive complete.
+async fn assert_truncated_when_deleted(app: &crate::helpers::TestApp, id: &str, path: &str) {
     let socket = tokio::net::TcpSocket::new_v4().unwrap();
     socket.set_recv_buffer_size(4096).unwrap();
     let address = app.address.trim_start_matches("http://").parse().unwrap();
@@ -87,7 +94,7 @@ async fn a_result_deleted_while_it_is_sent_is_a_truncated_transfer() {
     stream
         .write_all(
             format!(
-                "GET /v1/analyses/{id}/results.csv HTTP/1.1\r\nHost: test\r\n\
+                "GET /v1/analyses/{id}/{path} HTTP/1.1\r\nHost: test\r\n\
                  Connection: close\r\n\r\n"
             )
             .as_bytes(),
@@ -137,4 +144,37 @@ async fn a_result_deleted_while_it_is_sent_is_a_truncated_transfer() {
         body < length,
         "the whole body ({body} of {length} bytes) was sent after its result was deleted"
     );
+}
+
+/// The onsets listing is streamed as the other forms are: never read whole.
+#[tokio::test]
+async fn a_large_onsets_listing_is_streamed_in_chunks() {
+    let app = spawn_app_with(Arc::new(FakeEngine), |c| c.workers = 1);
+    let id = app
+        .submit(&json!({ "analysis": "fake", "points": 10 }))
+        .await["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let done = app.wait_terminal(&id, Duration::from_secs(30)).await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+    // about 10 MB of onsets, as a sweep with many long onset records would store
+    let record = json!({ "aero_model": "wagner", "mode": "F1", "coupled_with": "F1-T1" });
+    let onsets = serde_json::to_string(&vec![record; 150_000]).unwrap();
+    let pool = connect(&app.database).await;
+    sqlx::query("UPDATE results SET onsets_json = $1, onsets_json_sha256 = $2")
+        .bind(&onsets)
+        .bind(rotorflutter::service::digest::sha256_hex(onsets.as_bytes()))
+        .execute(&pool)
+        .await
+        .unwrap();
+    pool.close().await;
+    let whole = app
+        .get(&format!("/v1/analyses/{id}/onsets"))
+        .await
+        .text()
+        .await
+        .unwrap();
+    assert_eq!(whole, onsets);
+    assert_truncated_when_deleted(&app, &id, "onsets").await;
 }

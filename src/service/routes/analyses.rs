@@ -384,18 +384,6 @@ fn found<T>(id: &str, read: Result<Option<Option<T>>, ReadFailure>) -> Result<Op
     }
 }
 
-/// One form of the result, read whole (the onsets: small, and parsed as they are read).
-async fn stored(
-    shared: &Shared,
-    id: &str,
-    form: ResultForm,
-) -> Result<(AnalysisRow, Option<String>), Problem> {
-    let row = succeeded(shared, id).await?;
-    let read = integrity::read_result(&shared.pool, &row.input_hash, form).await;
-    let body = found(&row.id, read)?;
-    Ok((row, body))
-}
-
 /// One form of the result, verified and then streamed from the database in chunks.
 async fn streamed(
     shared: &Shared,
@@ -517,7 +505,7 @@ pub async fn onsets(
     State(shared): State<Arc<Shared>>,
     Path(id): Path<String>,
 ) -> Result<Response, Problem> {
-    let (row, body) = stored(&shared, &id, ResultForm::Onsets).await?;
+    let (row, body) = streamed(&shared, &id, ResultForm::Onsets).await?;
     body.map(json_text).ok_or_else(|| {
         Problem::new(
             Kind::NotFound,
