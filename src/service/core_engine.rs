@@ -58,14 +58,79 @@ impl Engine for CoreEngine {
         let output = parsed.run(&RunControl::new(progress, cancel))?;
         // serde_json writes a non-finite number as null: a succeeded result must have none
         finite::check(&output).map_err(|e| AnalysisError::numerical(e.to_string()))?;
-        let json = serde_json::to_string(&output)
-            .map_err(|e| AnalysisError::numerical(format!("the result cannot be written: {e}")))?;
+        let json = fallible::json_text(&output)?;
         Ok(Finished {
             json,
             csv: output.to_csv(),
             onsets: output.onsets().map(|o| o.to_string()),
             svg: crate::plot::render_svg(&output),
         })
+    }
+}
+
+/// The result's JSON, its largest single allocation (tens of MB at the result limit), grown by
+/// fallible reservations: a result whose text cannot get its memory fails its analysis alone,
+/// with that reason, instead of aborting the process and every other run with it.
+mod fallible {
+    use std::collections::TryReserveError;
+    use std::io;
+
+    use serde::Serialize;
+
+    use crate::error::AnalysisError;
+
+    /// A byte buffer whose every growth is a `try_reserve` (amortised as `Vec`'s own growth).
+    #[derive(Default)]
+    pub(super) struct Buffer(pub(super) Vec<u8>);
+
+    impl Buffer {
+        pub(super) fn reserve(&mut self, additional: usize) -> Result<(), TryReserveError> {
+            self.0.try_reserve(additional)
+        }
+    }
+
+    impl io::Write for Buffer {
+        fn write(&mut self, bytes: &[u8]) -> io::Result<usize> {
+            self.reserve(bytes.len())
+                .map_err(|e| io::Error::new(io::ErrorKind::OutOfMemory, e))?;
+            self.0.extend_from_slice(bytes);
+            Ok(bytes.len())
+        }
+
+        fn flush(&mut self) -> io::Result<()> {
+            Ok(())
+        }
+    }
+
+    /// The compact JSON of `value`, or the failure that names the memory it could not get.
+    pub(super) fn json_text(value: &impl Serialize) -> Result<String, AnalysisError> {
+        let mut buffer = Buffer::default();
+        serde_json::to_writer(&mut buffer, value).map_err(|e| {
+            let written = buffer.0.len();
+            if e.is_io() {
+                AnalysisError::numerical(format!(
+                    "the result's JSON could not get its memory after {written} bytes ({e}); \
+                     ask for fewer points, modes or models"
+                ))
+            } else {
+                AnalysisError::numerical(format!("the result cannot be written: {e}"))
+            }
+        })?;
+        // serde_json writes UTF-8 only
+        String::from_utf8(buffer.0)
+            .map_err(|e| AnalysisError::numerical(format!("the result is not UTF-8: {e}")))
+    }
+
+    #[cfg(test)]
+    mod tests {
+        #[test]
+        fn the_text_is_serde_jsons_compact_form() {
+            let value = serde_json::json!({"a": [1.5, "ψ"], "b": null});
+            assert_eq!(
+                super::json_text(&value).unwrap(),
+                serde_json::to_string(&value).unwrap()
+            );
+        }
     }
 }
 

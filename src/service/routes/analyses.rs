@@ -15,7 +15,7 @@ use super::{PageParams, idempotency, parse_id};
 use crate::service::admission::{self, Definitions};
 use crate::service::digest::canonical;
 use crate::service::extract::{JsonBody, QueryParams};
-use crate::service::integrity::{self, ReadFailure};
+use crate::service::integrity::ReadFailure;
 use crate::service::problem::{Kind, Problem};
 use crate::service::queue::{
     self, AnalysisRow, CancelOutcome, NewAnalysis, ResultForm, Status, SubmitOutcome,
