@@ -139,6 +139,14 @@ fn units(backend: Backend, bytes: &[u8]) -> usize {
     }
 }
 
+/// SQLite reads a stored value whole to answer `substr` of it (it has no partial read of a
+/// column in SQL), so each chunk's query holds the whole form in this process while it runs.
+/// One such query at a time: the memory that every reader together holds is then one whole
+/// form (at most `--max-result-mib`) plus one chunk per connection, instead of a whole form per
+/// pooled connection (measured with 30 stalled readers of a 43 MB JSON, scripts/stalled_readers.sh:
+/// 268 MB above the idle server without it). PostgreSQL's copies are in its own processes.
+static SQLITE_CHUNK_READS: tokio::sync::Semaphore = tokio::sync::Semaphore::const_new(1);
+
 /// Chunk `index` (from 0) of `form`: `Ok(None)` when the result is not there, `Ok(Some(None))`
 /// when it lacks the form.
 async fn chunk(
@@ -163,6 +171,11 @@ async fn chunk(
         "SELECT {part} AS chunk, CAST(CASE WHEN {column} IS NULL THEN 1 ELSE 0 END AS BIGINT) \
          AS absent FROM results WHERE input_hash = $1"
     ));
+    // the semaphore is never closed, so `acquire` cannot fail
+    let _one_at_a_time = match Backend::of(pool) {
+        Backend::Sqlite => SQLITE_CHUNK_READS.acquire().await.ok(),
+        Backend::Postgres => None,
+    };
     let row = sqlx::query(sql)
         .bind(input_hash)
         .bind(index * units_per_chunk + 1)
@@ -331,6 +344,50 @@ pub async fn open(
     }))))
 }
 
+/// The bytes of chunks read and not yet written to their sockets, in all streams together, at
+/// most: a chunk is read only once its size is free in this budget and frees it when its last
+/// byte has been handed to the socket. hyper holds a chunk being written and may hold the next
+/// one, so without a budget every connection that stops reading holds up to two chunks (30
+/// stalled readers of a 43 MB JSON: 157 MB); with it, stalled readers together hold at most this
+/// much, and a further stream waits for room until the write timeout closes a stalled one.
+pub const CHUNK_BUDGET_BYTES: usize = 64 << 20;
+
+/// The budget's unit (a permit): 64 KiB, the smallest chunk.
+const BUDGET_UNIT: usize = 64 << 10;
+
+static BUDGET: std::sync::LazyLock<std::sync::Arc<tokio::sync::Semaphore>> =
+    std::sync::LazyLock::new(|| {
+        std::sync::Arc::new(tokio::sync::Semaphore::new(
+            CHUNK_BUDGET_BYTES / BUDGET_UNIT,
+        ))
+    });
+
+/// Room for a chunk of `units` units (bytes, or on PostgreSQL characters), at most the whole
+/// budget; `None` only if the budget were closed, which it never is.
+async fn budget(units: i64) -> Option<tokio::sync::OwnedSemaphorePermit> {
+    let whole = CHUNK_BUDGET_BYTES / BUDGET_UNIT;
+    let wanted = usize::try_from(units)
+        .unwrap_or(usize::MAX)
+        .div_ceil(BUDGET_UNIT);
+    let permits = u32::try_from(wanted.clamp(1, whole)).unwrap_or(u32::MAX);
+    std::sync::Arc::clone(&BUDGET)
+        .acquire_many_owned(permits)
+        .await
+        .ok()
+}
+
+/// A chunk with its share of the budget, freed when hyper drops the bytes.
+struct Budgeted {
+    bytes: Vec<u8>,
+    _permit: Option<tokio::sync::OwnedSemaphorePermit>,
+}
+
+impl AsRef<[u8]> for Budgeted {
+    fn as_ref(&self) -> &[u8] {
+        &self.bytes
+    }
+}
+
 /// Where the second pass is.
 struct Sending {
     chunks: Chunks,
@@ -360,6 +417,8 @@ impl Chunks {
                 return Ok(None);
             }
             let c = &s.chunks;
+            // the chunk's share of the memory budget, held until the chunk has been written
+            let permit = budget(c.size).await;
             let bytes = chunk(&c.pool, &c.input_hash, c.form, s.next, c.size)
                 .await?
                 .flatten()
@@ -376,7 +435,13 @@ impl Chunks {
             } else if s.sent > c.len {
                 return Err(StreamError::Changed);
             }
-            Ok(Some((Bytes::from(bytes), s)))
+            Ok(Some((
+                Bytes::from_owner(Budgeted {
+                    bytes,
+                    _permit: permit,
+                }),
+                s,
+            )))
         })
         .inspect_err(|error| tracing::warn!(%error, "a stored result was sent incomplete"))
     }
