@@ -29,7 +29,9 @@ cleanup() {
 trap cleanup EXIT
 
 # two malloc arenas: glibc reserves 64 MiB of address space for each arena of each thread,
-# which the address-space limit would count although no page of it is used
+# which the address-space limit would count although no page of it is used; a fixed mmap
+# threshold: blocks above 128 KiB are returned when freed, so that the resident size follows
+# the live memory instead of the allocator's retention (docs/OPERATIONS.md)
 MALLOC_ARENA_MAX=2 MALLOC_MMAP_THRESHOLD_=131072 prlimit --as=$((as_mib << 20)) -- "$bin" serve \
     --bind "127.0.0.1:$port" --database "$dir/rotorflutter.db" --workers 1 \
     --write-timeout-s 120 >"$dir/server.log" 2>&1 &
