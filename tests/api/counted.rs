@@ -8,43 +8,15 @@ use std::time::Duration;
 use serde_json::{Value, json};
 use sqlx::Row;
 
+use crate::definitions::{self, blade_of_stations};
 use crate::helpers::{TestApp, connect, expect_problem, spawn_app_configured};
 
-/// The articulated blade of `examples/articulated-blade.json` with `n` stations from root to
-/// tip (the first station's properties): about 270 bytes a station.
-fn blade_of_stations(n: usize) -> Value {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("examples")
-        .join("articulated-blade.json");
-    let text = std::fs::read_to_string(path).expect("example");
-    let mut blade = serde_json::from_str::<Value>(&text).expect("json")["blade"].clone();
-    let first = blade["stations"][0].clone();
-    let (root, tip) = (0.25, 5.0);
-    let stations: Vec<Value> = (0..n)
-        .map(|i| {
-            let mut s = first.clone();
-            s["radius_m"] = json!(root + (tip - root) * i as f64 / (n - 1) as f64);
-            s
-        })
-        .collect();
-    blade["stations"] = json!(stations);
-    blade
-}
-
-/// A three-point sweep of a four-bladed rotor of `blade` (inline or an id); `to` makes it
-/// distinct.
+/// The three-point sweep of a four-bladed rotor of `blade` (inline or an id) of
+/// `tests/api/definitions.rs`, ending at `to` per cent of nominal (distinct inputs).
 fn sweep(blade: Value, to: f64) -> Value {
-    json!({
-        "analysis": "flutter_sweep",
-        "rotor": {
-            "blade": blade,
-            "blade_count": 4,
-            "nominal_rotor_speed_rad_s": 40.0,
-            "collective_deg": 8.0
-        },
-        "sweep": { "unit": "percent_nominal", "from": 80, "to": to, "count": 3 },
-        "strip_count": 4
-    })
+    let mut document = definitions::sweep(definitions::rotor(blade));
+    document["sweep"]["to"] = json!(to);
+    document
 }
 
 /// The bytes of the analyses' stored documents.

@@ -18,7 +18,7 @@ fn blade() -> Value {
     serde_json::from_str::<Value>(&text).unwrap()["blade"].clone()
 }
 
-fn rotor(blade: Value) -> Value {
+pub(crate) fn rotor(blade: Value) -> Value {
     json!({
         "blade": blade,
         "blade_count": 4,
@@ -27,7 +27,7 @@ fn rotor(blade: Value) -> Value {
     })
 }
 
-fn sweep(rotor: Value) -> Value {
+pub(crate) fn sweep(rotor: Value) -> Value {
     json!({
         "analysis": "flutter_sweep",
         "rotor": rotor,
@@ -231,7 +231,7 @@ async fn a_study_resolves_the_stored_definitions_of_every_member() {
 
 /// [`blade`] with `n` stations (the first station's properties from root to tip): a definition
 /// of about 270 bytes a station.
-fn blade_of_stations(n: usize) -> Value {
+pub(crate) fn blade_of_stations(n: usize) -> Value {
     let mut b = blade();
     let first = b["stations"][0].clone();
     let (root, tip) = (0.25, 5.0);
