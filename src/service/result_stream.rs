@@ -1,5 +1,5 @@
-//! A stored result's JSON, CSV or SVG sent from the database in bounded chunks, so that a
-//! connection holds one chunk of a large result, not the whole of it.
+//! A stored result's JSON, CSV, SVG or onsets sent from the database in bounded chunks, so that
+//! a connection holds one chunk of a large result, not the whole of it.
 //!
 //! Each chunk is read by its own query (no connection is held between chunks), in chunks of
 //! [`chunk_units`] units (64 Ki, or a sixteenth of the form when that is more):
@@ -23,8 +23,11 @@
 //! passes: a chunk that is then missing, or bytes that do not match the verified length and
 //! checksum, end the stream with an error.
 //!
-//! Results stored before checksums are read whole as before ([`integrity::read_result`]): their
-//! JSON is checked to be JSON, which needs all of it.
+//! The onsets listing is sent the same way. A form stored before checksums has nothing to be
+//! verified against: it is measured the same way and, when it is at most one chunk
+//! ([`MIN_CHUNK`]), read whole so that its JSON is checked to be JSON
+//! ([`integrity::read_result`]); a larger one is streamed like the others (the second pass
+//! holds it to the first pass's length and SHA-256), never held whole.
 
 use axum::body::{Body, Bytes};
 use axum::http::{HeaderValue, header};
@@ -136,6 +139,14 @@ fn units(backend: Backend, bytes: &[u8]) -> usize {
     }
 }
 
+/// SQLite reads a stored value whole to answer `substr` of it (it has no partial read of a
+/// column in SQL), so each chunk's query holds the whole form in this process while it runs.
+/// One such query at a time: the memory that every reader together holds is then one whole
+/// form (at most `--max-result-mib`) plus one chunk per connection, instead of a whole form per
+/// pooled connection (measured with 30 stalled readers of a 43 MB JSON, scripts/stalled_readers.sh:
+/// 268 MB above the idle server without it). PostgreSQL's copies are in its own processes.
+static SQLITE_CHUNK_READS: tokio::sync::Semaphore = tokio::sync::Semaphore::const_new(1);
+
 /// Chunk `index` (from 0) of `form`: `Ok(None)` when the result is not there, `Ok(Some(None))`
 /// when it lacks the form.
 async fn chunk(
@@ -160,6 +171,11 @@ async fn chunk(
         "SELECT {part} AS chunk, CAST(CASE WHEN {column} IS NULL THEN 1 ELSE 0 END AS BIGINT) \
          AS absent FROM results WHERE input_hash = $1"
     ));
+    // the semaphore is never closed, so `acquire` cannot fail
+    let _one_at_a_time = match Backend::of(pool) {
+        Backend::Sqlite => SQLITE_CHUNK_READS.acquire().await.ok(),
+        Backend::Postgres => None,
+    };
     let row = sqlx::query(sql)
         .bind(input_hash)
         .bind(index * units_per_chunk + 1)
@@ -286,10 +302,6 @@ pub async fn open(
     let Some(expected) = checksum(pool, input_hash, form).await? else {
         return Ok(None);
     };
-    let Some(expected) = expected else {
-        let whole = integrity::read_result(pool, input_hash, form).await?;
-        return Ok(whole.map(|form| form.map(Payload::Whole)));
-    };
     let (column, _) = columns(form);
     let measured = match Backend::of(pool) {
         Backend::Sqlite => measure_by_chunks(pool, input_hash, form).await?,
@@ -298,6 +310,8 @@ pub async fn open(
     let (len, sha256) = match measured {
         // deleted meanwhile
         None => return Ok(None),
+        // a form the result does not have (the onsets of another kind)
+        Some(None) if expected.is_none() => return Ok(Some(None)),
         Some(None) => {
             return Err(ReadFailure::Damaged(format!(
                 "{column} is missing but has a checksum"
@@ -305,10 +319,20 @@ pub async fn open(
         }
         Some(Some(measured)) => measured,
     };
-    if sha256 != expected {
-        return Err(ReadFailure::Damaged(format!(
-            "{column} does not match its SHA-256"
-        )));
+    match expected {
+        Some(expected) if sha256 != expected => {
+            return Err(ReadFailure::Damaged(format!(
+                "{column} does not match its SHA-256"
+            )));
+        }
+        Some(_) => {}
+        // stored before checksums: nothing to verify against but that its JSON is JSON, which
+        // needs the whole, so only a form of at most one chunk is read whole for that
+        None if len <= MIN_CHUNK as u64 => {
+            let whole = integrity::read_result(pool, input_hash, form).await?;
+            return Ok(whole.map(|form| form.map(Payload::Whole)));
+        }
+        None => {}
     }
     Ok(Some(Some(Payload::Streamed(Chunks {
         pool: pool.clone(),
@@ -318,6 +342,50 @@ pub async fn open(
         len,
         sha256,
     }))))
+}
+
+/// The bytes of chunks read and not yet written to their sockets, in all streams together, at
+/// most: a chunk is read only once its size is free in this budget and frees it when its last
+/// byte has been handed to the socket. hyper holds a chunk being written and may hold the next
+/// one, so without a budget every connection that stops reading holds up to two chunks (30
+/// stalled readers of a 43 MB JSON: 157 MB); with it, stalled readers together hold at most this
+/// much, and a further stream waits for room until the write timeout closes a stalled one.
+pub const CHUNK_BUDGET_BYTES: usize = 64 << 20;
+
+/// The budget's unit (a permit): 64 KiB, the smallest chunk.
+const BUDGET_UNIT: usize = 64 << 10;
+
+static BUDGET: std::sync::LazyLock<std::sync::Arc<tokio::sync::Semaphore>> =
+    std::sync::LazyLock::new(|| {
+        std::sync::Arc::new(tokio::sync::Semaphore::new(
+            CHUNK_BUDGET_BYTES / BUDGET_UNIT,
+        ))
+    });
+
+/// Room for a chunk of `units` units (bytes, or on PostgreSQL characters), at most the whole
+/// budget; `None` only if the budget were closed, which it never is.
+async fn budget(units: i64) -> Option<tokio::sync::OwnedSemaphorePermit> {
+    let whole = CHUNK_BUDGET_BYTES / BUDGET_UNIT;
+    let wanted = usize::try_from(units)
+        .unwrap_or(usize::MAX)
+        .div_ceil(BUDGET_UNIT);
+    let permits = u32::try_from(wanted.clamp(1, whole)).unwrap_or(u32::MAX);
+    std::sync::Arc::clone(&BUDGET)
+        .acquire_many_owned(permits)
+        .await
+        .ok()
+}
+
+/// A chunk with its share of the budget, freed when hyper drops the bytes.
+struct Budgeted {
+    bytes: Vec<u8>,
+    _permit: Option<tokio::sync::OwnedSemaphorePermit>,
+}
+
+impl AsRef<[u8]> for Budgeted {
+    fn as_ref(&self) -> &[u8] {
+        &self.bytes
+    }
 }
 
 /// Where the second pass is.
@@ -349,6 +417,8 @@ impl Chunks {
                 return Ok(None);
             }
             let c = &s.chunks;
+            // the chunk's share of the memory budget, held until the chunk has been written
+            let permit = budget(c.size).await;
             let bytes = chunk(&c.pool, &c.input_hash, c.form, s.next, c.size)
                 .await?
                 .flatten()
@@ -365,7 +435,13 @@ impl Chunks {
             } else if s.sent > c.len {
                 return Err(StreamError::Changed);
             }
-            Ok(Some((Bytes::from(bytes), s)))
+            Ok(Some((
+                Bytes::from_owner(Budgeted {
+                    bytes,
+                    _permit: permit,
+                }),
+                s,
+            )))
         })
         .inspect_err(|error| tracing::warn!(%error, "a stored result was sent incomplete"))
     }

@@ -6,6 +6,7 @@ mod auth;
 mod bounded;
 mod calibration;
 mod cancel;
+mod counted;
 mod csv;
 mod definitions;
 mod docs;

@@ -13,8 +13,9 @@ use tokio::time::Instant;
 
 use super::{PageParams, idempotency, parse_id};
 use crate::service::admission::{self, Definitions};
+use crate::service::digest::canonical;
 use crate::service::extract::{JsonBody, QueryParams};
-use crate::service::integrity::{self, ReadFailure};
+use crate::service::integrity::ReadFailure;
 use crate::service::problem::{Kind, Problem};
 use crate::service::queue::{
     self, AnalysisRow, CancelOutcome, NewAnalysis, ResultForm, Status, SubmitOutcome,
@@ -66,14 +67,16 @@ fn view(shared: &Shared, row: &AnalysisRow) -> Value {
 /// The document resolved on the runtime, then admitted on the blocking pool (its one parse);
 /// its problems answered as a validation failure.
 async fn prepare(shared: &Arc<Shared>, mut document: Value) -> Result<NewAnalysis, Problem> {
+    let submitted = canonical(&document);
     admission::resolve(shared, &mut Definitions::default(), &mut document)
         .await?
         .map_err(Problem::validation)?;
     let shared = Arc::clone(shared);
-    let admitted =
-        tokio::task::spawn_blocking(move || admission::admit(&shared, &document, now_ms()))
-            .await
-            .map_err(Problem::internal)?;
+    let admitted = tokio::task::spawn_blocking(move || {
+        admission::admit(&shared, &document, submitted, now_ms())
+    })
+    .await
+    .map_err(Problem::internal)?;
     admitted.map(|a| a.analysis).map_err(Problem::validation)
 }
 
@@ -135,7 +138,7 @@ pub async fn submit(
     }
     let new = prepare(&shared, body).await?;
     // the file, the free space and the quota, just before the write
-    retention::ensure_room(&shared).await?;
+    retention::ensure_room(&shared, retention::incoming_bytes([new.document.as_str()])).await?;
     let outcome = queue::submit(
         &shared.pool,
         new,
@@ -381,18 +384,6 @@ fn found<T>(id: &str, read: Result<Option<Option<T>>, ReadFailure>) -> Result<Op
     }
 }
 
-/// One form of the result, read whole (the onsets: small, and parsed as they are read).
-async fn stored(
-    shared: &Shared,
-    id: &str,
-    form: ResultForm,
-) -> Result<(AnalysisRow, Option<String>), Problem> {
-    let row = succeeded(shared, id).await?;
-    let read = integrity::read_result(&shared.pool, &row.input_hash, form).await;
-    let body = found(&row.id, read)?;
-    Ok((row, body))
-}
-
 /// One form of the result, verified and then streamed from the database in chunks.
 async fn streamed(
     shared: &Shared,
@@ -514,7 +505,7 @@ pub async fn onsets(
     State(shared): State<Arc<Shared>>,
     Path(id): Path<String>,
 ) -> Result<Response, Problem> {
-    let (row, body) = stored(&shared, &id, ResultForm::Onsets).await?;
+    let (row, body) = streamed(&shared, &id, ResultForm::Onsets).await?;
     body.map(json_text).ok_or_else(|| {
         Problem::new(
             Kind::NotFound,
