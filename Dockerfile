@@ -41,8 +41,13 @@ COPY --from=builder /usr/local/bin/rotorflutter /usr/local/bin/rotorflutter
 
 # Listen on every interface inside the container (the default 127.0.0.1 would be unreachable
 # through a published port); the SQLite database, its WAL and the queue live on the volume.
+# glibc returns freed blocks above 128 KiB to the system and keeps two arenas, so that the
+# resident size of streamed results stays within the stated memory bound (docs/OPERATIONS.md,
+# "Thirty stalled readers": +76 MB with these, about +200 MB of retained free memory without).
 ENV ROTORFLUTTER_BIND=0.0.0.0:8080 \
-    ROTORFLUTTER_DATABASE=/data/rotorflutter.db
+    ROTORFLUTTER_DATABASE=/data/rotorflutter.db \
+    MALLOC_MMAP_THRESHOLD_=131072 \
+    MALLOC_ARENA_MAX=2
 VOLUME /data
 WORKDIR /data
 USER 10001:10001

@@ -130,6 +130,7 @@ components:
       - wagner
       - wagner_inflow
       - wagner_inflow_periodic
+      - loewy
       type: string
     AerodynamicRoots:
       description: |-
@@ -704,6 +705,14 @@ components:
           type:
           - string
           - 'null'
+        refinement:
+          description: |-
+            Where the check moved the onset by more than `warning_limit`: the finer
+            discretisations solved, in order (strips doubled again, modes raised by 4 again, then
+            both at their converged counts), each with the onset it gave; empty otherwise.
+          items:
+            $ref: '#/components/schemas/RefinementLevel'
+          type: array
         status:
           $ref: '#/components/schemas/CheckStatus'
         strip_count:
@@ -717,8 +726,18 @@ components:
           - 'null'
         unit:
           $ref: '#/components/schemas/CheckUnit'
+        unrefined_value:
+          description: |-
+            Set when the refinement converged and its value replaced the onset's: the onset at
+            the sweep's own discretisation, kept as a diagnostic.
+          format: double
+          type:
+          - number
+          - 'null'
         warning:
-          description: Either difference exceeds `warning_limit`, or the check lost the event.
+          description: |-
+            The check or its refinement lost the event, or the refinement stopped at its finest
+            discretisation with a difference still above `warning_limit`.
           type: boolean
         warning_limit:
           description: |-
@@ -735,6 +754,7 @@ components:
       - unit
       - warning_limit
       - warning
+      - refinement
       type: object
     DistributedBlade:
       additionalProperties: false
@@ -878,6 +898,34 @@ components:
       - torsion_stiffness_n_m2
       - torsional_inertia_kg_m
       type: object
+    ExactWakeOnset:
+      description: A Wagner++ onset's counterpart under Loewy's model.
+      properties:
+        difference_percent_nominal:
+          description: This onset minus Loewy's, in points of nominal rotor speed.
+          format: double
+          type:
+          - number
+          - 'null'
+        frequency_hz:
+          format: double
+          type:
+          - number
+          - 'null'
+        percent_nominal:
+          format: double
+          type:
+          - number
+          - 'null'
+        value:
+          description: |-
+            Rotor speed [rad/s] of the Loewy onset of the same mode at the same index, nearest to
+            this one; null when Loewy's model has no onset of this mode there.
+          format: double
+          type:
+          - number
+          - 'null'
+      type: object
     FieldError:
       description: One offending field.
       properties:
@@ -924,6 +972,34 @@ components:
       - lower
       - upper
       type: object
+    FlutterEquationRecord:
+      description: The flutter equation solved from a crossing of Loewy's model.
+      properties:
+        iterations:
+          description: Newton iterations; null when not solved.
+          minimum: 0
+          type:
+          - integer
+          - 'null'
+        reason:
+          description: |-
+            Why there is no neutral point (the onset is then the refined crossing of the mode's
+            frequency iteration); null when solved.
+          type:
+          - string
+          - 'null'
+        residual:
+          description: ‖T(iω_F; Ω_F)·q‖ / (‖T‖_F·‖q‖) at the neutral point; null when not solved.
+          format: double
+          type:
+          - number
+          - 'null'
+        solved:
+          description: Whether a neutral point was found in (or within half a grid step of) the bracket.
+          type: boolean
+      required:
+      - solved
+      type: object
     FlutterSweep:
       additionalProperties: false
       description: |-
@@ -959,7 +1035,10 @@ components:
         - blade
       properties:
         aero_models:
-          description: 'Default: wagner, wagner_inflow and wagner_inflow_periodic for a rotor; wagner otherwise.'
+          description: |-
+            Default: wagner, wagner_inflow and wagner_inflow_periodic for a rotor; wagner otherwise.
+            On a rotor `loewy` (the exact returning wake) is added wherever
+            wagner_inflow_periodic is swept, as its reference.
           items:
             $ref: '#/components/schemas/AeroModel'
           minItems: 1
@@ -2177,6 +2256,21 @@ components:
         eigenvalue_real:
           format: double
           type: number
+        exact_wake:
+          oneOf:
+          - $ref: '#/components/schemas/ExactWakeOnset'
+            description: |-
+              Wagner++ only: the same mode's onset at the same index under Loewy's exact returning
+              wake, the error of the paper's approximation.
+          - type: 'null'
+        flutter_equation:
+          oneOf:
+          - $ref: '#/components/schemas/FlutterEquationRecord'
+            description: |-
+              Loewy's model at the neutral threshold: the flutter equation T(iω_F; Ω_F)·q = 0 solved
+              from this crossing (docs/MODEL.md §3.6b); `value` and `frequency_hz` are then its
+              solution. Absent for the other models.
+          - type: 'null'
         frequency_hz:
           format: double
           type: number
@@ -2770,6 +2864,25 @@ components:
       - workers
       - storage
       - queue
+      type: object
+    RefinementLevel:
+      description: One discretisation the refinement solved an onset in.
+      properties:
+        mode_count:
+          minimum: 0
+          type: integer
+        strip_count:
+          minimum: 0
+          type: integer
+        value:
+          description: The onset there, in the onset's `value` unit; null where the event was lost.
+          format: double
+          type:
+          - number
+          - 'null'
+      required:
+      - strip_count
+      - mode_count
       type: object
     ResponseCurve:
       description: 'One curve: a model or a reference, at every frequency.'

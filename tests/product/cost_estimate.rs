@@ -148,10 +148,12 @@ fn a_500_point_rotor_sweep_at_the_defaults_is_admitted() {
 }
 
 /// The discretisation check solves each onset's bracket again with twice the strips and with
-/// four more modes (src/aeroelastic/convergence.rs): on the example rotor (24 elements, 6 modes,
-/// 40 strips, three models) that is about a sweep's worth of work again, and the estimate names
-/// `/discretisation_check` among the fields that drive it. Without the check the estimate is
-/// what it was before the check was counted.
+/// four more modes (crate::aeroelastic::sweep::relocate), and its refinement with four more
+/// again where that moved an onset beyond the limit: on the example rotor (24 elements, 6
+/// modes, 40 strips, the paper's three models and Loewy's) the estimate counts two to three
+/// sweeps' worth of work again (the release binary measured 8.82 s with the check against 3.08 s
+/// without, 2.9 times), and names `/discretisation_check` among the fields that drive it.
+/// Without the check the estimate is what it was before the check was counted.
 #[test]
 fn the_discretisation_checks_re_solves_are_counted() {
     let checked = example_value("hingeless-rotor-flutter.json");
@@ -164,7 +166,7 @@ fn the_discretisation_checks_re_solves_are_counted() {
         "example rotor: {:.2} s with the check, {:.2} s without (ratio {ratio:.2})",
         with.work_s, without.work_s
     );
-    assert!((1.3..4.0).contains(&ratio), "ratio {ratio:.2}");
+    assert!((1.3..5.0).contains(&ratio), "ratio {ratio:.2}");
     let named = |e: &CostEstimate| {
         e.work_drivers
             .iter()
@@ -187,45 +189,46 @@ fn the_discretisation_checks_re_solves_are_counted() {
 /// without the discretisation check, and of the example rotor with one model at a time:
 /// `/usr/bin/time -f "%U %S" target/release/rotorflutter run DOC` on the 2-core development
 /// machine (the documents without the check are the examples with `"discretisation_check":
-/// false`; one model: `"aero_models": [MODEL]`), the mean of two runs on 2026-12-22 (they
-/// differed by up to 40 % on the shortest). CPU rather than wall time: the machine is shared by other builds,
+/// false`; one model: `"aero_models": [MODEL]`), the mean of two runs on 2026-12-24, with Loewy's
+/// model swept wherever Wagner++ is and the discretisation check's refinement (they differed by
+/// up to 30 % on the shortest). CPU rather than wall time: the machine is shared by other builds,
 /// which stretch the wall times.
 const MEASURED_RELEASE_CPU_S: &[(&str, Option<&str>, bool, f64)] = &[
-    ("goland-wing.json", None, true, 0.47),
-    ("goland-wing.json", None, false, 0.27),
-    ("hingeless-rotor-flutter.json", None, true, 5.39),
-    ("hingeless-rotor-flutter.json", None, false, 2.49),
-    ("hingeless.json", None, true, 4.93),
-    ("hingeless.json", None, false, 2.79),
-    ("7ad-like.json", None, true, 7.33),
-    ("7ad-like.json", None, false, 4.60),
-    ("erato-like.json", None, true, 5.97),
-    ("erato-like.json", None, false, 3.54),
-    ("hingeless-rotor-flutter.json", Some("wagner"), true, 0.83),
-    ("hingeless-rotor-flutter.json", Some("wagner"), false, 0.23),
+    ("goland-wing.json", None, true, 0.46),
+    ("goland-wing.json", None, false, 0.24),
+    ("hingeless-rotor-flutter.json", None, true, 8.8),
+    ("hingeless-rotor-flutter.json", None, false, 3.1),
+    ("hingeless.json", None, true, 4.7),
+    ("hingeless.json", None, false, 2.8),
+    ("7ad-like.json", None, true, 9.8),
+    ("7ad-like.json", None, false, 5.0),
+    ("erato-like.json", None, true, 7.6),
+    ("erato-like.json", None, false, 4.6),
+    ("hingeless-rotor-flutter.json", Some("wagner"), true, 0.88),
+    ("hingeless-rotor-flutter.json", Some("wagner"), false, 0.19),
     (
         "hingeless-rotor-flutter.json",
         Some("wagner_inflow"),
         true,
-        1.46,
+        1.3,
     ),
     (
         "hingeless-rotor-flutter.json",
         Some("wagner_inflow"),
         false,
-        0.49,
+        0.43,
     ),
     (
         "hingeless-rotor-flutter.json",
         Some("wagner_inflow_periodic"),
         true,
-        4.62,
+        7.2,
     ),
     (
         "hingeless-rotor-flutter.json",
         Some("wagner_inflow_periodic"),
         false,
-        2.25,
+        2.3,
     ),
 ];
 
