@@ -73,20 +73,19 @@ pub(crate) fn neutral_onset(
     let mut kept: Vec<(f64, PointSetup)> = vec![(value, start)];
     let t_at = |x: f64, w: f64| -> Result<DMatrix<Complex64>, AnalysisError> {
         sweep.control.checkpoint()?;
-        if !kept.iter().any(|(v, _)| *v == x) {
-            let mut setup = sweep.evaluate(x)?.setup;
-            align_within(&kept[0].1, &mut setup, ALIGNMENT_MAC)?;
-            if kept.len() == KEPT_SETUPS {
-                kept.remove(1);
+        let at = match kept.iter().position(|(v, _)| *v == x) {
+            Some(at) => at,
+            None => {
+                let mut setup = sweep.evaluate(x)?.setup;
+                align_within(&kept[0].1, &mut setup, ALIGNMENT_MAC)?;
+                if kept.len() == KEPT_SETUPS {
+                    kept.remove(1);
+                }
+                kept.push((x, setup));
+                kept.len() - 1
             }
-            kept.push((x, setup));
-        }
-        let setup = &kept
-            .iter()
-            .find(|(v, _)| *v == x)
-            .expect("the setup at x was just kept")
-            .1;
-        flutter_matrix(setup, model, w)
+        };
+        flutter_matrix(&kept[at].1, model, w)
     };
     match solve_neutral(t_at, (value, frequency_rad_s), window) {
         Ok(Ok(point)) => Ok(NeutralSearch::Found(point)),

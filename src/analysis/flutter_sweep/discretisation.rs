@@ -100,11 +100,10 @@ pub(super) struct CheckContext<'a> {
 
 /// Crossing `c` found again with twice the strips and with [`EXTRA_MODES`] more modes
 /// (crate::aeroelastic::sweep::relocate), and refined where either moves it by more than the
-/// warning limit (docs/MODEL.md §5.5): the dimension that moved it is refined again (modes by
-/// [`EXTRA_MODES`] up to [`MAX_MODE_REFINEMENTS`] times, strips doubled up to
-/// [`MAX_STRIP_REFINEMENTS`] times) until its last step moves it by less, and the onset is
-/// solved at both converged counts; that value is written to `refined` and becomes the
-/// onset. A warning says where the budget ran out first and what it reached. An onset from
+/// warning limit (docs/MODEL.md §5.5): the modes are raised again by [`EXTRA_MODES`], up to
+/// [`MAX_MODE_REFINEMENTS`] times, until the last step moves it by less; that value is
+/// written to `refined` and becomes the onset. The strips are not refined beyond the check's
+/// doubling, so an onset it moved beyond the limit is not converged. A warning says where the budget ran out first and what it reached. An onset from
 /// the sweep's start is skipped (no bracket); a variant that fails to build or loses the
 /// event gives a `lost` check with its reason and a warning.
 pub(super) fn discretisation_check(
@@ -270,22 +269,11 @@ pub(super) fn discretisation_check(
         });
         Ok(value)
     };
-    let (mut strips_f, mut strips_converged) = (strips, true);
-    if let Some(mut last) = check.doubled_strips_value.filter(|&v| moved(c.value, v)) {
-        strips_f = 2 * strips;
-        strips_converged = false;
-        for _ in 0..MAX_STRIP_REFINEMENTS {
-            let Some(v) = solve(variants, &mut check, 2 * strips_f, 0)? else {
-                break;
-            };
-            strips_f *= 2;
-            strips_converged = !moved(last, v);
-            last = v;
-            if strips_converged {
-                break;
-            }
-        }
-    }
+    // The strips are not refined beyond the check's doubling (the budget's reason is at
+    // MAX_MODE_REFINEMENTS): an onset that it moved beyond the limit is not converged in them.
+    let strips_converged = check
+        .doubled_strips_value
+        .is_none_or(|v| !moved(c.value, v));
     let (mut extra_f, mut modes_converged) = (0, true);
     if let Some(mut last) = check
         .more_modes_value
@@ -305,47 +293,54 @@ pub(super) fn discretisation_check(
             }
         }
     }
-    let converged = strips_converged && modes_converged;
-    let finest = if converged && strips_f != strips && extra_f != 0 {
-        solve(variants, &mut check, strips_f, extra_f)?
-    } else {
-        check
+    // The onset at the most modes solved (at the sweep's strips).
+    let finest_modes = match extra_f {
+        0 => None,
+        e if e == EXTRA_MODES => check.more_modes_value,
+        e => check
             .refinement
             .iter()
             .rev()
-            .find(|l| l.strip_count == strips_f && l.mode_count == mode_count + extra_f)
-            .and_then(|l| l.value)
-            .or(match (strips_f != strips, extra_f != 0) {
-                (true, false) => check.doubled_strips_value,
-                (false, true) => check.more_modes_value,
-                _ => None,
-            })
+            .find(|l| l.strip_count == strips && l.mode_count == mode_count + e)
+            .and_then(|l| l.value),
     };
-    match finest {
-        Some(v) if converged => {
+    let stated = |v: f64| match parameter {
+        SweepParameter::RotorSpeed { nominal_rad_s } => {
+            format!("{:.3} % of nominal", 100.0 * v / nominal_rad_s)
+        }
+        SweepParameter::Airspeed => format!("{v:.4} m/s"),
+    };
+    match finest_modes {
+        Some(v) if strips_converged && modes_converged => {
             check.unrefined_value = Some(c.value);
             check.warning = false;
             *refined = Some(v);
         }
         _ => {
             check.warning = true;
-            let reached = match finest {
-                Some(v) => format!(
-                    "{} strips and {} modes give {}",
-                    strips_f,
-                    mode_count + extra_f,
-                    match parameter {
-                        SweepParameter::RotorSpeed { nominal_rad_s } =>
-                            format!("{:.3} % of nominal", 100.0 * v / nominal_rad_s),
-                        SweepParameter::Airspeed => format!("{v:.4} m/s"),
-                    }
-                ),
-                None => "the finest discretisation lost the event".into(),
-            };
+            let mut reached = Vec::new();
+            if !strips_converged && let Some(v) = check.doubled_strips_value {
+                reached.push(format!(
+                    "{} strips give {} (the strips are not refined further)",
+                    2 * strips,
+                    stated(v)
+                ));
+            }
+            if !modes_converged {
+                reached.push(match finest_modes {
+                    Some(v) => format!(
+                        "{} modes, the most the refinement solves, give {}",
+                        mode_count + extra_f,
+                        stated(v)
+                    ),
+                    None => "the refinement's finer modes lost the event".into(),
+                });
+            }
             warnings.push(format!(
                 "{what}: not converged in the discretisation within the refinement's budget: \
                  twice the strips move it by {strip_difference:+.2} and {EXTRA_MODES} more modes \
-                 by {mode_difference:+.2} {unit_name} (limit {warning_limit:.3}); {reached}"
+                 by {mode_difference:+.2} {unit_name} (limit {warning_limit:.3}); {}",
+                reached.join("; ")
             ));
         }
     }

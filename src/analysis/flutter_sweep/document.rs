@@ -90,16 +90,15 @@ pub const DISCRETISATION_WARNING_AIRSPEED_FRACTION: f64 = 0.005;
 /// Modes added by the mode-count check, and by each further step of its refinement.
 pub const EXTRA_MODES: usize = 4;
 
-/// How many times the refinement raises the modes again beyond the check's
-/// [`EXTRA_MODES`], and doubles the strips again beyond the check's doubling, while an onset
-/// still moves by more than the warning limit (crate::analysis::flutter_sweep::discretisation).
-/// Modes are cheap (the system grows by 2 states per mode); a doubling of the strips would
-/// cost the whole sweep's work several times over in its march alone (the system of 4× the
-/// strips is about 50 times as costly to solve at 40 strips and 8 modes), so the strips are
-/// not refined beyond the check: an onset that twice the strips move by more than the limit
-/// keeps its warning (the default 40 strips hold the shipped examples within 0.3 points).
+/// How many times the refinement raises the modes again beyond the check's [`EXTRA_MODES`]
+/// while an onset still moves by more than the warning limit
+/// (crate::analysis::flutter_sweep::discretisation). Modes are cheap (the system grows by 2
+/// states per mode); a doubling of the strips would cost the whole sweep's work several times
+/// over in its march alone (the system of 4× the strips is about 50 times as costly to solve
+/// at 40 strips and 8 modes), so the strips are not refined beyond the check: an onset that
+/// twice the strips move by more than the limit keeps its warning (the default 40 strips hold
+/// the shipped examples within 0.3 points).
 pub const MAX_MODE_REFINEMENTS: usize = 2;
-pub const MAX_STRIP_REFINEMENTS: usize = 0;
 
 // The bounds the validator enforces; the OpenAPI schema states the same constants
 // (src/service/openapi/bounds.rs).
