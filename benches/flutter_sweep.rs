@@ -1,5 +1,6 @@
 //! Cost of the main analysis: a 20-strip, 10-mode blade (`examples/erato-like.json`), 101
-//! sweep points, the three aerodynamic models of the paper. Criterion times the whole sweep
+//! sweep points, the three aerodynamic models of the paper (and Loewy's exact wake, which a
+//! rotor sweep adds as Wagner++'s reference). Criterion times the whole sweep
 //! at the defaults (`"fast"` solver, `aerodynamic_roots: "onsets"`) and one assemble-and-solve
 //! per model. Under `cargo bench` the run also prints, for 20 and 80 strips and for the dense
 //! solver, the fast solver listing every point's roots (`"all"`, the previous default) and
