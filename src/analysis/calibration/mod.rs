@@ -23,21 +23,22 @@
 
 pub mod evaluate;
 pub mod fit;
+pub mod output;
 
 use std::f64::consts::PI;
 
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
-use serde_json::{Value, json};
+use serde_json::json;
 
 use self::evaluate::{EvaluationError, blade_at, evaluate};
 use self::fit::{Point, Residuals, Stop};
+pub use self::output::*;
 use super::cost::{BEAM_MODEL_S_PER_ELEMENT, BEAM_SOLVE_S_PER_N3, CostEstimate, Driver};
-use super::csv::{CsvTable, number};
 use super::design_variables::{
     DesignOperation, DesignVariable, Property, apply_to_blade, validate_for,
 };
-use super::modes::{COLLECTIVE_DEG, Modes, ModesOutput, RotorSpeedUnit, RotorSpeeds};
+use super::modes::{COLLECTIVE_DEG, Modes, RotorSpeedUnit, RotorSpeeds};
 use super::{Analysis, RunControl, with_silent_control};
 use crate::error::AnalysisError;
 use crate::structure::BladeDefinition;
@@ -214,108 +215,6 @@ fn from_rad_s_factor(unit: FrequencyUnit, omega: f64) -> f64 {
         FrequencyUnit::Hz => 1.0 / (2.0 * PI),
         FrequencyUnit::PerRev => 1.0 / omega,
     }
-}
-
-/// Which bound a fitted value sits at.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, utoipa::ToSchema)]
-#[serde(rename_all = "snake_case")]
-pub enum BoundSide {
-    Lower,
-    Upper,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
-pub struct FittedVariable {
-    pub name: String,
-    pub property: Property,
-    pub operation: DesignOperation,
-    pub start_value: f64,
-    pub value: f64,
-    pub lower: f64,
-    pub upper: f64,
-    /// Set when the fitted value is at a bound: the bound, not the targets, decided it.
-    pub at_bound: Option<BoundSide>,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
-pub struct TargetResult {
-    pub mode: String,
-    pub rotor_speed_rad_s: f64,
-    pub frequency_unit: FrequencyUnit,
-    pub weight: f64,
-    /// In `frequency_unit`: the measured value, the first-guess blade's and the fitted blade's.
-    pub target: f64,
-    pub start: f64,
-    pub fitted: f64,
-    /// fitted − target, in `frequency_unit`.
-    pub residual: f64,
-    /// (fitted − target)/target.
-    pub relative_residual: f64,
-}
-
-/// One trial step of the fit (iteration 0 is the start point).
-#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
-pub struct IterationRecord {
-    pub iteration: usize,
-    /// ½ Σ (weighted relative residual)² at the trial point (null when it could not be
-    /// evaluated).
-    pub cost: Option<f64>,
-    /// ‖D·s‖ of the step (docs/MODEL.md §5.10).
-    pub step_norm_scaled: f64,
-    /// The Levenberg-Marquardt damping μ after this trial.
-    pub damping: f64,
-    pub gain_ratio: Option<f64>,
-    pub accepted: bool,
-    /// The trial point's values, in the order of `design_variables`.
-    pub values: Vec<f64>,
-}
-
-/// A combination Σ cₖ·xₖ/(bound widthₖ) of the variables (unit vector c).
-#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
-pub struct Combination {
-    /// Its singular value over the largest.
-    pub relative_singular_value: f64,
-    pub components: Vec<CombinationComponent>,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
-pub struct CombinationComponent {
-    pub design_variable: String,
-    pub coefficient: f64,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
-pub struct Identifiability {
-    /// Singular values below this fraction of the largest name an unidentifiable combination.
-    pub relative_threshold: f64,
-    /// Singular values of the Jacobian of the weighted relative residuals with each column
-    /// times its variable's bound width, decreasing, one per variable.
-    pub singular_values: Vec<f64>,
-    /// The combinations whose singular value is below the threshold.
-    pub unidentifiable: Vec<Combination>,
-}
-
-/// The `calibration` result.
-#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
-pub struct CalibrationOutput {
-    pub analysis: &'static str,
-    pub converged: bool,
-    /// Why the fit stopped.
-    pub stop_reason: String,
-    /// Trial steps taken (accepted and rejected).
-    pub iteration_count: usize,
-    pub cost: f64,
-    pub variables: Vec<FittedVariable>,
-    pub targets: Vec<TargetResult>,
-    pub iterations: Vec<IterationRecord>,
-    pub identifiability: Identifiability,
-    /// A `modes` document of the calibrated blade at the targets' rotor speeds: the variables
-    /// written into its stations and root, ready for `rotorflutter run`.
-    #[schema(value_type = Object)]
-    pub calibrated_document: Value,
-    /// That document's result: the calibrated blade's modes at the targets' speeds.
-    pub calibrated_modes: ModesOutput,
-    pub warnings: Vec<String>,
 }
 
 impl Analysis for Calibration {
@@ -782,103 +681,5 @@ impl Residuals for Problem<'_> {
                 Ok(None)
             }
         }
-    }
-}
-
-/// The scaled Jacobian's singular values and its unidentifiable combinations (module doc).
-pub fn identifiability(
-    jacobian: &DMatrix<f64>,
-    widths: &[f64],
-    variables: &[DesignVariable],
-) -> Identifiability {
-    let n = variables.len();
-    let rows = jacobian.nrows().max(n);
-    // padded with zero rows to at least n, so that V is square: with fewer targets than
-    // variables the missing singular values are zeros
-    let scaled = DMatrix::from_fn(rows, n, |i, k| {
-        if i < jacobian.nrows() {
-            jacobian[(i, k)] * widths[k]
-        } else {
-            0.0
-        }
-    });
-    let svd = scaled.svd(false, true);
-    let v_t = svd.v_t.unwrap_or_else(|| DMatrix::identity(n, n));
-    let mut order: Vec<usize> = (0..n).collect();
-    order.sort_by(|&a, &b| svd.singular_values[b].total_cmp(&svd.singular_values[a]));
-    let singular_values: Vec<f64> = order.iter().map(|&i| svd.singular_values[i]).collect();
-    let largest = singular_values.first().copied().unwrap_or(0.0);
-    let unidentifiable = order
-        .iter()
-        .filter(|&&i| {
-            svd.singular_values[i] < IDENTIFIABILITY_THRESHOLD * largest || largest == 0.0
-        })
-        .map(|&i| {
-            let row = v_t.row(i);
-            // sign: the largest component positive
-            let sign = if row
-                .iter()
-                .fold(0.0f64, |a, &c| if c.abs() > a.abs() { c } else { a })
-                < 0.0
-            {
-                -1.0
-            } else {
-                1.0
-            };
-            Combination {
-                relative_singular_value: if largest > 0.0 {
-                    svd.singular_values[i] / largest
-                } else {
-                    0.0
-                },
-                components: variables
-                    .iter()
-                    .enumerate()
-                    .map(|(k, dv)| CombinationComponent {
-                        design_variable: dv.name.clone(),
-                        coefficient: sign * row[k],
-                    })
-                    .collect(),
-            }
-        })
-        .collect();
-    Identifiability {
-        relative_threshold: IDENTIFIABILITY_THRESHOLD,
-        singular_values,
-        unidentifiable,
-    }
-}
-
-impl CalibrationOutput {
-    /// The iterations: one row per trial step, the variables' values in columns
-    /// `value_<name>`.
-    pub fn to_csv(&self) -> String {
-        let mut header: Vec<String> = [
-            "iteration",
-            "accepted",
-            "cost",
-            "step_norm_scaled",
-            "damping",
-            "gain_ratio",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-        header.extend(self.variables.iter().map(|v| format!("value_{}", v.name)));
-        let columns: Vec<&str> = header.iter().map(String::as_str).collect();
-        let mut t = CsvTable::with_header(&columns);
-        for r in &self.iterations {
-            let mut row = vec![
-                r.iteration.to_string(),
-                r.accepted.to_string(),
-                number(r.cost),
-                number(Some(r.step_norm_scaled)),
-                number(Some(r.damping)),
-                number(r.gain_ratio),
-            ];
-            row.extend(r.values.iter().map(|x| number(Some(*x))));
-            t.push_row(row);
-        }
-        t.finish()
     }
 }
