@@ -357,14 +357,24 @@ fn neutral_point_sensitivities(
                 let gm = gamma(&t(minus, w).ok()?).ok()?;
                 neutral_derivative(d_dx, d_dw, (gp - gm) / (2.0 * step))
             });
-            OnsetSensitivity {
-                design_variable: dv.name.clone(),
-                d_value: found.map(|f| f.0),
-                d_percent_nominal: found.and_then(|f| nominal.map(|n| 100.0 * f.0 / n)),
-                d_frequency_hz: found.map(|f| f.1 / (2.0 * PI)),
-            }
+            onset_sensitivity(dv, found, nominal)
         })
         .collect())
+}
+
+/// Variable `dv`'s entry of an onset from its (d value, d ω [rad/s]) where `found`, in per cent
+/// of `nominal` too on a rotor.
+fn onset_sensitivity(
+    dv: &DesignVariable,
+    found: Option<(f64, f64)>,
+    nominal: Option<f64>,
+) -> OnsetSensitivity {
+    OnsetSensitivity {
+        design_variable: dv.name.clone(),
+        d_value: found.map(|f| f.0),
+        d_percent_nominal: found.and_then(|f| nominal.map(|n| 100.0 * f.0 / n)),
+        d_frequency_hz: found.map(|f| f.1 / (2.0 * PI)),
+    }
 }
 
 /// Loewy's model carries the returning wake's correction at each mode's own frequency
@@ -456,12 +466,7 @@ fn crossing_sensitivities(
             let found = d
                 .ok()
                 .and_then(|d| onset_derivative(measure, lambda, d_parameter, d));
-            OnsetSensitivity {
-                design_variable: dv.name.clone(),
-                d_value: found.map(|f| f.0),
-                d_percent_nominal: found.and_then(|f| nominal.map(|n| 100.0 * f.0 / n)),
-                d_frequency_hz: found.map(|f| f.1 / (2.0 * PI)),
-            }
+            onset_sensitivity(dv, found, nominal)
         })
         .collect())
 }
