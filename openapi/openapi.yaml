@@ -919,8 +919,10 @@ components:
           - 'null'
         value:
           description: |-
-            Rotor speed [rad/s] of the Loewy onset of the same mode at the same index, nearest to
-            this one; null when Loewy's model has no onset of this mode there.
+            Rotor speed [rad/s] of the Loewy onset of the same root at the same index: of the same
+            kind, with at least [`SAME_ROOT_CONTENT`] of its modal energy in common
+            (`OnsetRecord::content_overlap`), nearest to this one; null when Loewy's model has no
+            such onset there.
           format: double
           type:
           - number
@@ -2286,6 +2288,9 @@ components:
           $ref: '#/components/schemas/InstabilityKind'
           description: '`flutter`, `divergence` or `aerodynamic` (crate::aeroelastic::classification).'
         mode:
+          description: |-
+            The mode that carries most of the onset eigenvector's modal energy (`participation`'s
+            first): what the root is made of where it goes unstable (docs/MODEL.md §5.5).
           type: string
         parameter:
           description: '`rotor_speed` or `airspeed`.'
@@ -2340,6 +2345,14 @@ components:
           format: double
           type:
           - number
+          - 'null'
+        tracked_mode:
+          description: |-
+            The tracked mode whose damping crossed, where it is not `mode`: a track keeps the name
+            of the mode that dominates it at nominal speed (docs/MODEL.md §5.4), and may be made of
+            another where it crosses. Null where the two agree, and for a root no track follows.
+          type:
+          - string
           - 'null'
         value:
           description: Rotor speed [rad/s] or airspeed [m/s].

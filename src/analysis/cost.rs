@@ -625,8 +625,9 @@ fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
     let mode_record = SWEEP_MODE_BYTES + name + variable_names;
     let point = SWEEP_POINT_BYTES + name + size.modes * mode_record;
     let pairs = size.modes * (size.modes + 1.0) / 2.0;
+    // mode, tracked_mode and coupled_with
     let onset = ONSET_BYTES
-        + 2.0 * name
+        + 3.0 * name
         + 2.0 * size.modes * (PARTICIPATION_BYTES + name)
         + pairs * (WORK_PAIR_BYTES + 2.0 * name);
     let onsets = ASSUMED_CROSSINGS_PER_MODEL * reported_count;

@@ -257,7 +257,7 @@ fn seven_ad_like_runs_every_point_at_collective_minus_2_0_and_2() {
             let f2 = out
                 .onsets
                 .iter()
-                .find(|o| o.aero_model == model.aero_model && o.mode == "F2")
+                .find(|o| o.aero_model == model.aero_model && o.track_name() == "F2")
                 .unwrap_or_else(|| panic!("{collective_deg}° {name}: no F2 onset"));
             let percent = f2.percent_nominal.unwrap();
             // Loewy's returning wake lowers it by about 8 points (docs/MODEL.md §3.6b)

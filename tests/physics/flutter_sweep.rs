@@ -29,7 +29,8 @@ fn hodges_pierce_problem_5_5_onsets_from_the_example() {
     );
     let omega = 2.0 * PI * wagner.frequency_hz;
     assert!((omega / 0.6443 - 1.0).abs() < 0.003, "ω_F = {omega}");
-    assert_eq!(wagner.mode, "alpha");
+    // the pitch track goes unstable; its eigenvector there is mostly plunge by energy
+    assert_eq!((wagner.mode.as_str(), wagner.track_name()), ("h", "alpha"));
     assert!(wagner.percent_nominal.is_none() && wagner.rotor_speed_rpm.is_none());
     let divergence = out
         .onsets
@@ -218,9 +219,15 @@ fn rotor_examples_with_wagner_wagner_plus_and_wagner_plus_plus() {
                             "{o:?}"
                         )
                     }
-                    // named by the left eigenvector (the eigenvalue's sensitivity to each pair):
-                    // the aerodynamic moment overcoming the torsional stiffness
-                    InstabilityKind::Divergence => assert!(o.mode.starts_with('T'), "{o:?}"),
+                    // coupled by the left eigenvector (the eigenvalue's sensitivity to each
+                    // pair): the aerodynamic moment overcoming the torsional stiffness; named by
+                    // content, a static flap shape (90 % F1 by strain energy, 2 % T1)
+                    InstabilityKind::Divergence => assert!(
+                        o.coupled_with.starts_with('T')
+                            && o.mode == "F1"
+                            && o.tracked_mode.is_none(),
+                        "{o:?}"
+                    ),
                     InstabilityKind::Aerodynamic => panic!("no aerodynamic onset expected: {o:?}"),
                 }
             }

@@ -253,7 +253,7 @@ fn off_the_collective_loewy_iterates_the_wake_to_each_modes_frequency() {
     for c in out
         .onsets
         .iter()
-        .filter(|o| o.aero_model == AeroModel::WagnerInflowPeriodic && o.mode == "F2")
+        .filter(|o| o.aero_model == AeroModel::WagnerInflowPeriodic && o.track_name() == "F2")
     {
         let exact = c
             .exact_wake

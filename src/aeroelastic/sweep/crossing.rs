@@ -62,7 +62,8 @@ pub(crate) fn tracked_crossing(
         kind: bracket.kind,
         instability: InstabilityKind::Flutter,
         event: Event::Tracked(k),
-        mode: m.name.clone(),
+        mode: d.dominant_mode().unwrap_or_else(|| m.name.clone()),
+        tracked_mode: Some(m.name.clone()),
         participation: d.participation,
         amplitude_participation: d.amplitude_participation,
         work_pairs: d.work_pairs,
@@ -164,14 +165,8 @@ pub(crate) fn counted_crossing(
         kind: bracket.kind,
         instability,
         event: Event::Counted(which),
-        // A static root is named by the mode its sensitivity table puts first when that is a
-        // mode's own term (HP-1's divergence: alpha), not by amplitude (h there).
-        mode: match d.work_pairs.first() {
-            Some(top) if is_real(root.value, bound) && top.modes.0 == top.modes.1 => {
-                top.modes.0.clone()
-            }
-            _ => d.mode_by_amplitude,
-        },
+        mode: d.dominant_mode().unwrap_or_default(),
+        tracked_mode: None,
         participation: d.participation,
         amplitude_participation: d.amplitude_participation,
         work_pairs: d.work_pairs,

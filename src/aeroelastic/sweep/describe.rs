@@ -92,13 +92,20 @@ fn named(structure: &ModalModel, shares: &[f64]) -> Vec<(String, f64)> {
 
 /// The parts of a crossing that its eigenvector gives.
 pub(crate) struct Described {
-    pub(crate) mode_by_amplitude: String,
     pub(crate) participation: Vec<(String, f64)>,
     pub(crate) amplitude_participation: Vec<(String, f64)>,
     pub(crate) work_pairs: Vec<NamedPairWork>,
     pub(crate) coupled_with: String,
     pub(crate) content: ModeContent,
     pub(crate) tip_pitch: Option<f64>,
+}
+
+impl Described {
+    /// The mode that carries most of the eigenvector's modal energy: the root's name by
+    /// content (docs/MODEL.md §5.5).
+    pub(crate) fn dominant_mode(&self) -> Option<String> {
+        self.participation.first().map(|(name, _)| name.clone())
+    }
 }
 
 /// What the eigenvector (`s`, modal part `modal`) of a crossing at `setup` gives for `model`
@@ -130,10 +137,6 @@ pub(crate) fn described(
         .collect();
     let amplitude_participation = named(structure, &d.amplitude_shares);
     Ok(Described {
-        mode_by_amplitude: amplitude_participation
-            .first()
-            .map(|(n, _)| n.clone())
-            .unwrap_or_default(),
         participation: named(structure, &modal_energy_shares(s, modal, structure)),
         amplitude_participation,
         coupled_with: work::coupling_name(structure, &d.work_pairs),

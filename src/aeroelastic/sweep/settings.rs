@@ -157,9 +157,12 @@ pub struct Crossing {
     pub kind: CrossingKind,
     pub instability: InstabilityKind,
     pub event: Event,
-    /// The tracked mode, or for a counted root the in-vacuo mode with the largest modal
-    /// amplitude in it.
+    /// The in-vacuo mode that carries most of the crossing eigenvector's modal energy
+    /// (`participation`'s first): what the root is made of where it crosses.
     pub mode: String,
+    /// The tracked mode whose damping crossed (named at nominal speed, docs/MODEL.md §5.4);
+    /// `None` for a counted root, which no track follows.
+    pub tracked_mode: Option<String>,
     /// Modes by their share of the unstable eigenvector's modal energy, largest first.
     pub participation: Vec<(String, f64)>,
     /// Modes by their share of mass-normalised modal amplitude, largest first.

@@ -84,7 +84,15 @@ mod onsets {
             "ω_F = {}",
             o.eigenvalue.im
         );
-        assert_eq!(o.mode, "alpha");
+        // The pitch track goes unstable, but at the onset its eigenvector is made of plunge:
+        // 67 % of the modal energy is h's (docs/MODEL.md §5.5, named by content).
+        assert_eq!(o.tracked_mode.as_deref(), Some("alpha"));
+        assert_eq!(o.mode, "h");
+        assert!(
+            (o.participation[0].1 - 0.673).abs() < 0.01,
+            "{:?}",
+            o.participation
+        );
         assert_eq!(o.coupled_with, "h-alpha");
         assert_eq!(o.work_pairs[0].modes, ("h".into(), "alpha".into()));
         // At the refined onset (Re s = 0, no structural damping) the pairs'
@@ -98,11 +106,11 @@ mod onsets {
         );
         let d = onsets[1];
         assert_eq!(d.instability, InstabilityKind::Divergence);
-        // Named by the left-eigenvector sensitivity, pitch's own term.
-        assert_eq!(
-            (d.mode.as_str(), d.coupled_with.as_str()),
-            ("alpha", "alpha")
-        );
+        // Coupled by the left-eigenvector sensitivity, pitch's own term; named by content:
+        // the static shape is 94 % plunge by strain energy (the lift deflects the plunge
+        // spring), and no track follows a counted root.
+        assert_eq!((d.mode.as_str(), d.coupled_with.as_str()), ("h", "alpha"));
+        assert_eq!(d.tracked_mode, None);
         assert!(
             (d.value / 8f64.sqrt() - 1.0).abs() < 1e-3,
             "U_D = {}",

@@ -450,6 +450,7 @@ fn onset_record(
         aero_model: c.model,
         kind: c.instability,
         mode: c.mode.clone(),
+        tracked_mode: c.tracked_mode.clone().filter(|t| *t != c.mode),
         coupled_with: c.coupled_with.clone(),
         parameter: parameter.name(),
         value: c.value,
@@ -500,8 +501,10 @@ fn onset_record(
     }
 }
 
-/// Gives every Wagner++ onset its counterpart under Loewy's model: the onset of the same mode
-/// at the same index nearest to it.
+/// Gives every Wagner++ onset its counterpart under Loewy's model: the onset of the same root
+/// (same kind, more than [`SAME_ROOT_CONTENT`] of the modal energy in the same modes) at the
+/// same index nearest to it. The roots are matched by content, not by track name: the two
+/// models' tracks are named apart, and one model's flutter root may sit on another track.
 fn attach_exact_wake(onsets: &mut [OnsetRecord]) {
     let loewy: Vec<OnsetRecord> = onsets
         .iter()
@@ -515,7 +518,11 @@ fn attach_exact_wake(onsets: &mut [OnsetRecord]) {
         let index = o.blade_phase.as_ref().map(|p| p.index);
         let nearest = loewy
             .iter()
-            .filter(|l| l.mode == o.mode && l.blade_phase.as_ref().map(|p| p.index) == index)
+            .filter(|l| {
+                l.kind == o.kind
+                    && l.blade_phase.as_ref().map(|p| p.index) == index
+                    && l.content_overlap(o) > SAME_ROOT_CONTENT
+            })
             .min_by(|a, b| {
                 (a.value - o.value)
                     .abs()

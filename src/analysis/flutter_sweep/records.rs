@@ -212,7 +212,13 @@ pub struct OnsetRecord {
     pub aero_model: AeroModel,
     /// `flutter`, `divergence` or `aerodynamic` (crate::aeroelastic::classification).
     pub kind: InstabilityKind,
+    /// The mode that carries most of the onset eigenvector's modal energy (`participation`'s
+    /// first): what the root is made of where it goes unstable (docs/MODEL.md §5.5).
     pub mode: String,
+    /// The tracked mode whose damping crossed, where it is not `mode`: a track keeps the name
+    /// of the mode that dominates it at nominal speed (docs/MODEL.md §5.4), and may be made of
+    /// another where it crosses. Null where the two agree, and for a root no track follows.
+    pub tracked_mode: Option<String>,
     pub coupled_with: String,
     /// `rotor_speed` or `airspeed`.
     pub parameter: &'static str,
@@ -275,6 +281,29 @@ pub struct OnsetRecord {
     pub exact_wake: Option<ExactWakeOnset>,
 }
 
+impl OnsetRecord {
+    /// The name of the tracked mode this onset is of (`tracked_mode` where it differs from
+    /// `mode`), as the points' mode records carry it.
+    pub fn track_name(&self) -> &str {
+        self.tracked_mode.as_deref().unwrap_or(&self.mode)
+    }
+
+    /// The overlap of two onsets' eigenvector contents, Σ min(e_a, e_b) over the modes' shares
+    /// of modal energy: 1 for the same content, 0 for roots made of different modes.
+    pub fn content_overlap(&self, other: &OnsetRecord) -> f64 {
+        self.participation
+            .iter()
+            .filter_map(|a| {
+                other
+                    .participation
+                    .iter()
+                    .find(|b| b.mode == a.mode)
+                    .map(|b| a.share.min(b.share))
+            })
+            .sum()
+    }
+}
+
 /// The flutter equation solved from a crossing of Loewy's model.
 #[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
 pub struct FlutterEquationRecord {
@@ -289,11 +318,17 @@ pub struct FlutterEquationRecord {
     pub reason: Option<String>,
 }
 
+/// The least content overlap at which a Loewy onset is the same root as a Wagner++ onset: more
+/// than half of their modal energy in the same modes.
+pub const SAME_ROOT_CONTENT: f64 = 0.5;
+
 /// A Wagner++ onset's counterpart under Loewy's model.
 #[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
 pub struct ExactWakeOnset {
-    /// Rotor speed [rad/s] of the Loewy onset of the same mode at the same index, nearest to
-    /// this one; null when Loewy's model has no onset of this mode there.
+    /// Rotor speed [rad/s] of the Loewy onset of the same root at the same index: of the same
+    /// kind, with at least [`SAME_ROOT_CONTENT`] of its modal energy in common
+    /// (`OnsetRecord::content_overlap`), nearest to this one; null when Loewy's model has no
+    /// such onset there.
     pub value: Option<f64>,
     pub percent_nominal: Option<f64>,
     pub frequency_hz: Option<f64>,

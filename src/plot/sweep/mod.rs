@@ -320,7 +320,7 @@ fn damping_near_onsets(output: &FlutterSweepOutput, shown: &[&ModelResult]) -> V
         out.extend(
             model.points[window]
                 .iter()
-                .flat_map(|p| p.modes.iter().filter(|m| m.name == o.mode))
+                .flat_map(|p| p.modes.iter().filter(|m| m.name == o.track_name()))
                 .map(|m| m.damping_ratio),
         );
     }
