@@ -275,22 +275,26 @@ pub fn serve_with(args: config::ServeArgs, engine: Arc<dyn Engine>) -> Result<()
     result
 }
 
-/// Structured logs on stderr; `RUST_LOG` filters (default `info`), `ROTORFLUTTER_LOG=json`
-/// switches to JSON lines.
+/// Structured logs on stderr; `RUST_LOG` filters by target (`info`, `rotorflutter=debug,info`;
+/// default `info`; an unreadable value is ignored), `ROTORFLUTTER_LOG=json` switches to JSON
+/// lines. The filter is tracing-subscriber's `Targets`, which needs no regular-expression engine.
 fn init_tracing() {
-    use tracing_subscriber::EnvFilter;
-    let filter = EnvFilter::try_from_default_env().unwrap_or_else(|_| EnvFilter::new("info"));
+    use tracing_subscriber::filter::{LevelFilter, Targets};
+    use tracing_subscriber::prelude::*;
+    let filter = std::env::var("RUST_LOG")
+        .ok()
+        .and_then(|v| v.parse::<Targets>().ok())
+        .unwrap_or_else(|| Targets::new().with_default(LevelFilter::INFO));
     let builder = tracing_subscriber::fmt()
-        .with_env_filter(filter)
         .with_ansi(std::io::IsTerminal::is_terminal(&std::io::stderr()))
         .with_writer(std::io::stderr)
         // a failed write of a log line is reported with `eprintln!`, which panics when stderr
         // is a closed pipe: every request would then fail on its trace line
         .log_internal_errors(false);
     let result = if std::env::var("ROTORFLUTTER_LOG").is_ok_and(|v| v == "json") {
-        builder.json().try_init()
+        builder.json().finish().with(filter).try_init()
     } else {
-        builder.try_init()
+        builder.finish().with(filter).try_init()
     };
     if let Err(error) = result {
         eprintln!("logging is not available: {error}");

@@ -219,7 +219,12 @@ fn coarse_rotor(name: &str, discretisation_check: bool) -> Value {
 
 #[test]
 fn fast_equals_dense_on_erato_like_with_the_discretisation_check() {
-    let counts = compare("erato-like", coarse_rotor("erato-like.json", true));
+    // The collective (inflow states, Wagner++'s factor) and one index off it (Loewy's m_n ≠ 0,
+    // Wagner's system shared); the other indices repeat the second's code paths, and the
+    // coarse sweep's check refines every onset it moves, which makes each index costly.
+    let mut doc = coarse_rotor("erato-like.json", true);
+    doc["blade_phases"] = serde_json::json!([0, 1]);
+    let counts = compare("erato-like", doc);
     // The point of the fast path: far fewer dense solves.
     assert!(counts[1] * 3 < counts[0], "{counts:?}");
 }
