@@ -329,10 +329,12 @@ pub(super) fn mark_crossings(
     }
 }
 
-/// The coupled modes ("F2-F3") as the onsets endpoint names them, with the unstable mode in
-/// front when it is not one of them ("F2 (F1)": the tracked F2 has become mostly F1).
+/// The coupled modes ("F2-F3") as the onsets endpoint names them, with the unstable mode (by
+/// content) in front when it is not one of them ("F1 (F2-T1)"). A divergence is named by its
+/// coupling alone, the mode whose own aerodynamic moment drives it ("alpha", "T1"): its
+/// static shape (`mode`) is mostly the mode the load deflects, and is in the onset's record.
 pub(super) fn onset_name(o: &OnsetRecord) -> String {
-    if o.coupled_with.split('-').any(|m| m == o.mode) {
+    if o.kind == InstabilityKind::Divergence || o.coupled_with.split('-').any(|m| m == o.mode) {
         o.coupled_with.clone()
     } else {
         format!("{} ({})", o.mode, o.coupled_with)

@@ -303,10 +303,16 @@ fn damping_axis(values: &[f64], threshold: f64, near_onsets: &[f64]) -> Axis {
 }
 
 /// The damping ratio of each onset's mode at the points of its sweep within two steps of the
-/// onset: what the damping axis must show of how the mode goes unstable.
+/// onset: what the damping axis must show of how the mode goes unstable. The mode is the
+/// onset's track, or for a divergence, which no track follows, the mode whose own
+/// aerodynamic moment drives it (its coupling, when that is one mode).
 fn damping_near_onsets(output: &FlutterSweepOutput, shown: &[&ModelResult]) -> Vec<f64> {
     let mut out = Vec::new();
     for o in &output.onsets {
+        let track = match o.kind {
+            InstabilityKind::Divergence if !o.coupled_with.contains('-') => &o.coupled_with,
+            _ => o.track_name(),
+        };
         let Some(model) = shown
             .iter()
             .find(|m| m.aero_model == o.aero_model && m.blade_phase == o.blade_phase)
@@ -320,7 +326,7 @@ fn damping_near_onsets(output: &FlutterSweepOutput, shown: &[&ModelResult]) -> V
         out.extend(
             model.points[window]
                 .iter()
-                .flat_map(|p| p.modes.iter().filter(|m| m.name == o.track_name()))
+                .flat_map(|p| p.modes.iter().filter(|m| m.name == *track))
                 .map(|m| m.damping_ratio),
         );
     }
