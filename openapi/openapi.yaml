@@ -420,6 +420,11 @@ components:
           items:
             $ref: '#/components/schemas/CalibrationVariable'
           type: array
+        flutter_sweep:
+          oneOf:
+          - $ref: '#/components/schemas/OnsetSweep'
+            description: The flutter sweep the onset targets are found in (required with them).
+          - type: 'null'
         max_iterations:
           description: Trial steps of the fit, at most (1 to 200, default 50).
           minimum: 0
@@ -435,14 +440,19 @@ components:
           type:
           - number
           - 'null'
+        onset_targets:
+          description: Required onsets of `flutter_sweep` (docs/MODEL.md §5.10).
+          items:
+            $ref: '#/components/schemas/OnsetTarget'
+          type: array
         targets:
+          description: Measured in-vacuo frequencies (none when the onset targets are all).
           items:
             $ref: '#/components/schemas/Target'
           type: array
       required:
       - analysis
       - blade
-      - targets
       - design_variables
       type: object
     CalibrationOutput:
@@ -456,6 +466,13 @@ components:
             A `modes` document of the calibrated blade at the targets' rotor speeds: the variables
             written into its stations and root, ready for `rotorflutter run`.
           type: object
+        calibrated_flutter_sweep:
+          description: |-
+            With onset targets: the `flutter_sweep` document of the calibrated blade that finds
+            them, ready for `rotorflutter run`.
+          type:
+          - object
+          - 'null'
         calibrated_modes:
           $ref: '#/components/schemas/ModesOutput'
           description: 'That document''s result: the calibrated blade''s modes at the targets'' speeds.'
@@ -473,6 +490,11 @@ components:
         iterations:
           items:
             $ref: '#/components/schemas/IterationRecord'
+          type: array
+        onset_targets:
+          description: The onset targets' results (absent without onset targets).
+          items:
+            $ref: '#/components/schemas/OnsetTargetResult'
           type: array
         stop_reason:
           description: Why the fit stopped.
@@ -2213,6 +2235,12 @@ components:
         - plunge_frequency_rad_s
         - pitch_frequency_rad_s
         type: object
+    OnsetKind:
+      description: The kind of onset a target names.
+      enum:
+      - flutter
+      - divergence
+      type: string
     OnsetRecord:
       description: 'A refined onset (or offset: re-stabilisation) of any kind.'
       properties:
@@ -2397,6 +2425,149 @@ components:
           type: string
       required:
       - design_variable
+      type: object
+    OnsetSweep:
+      additionalProperties: false
+      description: |-
+        The flutter sweep the onset targets are found in: the fields of a `flutter_sweep`
+        document with the same meanings and defaults, its rotor's blade the calibration's.
+      properties:
+        aero_models:
+          description: As a flutter sweep's (default the paper's three; Loewy's added with Wagner++).
+          items:
+            $ref: '#/components/schemas/AeroModel'
+          type:
+          - array
+          - 'null'
+        blade_phases:
+          description: 'Default: the indices the onset targets name.'
+          items:
+            format: int32
+            minimum: 0
+            type: integer
+          type:
+          - array
+          - 'null'
+        damping_threshold:
+          format: double
+          type: number
+        discretisation_check:
+          description: |-
+            As a flutter sweep's (default on: the onsets are the refined ones, the derivatives
+            those of the sweep's own discretisation).
+          type: boolean
+        loads:
+          $ref: '#/components/schemas/LoadComponents'
+        periodicity:
+          $ref: '#/components/schemas/PeriodicitySettings'
+        rotor:
+          $ref: '#/components/schemas/SweepRotor'
+        strip_count:
+          minimum: 0
+          type:
+          - integer
+          - 'null'
+        sweep:
+          $ref: '#/components/schemas/SweepRange'
+          description: A rotor-speed range (`percent_nominal`, `rad_s` or `rpm`).
+      required:
+      - rotor
+      - sweep
+      type: object
+    OnsetTarget:
+      additionalProperties: false
+      description: |-
+        A required onset: the rotor speed, in per cent of the sweep rotor's nominal speed, where
+        the first onset of this model, index, kind (and coupling) is to lie.
+      properties:
+        aero_model:
+          $ref: '#/components/schemas/AeroModel'
+        coupling:
+          description: |-
+            The work table's coupling at the onset (`coupled_with`, e.g. "F2-T1" in either order,
+            or one mode): only an onset with this coupling is the target's. Absent: any.
+          type:
+          - string
+          - 'null'
+        inter_blade_phase_index:
+          format: int32
+          minimum: 0
+          type: integer
+        kind:
+          $ref: '#/components/schemas/OnsetKind'
+        percent_nominal:
+          format: double
+          type: number
+        weight:
+          description: Weight of the relative residual (default 1).
+          format: double
+          type: number
+      required:
+      - aero_model
+      - inter_blade_phase_index
+      - kind
+      - percent_nominal
+      type: object
+    OnsetTargetResult:
+      description: An onset target's result, in per cent of the sweep rotor's nominal speed.
+      properties:
+        aero_model:
+          $ref: '#/components/schemas/AeroModel'
+        coupled_with:
+          description: |-
+            The fitted blade's onset: the work table's coupling there, the tracked mode and the
+            onset frequency [Hz].
+          type: string
+        coupling:
+          description: 'The coupling the target asks for (absent: any).'
+          type:
+          - string
+          - 'null'
+        fitted:
+          format: double
+          type: number
+        frequency_hz:
+          format: double
+          type: number
+        inter_blade_phase_index:
+          format: int32
+          minimum: 0
+          type: integer
+        kind:
+          $ref: '#/components/schemas/OnsetKind'
+        mode:
+          type: string
+        relative_residual:
+          description: (fitted − target)/target.
+          format: double
+          type: number
+        residual:
+          description: fitted − target, points of nominal.
+          format: double
+          type: number
+        start:
+          format: double
+          type: number
+        target:
+          description: The required onset, the first-guess blade's and the fitted blade's.
+          format: double
+          type: number
+        weight:
+          format: double
+          type: number
+      required:
+      - aero_model
+      - inter_blade_phase_index
+      - kind
+      - weight
+      - target
+      - start
+      - fitted
+      - residual
+      - relative_residual
+      - coupled_with
+      - mode
+      - frequency_hz
       type: object
     Onsets:
       description: The flutter onsets of a sweep (`onsets` of its output), in increasing parameter order.
@@ -3523,6 +3694,43 @@ components:
       - from
       - to
       - count
+      type: object
+    SweepRotor:
+      additionalProperties: false
+      description: |-
+        The rotor an onset target's sweep runs: a flutter sweep's `rotor` without its blade (the
+        calibration's blade at the variables' values is its blade).
+      properties:
+        blade_count:
+          format: int32
+          minimum: 0
+          type: integer
+        climb_speed_m_s:
+          description: Axial climb speed, 0 in hover [m/s].
+          format: double
+          type: number
+        collective_deg:
+          description: Collective pitch of the sweep at the blade's zero-twist reference [deg].
+          format: double
+          type: number
+        density_kg_m3:
+          format: double
+          type: number
+        nominal_rotor_speed_rad_s:
+          description: |-
+            Nominal rotor speed [rad/s] (give this or `nominal_rotor_speed_rpm`): the onsets'
+            `percent_nominal` is of it.
+          format: double
+          type:
+          - number
+          - 'null'
+        nominal_rotor_speed_rpm:
+          format: double
+          type:
+          - number
+          - 'null'
+      required:
+      - blade_count
       type: object
     SweepUnit:
       description: Unit of the sweep range.

@@ -17,7 +17,8 @@ a full queue (503) is retried after its Retry-After.
 
 A `calibration` document (docs/MODEL.md §5.10) is run by `Client.calibrate`, which returns
 the fitted design-variable values with how the fit ended, the variables held at a bound, the
-combinations the targets cannot identify and the calibrated blade's `modes` document.
+combinations the targets cannot identify and the calibrated blade's `modes` document; with
+onset targets also each onset's result and the calibrated blade's `flutter_sweep` document.
 
 Command line:
 
@@ -93,6 +94,12 @@ class Calibration:
     relative_residual), as the service reports it."""
     calibrated_document: dict = field(default_factory=dict)
     """A `modes` document of the calibrated blade, ready to submit."""
+    onset_targets: list = field(default_factory=list)
+    """Each onset target's result (aero_model, inter_blade_phase_index, kind, coupling, target,
+    start, fitted, residual, relative_residual in per cent of nominal, and the fitted onset's
+    coupled_with, mode and frequency_hz), as the service reports it."""
+    calibrated_flutter_sweep: dict = field(default_factory=dict)
+    """With onset targets: the calibrated blade's `flutter_sweep` document, ready to submit."""
     warnings: list = field(default_factory=list)
 
 
@@ -271,6 +278,8 @@ class Client:
             ],
             targets=out["targets"],
             calibrated_document=out["calibrated_document"],
+            onset_targets=out.get("onset_targets", []),
+            calibrated_flutter_sweep=out.get("calibrated_flutter_sweep") or {},
             warnings=out.get("warnings", []),
         )
 
@@ -344,6 +353,13 @@ def _calibrate(client: Client, document: dict, timeout_s: float) -> int:
         print(
             f"{t['mode']} at {t['rotor_speed_rad_s']:.3f} rad/s: target {t['target']:.6g}, "
             f"fitted {t['fitted']:.6g} ({t['relative_residual']:+.2e})",
+            file=sys.stderr,
+        )
+    for t in result.onset_targets:
+        print(
+            f"{t['aero_model']} {t['kind']} at n = {t['inter_blade_phase_index']}: target "
+            f"{t['target']:.6g} %, fitted {t['fitted']:.6g} % ({t['relative_residual']:+.2e}), "
+            f"coupled {t['coupled_with']}",
             file=sys.stderr,
         )
     for w in result.warnings:

@@ -4,6 +4,7 @@
 //! answers. The blades are the shipped examples' at 12 elements (a solve takes milliseconds).
 
 use rotorflutter::analysis::calibration::evaluate::evaluate;
+use rotorflutter::analysis::calibration::onsets::evaluate_onsets;
 use rotorflutter::analysis::calibration::{BoundSide, Calibration, CalibrationOutput};
 use rotorflutter::analysis::{AnalysisDocument, AnalysisOutput, with_silent_control};
 use rotorflutter::error::AnalysisError;
@@ -352,5 +353,150 @@ fn bounds_and_targets_that_cannot_be_met_are_refused_at_their_fields() {
             pointers.contains(&expected),
             "{expected} not in {pointers:?}"
         );
+    }
+}
+
+/// 7ad-like's rotor without its blade, and its sweep coarsened for the onset targets: Wagner
+/// at the collective, 10 strips, 11 points from 100 to 200 % of nominal, no discretisation
+/// check (the onsets move by a few points from the default's, alike for every blade here).
+fn seven_ad_sweep_section() -> Value {
+    let mut rotor = example("7ad-like.json")["rotor"].clone();
+    rotor.as_object_mut().unwrap().remove("blade");
+    json!({
+        "rotor": rotor,
+        "sweep": { "unit": "percent_nominal", "from": 100.0, "to": 200.0, "count": 11 },
+        "aero_models": ["wagner"],
+        "strip_count": 10,
+        "discretisation_check": false,
+    })
+}
+
+fn seven_ad_blade() -> Value {
+    example("7ad-like.json")["rotor"]["blade"].clone()
+}
+
+/// 7ad-like's blade with GJ times `gj_scale` and the CG moved aft by `cg_offset_m`.
+fn seven_ad_changed(gj_scale: f64, cg_offset_m: f64) -> Value {
+    let mut b = seven_ad_blade();
+    for s in b["stations"].as_array_mut().unwrap() {
+        let gj = s["torsion_stiffness_n_m2"].as_f64().unwrap();
+        let cg = s["center_of_gravity_chord_fraction"].as_f64().unwrap();
+        let chord = s["chord_m"].as_f64().unwrap();
+        s["torsion_stiffness_n_m2"] = json!(gj * gj_scale);
+        s["center_of_gravity_chord_fraction"] = json!(cg + cg_offset_m / chord);
+    }
+    b
+}
+
+/// The first Wagner flutter onset at n = 0 of `blade` in the section's sweep [% of nominal].
+fn wagner_onset_percent(blade: &Value) -> f64 {
+    let section = seven_ad_sweep_section();
+    let mut rotor = section["rotor"].clone();
+    rotor["blade"] = blade.clone();
+    let mut doc = section.clone();
+    doc["analysis"] = json!("flutter_sweep");
+    doc["rotor"] = rotor;
+    doc["blade_phases"] = json!([0]);
+    let doc = AnalysisDocument::from_value(doc).unwrap_or_else(|e| panic!("{e}"));
+    let AnalysisOutput::FlutterSweep(out) = with_silent_control(|c| doc.run(c)).unwrap() else {
+        panic!("not a flutter sweep");
+    };
+    out.onsets
+        .iter()
+        .find(|o| serde_json::to_value(o.kind).unwrap() == json!("flutter"))
+        .and_then(|o| o.percent_nominal)
+        .expect("a Wagner flutter onset")
+}
+
+/// GJ ×1.10 and the CG 5 mm aft of 7ad-like's, seen through the Wagner flutter onset at the
+/// collective and T1 at nominal speed; the fit starts from 7ad-like's blade.
+const TRUE_GJ_SCALE: f64 = 1.10;
+const TRUE_CG_OFFSET_M: f64 = 0.005;
+
+fn onset_document() -> Value {
+    let truth = seven_ad_changed(TRUE_GJ_SCALE, TRUE_CG_OFFSET_M);
+    let modes = json!({
+        "analysis": "modes",
+        "blade": truth,
+        "rotor_speeds": { "unit": "rad_s", "values": [100.0] },
+    });
+    let doc = AnalysisDocument::from_value(modes).unwrap();
+    let AnalysisOutput::Modes(m) = with_silent_control(|c| doc.run(c)).unwrap() else {
+        panic!("not modes");
+    };
+    let t1 = m.points[0].modes.iter().find(|m| m.name == "T1").unwrap();
+    json!({
+        "analysis": "calibration",
+        "blade": seven_ad_blade(),
+        "targets": [{
+            "mode": "T1", "rotor_speed": 100.0, "rotor_speed_unit": "rad_s",
+            "frequency": t1.frequency_hz, "frequency_unit": "hz",
+        }],
+        "onset_targets": [{
+            "aero_model": "wagner", "inter_blade_phase_index": 0, "kind": "flutter",
+            "percent_nominal": wagner_onset_percent(&truth),
+        }],
+        "flutter_sweep": seven_ad_sweep_section(),
+        "design_variables": [
+            { "name": "gj", "property": "torsion_stiffness", "operation": "scale",
+              "bounds": [0.7, 1.5] },
+            { "name": "cg", "property": "cg_position", "operation": "offset",
+              "bounds": [-0.01, 0.01] },
+        ],
+    })
+}
+
+#[test]
+fn synthetic_onset_recovery_finds_torsion_stiffness_and_cg_from_the_wagner_onset_and_t1() {
+    let doc = onset_document();
+    let start_onset = wagner_onset_percent(&seven_ad_blade());
+    let target = doc["onset_targets"][0]["percent_nominal"].as_f64().unwrap();
+    // the change moves the onset by far more than the recovery's tolerance
+    assert!(start_onset - target > 10.0, "{start_onset} → {target}");
+    let out = run(doc).unwrap();
+    assert!(out.converged, "{}", out.stop_reason);
+    let gj = out.variables[0].value;
+    let cg = out.variables[1].value;
+    assert!((gj / TRUE_GJ_SCALE - 1.0).abs() < 0.01, "GJ scale {gj}");
+    assert!(
+        (cg / TRUE_CG_OFFSET_M - 1.0).abs() < 0.01,
+        "CG offset {cg} m"
+    );
+    let onset = &out.onset_targets[0];
+    assert!((onset.start - start_onset).abs() < 1e-9);
+    assert!(onset.relative_residual.abs() < 1e-6, "{onset:?}");
+    assert!(out.iteration_count <= 8, "{} trials", out.iteration_count);
+    // the calibrated sweep, run as it is, finds the target onset
+    let sweep = out.calibrated_flutter_sweep.clone().unwrap();
+    let blade = sweep["rotor"]["blade"].clone();
+    assert!((wagner_onset_percent(&blade) - target).abs() < 1e-6);
+}
+
+/// The Jacobian row of an onset target against central differences of whole sweeps at
+/// value ± H (H moves the onset by about a point, 100 times the bisection's tolerance of
+/// 10⁻⁴ of the range).
+#[test]
+fn an_onset_targets_jacobian_row_agrees_with_central_differences_of_whole_sweeps() {
+    let document = parsed(onset_document());
+    let x = [1.05, 0.002];
+    let steps = [0.02, 2e-4];
+    let at = |values: &[f64], jacobian: bool| {
+        with_silent_control(|c| evaluate_onsets(&document, values, jacobian, c)).unwrap()
+    };
+    let analytic = at(&x, true).jacobian[0].clone();
+    for (k, h) in steps.iter().enumerate() {
+        let mut plus = x.to_vec();
+        let mut minus = x.to_vec();
+        plus[k] += h;
+        minus[k] -= h;
+        let fd = (at(&plus, false).onsets[0].percent_nominal
+            - at(&minus, false).onsets[0].percent_nominal)
+            / (2.0 * h);
+        let error = (analytic[k] - fd).abs() / fd.abs();
+        eprintln!(
+            "variable {k}: analytic {} central {fd} ({error:.2e})",
+            analytic[k]
+        );
+        assert!(error < 2e-3, "variable {k}: {} against {fd}", analytic[k]);
     }
 }

@@ -16,6 +16,7 @@
 //! needed. The derivative is that of the frequency the `modes` analysis reports at the same
 //! element and mode count; a repeated eigenvalue has none ([`TIE_TOLERANCE`]).
 
+use super::onsets::OnsetTarget;
 use super::{Calibration, Target};
 use crate::analysis::design_variables::{DesignVariable, apply_to_blade};
 use crate::error::AnalysisError;
@@ -54,17 +55,27 @@ pub enum EvaluationError {
         index: usize,
         message: String,
     },
+    /// An onset target's onset is not found by the sweep, or has no derivative
+    /// (crate::analysis::calibration::onsets).
+    Onset {
+        index: usize,
+        message: String,
+    },
     /// The blade at these values is not valid, or its solve failed.
     Model(String),
     Cancelled,
 }
 
 impl EvaluationError {
-    pub fn message(&self, targets: &[Target]) -> String {
+    pub fn message(&self, targets: &[Target], onset_targets: &[OnsetTarget]) -> String {
         match self {
             Self::Target { index, message } => {
                 format!("target {index} ({}): {message}", targets[*index].label())
             }
+            Self::Onset { index, message } => format!(
+                "onset target {index} ({}): {message}",
+                onset_targets[*index].label()
+            ),
             Self::Model(m) => m.clone(),
             Self::Cancelled => "cancelled".into(),
         }

@@ -11,6 +11,10 @@
 //! variable combinations the targets cannot identify, and the calibrated blade as a `modes`
 //! document ready to run.
 //!
+//! Onset targets ([`onsets`]) add required flutter or divergence onsets of a flutter sweep the
+//! document describes: each evaluation runs it, and the onsets' analytic sensitivities are
+//! their Jacobian rows.
+//!
 //! **Identifiability.** At the solution, the Jacobian of the weighted relative residuals with
 //! each column multiplied by its variable's bound width (the effect of moving the variable
 //! across its whole allowed range) is decomposed, J̃ = U Σ Vᵀ. A right singular vector whose
@@ -23,6 +27,7 @@
 
 pub mod evaluate;
 pub mod fit;
+pub mod onsets;
 pub mod output;
 
 use std::f64::consts::PI;
@@ -31,8 +36,9 @@ use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 
-use self::evaluate::{EvaluationError, blade_at, evaluate};
+use self::evaluate::{Evaluation, EvaluationError, blade_at, evaluate};
 use self::fit::{Point, Residuals, Stop};
+use self::onsets::{OnsetEvaluation, OnsetSweep, OnsetTarget, evaluate_onsets};
 pub use self::output::*;
 use super::cost::{BEAM_MODEL_S_PER_ELEMENT, BEAM_SOLVE_S_PER_N3, CostEstimate, Driver};
 use super::design_variables::{
@@ -150,7 +156,15 @@ pub struct Calibration {
     pub nominal_rad_s: Option<f64>,
     #[serde(default)]
     pub nominal_rpm: Option<f64>,
+    /// Measured in-vacuo frequencies (none when the onset targets are all).
+    #[serde(default)]
     pub targets: Vec<Target>,
+    /// Required onsets of `flutter_sweep` (docs/MODEL.md §5.10).
+    #[serde(default)]
+    pub onset_targets: Vec<OnsetTarget>,
+    /// The flutter sweep the onset targets are found in (required with them).
+    #[serde(default)]
+    pub flutter_sweep: Option<OnsetSweep>,
     pub design_variables: Vec<CalibrationVariable>,
     /// Trial steps of the fit, at most (1 to 200, default 50).
     #[serde(default = "default_max_iterations")]
@@ -250,8 +264,12 @@ impl Analysis for Calibration {
             );
         }
         v.at("targets", |v| {
-            if self.targets.is_empty() || self.targets.len() > MAX_TARGETS {
-                v.error("", format!("needs 1 to {MAX_TARGETS} targets"));
+            let total = self.targets.len() + self.onset_targets.len();
+            if total == 0 || total > MAX_TARGETS {
+                v.error(
+                    "",
+                    format!("needs 1 to {MAX_TARGETS} targets (with the onset targets)"),
+                );
             }
             for (i, t) in self.targets.iter().enumerate() {
                 v.at(i, |v| self.validate_target(t, v));
@@ -264,6 +282,7 @@ impl Analysis for Calibration {
                 format!("at most {MAX_VARIABLES} variables"),
             );
         }
+        self.validate_onsets(v);
         validate_for(Some(&self.blade), false, &variables, v);
         v.at("design_variables", |v| {
             for (k, cv) in self.design_variables.iter().enumerate() {
@@ -292,6 +311,8 @@ impl Analysis for Calibration {
         let start_frequencies = evaluate(self, &start, false, &|| control.checkpoint())
             .map_err(|e| failure(e, self))?
             .frequencies_rad_s;
+        let start_onsets =
+            evaluate_onsets(self, &start, false, control).map_err(|e| failure(e, self))?;
         let result = fit::fit(&mut problem, &start, &lower, &upper, self.max_iterations).map_err(
             |Stop(message)| match problem.failure.take() {
                 Some(EvaluationError::Cancelled) => AnalysisError::Cancelled,
@@ -301,6 +322,8 @@ impl Analysis for Calibration {
         )?;
         let fitted = evaluate(self, &result.values, false, &|| control.checkpoint())
             .map_err(|e| failure(e, self))?;
+        let fitted_onsets =
+            evaluate_onsets(self, &result.values, false, control).map_err(|e| failure(e, self))?;
 
         let mut warnings = Vec::new();
         let fitted_variables: Vec<FittedVariable> = self
@@ -362,11 +385,31 @@ impl Analysis for Calibration {
                 }
             })
             .collect();
+        let onset_targets: Vec<OnsetTargetResult> = self
+            .onset_targets
+            .iter()
+            .zip(start_onsets.onsets.iter().zip(&fitted_onsets.onsets))
+            .map(|(t, (start, fitted))| OnsetTargetResult {
+                aero_model: t.aero_model,
+                inter_blade_phase_index: t.inter_blade_phase_index,
+                kind: t.kind,
+                coupling: t.coupling.clone(),
+                weight: t.weight,
+                target: t.percent_nominal,
+                start: start.percent_nominal,
+                fitted: fitted.percent_nominal,
+                residual: fitted.percent_nominal - t.percent_nominal,
+                relative_residual: (fitted.percent_nominal - t.percent_nominal) / t.percent_nominal,
+                coupled_with: fitted.coupled_with.clone(),
+                mode: fitted.mode.clone(),
+                frequency_hz: fitted.frequency_hz,
+            })
+            .collect();
         let jacobian = result
             .point
             .jacobian
             .clone()
-            .unwrap_or_else(|| DMatrix::zeros(self.targets.len(), variables.len()));
+            .unwrap_or_else(|| DMatrix::zeros(self.residual_count(), variables.len()));
         let widths: Vec<f64> = (0..variables.len()).map(|k| upper[k] - lower[k]).collect();
         let identifiability = identifiability(&jacobian, &widths, &variables);
         for c in &identifiability.unidentifiable {
@@ -390,7 +433,7 @@ impl Analysis for Calibration {
             ));
         }
 
-        let speeds = self.speeds_rad_s();
+        let speeds = self.report_speeds_rad_s();
         let blade =
             blade_at(&self.blade, &variables, &result.values).map_err(AnalysisError::numerical)?;
         let modes = Modes {
@@ -419,6 +462,10 @@ impl Analysis for Calibration {
         if let Some(n) = self.nominal_rad_s() {
             calibrated_document["rotor_speeds"]["nominal_rad_s"] = json!(n);
         }
+        let calibrated_flutter_sweep = self
+            .flutter_sweep
+            .as_ref()
+            .map(|section| self.onset_sweep_document(&calibrated_document["blade"], section));
         control.progress(self.point_count(), self.point_count());
         Ok(CalibrationOutput {
             analysis: "calibration",
@@ -433,6 +480,7 @@ impl Analysis for Calibration {
                 .map_or(f64::NAN, |t| t.cost),
             variables: fitted_variables,
             targets,
+            onset_targets,
             iterations: result
                 .trials
                 .iter()
@@ -450,12 +498,37 @@ impl Analysis for Calibration {
             identifiability,
             calibrated_document,
             calibrated_modes,
+            calibrated_flutter_sweep,
             warnings,
         })
     }
 }
 
 impl Calibration {
+    /// Frequency targets first, then onset targets: the fit's residuals.
+    fn residual_count(&self) -> usize {
+        self.targets.len() + self.onset_targets.len()
+    }
+
+    /// The calibrated modes' rotor speeds: the frequency targets', or without them 0 and the
+    /// onset sweep's nominal speed.
+    fn report_speeds_rad_s(&self) -> Vec<f64> {
+        let speeds = self.speeds_rad_s();
+        if !speeds.is_empty() {
+            return speeds;
+        }
+        let nominal = self.flutter_sweep.as_ref().map(|s| {
+            s.rotor
+                .nominal_rotor_speed_rad_s
+                .or(s.rotor.nominal_rotor_speed_rpm.map(|n| n * 2.0 * PI / 60.0))
+                .unwrap_or(0.0)
+        });
+        match nominal {
+            Some(n) if n > 0.0 => vec![0.0, n],
+            _ => vec![0.0],
+        }
+    }
+
     fn validate_target(&self, t: &Target, v: &mut Validator) {
         // A distributed blade's modes are F, L or T with their number in the family
         // (crate::structure::naming); a number beyond the retained modes is never found.
@@ -592,7 +665,7 @@ impl Calibration {
             BladeDefinition::Distributed(b) => b.stations.len() as f64,
             _ => 0.0,
         };
-        CostEstimate {
+        let mut estimate = CostEstimate {
             work_s: evaluations * speeds * per_speed,
             work_drivers: drivers.clone(),
             largest_solve_s: solve,
@@ -602,7 +675,47 @@ impl Calibration {
                 + stations * STATION_BYTES
                 + speeds * modes * MODE_BYTES,
             output_drivers: drivers,
+        };
+        if let Some(sweep) = self.onset_sweep_estimate() {
+            // Every evaluation runs the onset targets' sweep, with the variables' sensitivities
+            // (an upper bound: the start and the final report run it without them).
+            estimate.work_s += evaluations * sweep.work_s;
+            estimate.work_drivers.extend(sweep.work_drivers);
+            if sweep.largest_solve_s > estimate.largest_solve_s {
+                estimate.largest_solve_s = sweep.largest_solve_s;
+                estimate.solve_drivers = sweep.solve_drivers;
+            }
+            // the calibrated flutter sweep's blade, and the results
+            estimate.output_bytes +=
+                stations * STATION_BYTES + self.onset_targets.len() as f64 * ONSET_TARGET_BYTES;
         }
+        estimate
+    }
+
+    /// The estimate of one evaluation's onset sweep (with the sensitivities), its drivers'
+    /// pointers into this document.
+    fn onset_sweep_estimate(&self) -> Option<CostEstimate> {
+        let section = self.flutter_sweep.as_ref()?;
+        if self.onset_targets.is_empty() {
+            return None;
+        }
+        let sweep = self.onset_sweep(section, &self.start_values(), true).ok()?;
+        let mut e = super::cost::estimate(&super::AnalysisDocument::FlutterSweep(Box::new(sweep)));
+        let here = |d: &mut Vec<Driver>| {
+            for driver in d.iter_mut() {
+                driver.pointer = if let Some(rest) = driver.pointer.strip_prefix("/rotor/blade") {
+                    format!("/blade{rest}")
+                } else if driver.pointer.starts_with("/design_variables") {
+                    driver.pointer.clone()
+                } else {
+                    format!("/flutter_sweep{}", driver.pointer)
+                };
+            }
+        };
+        here(&mut e.work_drivers);
+        here(&mut e.solve_drivers);
+        here(&mut e.output_drivers);
+        Some(e)
     }
 }
 
@@ -616,6 +729,9 @@ const VALUE_BYTES: f64 = 45.0;
 const TARGET_BYTES: f64 = 230.0;
 /// One station of the calibrated document's blade (2785 B for 6).
 const STATION_BYTES: f64 = 465.0;
+/// One onset target's result (JSON 325 B on tests/physics/calibration.rs's synthetic onset
+/// recovery).
+const ONSET_TARGET_BYTES: f64 = 330.0;
 /// One mode at one speed of the calibrated modes: JSON ≈ 281 B, the fan plot ≈ 550 B.
 const MODE_BYTES: f64 = 830.0;
 
@@ -623,7 +739,9 @@ const MODE_BYTES: f64 = 830.0;
 fn failure(e: EvaluationError, document: &Calibration) -> AnalysisError {
     match e {
         EvaluationError::Cancelled => AnalysisError::Cancelled,
-        other => AnalysisError::numerical(other.message(&document.targets)),
+        other => {
+            AnalysisError::numerical(other.message(&document.targets, &document.onset_targets))
+        }
     }
 }
 
@@ -640,26 +758,38 @@ struct Problem<'a> {
 impl Residuals for Problem<'_> {
     fn at(&mut self, x: &[f64], jacobian: bool) -> Result<Option<Point>, Stop> {
         let control = self.control;
-        let evaluated = evaluate(self.document, x, jacobian, &|| control.checkpoint());
+        let evaluated = evaluate(self.document, x, jacobian, &|| control.checkpoint())
+            .and_then(|e| evaluate_onsets(self.document, x, jacobian, control).map(|o| (e, o)));
         self.trials += 1;
         control.progress(
             self.trials.min(self.document.point_count()),
             self.document.point_count(),
         );
         match evaluated {
-            Ok(e) => {
+            Ok((e, o)) => {
                 let targets = &self.document.targets;
-                let scale: Vec<f64> = (0..targets.len())
-                    .map(|i| targets[i].weight / self.targets_rad_s[i].abs())
+                let onset_targets = &self.document.onset_targets;
+                let n = targets.len();
+                let rows = self.document.residual_count();
+                let scale: Vec<f64> = (0..rows)
+                    .map(|i| match i.checked_sub(n) {
+                        None => targets[i].weight / self.targets_rad_s[i].abs(),
+                        Some(j) => onset_targets[j].weight / onset_targets[j].percent_nominal.abs(),
+                    })
                     .collect();
-                let residuals = DVector::from_iterator(
-                    targets.len(),
-                    (0..targets.len())
-                        .map(|i| scale[i] * (e.frequencies_rad_s[i] - self.targets_rad_s[i])),
-                );
+                let value = |i: usize, e: &Evaluation, o: &OnsetEvaluation| match i.checked_sub(n) {
+                    None => e.frequencies_rad_s[i] - self.targets_rad_s[i],
+                    Some(j) => o.onsets[j].percent_nominal - onset_targets[j].percent_nominal,
+                };
+                let residuals =
+                    DVector::from_iterator(rows, (0..rows).map(|i| scale[i] * value(i, &e, &o)));
                 let jacobian = jacobian.then(|| {
-                    DMatrix::from_fn(targets.len(), x.len(), |i, k| {
-                        scale[i] * e.jacobian_rad_s[i][k]
+                    DMatrix::from_fn(rows, x.len(), |i, k| {
+                        scale[i]
+                            * match i.checked_sub(n) {
+                                None => e.jacobian_rad_s[i][k],
+                                Some(j) => o.jacobian[j][k],
+                            }
                     })
                 });
                 Ok(Some(Point {
@@ -673,7 +803,7 @@ impl Residuals for Problem<'_> {
             }
             Err(e) => {
                 if self.trials == 1 {
-                    let message = e.message(&self.document.targets);
+                    let message = e.message(&self.document.targets, &self.document.onset_targets);
                     self.failure = Some(e);
                     return Err(Stop(message));
                 }

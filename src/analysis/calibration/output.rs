@@ -6,7 +6,9 @@ use nalgebra::DMatrix;
 use serde::Serialize;
 use serde_json::Value;
 
+use super::onsets::OnsetKind;
 use super::{FrequencyUnit, IDENTIFIABILITY_THRESHOLD};
+use crate::aero::AeroModel;
 use crate::analysis::csv::{CsvTable, number};
 use crate::analysis::design_variables::{DesignOperation, DesignVariable, Property};
 use crate::analysis::modes::ModesOutput;
@@ -46,6 +48,30 @@ pub struct TargetResult {
     pub residual: f64,
     /// (fitted − target)/target.
     pub relative_residual: f64,
+}
+
+/// An onset target's result, in per cent of the sweep rotor's nominal speed.
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
+pub struct OnsetTargetResult {
+    pub aero_model: AeroModel,
+    pub inter_blade_phase_index: u32,
+    pub kind: OnsetKind,
+    /// The coupling the target asks for (absent: any).
+    pub coupling: Option<String>,
+    pub weight: f64,
+    /// The required onset, the first-guess blade's and the fitted blade's.
+    pub target: f64,
+    pub start: f64,
+    pub fitted: f64,
+    /// fitted − target, points of nominal.
+    pub residual: f64,
+    /// (fitted − target)/target.
+    pub relative_residual: f64,
+    /// The fitted blade's onset: the work table's coupling there, the tracked mode and the
+    /// onset frequency [Hz].
+    pub coupled_with: String,
+    pub mode: String,
+    pub frequency_hz: f64,
 }
 
 /// One trial step of the fit (iteration 0 is the start point).
@@ -102,6 +128,9 @@ pub struct CalibrationOutput {
     pub cost: f64,
     pub variables: Vec<FittedVariable>,
     pub targets: Vec<TargetResult>,
+    /// The onset targets' results (absent without onset targets).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub onset_targets: Vec<OnsetTargetResult>,
     pub iterations: Vec<IterationRecord>,
     pub identifiability: Identifiability,
     /// A `modes` document of the calibrated blade at the targets' rotor speeds: the variables
@@ -110,6 +139,11 @@ pub struct CalibrationOutput {
     pub calibrated_document: Value,
     /// That document's result: the calibrated blade's modes at the targets' speeds.
     pub calibrated_modes: ModesOutput,
+    /// With onset targets: the `flutter_sweep` document of the calibrated blade that finds
+    /// them, ready for `rotorflutter run`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    #[schema(value_type = Option<Object>)]
+    pub calibrated_flutter_sweep: Option<Value>,
     pub warnings: Vec<String>,
 }
 
