@@ -500,3 +500,49 @@ fn an_onset_targets_jacobian_row_agrees_with_central_differences_of_whole_sweeps
         assert!(error < 2e-3, "variable {k}: {} against {fd}", analytic[k]);
     }
 }
+
+#[test]
+fn onset_targets_that_the_sweep_cannot_find_are_refused_at_their_fields() {
+    let mut doc = onset_document();
+    let target = doc["onset_targets"][0].clone();
+    let mut others = vec![target.clone(); 5];
+    others[0]["aero_model"] = json!("wagner_inflow");
+    others[1]["inter_blade_phase_index"] = json!(4);
+    others[2]["coupling"] = json!("flap-torsion");
+    others[3]["percent_nominal"] = json!(250.0);
+    doc["onset_targets"].as_array_mut().unwrap().extend(others);
+    doc["flutter_sweep"]["strip_count"] = json!(0);
+    let errors = AnalysisDocument::from_value(doc).unwrap_err();
+    let pointers: Vec<&str> = errors.0.iter().map(|e| e.pointer.as_str()).collect();
+    for expected in [
+        "/onset_targets/1/aero_model",
+        "/onset_targets/2/inter_blade_phase_index",
+        "/onset_targets/3/coupling",
+        "/onset_targets/4/percent_nominal",
+        "/onset_targets/5/kind",
+        "/flutter_sweep/strip_count",
+    ] {
+        assert!(
+            pointers.contains(&expected),
+            "{expected} not in {pointers:?}"
+        );
+    }
+    assert!(!pointers.contains(&"/onset_targets/0/kind"), "{pointers:?}");
+
+    let mut without = onset_document();
+    without.as_object_mut().unwrap().remove("flutter_sweep");
+    let errors = AnalysisDocument::from_value(without).unwrap_err();
+    assert_eq!(errors.0[0].pointer, "/flutter_sweep", "{errors}");
+}
+
+#[test]
+fn an_onset_of_a_coupling_the_start_blade_does_not_have_fails_the_analysis_naming_it() {
+    let mut doc = onset_document();
+    doc["onset_targets"][0]["coupling"] = json!("F3-T2");
+    let message = run(doc).unwrap_err().to_string();
+    assert!(
+        message.contains("onset target 0 (wagner flutter F3-T2 at n = 0)"),
+        "{message}"
+    );
+    assert!(message.contains("no onset of this coupling"), "{message}");
+}

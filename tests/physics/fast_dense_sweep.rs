@@ -230,6 +230,19 @@ fn fast_equals_dense_on_7ad_like() {
 }
 
 #[test]
+fn fast_equals_dense_on_7ad_class() {
+    compare("7ad-class", coarse_rotor("7ad-class.json", false));
+}
+
+#[test]
+fn fast_equals_dense_on_7ad_class_inflow() {
+    compare(
+        "7ad-class-inflow",
+        coarse_rotor("7ad-class-inflow.json", false),
+    );
+}
+
+#[test]
 fn fast_equals_dense_on_hingeless() {
     compare("hingeless", coarse_rotor("hingeless.json", false));
 }
@@ -261,6 +274,8 @@ fn fast_equals_dense_on_the_airstream_examples() {
 #[test]
 fn every_flutter_sweep_example_is_compared() {
     let covered = [
+        "7ad-class-inflow.json",
+        "7ad-class.json",
         "7ad-like.json",
         "erato-like.json",
         "goland-wing.json",

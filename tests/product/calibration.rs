@@ -95,3 +95,66 @@ fn the_python_client_prints_the_librarys_fitted_values() {
     assert_eq!(printed.as_object().unwrap().len(), expected.variables.len());
     drop(server);
 }
+
+fn example_named(name: &str) -> Value {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("examples")
+        .join(name);
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// Every number of `a` equals `b`'s within `relative` (and the same structure otherwise).
+fn assert_close(a: &Value, b: &Value, relative: f64, at: &str) {
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            assert_eq!(
+                x.keys().collect::<Vec<_>>(),
+                y.keys().collect::<Vec<_>>(),
+                "{at}"
+            );
+            for (k, v) in x {
+                assert_close(v, &y[k], relative, &format!("{at}/{k}"));
+            }
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            assert_eq!(x.len(), y.len(), "{at}");
+            for (i, (v, w)) in x.iter().zip(y).enumerate() {
+                assert_close(v, w, relative, &format!("{at}/{i}"));
+            }
+        }
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            assert!(
+                (x - y).abs() <= relative * x.abs().max(y.abs()),
+                "{at}: {x} vs {y}"
+            );
+        }
+        _ => assert_eq!(a, b, "{at}"),
+    }
+}
+
+/// examples/7ad-class.json is the blade examples/calibration-7ad-class.json fits: run as
+/// shipped, the calibration meets its onset and frequency targets with the couplings asked
+/// for, and its calibrated blade is the shipped document's.
+#[test]
+fn the_7ad_class_blade_is_what_its_calibration_fits() {
+    let document = AnalysisDocument::from_value(example_named("calibration-7ad-class.json"))
+        .unwrap_or_else(|e| panic!("{e}"));
+    let AnalysisOutput::Calibration(out) = with_silent_control(|c| document.run(c)).unwrap() else {
+        panic!("not a calibration");
+    };
+    assert!(out.converged, "{}", out.stop_reason);
+    for t in &out.targets {
+        assert!(t.relative_residual.abs() < 1e-9, "{t:?}");
+    }
+    assert!(!out.onset_targets.is_empty());
+    for t in &out.onset_targets {
+        assert!(t.relative_residual.abs() < 1e-9, "{t:?}");
+        assert_eq!(Some(&t.coupled_with), t.coupling.as_ref(), "{t:?}");
+    }
+    let fitted = &out.calibrated_flutter_sweep.as_ref().unwrap()["rotor"]["blade"];
+    let shipped = &example_named("7ad-class.json")["rotor"]["blade"];
+    // the shipped values are the fit's to the digits JSON prints; another machine's fit
+    // differs in the last bits
+    assert_close(fitted, shipped, 1e-9, "/rotor/blade");
+}
