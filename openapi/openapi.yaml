@@ -1630,6 +1630,16 @@ components:
         iteration:
           minimum: 0
           type: integer
+        onsets_percent_nominal:
+          description: |-
+            With onset targets: each one's onset at the trial point [% of nominal], in the order of
+            `onset_targets` (null where the point could not be evaluated).
+          items:
+            format: double
+            type:
+            - number
+            - 'null'
+          type: array
         step_norm_scaled:
           description: ‖D·s‖ of the step (docs/MODEL.md §5.10).
           format: double

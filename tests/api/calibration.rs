@@ -88,3 +88,21 @@ async fn a_calibration_with_crossed_bounds_is_refused_naming_the_field() {
         .collect();
     assert_eq!(pointers, ["/design_variables/1/bounds"], "{problem}");
 }
+
+#[tokio::test]
+async fn an_onset_target_outside_its_sweeps_range_is_refused_naming_the_field() {
+    let app = spawn_app();
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/calibration-7ad-class.json");
+    let mut document: Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    document["onset_targets"][0]["percent_nominal"] = json!(250.0);
+    let response = app.post_json("/v1/analyses", &document).await;
+    let problem = expect_problem(response, 422).await;
+    let pointers: Vec<&str> = problem["errors"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|e| e["pointer"].as_str())
+        .collect();
+    assert_eq!(pointers, ["/onset_targets/0/percent_nominal"], "{problem}");
+}

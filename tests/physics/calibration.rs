@@ -466,6 +466,22 @@ fn synthetic_onset_recovery_finds_torsion_stiffness_and_cg_from_the_wagner_onset
     assert!((onset.start - start_onset).abs() < 1e-9);
     assert!(onset.relative_residual.abs() < 1e-6, "{onset:?}");
     assert!(out.iteration_count <= 8, "{} trials", out.iteration_count);
+    // the iterations carry each trial's onset, the CSV in its last column
+    let last = out.iterations.last().unwrap();
+    assert!((last.onsets_percent_nominal[0].unwrap() - onset.fitted).abs() < 1e-9);
+    assert!((out.iterations[0].onsets_percent_nominal[0].unwrap() - onset.start).abs() < 1e-9);
+    let csv = out.to_csv();
+    let header = csv.lines().next().unwrap();
+    assert!(
+        header.ends_with(",value_cg,onset_0_percent_nominal"),
+        "{header}"
+    );
+    let first_row = csv.lines().nth(1).unwrap();
+    let printed: f64 = first_row.rsplit(',').next().unwrap().parse().unwrap();
+    assert!(
+        (printed - onset.start).abs() < 1e-6 * onset.start,
+        "{first_row}"
+    );
     // the calibrated sweep, run as it is, finds the target onset
     let sweep = out.calibrated_flutter_sweep.clone().unwrap();
     let blade = sweep["rotor"]["blade"].clone();

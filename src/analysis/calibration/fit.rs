@@ -86,6 +86,8 @@ pub struct Trial {
     pub accepted: bool,
     /// The trial point's values (the accepted point's when the trial was rejected).
     pub values: Vec<f64>,
+    /// The residuals at the trial point (none where it could not be evaluated).
+    pub residuals: Option<Vec<f64>>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -165,6 +167,7 @@ pub fn fit(
         gain_ratio: None,
         accepted: true,
         values: x.clone(),
+        residuals: Some(point.residuals.iter().copied().collect()),
     }];
     let mut outcome = None;
     let mut fresh = true;
@@ -226,6 +229,9 @@ pub fn fit(
             None => (false, None),
         };
         let trial_cost = evaluated.as_ref().map_or(f64::NAN, |p| cost(&p.residuals));
+        let trial_residuals = evaluated
+            .as_ref()
+            .map(|p| p.residuals.iter().copied().collect());
         let actual = evaluated.as_ref().map(|_| c - trial_cost);
         let negligible = |x: f64| x.abs() <= REDUCTION_TOLERANCE * c;
         let no_reduction =
@@ -245,6 +251,7 @@ pub fn fit(
                 gain_ratio: gain,
                 accepted: true,
                 values: x.clone(),
+                residuals: trial_residuals,
             });
         } else {
             if !no_reduction {
@@ -258,6 +265,7 @@ pub fn fit(
                 gain_ratio: gain,
                 accepted: false,
                 values: trial,
+                residuals: trial_residuals,
             });
         }
         if no_reduction {

@@ -493,6 +493,7 @@ impl Analysis for Calibration {
                     gain_ratio: t.gain_ratio,
                     accepted: t.accepted,
                     values: t.values.clone(),
+                    onsets_percent_nominal: self.trial_onsets(t.residuals.as_deref()),
                 })
                 .collect(),
             identifiability,
@@ -508,6 +509,20 @@ impl Calibration {
     /// Frequency targets first, then onset targets: the fit's residuals.
     fn residual_count(&self) -> usize {
         self.targets.len() + self.onset_targets.len()
+    }
+
+    /// The onset targets' onsets [% of nominal] from a trial's residuals rᵢ = wᵢ(Ωᵢ − tᵢ)/|tᵢ|.
+    fn trial_onsets(&self, residuals: Option<&[f64]>) -> Vec<Option<f64>> {
+        let n = self.targets.len();
+        self.onset_targets
+            .iter()
+            .enumerate()
+            .map(|(j, t)| {
+                residuals
+                    .and_then(|r| r.get(n + j))
+                    .map(|r| t.percent_nominal + r * t.percent_nominal.abs() / t.weight)
+            })
+            .collect()
     }
 
     /// The calibrated modes' rotor speeds: the frequency targets', or without them 0 and the
@@ -660,7 +675,8 @@ impl Calibration {
                 value: elements,
             },
         ];
-        let records = evaluations * (ITERATION_BYTES + VALUE_BYTES * variables);
+        let records = evaluations
+            * (ITERATION_BYTES + VALUE_BYTES * (variables + self.onset_targets.len() as f64));
         let stations = match &self.blade {
             BladeDefinition::Distributed(b) => b.stations.len() as f64,
             _ => 0.0,

@@ -89,6 +89,10 @@ pub struct IterationRecord {
     pub accepted: bool,
     /// The trial point's values, in the order of `design_variables`.
     pub values: Vec<f64>,
+    /// With onset targets: each one's onset at the trial point [% of nominal], in the order of
+    /// `onset_targets` (null where the point could not be evaluated).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub onsets_percent_nominal: Vec<Option<f64>>,
 }
 
 /// A combination Σ cₖ·xₖ/(bound widthₖ) of the variables (unit vector c).
@@ -227,6 +231,7 @@ impl CalibrationOutput {
         .map(|s| s.to_string())
         .collect();
         header.extend(self.variables.iter().map(|v| format!("value_{}", v.name)));
+        header.extend((0..self.onset_targets.len()).map(|j| format!("onset_{j}_percent_nominal")));
         let columns: Vec<&str> = header.iter().map(String::as_str).collect();
         let mut t = CsvTable::with_header(&columns);
         for r in &self.iterations {
@@ -239,6 +244,7 @@ impl CalibrationOutput {
                 number(r.gain_ratio),
             ];
             row.extend(r.values.iter().map(|x| number(Some(*x))));
+            row.extend(r.onsets_percent_nominal.iter().map(|x| number(*x)));
             t.push_row(row);
         }
         t.finish()
