@@ -73,6 +73,16 @@ async fn a_calibration_is_queued_run_and_read_back_as_json_and_csv() {
     );
 }
 
+/// The fields a 422 problem names.
+fn pointers_of(problem: &Value) -> Vec<&str> {
+    problem["errors"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|e| e["pointer"].as_str())
+        .collect()
+}
+
 #[tokio::test]
 async fn a_calibration_with_crossed_bounds_is_refused_naming_the_field() {
     let app = spawn_app();
@@ -80,12 +90,7 @@ async fn a_calibration_with_crossed_bounds_is_refused_naming_the_field() {
     document["design_variables"][1]["bounds"] = json!([1.5, 0.5]);
     let response = app.post_json("/v1/analyses", &document).await;
     let problem = expect_problem(response, 422).await;
-    let pointers: Vec<&str> = problem["errors"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter_map(|e| e["pointer"].as_str())
-        .collect();
+    let pointers = pointers_of(&problem);
     assert_eq!(pointers, ["/design_variables/1/bounds"], "{problem}");
 }
 
@@ -98,11 +103,6 @@ async fn an_onset_target_outside_its_sweeps_range_is_refused_naming_the_field() 
     document["onset_targets"][0]["percent_nominal"] = json!(250.0);
     let response = app.post_json("/v1/analyses", &document).await;
     let problem = expect_problem(response, 422).await;
-    let pointers: Vec<&str> = problem["errors"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter_map(|e| e["pointer"].as_str())
-        .collect();
+    let pointers = pointers_of(&problem);
     assert_eq!(pointers, ["/onset_targets/0/percent_nominal"], "{problem}");
 }
