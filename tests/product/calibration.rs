@@ -140,9 +140,23 @@ fn assert_close(a: &Value, b: &Value, relative: f64, at: &str) {
 fn the_7ad_class_blade_is_what_its_calibration_fits() {
     let document = AnalysisDocument::from_value(example_named("calibration-7ad-class.json"))
         .unwrap_or_else(|e| panic!("{e}"));
-    let AnalysisOutput::Calibration(out) = with_silent_control(|c| document.run(c)).unwrap() else {
+    let estimate = cost::estimate(&document);
+    let started = Instant::now();
+    let output = with_silent_control(|c| document.run(c)).unwrap();
+    let elapsed_s = started.elapsed().as_secs_f64();
+    let AnalysisOutput::Calibration(out) = &output else {
         panic!("not a calibration");
     };
+    let stored = serde_json::to_string(&output).unwrap().len()
+        + output.to_csv().len()
+        + rotorflutter::plot::render_svg(&output).len();
+    eprintln!(
+        "estimated {:.0} B and {:.2} s, stored {stored} B in {elapsed_s:.2} s",
+        estimate.output_bytes, estimate.work_s
+    );
+    // upper bounds: the estimate counts every allowed trial, each a sweep with sensitivities
+    assert!(estimate.output_bytes >= stored as f64);
+    assert!(estimate.work_s >= elapsed_s);
     assert!(out.converged, "{}", out.stop_reason);
     for t in &out.targets {
         assert!(t.relative_residual.abs() < 1e-9, "{t:?}");
