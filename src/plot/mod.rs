@@ -12,7 +12,7 @@
 //! The pictures read the same in browsers, resvg and librsvg/cairo: text room is measured from
 //! above ([`labels::text_width`]) and long captions wrap; a label over lines has its white halo
 //! as a separate element under it ([`labels::halo`]), not `paint-order`, which some renderers
-//! ignore (tests/plot_svg.rs renders every shipped example in two of them).
+//! ignore (tests/plot_svg/rendering.rs renders every shipped example in two of them).
 //!
 //! | kind | picture | file |
 //! |---|---|---|
