@@ -95,6 +95,11 @@ pub fn admit(
     if let Some(estimate) = &accepted.estimate {
         shared.config.limits.check(estimate)?;
     }
+    // the run's peak memory within its share of --max-memory-mib (docs/OPERATIONS.md, "Peak
+    // memory"): the workers' runs together stay within the setting
+    if let Some(memory) = &accepted.memory {
+        shared.config.memory_limit().check(memory)?;
+    }
     let text = canonical(document);
     let input_hash = sha256_hex(text.as_bytes());
     let stored = if submitted.len() < text.len() {

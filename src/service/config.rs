@@ -6,7 +6,7 @@ use std::time::Duration;
 
 use clap::Args;
 
-use crate::analysis::cost::CostLimits;
+use crate::analysis::cost::{CostLimits, MemoryLimit};
 
 /// The flags of `rotorflutter serve`.
 #[derive(Debug, Clone, Args)]
@@ -111,6 +111,13 @@ pub struct ServeArgs {
     #[arg(long, env = "ROTORFLUTTER_MAX_RESULT_MIB", default_value_t = 64.0,
           value_parser = positive_f64)]
     pub max_result_mib: f64,
+
+    /// Memory, in MiB, that the analyses running at once may hold together at their estimated
+    /// peaks: each worker's run gets an equal share, and an analysis estimated above its share
+    /// is refused (422).
+    #[arg(long, env = "ROTORFLUTTER_MAX_MEMORY_MIB", default_value_t = 1024.0,
+          value_parser = positive_f64)]
+    pub max_memory_mib: f64,
 
     /// An analysis still running after this many seconds fails with a time-limit error.
     #[arg(long, env = "ROTORFLUTTER_TIME_LIMIT", default_value_t = 1800,
@@ -278,6 +285,8 @@ pub struct Config {
     pub auth_token: Option<AuthToken>,
     /// Admission limits on an analysis's estimated cost (crate::analysis::cost).
     pub limits: CostLimits,
+    /// `--max-memory-mib` in bytes: the estimated peaks of the runs at once, together, at most.
+    pub max_memory_bytes: f64,
     /// Longest run of one analysis before it fails.
     pub time_limit: Duration,
     /// Estimates up to this are small (the reserved worker's threshold).
@@ -309,6 +318,14 @@ const MIB: f64 = 1024.0 * 1024.0;
 pub const MAX_WORKERS: usize = 2;
 
 impl Config {
+    /// One analysis's share of `--max-memory-mib`: the workers' runs together stay within it.
+    pub fn memory_limit(&self) -> MemoryLimit {
+        MemoryLimit {
+            max_memory_bytes: self.max_memory_bytes,
+            workers: self.workers,
+        }
+    }
+
     /// A configuration with the defaults of `rotorflutter serve` for `database` on `bind`.
     pub fn new(bind: SocketAddr, database: Database) -> Self {
         Self {
@@ -327,6 +344,7 @@ impl Config {
                 max_solve_s: 1.0,
                 max_output_bytes: 64.0 * MIB,
             },
+            max_memory_bytes: 1024.0 * MIB,
             time_limit: Duration::from_secs(1800),
             small_estimate: Duration::from_secs(10),
             shutdown_grace: Duration::from_secs(10),
@@ -370,6 +388,7 @@ impl TryFrom<ServeArgs> for Config {
                 max_solve_s: args.max_solve_s,
                 max_output_bytes: args.max_result_mib * MIB,
             },
+            max_memory_bytes: args.max_memory_mib * MIB,
             time_limit: Duration::from_secs(args.time_limit_s),
             small_estimate: seconds(args.small_estimate_s),
             shutdown_grace: seconds(args.shutdown_grace_s),

@@ -33,10 +33,12 @@ impl Engine for CoreEngine {
 
     fn accept(&self, document: &Value) -> Result<Accepted, ValidationErrors> {
         let parsed = AnalysisDocument::from_value(document.clone())?;
+        let estimate = cost::estimate(&parsed);
         Ok(Accepted {
             kind: parsed.kind().to_string(),
             point_count: parsed.point_count(),
-            estimate: Some(cost::estimate(&parsed)),
+            memory: Some(cost::memory(&parsed, &estimate)),
+            estimate: Some(estimate),
         })
     }
 

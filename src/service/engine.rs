@@ -6,7 +6,7 @@ use std::sync::atomic::AtomicBool;
 
 use serde_json::Value;
 
-use crate::analysis::cost::CostEstimate;
+use crate::analysis::cost::{CostEstimate, MemoryEstimate};
 use crate::error::AnalysisError;
 use crate::validation::ValidationErrors;
 
@@ -34,6 +34,9 @@ pub struct Accepted {
     /// What it will cost (crate::analysis::cost), for admission limits and scheduling; `None`
     /// when the engine cannot tell (no cost limit applies, and it is scheduled as small).
     pub estimate: Option<CostEstimate>,
+    /// Its run's peak memory (crate::analysis::cost::memory), bounded by its share of
+    /// `--max-memory-mib`; `None` when the engine cannot tell (no memory limit applies).
+    pub memory: Option<MemoryEstimate>,
 }
 
 /// A finished run, serialised once so that it is served without recomputing.

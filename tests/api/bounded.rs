@@ -155,6 +155,43 @@ async fn an_804_byte_modes_document_is_refused_by_its_output_estimate() {
 }
 
 #[tokio::test]
+async fn a_run_estimated_above_its_share_of_max_memory_is_refused_and_two_workers_share_it() {
+    let dir = tempfile::tempdir().unwrap();
+    // 100 elements, 100 modes, 40 speeds with shapes: a 48 MiB result, the run's peak estimated
+    // at 263 MiB (measured: 194.5 MiB, tests/product/cost_estimate.rs)
+    let document = beam_modes(100, 100, 40, true);
+    let two = serve(
+        &both(dir.path().join("two.db")),
+        &["--max-memory-mib", "400", "--workers", "2"],
+    );
+    let (status, problem) = two.post_analysis(&document).await;
+    assert_eq!(status, 422, "{problem}");
+    let fields = pointers(&problem);
+    for field in ["/rotor_speeds/count", "/blade/mode_count", "/mode_shapes"] {
+        assert!(
+            fields.iter().any(|f| f == field),
+            "{field} not named: {fields:?}"
+        );
+    }
+    let text = problem.to_string();
+    assert!(
+        text.contains("--max-memory-mib (400 MiB for 2 worker(s): 200 MiB each)"),
+        "{problem}"
+    );
+    // a smaller run of the same beam fits the share
+    let (status, body) = two.post_analysis(&beam_modes(100, 20, 4, false)).await;
+    assert_eq!(status, 202, "{body}");
+    drop(two);
+    // one worker has the whole of it
+    let one = serve(
+        &both(dir.path().join("one.db")),
+        &["--max-memory-mib", "400", "--workers", "1"],
+    );
+    let (status, body) = one.post_analysis(&document).await;
+    assert_eq!(status, 202, "{body}");
+}
+
+#[tokio::test]
 async fn a_small_hp1_analysis_finishes_promptly_behind_fifty_big_ones() {
     let dir = tempfile::tempdir().unwrap();
     // Small is an estimate of at most 1 s here: each big sweep is estimated at about 7 s and

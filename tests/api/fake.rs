@@ -40,6 +40,7 @@ impl Engine for FakeEngine {
             kind: "fake".into(),
             point_count: points,
             estimate: None,
+            memory: None,
         })
     }
 

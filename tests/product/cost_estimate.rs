@@ -565,3 +565,157 @@ fn the_output_estimate_counts_the_users_mode_names() {
         "named {named:.0} B, generated {generated:.0} B"
     );
 }
+
+/// A document measured by scripts/peak_memory.sh: an example, with fields set on it.
+fn measured_document(name: &str, set: &[(&str, Value)]) -> Value {
+    let mut value = if name == "frequency-response-10k" {
+        // the largest result the default bounds admit quickly (scripts/stalled_readers.sh)
+        json!({
+            "analysis": "frequency_response",
+            "section": {"semichord_m": 0.05, "elastic_axis_a_h": 0.0},
+            "rotor_strip": {"blade_count": 4, "rotor_radius_m": 1.0, "rotor_speed_rad_s": 62.83,
+                            "radial_station_m": 1.0},
+            "trim": {"thrust_coefficient": 0.008263},
+            "motion": "pitch",
+            "aero_models": vec!["wagner_inflow_periodic"; 8],
+            "frequencies": {"axis": "per_rev", "from": 0.5, "to": 10.0, "count": 10000},
+        })
+    } else {
+        example_value(name)
+    };
+    for (pointer, field) in set {
+        match value.pointer_mut(pointer) {
+            Some(at) => *at = field.clone(),
+            None => value[pointer.trim_start_matches('/')] = field.clone(),
+        }
+    }
+    value
+}
+
+/// The growth of an idle server's `VmHWM` while it runs one document alone (MiB), measured by
+/// scripts/peak_memory.sh on the debug build (the same allocations as the release one) with the
+/// container's allocator settings, 2026-12-24: the documents that set each term of the
+/// peak-memory estimate (the output, the dense matrices, the model-sweeps, the base).
+fn measured_peaks() -> Vec<(String, Value, f64)> {
+    vec![
+        (
+            "frequency-response-10k".into(),
+            measured_document("frequency-response-10k", &[]),
+            256.6,
+        ),
+        (
+            "uniform-rotating-beam, 100 elements, 100 modes, 40 speeds, shapes".into(),
+            measured_document(
+                "uniform-rotating-beam.json",
+                &[
+                    ("/blade/element_count", json!(100)),
+                    ("/blade/mode_count", json!(100)),
+                    ("/rotor_speeds/count", json!(40)),
+                    ("/mode_shapes", json!(true)),
+                ],
+            ),
+            194.5,
+        ),
+        (
+            "uniform-rotating-beam, 200 elements, 10 modes, 4 speeds".into(),
+            measured_document(
+                "uniform-rotating-beam.json",
+                &[
+                    ("/blade/element_count", json!(200)),
+                    ("/blade/mode_count", json!(10)),
+                    ("/rotor_speeds/count", json!(4)),
+                ],
+            ),
+            102.9,
+        ),
+        (
+            "typical-section-hp1".into(),
+            measured_document("typical-section-hp1.json", &[]),
+            2.1,
+        ),
+        (
+            "hingeless-rotor-flutter".into(),
+            measured_document("hingeless-rotor-flutter.json", &[]),
+            92.9,
+        ),
+        (
+            "hingeless-rotor-flutter, 9 points".into(),
+            measured_document(
+                "hingeless-rotor-flutter.json",
+                &[("/sweep/count", json!(9))],
+            ),
+            84.1,
+        ),
+        (
+            "hingeless-rotor-flutter, 5 points, 40 strips".into(),
+            measured_document(
+                "hingeless-rotor-flutter.json",
+                &[("/sweep/count", json!(5)), ("/strip_count", json!(40))],
+            ),
+            87.0,
+        ),
+        (
+            "hingeless-rotor-flutter, 9 points, Wagner".into(),
+            measured_document(
+                "hingeless-rotor-flutter.json",
+                &[
+                    ("/sweep/count", json!(9)),
+                    ("/aero_models", json!(["wagner"])),
+                ],
+            ),
+            19.7,
+        ),
+        (
+            "erato-like".into(),
+            measured_document("erato-like.json", &[]),
+            112.9,
+        ),
+    ]
+}
+
+/// The peak-memory estimate is an upper bound of every measured run's peak, within a factor of
+/// [`PEAK_BOUND_FACTOR`] where the run's own memory is more than the base (a run of a few MiB
+/// is estimated at the base); and the default `--max-memory-mib` (1024 MiB, two workers)
+/// admits each of them, as it admits every example.
+#[test]
+fn the_peak_memory_estimate_bounds_the_measured_peaks() {
+    let limit = Config::new(([127, 0, 0, 1], 0).into(), "unused.db".into()).memory_limit();
+    eprintln!("| document | estimated MiB | measured MiB | ratio |");
+    eprintln!("|---|---|---|---|");
+    let mut worst = (f64::INFINITY, 0.0f64);
+    for (name, value, measured_mib) in measured_peaks() {
+        let document = parse(value);
+        let memory = cost::memory(&document, &cost::estimate(&document));
+        let estimated_mib = memory.peak_bytes / f64::from(1u32 << 20);
+        let ratio = estimated_mib / measured_mib;
+        eprintln!("| {name} | {estimated_mib:.1} | {measured_mib:.1} | {ratio:.2} |");
+        assert!(
+            ratio >= 1.0,
+            "{name}: {estimated_mib:.1} MiB estimated, {measured_mib} measured"
+        );
+        if measured_mib > cost::RUN_BASE_BYTES / f64::from(1u32 << 20) {
+            worst = (worst.0.min(ratio), worst.1.max(ratio));
+        }
+        assert!(
+            limit.check(&memory).is_ok(),
+            "{name} refused by the default share"
+        );
+    }
+    eprintln!("estimate / measured from {:.2} to {:.2}", worst.0, worst.1);
+    assert!(worst.1 <= PEAK_BOUND_FACTOR, "{worst:?}");
+    for entry in
+        std::fs::read_dir(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples")).unwrap()
+    {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "json") {
+            continue;
+        }
+        let name = path.file_name().unwrap().to_string_lossy().into_owned();
+        let document = parse(example_value(&name));
+        let memory = cost::memory(&document, &cost::estimate(&document));
+        assert!(limit.check(&memory).is_ok(), "{name}: {memory:?}");
+    }
+}
+
+/// How far above a measured peak the estimate may be.
+const PEAK_BOUND_FACTOR: f64 = 2.0;
