@@ -376,6 +376,33 @@ async fn budget(units: i64) -> Option<tokio::sync::OwnedSemaphorePermit> {
         .ok()
 }
 
+/// A share of the chunks' budget held while a stored form is read whole (a study's table reads
+/// each member's onsets whole, one member at a time): the readers of whole forms and the
+/// streams' chunks together hold at most [`CHUNK_BUDGET_BYTES`] beyond one form each.
+#[derive(Debug)]
+pub struct Held(#[allow(dead_code)] Option<tokio::sync::OwnedSemaphorePermit>);
+
+/// Waits for room in the chunks' budget for `form` of the result for `input_hash` (its stored
+/// length, at most the whole budget), and holds it until the [`Held`] is dropped.
+pub async fn hold(pool: &Pool, input_hash: &str, form: ResultForm) -> Result<Held, sqlx::Error> {
+    let (column, _) = columns(form);
+    let length = match Backend::of(pool) {
+        Backend::Sqlite => format!("length(CAST({column} AS BLOB))"),
+        Backend::Postgres => format!("octet_length({column})"),
+    };
+    let sql = sqlx::AssertSqlSafe(format!(
+        "SELECT CAST({length} AS BIGINT) AS len FROM results WHERE input_hash = $1"
+    ));
+    let len: Option<i64> = sqlx::query(sql)
+        .bind(input_hash)
+        .fetch_optional(pool)
+        .await?
+        .map(|row| row.try_get::<Option<i64>, _>("len"))
+        .transpose()?
+        .flatten();
+    Ok(Held(budget(len.unwrap_or(0)).await))
+}
+
 /// A chunk with its share of the budget, freed when hyper drops the bytes.
 struct Budgeted {
     bytes: Vec<u8>,

@@ -394,12 +394,18 @@ pub struct MemberResult {
     pub onsets: Option<Vec<Value>>,
 }
 
-/// The design variables named in the onsets' sensitivities, in first-seen order (the grid's
-/// axes first).
-pub fn sensitivity_names(axes: &[String], members: &[MemberResult]) -> Vec<String> {
-    let mut names: Vec<String> = axes.to_vec();
-    for member in members {
-        for onset in member.onsets.iter().flatten() {
+/// The design variables named in the onsets' sensitivities, gathered one member at a time
+/// (a study's results read its members' onsets one after the other, never all at once).
+#[derive(Debug, Clone, Default)]
+pub struct SensitivityNames {
+    /// Every name an onset's sensitivities carry, in first-seen order.
+    seen: Vec<String>,
+}
+
+impl SensitivityNames {
+    /// Adds the names of one member's onsets.
+    pub fn add(&mut self, onsets: &[Value]) {
+        for onset in onsets {
             for s in onset
                 .get("sensitivities")
                 .and_then(Value::as_array)
@@ -407,27 +413,35 @@ pub fn sensitivity_names(axes: &[String], members: &[MemberResult]) -> Vec<Strin
                 .flatten()
             {
                 if let Some(name) = s.get("design_variable").and_then(Value::as_str)
-                    && !names.iter().any(|n| n == name)
+                    && !self.seen.iter().any(|n| n == name)
                 {
-                    names.push(name.to_string());
+                    self.seen.push(name.to_string());
                 }
             }
         }
     }
-    // a grid axis that no onset reports a sensitivity for has no column
-    names.retain(|n| {
-        members.iter().any(|m| {
-            m.onsets.iter().flatten().any(|o| {
-                o.get("sensitivities")
-                    .and_then(Value::as_array)
-                    .is_some_and(|s| {
-                        s.iter()
-                            .any(|s| s.get("design_variable").and_then(Value::as_str) == Some(n))
-                    })
-            })
-        })
-    });
-    names
+
+    /// The names in column order: the grid's axes first (an axis that no onset reports a
+    /// sensitivity for has no column), then the others in first-seen order.
+    pub fn finish(self, axes: &[String]) -> Vec<String> {
+        let mut names: Vec<String> = axes
+            .iter()
+            .filter(|a| self.seen.contains(a))
+            .cloned()
+            .collect();
+        names.extend(self.seen.into_iter().filter(|n| !axes.contains(n)));
+        names
+    }
+}
+
+/// The design variables named in the onsets' sensitivities, in first-seen order (the grid's
+/// axes first).
+pub fn sensitivity_names(axes: &[String], members: &[MemberResult]) -> Vec<String> {
+    let mut names = SensitivityNames::default();
+    for member in members {
+        names.add(member.onsets.as_deref().unwrap_or(&[]));
+    }
+    names.finish(axes)
 }
 
 /// The rows of a study's results: one per member and onset (one with empty onset columns for a
@@ -438,68 +452,80 @@ pub fn rows(
     members: &[MemberResult],
 ) -> Vec<Map<String, Value>> {
     let names = sensitivity_names(axes, members);
+    members
+        .iter()
+        .flat_map(|member| member_rows(form, axes, &names, member))
+        .collect()
+}
+
+/// One member's rows of the results (see [`rows`]), with the sensitivity columns of `names`
+/// ([`SensitivityNames::finish`] over every member).
+pub fn member_rows(
+    form: VariantForm,
+    axes: &[String],
+    names: &[String],
+    member: &MemberResult,
+) -> Vec<Map<String, Value>> {
     let mut out = Vec::new();
-    for member in members {
-        let mut head = Map::new();
-        head.insert("variant_index".into(), json!(member.index));
-        match form {
-            VariantForm::Patches => {
-                head.insert("patch".into(), member.variant.clone());
-            }
-            VariantForm::Grid => {
-                for axis in axes {
-                    head.insert(
-                        format!("value[{axis}]"),
-                        member.variant.get(axis).cloned().unwrap_or(Value::Null),
-                    );
-                }
+    let mut head = Map::new();
+    head.insert("variant_index".into(), json!(member.index));
+    match form {
+        VariantForm::Patches => {
+            head.insert("patch".into(), member.variant.clone());
+        }
+        VariantForm::Grid => {
+            for axis in axes {
+                head.insert(
+                    format!("value[{axis}]"),
+                    member.variant.get(axis).cloned().unwrap_or(Value::Null),
+                );
             }
         }
-        head.insert("analysis_id".into(), json!(member.analysis_id));
-        head.insert("status".into(), json!(member.status));
-        let onsets = member.onsets.as_deref().unwrap_or(&[]);
-        if onsets.is_empty() {
-            let mut row = head.clone();
-            for c in ONSET_COLUMNS {
-                row.insert((*c).into(), Value::Null);
-            }
-            for n in &names {
-                row.insert(format!("d_value[{n}]"), Value::Null);
-                row.insert(format!("d_percent_nominal[{n}]"), Value::Null);
-            }
-            out.push(row);
-            continue;
+    }
+    head.insert("analysis_id".into(), json!(member.analysis_id));
+    head.insert("status".into(), json!(member.status));
+    let onsets = member.onsets.as_deref().unwrap_or(&[]);
+    if onsets.is_empty() {
+        let mut row = head.clone();
+        for c in ONSET_COLUMNS {
+            row.insert((*c).into(), Value::Null);
         }
-        for onset in onsets {
-            let mut row = head.clone();
-            let field = |k: &str| onset.get(k).cloned().unwrap_or(Value::Null);
-            row.insert("aero_model".into(), field("aero_model"));
-            row.insert(
-                "blade_phase".into(),
-                onset
-                    .get("blade_phase")
-                    .and_then(|p| p.get("name"))
-                    .cloned()
-                    .unwrap_or(Value::Null),
-            );
-            row.insert("kind".into(), field("kind"));
-            row.insert("mode".into(), field("mode"));
-            row.insert("parameter".into(), field("parameter"));
-            row.insert("onset_value".into(), field("value"));
-            row.insert("percent_nominal".into(), field("percent_nominal"));
-            row.insert("frequency_hz".into(), field("frequency_hz"));
-            let sensitivities = onset.get("sensitivities").and_then(Value::as_array);
-            for n in &names {
-                let s = sensitivities.and_then(|list| {
-                    list.iter()
-                        .find(|s| s.get("design_variable").and_then(Value::as_str) == Some(n))
-                });
-                let d = |k: &str| s.and_then(|s| s.get(k)).cloned().unwrap_or(Value::Null);
-                row.insert(format!("d_value[{n}]"), d("d_value"));
-                row.insert(format!("d_percent_nominal[{n}]"), d("d_percent_nominal"));
-            }
-            out.push(row);
+        for n in names {
+            row.insert(format!("d_value[{n}]"), Value::Null);
+            row.insert(format!("d_percent_nominal[{n}]"), Value::Null);
         }
+        out.push(row);
+        return out;
+    }
+    for onset in onsets {
+        let mut row = head.clone();
+        let field = |k: &str| onset.get(k).cloned().unwrap_or(Value::Null);
+        row.insert("aero_model".into(), field("aero_model"));
+        row.insert(
+            "blade_phase".into(),
+            onset
+                .get("blade_phase")
+                .and_then(|p| p.get("name"))
+                .cloned()
+                .unwrap_or(Value::Null),
+        );
+        row.insert("kind".into(), field("kind"));
+        row.insert("mode".into(), field("mode"));
+        row.insert("parameter".into(), field("parameter"));
+        row.insert("onset_value".into(), field("value"));
+        row.insert("percent_nominal".into(), field("percent_nominal"));
+        row.insert("frequency_hz".into(), field("frequency_hz"));
+        let sensitivities = onset.get("sensitivities").and_then(Value::as_array);
+        for n in names {
+            let s = sensitivities.and_then(|list| {
+                list.iter()
+                    .find(|s| s.get("design_variable").and_then(Value::as_str) == Some(n))
+            });
+            let d = |k: &str| s.and_then(|s| s.get(k)).cloned().unwrap_or(Value::Null);
+            row.insert(format!("d_value[{n}]"), d("d_value"));
+            row.insert(format!("d_percent_nominal[{n}]"), d("d_percent_nominal"));
+        }
+        out.push(row);
     }
     out
 }
@@ -518,6 +544,11 @@ const ONSET_COLUMNS: &[&str] = &[
 
 /// The header of a study's results table.
 pub fn columns(form: VariantForm, axes: &[String], members: &[MemberResult]) -> Vec<String> {
+    columns_named(form, axes, &sensitivity_names(axes, members))
+}
+
+/// The header of a study's results table with the sensitivity columns of `names`.
+pub fn columns_named(form: VariantForm, axes: &[String], names: &[String]) -> Vec<String> {
     let mut columns = vec!["variant_index".to_string()];
     match form {
         VariantForm::Patches => columns.push("patch".into()),
@@ -526,7 +557,7 @@ pub fn columns(form: VariantForm, axes: &[String], members: &[MemberResult]) -> 
     columns.push("analysis_id".into());
     columns.push("status".into());
     columns.extend(ONSET_COLUMNS.iter().map(|c| (*c).to_string()));
-    for n in sensitivity_names(axes, members) {
+    for n in names {
         columns.push(format!("d_value[{n}]"));
         columns.push(format!("d_percent_nominal[{n}]"));
     }
@@ -549,22 +580,33 @@ fn csv_field(value: &Value) -> String {
 
 /// The results table as CSV (header first, `\n` line ends).
 pub fn to_csv(columns: &[String], rows: &[Map<String, Value>]) -> String {
+    let mut out = csv_header(columns);
+    for row in rows {
+        out.push_str(&csv_line(columns, row));
+    }
+    out
+}
+
+/// The CSV's header line, with its line end.
+pub fn csv_header(columns: &[String]) -> String {
     let mut out = columns
         .iter()
         .map(|c| csv_field(&Value::String(c.clone())))
         .collect::<Vec<_>>()
         .join(",");
     out.push('\n');
-    for row in rows {
-        let line = columns
-            .iter()
-            .map(|c| csv_field(row.get(c).unwrap_or(&Value::Null)))
-            .collect::<Vec<_>>()
-            .join(",");
-        out.push_str(&line);
-        out.push('\n');
-    }
     out
+}
+
+/// One row as a CSV line, with its line end.
+pub fn csv_line(columns: &[String], row: &Map<String, Value>) -> String {
+    let mut line = columns
+        .iter()
+        .map(|c| csv_field(row.get(c).unwrap_or(&Value::Null)))
+        .collect::<Vec<_>>()
+        .join(",");
+    line.push('\n');
+    line
 }
 
 #[cfg(test)]

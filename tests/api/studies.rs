@@ -588,4 +588,24 @@ async fn a_grid_study_tabulates_each_members_onsets_and_sensitivities() {
     let library = library_onsets(&document);
     assert_eq!(onsets.as_array().unwrap().len(), library.len());
     assert_eq!(onsets[0]["value"], library[0]["value"]);
+
+    // the table and its CSV are sent member by member (the service holds one member's onsets
+    // at a time, not the study's): no Content-Length, and the CSV has the JSON's rows
+    for route in ["results", "results.csv"] {
+        let response = app.get(&format!("/v1/studies/{id}/{route}")).await;
+        assert_eq!(response.status(), 200);
+        assert!(
+            response.headers().get("content-length").is_none(),
+            "{route}: {:?}",
+            response.headers()
+        );
+        let text = response.text().await.unwrap();
+        if route == "results.csv" {
+            assert_eq!(text.lines().count(), rows.len() + 1, "{text}");
+            assert!(text.starts_with("variant_index,value[ka],value[xa],analysis_id,status,"));
+        } else {
+            assert_eq!(serde_json::from_str::<Value>(&text).unwrap(), table);
+            assert!(text.starts_with(&format!("{{\"id\":\"{id}\",\"done\":true,\"columns\":[")));
+        }
+    }
 }

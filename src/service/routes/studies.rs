@@ -5,9 +5,11 @@
 use std::sync::Arc;
 
 use axum::Json;
+use axum::body::{Body, Bytes};
 use axum::extract::{Path, State};
 use axum::http::{HeaderMap, HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
+use futures_util::{StreamExt, TryStreamExt};
 use serde::Serialize;
 use serde_json::Value;
 
@@ -18,6 +20,7 @@ use crate::service::extract::{JsonBody, QueryParams};
 use crate::service::integrity::{self, ReadFailure};
 use crate::service::problem::Problem;
 use crate::service::queue::{self, CancelOutcome, ResultForm};
+use crate::service::result_stream;
 use crate::service::retention;
 use crate::service::state::Shared;
 use crate::service::study::{self, MemberResult};
@@ -464,44 +467,104 @@ pub async fn list(
     Ok(Json(StudyPage { items, next }))
 }
 
-/// Every member with its onsets (those that succeeded so far).
-async fn member_results(
-    shared: &Shared,
-    members: &[MemberRow],
-) -> Result<Vec<MemberResult>, Problem> {
-    let mut out = Vec::with_capacity(members.len());
-    for m in members {
-        let onsets = match (m.status, &m.input_hash) {
-            (Some(queue::Status::Succeeded), Some(hash)) => {
-                match integrity::read_result(&shared.pool, hash, ResultForm::Onsets).await {
-                    Ok(Some(Some(text))) => Some(
-                        serde_json::from_str::<Vec<Value>>(&text)
-                            .map_err(|e| Problem::damaged(&m.analysis_id, e))?,
-                    ),
-                    Ok(Some(None)) => None,
-                    Ok(None) => {
-                        return Err(Problem::damaged(
-                            &m.analysis_id,
-                            "the analysis succeeded but its result is missing",
-                        ));
-                    }
-                    Err(ReadFailure::Damaged(what)) => {
-                        return Err(Problem::damaged(&m.analysis_id, what));
-                    }
-                    Err(ReadFailure::Sql(e)) => return Err(Problem::from(e)),
+/// One member with its onsets, when it succeeded: read whole (one form, within the chunks'
+/// budget of crate::service::result_stream while it is held) and verified.
+async fn member_result(shared: &Shared, m: &MemberRow) -> Result<MemberResult, Problem> {
+    let onsets = match (m.status, &m.input_hash) {
+        (Some(queue::Status::Succeeded), Some(hash)) => {
+            match integrity::read_result(&shared.pool, hash, ResultForm::Onsets).await {
+                Ok(Some(Some(text))) => Some(
+                    serde_json::from_str::<Vec<Value>>(&text)
+                        .map_err(|e| Problem::damaged(&m.analysis_id, e))?,
+                ),
+                Ok(Some(None)) => None,
+                Ok(None) => {
+                    return Err(Problem::damaged(
+                        &m.analysis_id,
+                        "the analysis succeeded but its result is missing",
+                    ));
                 }
+                Err(ReadFailure::Damaged(what)) => {
+                    return Err(Problem::damaged(&m.analysis_id, what));
+                }
+                Err(ReadFailure::Sql(e)) => return Err(Problem::from(e)),
             }
-            _ => None,
-        };
-        out.push(MemberResult {
-            index: m.index,
-            variant: serde_json::from_str(&m.variant).unwrap_or(Value::Null),
-            analysis_id: m.analysis_id.clone(),
-            status: status_name(m).to_string(),
-            onsets,
-        });
+        }
+        _ => None,
+    };
+    Ok(MemberResult {
+        index: m.index,
+        variant: serde_json::from_str(&m.variant).unwrap_or(Value::Null),
+        analysis_id: m.analysis_id.clone(),
+        status: status_name(m).to_string(),
+        onsets,
+    })
+}
+
+/// The bytes a member's onsets take while they are read and parsed, held in the chunks' budget
+/// (a member's onsets listing is one stored form, at most `--max-result-mib`).
+async fn onsets_held(
+    shared: &Shared,
+    m: &MemberRow,
+) -> Result<Option<result_stream::Held>, Problem> {
+    let (Some(queue::Status::Succeeded), Some(hash)) = (m.status, &m.input_hash) else {
+        return Ok(None);
+    };
+    Ok(Some(
+        result_stream::hold(&shared.pool, hash, ResultForm::Onsets)
+            .await
+            .map_err(Problem::from)?,
+    ))
+}
+
+/// The sensitivity columns of every member's onsets: a first pass that reads the members one at
+/// a time, each dropped before the next is read, so that damage is still a 500 naming the
+/// member before anything is sent.
+async fn sensitivity_names(
+    shared: &Shared,
+    axes: &[String],
+    members: &[MemberRow],
+) -> Result<Vec<String>, Problem> {
+    let mut names = study::SensitivityNames::default();
+    for m in members {
+        let _held = onsets_held(shared, m).await?;
+        let member = member_result(shared, m).await?;
+        names.add(member.onsets.as_deref().unwrap_or(&[]));
     }
-    Ok(out)
+    Ok(names.finish(axes))
+}
+
+/// A study's table, sent member by member: a second pass reads each member's onsets again,
+/// one at a time, and sends its rows, so that a connection holds one member's onsets, not the
+/// study's. A member that cannot be read now (deleted meanwhile) ends the stream, which the
+/// client sees as an incomplete chunked transfer.
+fn member_rows_stream(
+    shared: Arc<Shared>,
+    members: Vec<MemberRow>,
+    row: StudyRow,
+    names: Vec<String>,
+    line: fn(&[String], &[serde_json::Map<String, Value>], bool) -> String,
+) -> impl futures_util::Stream<Item = Result<Bytes, Problem>> + Send + 'static {
+    let columns = study::columns_named(row.form, &row.axes, &names);
+    futures_util::stream::try_unfold((0usize, false), move |(next, mut any)| {
+        let shared = Arc::clone(&shared);
+        let m = members.get(next).cloned();
+        let row_form = row.form;
+        let axes = row.axes.clone();
+        let names = names.clone();
+        let columns = columns.clone();
+        async move {
+            let Some(m) = m else {
+                return Ok(None);
+            };
+            let _held = onsets_held(&shared, &m).await?;
+            let member = member_result(&shared, &m).await?;
+            let rows = study::member_rows(row_form, &axes, &names, &member);
+            let text = line(&columns, &rows, any);
+            any = any || !rows.is_empty();
+            Ok(Some((Bytes::from(text), (next + 1, any))))
+        }
+    })
 }
 
 /// `GET /v1/studies/{id}/results`: `{"columns": [...], "rows": [{column: value}]}`, one row
@@ -524,15 +587,43 @@ async fn member_results(
 pub async fn results(
     State(shared): State<Arc<Shared>>,
     Path(id): Path<String>,
-) -> Result<Json<StudyResults>, Problem> {
+) -> Result<Response, Problem> {
     let (row, members) = study_or_404(&shared, &id).await?;
-    let results = member_results(&shared, &members).await?;
-    Ok(Json(StudyResults {
-        columns: study::columns(row.form, &row.axes, &results),
-        rows: study::rows(row.form, &row.axes, &results),
+    let names = sensitivity_names(&shared, &row.axes, &members).await?;
+    // the object's fields as serde writes them, the rows (its last field) sent member by member
+    let head = serde_json::to_string(&StudyResults {
+        columns: study::columns_named(row.form, &row.axes, &names),
+        rows: Vec::new(),
         done: StudyCounts::of(&members).status() == "done",
-        id: row.id,
-    }))
+        id: row.id.clone(),
+    })
+    .map_err(Problem::internal)?;
+    let open = head
+        .strip_suffix("]}")
+        .ok_or_else(|| Problem::internal("the table's rows are not its last field"))?
+        .to_string();
+    let rows = member_rows_stream(shared, members, row, names, |_, rows, any| {
+        let mut text = String::new();
+        for (k, row) in rows.iter().enumerate() {
+            if any || k > 0 {
+                text.push(',');
+            }
+            // a map of JSON values always serialises
+            text.push_str(&serde_json::to_string(row).unwrap_or_default());
+        }
+        text
+    });
+    let body = futures_util::stream::once(async move { Ok::<_, Problem>(Bytes::from(open)) })
+        .chain(rows)
+        .chain(futures_util::stream::once(async {
+            Ok::<_, Problem>(Bytes::from_static(b"]}"))
+        }))
+        .map_err(|p| std::io::Error::other(format!("{p:?}")));
+    Ok((
+        [(header::CONTENT_TYPE, "application/json")],
+        Body::from_stream(body),
+    )
+        .into_response())
 }
 
 /// `GET /v1/studies/{id}/results.csv`: the same table as CSV.
@@ -555,18 +646,25 @@ pub async fn results_csv(
     Path(id): Path<String>,
 ) -> Result<Response, Problem> {
     let (row, members) = study_or_404(&shared, &id).await?;
-    let results = member_results(&shared, &members).await?;
-    let columns = study::columns(row.form, &row.axes, &results);
-    let rows = study::rows(row.form, &row.axes, &results);
+    let names = sensitivity_names(&shared, &row.axes, &members).await?;
+    let header_line = study::csv_header(&study::columns_named(row.form, &row.axes, &names));
+    let study_id = row.id.clone();
+    let rows = member_rows_stream(shared, members, row, names, |columns, rows, _| {
+        rows.iter().map(|r| study::csv_line(columns, r)).collect()
+    });
+    let body =
+        futures_util::stream::once(async move { Ok::<_, Problem>(Bytes::from(header_line)) })
+            .chain(rows)
+            .map_err(|p| std::io::Error::other(format!("{p:?}")));
     let mut response = (
         [(
             header::CONTENT_TYPE,
             "text/csv; charset=utf-8; header=present",
         )],
-        study::to_csv(&columns, &rows),
+        Body::from_stream(body),
     )
         .into_response();
-    if let Ok(v) = HeaderValue::from_str(&format!("inline; filename=\"study-{}.csv\"", row.id)) {
+    if let Ok(v) = HeaderValue::from_str(&format!("inline; filename=\"study-{study_id}.csv\"")) {
         response
             .headers_mut()
             .insert(header::CONTENT_DISPOSITION, v);
