@@ -287,6 +287,12 @@ pub struct Config {
     pub limits: CostLimits,
     /// `--max-memory-mib` in bytes: the estimated peaks of the runs at once, together, at most.
     pub max_memory_bytes: f64,
+    /// The memory of stored results being sent or read whole, for every connection together
+    /// (crate::service::result_stream::CHUNK_BUDGET_BYTES; no flag: a test sets it smaller).
+    pub chunk_budget_bytes: usize,
+    /// What one run's result texts may take together [bytes]; `None`: its share of
+    /// `--max-memory-mib` (no flag: a test sets it smaller than a result it runs).
+    pub run_text_limit_bytes: Option<usize>,
     /// Longest run of one analysis before it fails.
     pub time_limit: Duration,
     /// Estimates up to this are small (the reserved worker's threshold).
@@ -326,6 +332,12 @@ impl Config {
         }
     }
 
+    /// What one run's result texts may take together [bytes] (crate::service::engine::TextBudget).
+    pub fn run_text_bytes(&self) -> usize {
+        self.run_text_limit_bytes
+            .unwrap_or(self.memory_limit().share_bytes() as usize)
+    }
+
     /// A configuration with the defaults of `rotorflutter serve` for `database` on `bind`.
     pub fn new(bind: SocketAddr, database: Database) -> Self {
         Self {
@@ -345,6 +357,8 @@ impl Config {
                 max_output_bytes: 64.0 * MIB,
             },
             max_memory_bytes: 1024.0 * MIB,
+            chunk_budget_bytes: crate::service::result_stream::CHUNK_BUDGET_BYTES,
+            run_text_limit_bytes: None,
             time_limit: Duration::from_secs(1800),
             small_estimate: Duration::from_secs(10),
             shutdown_grace: Duration::from_secs(10),

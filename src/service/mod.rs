@@ -138,6 +138,7 @@ impl Server {
                 })?;
         let workers = config.workers;
         let config_connections = config.max_connections;
+        let chunk_budget_bytes = config.chunk_budget_bytes;
         let shared = Arc::new(Shared {
             config,
             pool,
@@ -153,6 +154,7 @@ impl Server {
             long_polls: tokio::sync::Semaphore::new(state::long_poll_slots(
                 listen::connection_cap(config_connections).0,
             )),
+            chunk_budget: result_stream::Budget::new(chunk_budget_bytes),
         });
         let workers = Workers::start(Arc::clone(&shared), workers)?;
         Ok(Self {

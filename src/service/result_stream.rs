@@ -101,6 +101,7 @@ impl IntoResponse for Payload {
 #[derive(Debug)]
 pub struct Chunks {
     pool: Pool,
+    budget: Budget,
     input_hash: String,
     form: ResultForm,
     /// Units of each chunk ([`chunk_units`]).
@@ -296,6 +297,7 @@ async fn measure_on_server(
 /// result lacks this form.
 pub async fn open(
     pool: &Pool,
+    budget: &Budget,
     input_hash: &str,
     form: ResultForm,
 ) -> Result<Option<Option<Payload>>, ReadFailure> {
@@ -336,6 +338,7 @@ pub async fn open(
     }
     Ok(Some(Some(Payload::Streamed(Chunks {
         pool: pool.clone(),
+        budget: budget.clone(),
         input_hash: input_hash.to_string(),
         form,
         size: chunk_units(len),
@@ -355,25 +358,47 @@ pub const CHUNK_BUDGET_BYTES: usize = 64 << 20;
 /// The budget's unit (a permit): 64 KiB, the smallest chunk.
 const BUDGET_UNIT: usize = 64 << 10;
 
-static BUDGET: std::sync::LazyLock<std::sync::Arc<tokio::sync::Semaphore>> =
-    std::sync::LazyLock::new(|| {
-        std::sync::Arc::new(tokio::sync::Semaphore::new(
-            CHUNK_BUDGET_BYTES / BUDGET_UNIT,
-        ))
-    });
+/// The chunks' budget of one service ([`CHUNK_BUDGET_BYTES`] unless configured otherwise):
+/// clones share it.
+#[derive(Debug, Clone)]
+pub struct Budget {
+    permits: std::sync::Arc<tokio::sync::Semaphore>,
+    whole: usize,
+}
 
-/// Room for a chunk of `units` units (bytes, or on PostgreSQL characters), at most the whole
-/// budget; `None` only if the budget were closed, which it never is.
-async fn budget(units: i64) -> Option<tokio::sync::OwnedSemaphorePermit> {
-    let whole = CHUNK_BUDGET_BYTES / BUDGET_UNIT;
-    let wanted = usize::try_from(units)
-        .unwrap_or(usize::MAX)
-        .div_ceil(BUDGET_UNIT);
-    let permits = u32::try_from(wanted.clamp(1, whole)).unwrap_or(u32::MAX);
-    std::sync::Arc::clone(&BUDGET)
-        .acquire_many_owned(permits)
-        .await
-        .ok()
+impl Budget {
+    /// A budget of `bytes`, at least one unit.
+    pub fn new(bytes: usize) -> Self {
+        let whole = (bytes / BUDGET_UNIT).clamp(1, tokio::sync::Semaphore::MAX_PERMITS);
+        Self {
+            permits: std::sync::Arc::new(tokio::sync::Semaphore::new(whole)),
+            whole,
+        }
+    }
+
+    /// Bytes of chunks read and not yet written, and of forms being read whole, right now.
+    pub fn held_bytes(&self) -> usize {
+        (self.whole - self.permits.available_permits()) * BUDGET_UNIT
+    }
+
+    /// Room for a chunk of `units` units (bytes, or on PostgreSQL characters), at most the
+    /// whole budget; `None` only if the budget were closed, which it never is.
+    async fn take(&self, units: i64) -> Option<tokio::sync::OwnedSemaphorePermit> {
+        let wanted = usize::try_from(units)
+            .unwrap_or(usize::MAX)
+            .div_ceil(BUDGET_UNIT);
+        let permits = u32::try_from(wanted.clamp(1, self.whole)).unwrap_or(u32::MAX);
+        std::sync::Arc::clone(&self.permits)
+            .acquire_many_owned(permits)
+            .await
+            .ok()
+    }
+}
+
+impl Default for Budget {
+    fn default() -> Self {
+        Self::new(CHUNK_BUDGET_BYTES)
+    }
 }
 
 /// A share of the chunks' budget held while a stored form is read whole (a study's table reads
@@ -384,7 +409,12 @@ pub struct Held(#[allow(dead_code)] Option<tokio::sync::OwnedSemaphorePermit>);
 
 /// Waits for room in the chunks' budget for `form` of the result for `input_hash` (its stored
 /// length, at most the whole budget), and holds it until the [`Held`] is dropped.
-pub async fn hold(pool: &Pool, input_hash: &str, form: ResultForm) -> Result<Held, sqlx::Error> {
+pub async fn hold(
+    pool: &Pool,
+    budget: &Budget,
+    input_hash: &str,
+    form: ResultForm,
+) -> Result<Held, sqlx::Error> {
     let (column, _) = columns(form);
     let length = match Backend::of(pool) {
         Backend::Sqlite => format!("length(CAST({column} AS BLOB))"),
@@ -400,7 +430,7 @@ pub async fn hold(pool: &Pool, input_hash: &str, form: ResultForm) -> Result<Hel
         .map(|row| row.try_get::<Option<i64>, _>("len"))
         .transpose()?
         .flatten();
-    Ok(Held(budget(len.unwrap_or(0)).await))
+    Ok(Held(budget.take(len.unwrap_or(0)).await))
 }
 
 /// A chunk with its share of the budget, freed when hyper drops the bytes.
@@ -445,7 +475,7 @@ impl Chunks {
             }
             let c = &s.chunks;
             // the chunk's share of the memory budget, held until the chunk has been written
-            let permit = budget(c.size).await;
+            let permit = c.budget.take(c.size).await;
             let bytes = chunk(&c.pool, &c.input_hash, c.form, s.next, c.size)
                 .await?
                 .flatten()
@@ -518,7 +548,9 @@ mod tests {
         let text = format!("[\"{}\"]", "aé€𝄞".repeat(30_000));
         store(&pool, &text).await;
         let Some(Some(Payload::Streamed(chunks))) =
-            open(&pool, "h", ResultForm::Json).await.unwrap()
+            open(&pool, &Budget::default(), "h", ResultForm::Json)
+                .await
+                .unwrap()
         else {
             panic!("a result with a checksum is streamed");
         };
@@ -529,7 +561,10 @@ mod tests {
         assert!(parts.iter().all(|p| p.len() <= MIN_CHUNK as usize));
         assert_eq!(parts.concat(), text.as_bytes());
         // an empty form is one empty chunk
-        let Some(Some(Payload::Streamed(empty))) = open(&pool, "h", ResultForm::Csv).await.unwrap()
+        let Some(Some(Payload::Streamed(empty))) =
+            open(&pool, &Budget::default(), "h", ResultForm::Csv)
+                .await
+                .unwrap()
         else {
             panic!("streamed");
         };
@@ -552,7 +587,9 @@ mod tests {
         let text = "x".repeat(3 * MIN_CHUNK as usize);
         store(&pool, &text).await;
         let Some(Some(Payload::Streamed(chunks))) =
-            open(&pool, "h", ResultForm::Json).await.unwrap()
+            open(&pool, &Budget::default(), "h", ResultForm::Json)
+                .await
+                .unwrap()
         else {
             panic!("streamed");
         };
@@ -578,7 +615,7 @@ mod tests {
             .await
             .unwrap();
         assert!(matches!(
-            open(&pool, "h", ResultForm::Json).await,
+            open(&pool, &Budget::default(), "h", ResultForm::Json).await,
             Err(ReadFailure::Damaged(d)) if d.contains("SHA-256")
         ));
     }

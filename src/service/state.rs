@@ -37,6 +37,9 @@ pub struct Shared {
     /// Long-polls that may wait at once: their share of the connection limit
     /// ([`long_poll_slots`]), so that waiting clients never hold every descriptor.
     pub long_polls: tokio::sync::Semaphore,
+    /// The memory of stored results being sent or read whole, shared by every connection
+    /// (crate::service::result_stream::Budget).
+    pub chunk_budget: super::result_stream::Budget,
 }
 
 /// The long-polls that may wait at once for a connection limit of `connections`: half of it

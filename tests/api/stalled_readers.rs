@@ -72,3 +72,94 @@ async fn a_client_that_stops_reading_a_large_result_is_closed_after_the_write_ti
         "the whole response ({received} of {full} bytes) was kept for a client that did not read"
     );
 }
+
+/// Readers that stop reading hold at most the chunks' budget (crate::service::result_stream):
+/// with a budget of one chunk, a stalled reader's chunk fills it, and a second reader of the
+/// same result gets its first chunk only once the write timeout has closed the stalled one;
+/// meanwhile the health check and a submission, which need no chunk, are answered at once.
+#[tokio::test]
+async fn stalled_readers_hold_at_most_the_chunk_budget_and_other_clients_are_answered() {
+    // a 10 MB JSON: chunks of a sixteenth (625 kB), more than the sockets' buffers hold
+    let pad = 1_000_000u64;
+    let chunk = (10 * pad + 20).div_ceil(16) as usize;
+    let app = spawn_app_with(Arc::new(FakeEngine), |c| {
+        c.workers = 1;
+        c.write_timeout = Duration::from_millis(1500);
+        c.chunk_budget_bytes = chunk;
+    });
+    let id = app
+        .submit(&json!({ "analysis": "fake", "points": 1, "pad": pad }))
+        .await["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let done = app.wait_terminal(&id, Duration::from_secs(30)).await;
+    assert_eq!(done["status"], "succeeded");
+    let whole = app
+        .get(&format!("/v1/analyses/{id}/results"))
+        .await
+        .bytes()
+        .await
+        .unwrap();
+    assert!(whole.len() > 10_000_000, "{}", whole.len());
+
+    let socket = tokio::net::TcpSocket::new_v4().unwrap();
+    socket.set_recv_buffer_size(4096).unwrap();
+    let address = app.address.trim_start_matches("http://").parse().unwrap();
+    let mut stalled = socket.connect(address).await.unwrap();
+    stalled
+        .write_all(
+            format!("GET /v1/analyses/{id}/results HTTP/1.1\r\nHost: test\r\n\r\n").as_bytes(),
+        )
+        .await
+        .unwrap();
+    // the stalled reader's buffers fill and its chunk holds the budget
+    tokio::time::sleep(Duration::from_millis(400)).await;
+
+    let started = Instant::now();
+    let second = {
+        let client = app.client.clone();
+        let url = app.url(&format!("/v1/analyses/{id}/results"));
+        tokio::spawn(async move {
+            let mut response = client.get(url).send().await.unwrap();
+            let mut first_byte = None;
+            let mut body = Vec::new();
+            while let Some(part) = response.chunk().await.unwrap() {
+                first_byte.get_or_insert_with(|| started.elapsed());
+                body.extend_from_slice(&part);
+            }
+            (first_byte, body)
+        })
+    };
+    // other clients are answered while both streams wait
+    for k in 0..3 {
+        let asked = Instant::now();
+        assert_eq!(app.get("/healthz").await.status(), 200);
+        let response = app
+            .post_json(
+                "/v1/analyses",
+                &json!({ "analysis": "fake", "points": 1, "point_ms": k }),
+            )
+            .await;
+        assert_eq!(response.status(), 202);
+        assert!(
+            asked.elapsed() < Duration::from_secs(2),
+            "{:?}",
+            asked.elapsed()
+        );
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+    let (first_byte, body) = tokio::time::timeout(Duration::from_secs(30), second)
+        .await
+        .expect("the second reader is answered once the stalled one is closed")
+        .unwrap();
+    let first_byte = first_byte.unwrap();
+    // without the budget the second reader's first chunk comes at once
+    assert!(
+        first_byte > Duration::from_millis(500),
+        "the second reader's first chunk after {first_byte:?}, while the stalled reader held \
+         the budget"
+    );
+    assert_eq!(body, whole.to_vec());
+    drop(stalled);
+}

@@ -391,7 +391,7 @@ async fn streamed(
     form: ResultForm,
 ) -> Result<(AnalysisRow, Option<Payload>), Problem> {
     let row = succeeded(shared, id).await?;
-    let read = result_stream::open(&shared.pool, &row.input_hash, form).await;
+    let read = result_stream::open(&shared.pool, &shared.chunk_budget, &row.input_hash, form).await;
     let body = found(&row.id, read)?;
     Ok((row, body))
 }

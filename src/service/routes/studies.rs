@@ -511,7 +511,7 @@ async fn onsets_held(
         return Ok(None);
     };
     Ok(Some(
-        result_stream::hold(&shared.pool, hash, ResultForm::Onsets)
+        result_stream::hold(&shared.pool, &shared.chunk_budget, hash, ResultForm::Onsets)
             .await
             .map_err(Problem::from)?,
     ))
