@@ -4,7 +4,7 @@ use std::sync::atomic::AtomicBool;
 
 use serde_json::Value;
 
-use super::engine::{Accepted, Definition, Engine, Finished, Progress};
+use super::engine::{Accepted, Definition, Engine, Finished, Progress, TextBudget};
 use crate::analysis::cost;
 use crate::analysis::{AnalysisDocument, ReferenceKind, RunControl, resolve_references};
 use crate::error::AnalysisError;
@@ -55,17 +55,27 @@ impl Engine for CoreEngine {
         document: &Value,
         progress: Progress<'_>,
         cancel: &AtomicBool,
+        texts: TextBudget,
     ) -> Result<Finished, AnalysisError> {
         let parsed = AnalysisDocument::from_value(document.clone())?;
         let output = parsed.run(&RunControl::new(progress, cancel))?;
         // serde_json writes a non-finite number as null: a succeeded result must have none
         finite::check(&output).map_err(|e| AnalysisError::numerical(e.to_string()))?;
-        let json = fallible::json_text(&output)?;
+        let mut left = texts.bytes;
+        let json = fallible::json_text("JSON", &output, &mut left)?;
+        let onsets = match output.onsets() {
+            Some(onsets) => Some(fallible::json_text("onsets listing", &onsets, &mut left)?),
+            None => None,
+        };
+        // the CSV and the picture are built by the output's own writers (plain allocations);
+        // what they took is counted against the same budget before they are stored
+        let csv = fallible::counted("CSV", output.to_csv(), &mut left, texts)?;
+        let svg = fallible::counted("SVG", crate::plot::render_svg(&output), &mut left, texts)?;
         Ok(Finished {
             json,
-            csv: output.to_csv(),
-            onsets: output.onsets().map(|o| o.to_string()),
-            svg: crate::plot::render_svg(&output),
+            csv,
+            onsets,
+            svg,
         })
     }
 }
@@ -81,21 +91,30 @@ mod fallible {
 
     use crate::error::AnalysisError;
 
-    /// A byte buffer whose every growth is a `try_reserve` (amortised as `Vec`'s own growth).
-    #[derive(Default)]
-    pub(super) struct Buffer(pub(super) Vec<u8>);
+    /// A byte buffer whose every growth is a `try_reserve` (amortised as `Vec`'s own growth),
+    /// and which never holds more than `limit` bytes.
+    pub(super) struct Buffer {
+        pub(super) bytes: Vec<u8>,
+        pub(super) limit: usize,
+    }
 
     impl Buffer {
         pub(super) fn reserve(&mut self, additional: usize) -> Result<(), TryReserveError> {
-            self.0.try_reserve(additional)
+            self.bytes.try_reserve(additional)
         }
     }
 
     impl io::Write for Buffer {
         fn write(&mut self, bytes: &[u8]) -> io::Result<usize> {
+            if self.bytes.len().saturating_add(bytes.len()) > self.limit {
+                return Err(io::Error::new(
+                    io::ErrorKind::OutOfMemory,
+                    format!("beyond the run's {} bytes for its texts", self.limit),
+                ));
+            }
             self.reserve(bytes.len())
                 .map_err(|e| io::Error::new(io::ErrorKind::OutOfMemory, e))?;
-            self.0.extend_from_slice(bytes);
+            self.bytes.extend_from_slice(bytes);
             Ok(bytes.len())
         }
 
@@ -104,23 +123,52 @@ mod fallible {
         }
     }
 
-    /// The compact JSON of `value`, or the failure that names the memory it could not get.
-    pub(super) fn json_text(value: &impl Serialize) -> Result<String, AnalysisError> {
-        let mut buffer = Buffer::default();
+    /// The compact JSON of `value` within the `left` bytes of the run's budget (which it
+    /// takes from them), or the failure that names the memory it could not get.
+    pub(super) fn json_text(
+        what: &str,
+        value: &impl Serialize,
+        left: &mut usize,
+    ) -> Result<String, AnalysisError> {
+        let mut buffer = Buffer {
+            bytes: Vec::new(),
+            limit: *left,
+        };
         serde_json::to_writer(&mut buffer, value).map_err(|e| {
-            let written = buffer.0.len();
+            let written = buffer.bytes.len();
             if e.is_io() {
                 AnalysisError::numerical(format!(
-                    "the result's JSON could not get its memory after {written} bytes ({e}); \
+                    "the result's {what} could not get its memory after {written} bytes ({e}); \
                      ask for fewer points, modes or models"
                 ))
             } else {
                 AnalysisError::numerical(format!("the result cannot be written: {e}"))
             }
         })?;
+        *left -= buffer.bytes.len();
         // serde_json writes UTF-8 only
-        String::from_utf8(buffer.0)
+        String::from_utf8(buffer.bytes)
             .map_err(|e| AnalysisError::numerical(format!("the result is not UTF-8: {e}")))
+    }
+
+    /// `text`, built by a writer of its own, counted against the `left` bytes of the run's
+    /// budget: beyond them the run fails, naming the text, before it is stored.
+    pub(super) fn counted(
+        what: &str,
+        text: String,
+        left: &mut usize,
+        budget: crate::service::engine::TextBudget,
+    ) -> Result<String, AnalysisError> {
+        if text.len() > *left {
+            return Err(AnalysisError::numerical(format!(
+                "the result's {what} of {} bytes is beyond the run's {} bytes for its texts \
+                 (its share of --max-memory-mib); ask for fewer points, modes or models",
+                text.len(),
+                budget.bytes
+            )));
+        }
+        *left -= text.len();
+        Ok(text)
     }
 
     #[cfg(test)]
@@ -128,10 +176,21 @@ mod fallible {
         #[test]
         fn the_text_is_serde_jsons_compact_form() {
             let value = serde_json::json!({"a": [1.5, "ψ"], "b": null});
+            let mut left = usize::MAX;
             assert_eq!(
-                super::json_text(&value).unwrap(),
+                super::json_text("JSON", &value, &mut left).unwrap(),
                 serde_json::to_string(&value).unwrap()
             );
+            // beyond the budget: the error names the text and how far it got
+            let mut left = 8;
+            let refused = super::json_text("JSON", &value, &mut left).unwrap_err();
+            assert!(
+                refused
+                    .to_string()
+                    .contains("JSON could not get its memory"),
+                "{refused}"
+            );
+            assert_eq!(left, 8);
         }
     }
 }

@@ -49,6 +49,15 @@ pub struct Finished {
     pub svg: String,
 }
 
+/// The memory one run may give its result's texts (JSON, CSV, SVG, onsets) [bytes], together:
+/// its share of `--max-memory-mib` (crate::service::config::Config::run_text_bytes). A run whose
+/// texts would take more fails alone, naming what it could not write, instead of growing the
+/// process beyond the memory bound every other run counts on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TextBudget {
+    pub bytes: usize,
+}
+
 /// Progress callback of a run: `(points done, points total)`.
 pub type Progress<'a> = &'a (dyn Fn(u64, u64) + Sync);
 
@@ -82,5 +91,6 @@ pub trait Engine: Send + Sync + 'static {
         document: &Value,
         progress: Progress<'_>,
         cancel: &AtomicBool,
+        texts: TextBudget,
     ) -> Result<Finished, AnalysisError>;
 }

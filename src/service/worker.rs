@@ -340,7 +340,14 @@ fn execute(
         }
     };
     let result = catch_unwind(AssertUnwindSafe(|| {
-        shared.engine.run(document, &progress, &handle.cancel)
+        shared.engine.run(
+            document,
+            &progress,
+            &handle.cancel,
+            super::engine::TextBudget {
+                bytes: shared.config.run_text_bytes(),
+            },
+        )
     }));
     match result {
         Ok(Ok(finished)) => Ending::Succeeded(finished),

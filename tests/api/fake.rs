@@ -7,7 +7,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 use rotorflutter::error::AnalysisError;
-use rotorflutter::service::engine::{Accepted, Definition, Engine, Finished, Progress};
+use rotorflutter::service::engine::{Accepted, Definition, Engine, Finished, Progress, TextBudget};
 use rotorflutter::validation::{ValidationErrors, Validator};
 use serde_json::Value;
 
@@ -53,6 +53,7 @@ impl Engine for FakeEngine {
         document: &Value,
         progress: Progress<'_>,
         cancel: &AtomicBool,
+        _texts: TextBudget,
     ) -> Result<Finished, AnalysisError> {
         let points = field(document, "points").unwrap_or(1);
         let pause = Duration::from_millis(field(document, "point_ms").unwrap_or(0));

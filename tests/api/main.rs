@@ -19,6 +19,7 @@ mod layers;
 mod leases;
 mod lifecycle;
 mod long_poll;
+mod memory;
 mod numbers;
 mod onsets;
 mod openapi;
