@@ -433,6 +433,32 @@ pub async fn hold(
     Ok(Held(budget.take(len.unwrap_or(0)).await))
 }
 
+/// A JSON answer built whole from a stored text of about `stored_len` bytes (a stored blade or
+/// rotor, at most about the body limit): room for it is taken in the chunks' budget before it
+/// is built and held until hyper has written its last byte, so that readers that stop reading
+/// such answers hold at most the budget too, as those of results do.
+pub async fn budgeted_json(
+    budget: &Budget,
+    stored_len: usize,
+    build: impl FnOnce() -> serde_json::Value,
+) -> Response {
+    let permit = budget
+        .take(i64::try_from(stored_len).unwrap_or(i64::MAX))
+        .await;
+    // a JSON value always serialises
+    let bytes = serde_json::to_vec(&build()).unwrap_or_default();
+    let mut response = Body::from(Bytes::from_owner(Budgeted {
+        bytes,
+        _permit: permit,
+    }))
+    .into_response();
+    response.headers_mut().insert(
+        header::CONTENT_TYPE,
+        HeaderValue::from_static("application/json"),
+    );
+    response
+}
+
 /// A chunk with its share of the budget, freed when hyper drops the bytes.
 struct Budgeted {
     bytes: Vec<u8>,

@@ -163,3 +163,76 @@ async fn stalled_readers_hold_at_most_the_chunk_budget_and_other_clients_are_ans
     assert_eq!(body, whole.to_vec());
     drop(stalled);
 }
+
+/// A stored definition is answered within the same budget: readers that stop reading a large
+/// blade hold at most the budget, and a further reader waits for room (here until the write
+/// timeout closes the stalled one); other clients are answered meanwhile.
+#[tokio::test]
+async fn stalled_readers_of_a_stored_blade_hold_at_most_the_chunk_budget() {
+    // a 5.8 MB blade (20 000 stations), more than the sockets' buffers hold, under a budget
+    // just above it
+    let blade = crate::definitions::blade_of_stations(20_000);
+    let stored = blade.to_string().len();
+    let app = spawn_app_with(Arc::new(FakeEngine), |c| {
+        c.workers = 1;
+        c.body_limit_bytes = 8 << 20;
+        c.write_timeout = Duration::from_millis(1500);
+        c.chunk_budget_bytes = stored + (64 << 10);
+    });
+    let response = app.post_json("/v1/blades", &blade).await;
+    assert_eq!(response.status(), 201);
+    let id = response.json::<serde_json::Value>().await.unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let whole = app
+        .get(&format!("/v1/blades/{id}"))
+        .await
+        .bytes()
+        .await
+        .unwrap();
+    assert!(whole.len() > 5_000_000, "{}", whole.len());
+
+    let socket = tokio::net::TcpSocket::new_v4().unwrap();
+    socket.set_recv_buffer_size(4096).unwrap();
+    let address = app.address.trim_start_matches("http://").parse().unwrap();
+    let mut stalled = socket.connect(address).await.unwrap();
+    stalled
+        .write_all(format!("GET /v1/blades/{id} HTTP/1.1\r\nHost: test\r\n\r\n").as_bytes())
+        .await
+        .unwrap();
+    tokio::time::sleep(Duration::from_millis(400)).await;
+
+    let started = Instant::now();
+    let second = {
+        let client = app.client.clone();
+        let url = app.url(&format!("/v1/blades/{id}"));
+        tokio::spawn(async move {
+            let response = client.get(url).send().await.unwrap();
+            let answered = started.elapsed();
+            (answered, response.bytes().await.unwrap())
+        })
+    };
+    for _ in 0..3 {
+        let asked = Instant::now();
+        assert_eq!(app.get("/healthz").await.status(), 200);
+        assert_eq!(app.get("/v1/blades").await.status(), 200);
+        assert!(
+            asked.elapsed() < Duration::from_secs(2),
+            "{:?}",
+            asked.elapsed()
+        );
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+    let (answered, body) = tokio::time::timeout(Duration::from_secs(30), second)
+        .await
+        .expect("the second reader is answered once the stalled one is closed")
+        .unwrap();
+    // without the budget the second reader is answered at once
+    assert!(
+        answered > Duration::from_millis(500),
+        "the second reader answered after {answered:?}, while the stalled reader held the budget"
+    );
+    assert_eq!(body, whole);
+    drop(stalled);
+}

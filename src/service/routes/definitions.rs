@@ -122,12 +122,24 @@ pub async fn create(
     Ok(response)
 }
 
-pub async fn get(shared: &Shared, kind: Definition, id: &str) -> Result<Json<Value>, Problem> {
+/// A stored definition, answered within the chunks' budget (it may be about the body limit,
+/// and a client may stop reading it).
+pub async fn get(
+    shared: &Shared,
+    kind: Definition,
+    id: &str,
+) -> Result<axum::response::Response, Problem> {
     let id = parse_id(kind.noun(), id)?;
-    store::get(&shared.pool, kind, &id)
+    let row = store::get(&shared.pool, kind, &id)
         .await?
-        .map(|row| Json(view(kind, &row)))
-        .ok_or_else(|| Problem::not_found(kind.noun(), &id))
+        .ok_or_else(|| Problem::not_found(kind.noun(), &id))?;
+    let len = row.definition.len();
+    Ok(
+        crate::service::result_stream::budgeted_json(&shared.chunk_budget, len, || {
+            view(kind, &row)
+        })
+        .await,
+    )
 }
 
 pub async fn list(
@@ -205,7 +217,7 @@ macro_rules! definition_routes {
                 std::sync::Arc<crate::service::state::Shared>,
             >,
             axum::extract::Path(id): axum::extract::Path<String>,
-        ) -> Result<axum::Json<serde_json::Value>, crate::service::problem::Problem> {
+        ) -> Result<axum::response::Response, crate::service::problem::Problem> {
             super::definitions::get(&shared, crate::service::engine::Definition::$kind, &id).await
         }
 
