@@ -9,7 +9,7 @@ use serde_json::json;
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
 
 use crate::fake::FakeEngine;
-use crate::helpers::spawn_app_with;
+use crate::helpers::{TestApp, spawn_app_with};
 
 #[tokio::test]
 async fn a_client_that_stops_reading_a_large_result_is_closed_after_the_write_timeout() {
@@ -73,6 +73,87 @@ async fn a_client_that_stops_reading_a_large_result_is_closed_after_the_write_ti
     );
 }
 
+/// A client that asks for `path` over a 4 KiB receive window and never reads it.
+async fn stalled_reader(app: &TestApp, path: &str) -> tokio::net::TcpStream {
+    let socket = tokio::net::TcpSocket::new_v4().unwrap();
+    socket.set_recv_buffer_size(4096).unwrap();
+    let address = app.address.trim_start_matches("http://").parse().unwrap();
+    let mut stream = socket.connect(address).await.unwrap();
+    stream
+        .write_all(format!("GET {path} HTTP/1.1\r\nHost: test\r\n\r\n").as_bytes())
+        .await
+        .unwrap();
+    stream
+}
+
+/// With a stalled reader of `path` holding the chunks' budget: a second reader of it gets its
+/// first body byte only once the write timeout has closed the stalled one, and its body is
+/// `whole`; meanwhile `others` (which need no room in the budget) are answered at once.
+async fn second_reader_waits_for_the_budget(
+    app: &TestApp,
+    path: &str,
+    whole: &[u8],
+    others: &[&str],
+) {
+    let stalled = stalled_reader(app, path).await;
+    // the stalled reader's buffers fill and what it is sent holds the budget
+    tokio::time::sleep(Duration::from_millis(400)).await;
+    let started = Instant::now();
+    let second = {
+        let client = app.client.clone();
+        let url = app.url(path);
+        tokio::spawn(async move {
+            let mut response = client.get(url).send().await.unwrap();
+            let mut first_byte = None;
+            let mut body = Vec::new();
+            while let Some(part) = response.chunk().await.unwrap() {
+                first_byte.get_or_insert_with(|| started.elapsed());
+                body.extend_from_slice(&part);
+            }
+            (first_byte, body)
+        })
+    };
+    for k in 0..3 {
+        let asked = Instant::now();
+        for other in others {
+            let response = match *other {
+                "POST /v1/analyses" => {
+                    app.post_json(
+                        "/v1/analyses",
+                        &json!({ "analysis": "fake", "points": 1, "point_ms": k }),
+                    )
+                    .await
+                }
+                route => app.get(route).await,
+            };
+            assert!(
+                response.status().is_success(),
+                "{other}: {}",
+                response.status()
+            );
+        }
+        assert!(
+            asked.elapsed() < Duration::from_secs(2),
+            "{:?}",
+            asked.elapsed()
+        );
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+    let (first_byte, body) = tokio::time::timeout(Duration::from_secs(30), second)
+        .await
+        .expect("the second reader is answered once the stalled one is closed")
+        .unwrap();
+    let first_byte = first_byte.unwrap();
+    // without the budget the second reader's first byte comes at once
+    assert!(
+        first_byte > Duration::from_millis(500),
+        "the second reader's first byte after {first_byte:?}, while the stalled reader held \
+         the budget"
+    );
+    assert_eq!(body, whole);
+    drop(stalled);
+}
+
 /// Readers that stop reading hold at most the chunks' budget (crate::service::result_stream):
 /// with a budget of one chunk, a stalled reader's chunk fills it, and a second reader of the
 /// same result gets its first chunk only once the write timeout has closed the stalled one;
@@ -95,73 +176,11 @@ async fn stalled_readers_hold_at_most_the_chunk_budget_and_other_clients_are_ans
         .to_string();
     let done = app.wait_terminal(&id, Duration::from_secs(30)).await;
     assert_eq!(done["status"], "succeeded");
-    let whole = app
-        .get(&format!("/v1/analyses/{id}/results"))
-        .await
-        .bytes()
-        .await
-        .unwrap();
+    let path = format!("/v1/analyses/{id}/results");
+    let whole = app.get(&path).await.bytes().await.unwrap();
     assert!(whole.len() > 10_000_000, "{}", whole.len());
-
-    let socket = tokio::net::TcpSocket::new_v4().unwrap();
-    socket.set_recv_buffer_size(4096).unwrap();
-    let address = app.address.trim_start_matches("http://").parse().unwrap();
-    let mut stalled = socket.connect(address).await.unwrap();
-    stalled
-        .write_all(
-            format!("GET /v1/analyses/{id}/results HTTP/1.1\r\nHost: test\r\n\r\n").as_bytes(),
-        )
-        .await
-        .unwrap();
-    // the stalled reader's buffers fill and its chunk holds the budget
-    tokio::time::sleep(Duration::from_millis(400)).await;
-
-    let started = Instant::now();
-    let second = {
-        let client = app.client.clone();
-        let url = app.url(&format!("/v1/analyses/{id}/results"));
-        tokio::spawn(async move {
-            let mut response = client.get(url).send().await.unwrap();
-            let mut first_byte = None;
-            let mut body = Vec::new();
-            while let Some(part) = response.chunk().await.unwrap() {
-                first_byte.get_or_insert_with(|| started.elapsed());
-                body.extend_from_slice(&part);
-            }
-            (first_byte, body)
-        })
-    };
-    // other clients are answered while both streams wait
-    for k in 0..3 {
-        let asked = Instant::now();
-        assert_eq!(app.get("/healthz").await.status(), 200);
-        let response = app
-            .post_json(
-                "/v1/analyses",
-                &json!({ "analysis": "fake", "points": 1, "point_ms": k }),
-            )
-            .await;
-        assert_eq!(response.status(), 202);
-        assert!(
-            asked.elapsed() < Duration::from_secs(2),
-            "{:?}",
-            asked.elapsed()
-        );
-        tokio::time::sleep(Duration::from_millis(100)).await;
-    }
-    let (first_byte, body) = tokio::time::timeout(Duration::from_secs(30), second)
-        .await
-        .expect("the second reader is answered once the stalled one is closed")
-        .unwrap();
-    let first_byte = first_byte.unwrap();
-    // without the budget the second reader's first chunk comes at once
-    assert!(
-        first_byte > Duration::from_millis(500),
-        "the second reader's first chunk after {first_byte:?}, while the stalled reader held \
-         the budget"
-    );
-    assert_eq!(body, whole.to_vec());
-    drop(stalled);
+    second_reader_waits_for_the_budget(&app, &path, &whole, &["/healthz", "POST /v1/analyses"])
+        .await;
 }
 
 /// A stored definition is answered within the same budget: readers that stop reading a large
@@ -185,54 +204,8 @@ async fn stalled_readers_of_a_stored_blade_hold_at_most_the_chunk_budget() {
         .as_str()
         .unwrap()
         .to_string();
-    let whole = app
-        .get(&format!("/v1/blades/{id}"))
-        .await
-        .bytes()
-        .await
-        .unwrap();
+    let path = format!("/v1/blades/{id}");
+    let whole = app.get(&path).await.bytes().await.unwrap();
     assert!(whole.len() > 5_000_000, "{}", whole.len());
-
-    let socket = tokio::net::TcpSocket::new_v4().unwrap();
-    socket.set_recv_buffer_size(4096).unwrap();
-    let address = app.address.trim_start_matches("http://").parse().unwrap();
-    let mut stalled = socket.connect(address).await.unwrap();
-    stalled
-        .write_all(format!("GET /v1/blades/{id} HTTP/1.1\r\nHost: test\r\n\r\n").as_bytes())
-        .await
-        .unwrap();
-    tokio::time::sleep(Duration::from_millis(400)).await;
-
-    let started = Instant::now();
-    let second = {
-        let client = app.client.clone();
-        let url = app.url(&format!("/v1/blades/{id}"));
-        tokio::spawn(async move {
-            let response = client.get(url).send().await.unwrap();
-            let answered = started.elapsed();
-            (answered, response.bytes().await.unwrap())
-        })
-    };
-    for _ in 0..3 {
-        let asked = Instant::now();
-        assert_eq!(app.get("/healthz").await.status(), 200);
-        assert_eq!(app.get("/v1/blades").await.status(), 200);
-        assert!(
-            asked.elapsed() < Duration::from_secs(2),
-            "{:?}",
-            asked.elapsed()
-        );
-        tokio::time::sleep(Duration::from_millis(100)).await;
-    }
-    let (answered, body) = tokio::time::timeout(Duration::from_secs(30), second)
-        .await
-        .expect("the second reader is answered once the stalled one is closed")
-        .unwrap();
-    // without the budget the second reader is answered at once
-    assert!(
-        answered > Duration::from_millis(500),
-        "the second reader answered after {answered:?}, while the stalled reader held the budget"
-    );
-    assert_eq!(body, whole);
-    drop(stalled);
+    second_reader_waits_for_the_budget(&app, &path, &whole, &["/healthz", "/v1/blades"]).await;
 }
