@@ -534,6 +534,9 @@ async fn sensitivity_names(
     Ok(names.finish(axes))
 }
 
+/// How one member's rows are written: `(columns, rows, whether rows were written before)`.
+type RowsText = fn(&[String], &[serde_json::Map<String, Value>], bool) -> String;
+
 /// A study's table, sent member by member: a second pass reads each member's onsets again,
 /// one at a time, and sends its rows, so that a connection holds one member's onsets, not the
 /// study's. A member that cannot be read now (deleted meanwhile) ends the stream, which the
@@ -543,7 +546,7 @@ fn member_rows_stream(
     members: Vec<MemberRow>,
     row: StudyRow,
     names: Vec<String>,
-    line: fn(&[String], &[serde_json::Map<String, Value>], bool) -> String,
+    line: RowsText,
 ) -> impl futures_util::Stream<Item = Result<Bytes, Problem>> + Send + 'static {
     let columns = study::columns_named(row.form, &row.axes, &names);
     futures_util::stream::try_unfold((0usize, false), move |(next, mut any)| {
