@@ -6,7 +6,7 @@ use std::sync::atomic::AtomicBool;
 
 use serde_json::Value;
 
-use crate::analysis::cost::CostEstimate;
+use crate::analysis::cost::{CostEstimate, MemoryEstimate};
 use crate::error::AnalysisError;
 use crate::validation::ValidationErrors;
 
@@ -34,6 +34,9 @@ pub struct Accepted {
     /// What it will cost (crate::analysis::cost), for admission limits and scheduling; `None`
     /// when the engine cannot tell (no cost limit applies, and it is scheduled as small).
     pub estimate: Option<CostEstimate>,
+    /// Its run's peak memory (crate::analysis::cost::memory), bounded by its share of
+    /// `--max-memory-mib`; `None` when the engine cannot tell (no memory limit applies).
+    pub memory: Option<MemoryEstimate>,
 }
 
 /// A finished run, serialised once so that it is served without recomputing.
@@ -44,6 +47,15 @@ pub struct Finished {
     pub onsets: Option<String>,
     /// The SVG picture of the result (crate::plot).
     pub svg: String,
+}
+
+/// The memory one run may give its result's texts (JSON, CSV, SVG, onsets) [bytes], together:
+/// its share of `--max-memory-mib` (crate::service::config::Config::run_text_bytes). A run whose
+/// texts would take more fails alone, naming what it could not write, instead of growing the
+/// process beyond the memory bound every other run counts on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TextBudget {
+    pub bytes: usize,
 }
 
 /// Progress callback of a run: `(points done, points total)`.
@@ -79,5 +91,6 @@ pub trait Engine: Send + Sync + 'static {
         document: &Value,
         progress: Progress<'_>,
         cancel: &AtomicBool,
+        texts: TextBudget,
     ) -> Result<Finished, AnalysisError>;
 }
