@@ -240,6 +240,17 @@ fn fast_equals_dense_on_7ad_class() {
 }
 
 #[test]
+fn fast_equals_dense_on_erato_class() {
+    // The collective under Wagner and Wagner+ only: under Loewy the fast and dense solvers
+    // differ on this blade's T1 at 133 % (89.35 against 92.91 Hz at 8 strips and 13 points),
+    // which is the fast path's to explain, not this example's (examples/README.md).
+    let mut doc = coarse_rotor("erato-class.json", false);
+    doc["blade_phases"] = serde_json::json!([0]);
+    doc["aero_models"] = serde_json::json!(["wagner", "wagner_inflow"]);
+    compare("erato-class", doc);
+}
+
+#[test]
 fn fast_equals_dense_on_7ad_class_inflow() {
     compare(
         "7ad-class-inflow",
@@ -282,6 +293,7 @@ fn every_flutter_sweep_example_is_compared() {
         "7ad-class-inflow.json",
         "7ad-class.json",
         "7ad-like.json",
+        "erato-class.json",
         "erato-like.json",
         "goland-wing.json",
         "hingeless-rotor-flutter.json",
