@@ -4847,7 +4847,7 @@ paths:
       - studies
   /v1/studies/{id}/results:
     get:
-      description: 'One row per variant and onset (one row with empty onset fields for a member without onsets, or not finished yet: `status` tells), keyed by `columns`: `variant_index`, the variant (`patch`, or `value[<name>]` per grid axis), `analysis_id`, `status`, `aero_model`, `blade_phase`, `kind`, `mode`, `parameter`, `onset_value`, `percent_nominal`, `frequency_hz`, then `d_value[<name>]` and `d_percent_nominal[<name>]` for every design variable with sensitivities.'
+      description: 'One row per variant and onset (one row with empty onset fields for a member without onsets, or not finished yet: `status` tells), keyed by `columns`: `variant_index`, the variant (`patch`, or `value[<name>]` per grid axis), `analysis_id`, `status`, `aero_model`, `blade_phase`, `kind`, `mode`, `parameter`, `onset_value`, `percent_nominal`, `frequency_hz`, then `d_value[<name>]` and `d_percent_nominal[<name>]` for every design variable with sensitivities. With calibration members, `converged`, `cost` and `fitted[<name>]` follow `status`, each onset target is a row (its fitted onset in the onset columns), and `onset_target_percent_nominal` and `coupled_with` follow the onset columns.'
       operationId: getStudyResults
       parameters:
       - description: A UUID as the service issued it.

@@ -20,12 +20,17 @@
 //! `/variants/3/sweep/count` for a patch that makes member 3 invalid, `/base/...` (with the grid
 //! member's values in the message) for a grid member.
 //!
+//! A base that is a `calibration` makes each member a fit of its variant's targets: the table
+//! carries each member's fitted values and its onset targets' fitted onsets
+//! ([`CalibrationSummary`]), so that a scatter of measurements becomes a scatter of fits.
+//!
 //! This module is the study's model without HTTP: the request types, the expansion into member
 //! documents, and the rows of the study's results table. Storage is [`super::study_store`].
 
 use serde::{Deserialize, Serialize};
 use serde_json::{Map, Value, json};
 
+use crate::aeroelastic::sweep::phases::phase_name;
 use crate::validation::{FieldError, ValidationErrors, located};
 
 /// The most members one study may have.
@@ -392,6 +397,96 @@ pub struct MemberResult {
     pub status: String,
     /// The member's onsets (`/v1/analyses/{id}/onsets`), when it succeeded with a sweep.
     pub onsets: Option<Vec<Value>>,
+    /// The member's fit, when it succeeded as a calibration.
+    pub calibration: Option<CalibrationSummary>,
+}
+
+/// What a calibration member (crate::analysis::calibration) puts in its study's table: whether
+/// the fit converged, its cost, the fitted values, and each onset target's fitted onset.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CalibrationSummary {
+    pub converged: bool,
+    pub cost: Value,
+    /// `(name, value)` in the order of the document's `design_variables`.
+    pub fitted: Vec<(String, Value)>,
+    /// The onset targets' rows: the onset columns and `onset_target_percent_nominal`,
+    /// `coupled_with`.
+    pub onsets: Vec<Map<String, Value>>,
+}
+
+impl CalibrationSummary {
+    /// From a calibration's answer; `None` for any other analysis.
+    pub fn of(answer: &Value) -> Option<Self> {
+        if answer.get("analysis").and_then(Value::as_str) != Some("calibration") {
+            return None;
+        }
+        let list = |k: &str| answer.get(k).and_then(Value::as_array).cloned();
+        let fitted = list("variables")
+            .unwrap_or_default()
+            .iter()
+            .filter_map(|v| {
+                let name = v.get("name")?.as_str()?.to_string();
+                Some((name, v.get("value").cloned().unwrap_or(Value::Null)))
+            })
+            .collect();
+        // the phase's name as a sweep's onsets carry it needs the rotor's blade count
+        let blade_count = answer
+            .pointer("/calibrated_flutter_sweep/rotor/blade_count")
+            .and_then(Value::as_u64)
+            .and_then(|n| u32::try_from(n).ok());
+        let onsets = list("onset_targets")
+            .unwrap_or_default()
+            .iter()
+            .map(|t| {
+                let field = |k: &str| t.get(k).cloned().unwrap_or(Value::Null);
+                let phase = t
+                    .get("inter_blade_phase_index")
+                    .and_then(Value::as_u64)
+                    .and_then(|n| u32::try_from(n).ok());
+                let mut row = Map::new();
+                row.insert("aero_model".into(), field("aero_model"));
+                row.insert(
+                    "blade_phase".into(),
+                    match (phase, blade_count) {
+                        (Some(n), Some(count)) => json!(phase_name(n, count)),
+                        _ => Value::Null,
+                    },
+                );
+                row.insert("kind".into(), field("kind"));
+                row.insert("mode".into(), field("mode"));
+                row.insert("parameter".into(), json!("rotor_speed"));
+                // the target is in per cent of nominal whatever the sweep's unit
+                row.insert("onset_value".into(), Value::Null);
+                row.insert("percent_nominal".into(), field("fitted"));
+                row.insert("frequency_hz".into(), field("frequency_hz"));
+                row.insert("onset_target_percent_nominal".into(), field("target"));
+                row.insert("coupled_with".into(), field("coupled_with"));
+                row
+            })
+            .collect();
+        Some(Self {
+            converged: answer
+                .get("converged")
+                .and_then(Value::as_bool)
+                .unwrap_or(false),
+            cost: answer.get("cost").cloned().unwrap_or(Value::Null),
+            fitted,
+            onsets,
+        })
+    }
+}
+
+/// The fitted variables' names over the calibration members, in first-seen order.
+fn fitted_names(members: &[MemberResult]) -> Vec<String> {
+    let mut names: Vec<String> = Vec::new();
+    for c in members.iter().filter_map(|m| m.calibration.as_ref()) {
+        for (name, _) in &c.fitted {
+            if !names.contains(name) {
+                names.push(name.clone());
+            }
+        }
+    }
+    names
 }
 
 /// The design variables named in the onsets' sensitivities, in first-seen order (the grid's
@@ -438,6 +533,8 @@ pub fn rows(
     members: &[MemberResult],
 ) -> Vec<Map<String, Value>> {
     let names = sensitivity_names(axes, members);
+    let fitted = fitted_names(members);
+    let any_calibration = members.iter().any(|m| m.calibration.is_some());
     let mut out = Vec::new();
     for member in members {
         let mut head = Map::new();
@@ -457,6 +554,35 @@ pub fn rows(
         }
         head.insert("analysis_id".into(), json!(member.analysis_id));
         head.insert("status".into(), json!(member.status));
+        if any_calibration {
+            let c = member.calibration.as_ref();
+            head.insert(
+                "converged".into(),
+                c.map_or(Value::Null, |c| json!(c.converged)),
+            );
+            head.insert("cost".into(), c.map_or(Value::Null, |c| c.cost.clone()));
+            for n in &fitted {
+                let value = c
+                    .and_then(|c| c.fitted.iter().find(|(name, _)| name == n))
+                    .map_or(Value::Null, |(_, v)| v.clone());
+                head.insert(format!("fitted[{n}]"), value);
+            }
+            for k in CALIBRATION_ONSET_COLUMNS {
+                head.insert((*k).into(), Value::Null);
+            }
+        }
+        if let Some(c) = member.calibration.as_ref().filter(|c| !c.onsets.is_empty()) {
+            for onset in &c.onsets {
+                let mut row = head.clone();
+                row.extend(onset.clone());
+                for n in &names {
+                    row.insert(format!("d_value[{n}]"), Value::Null);
+                    row.insert(format!("d_percent_nominal[{n}]"), Value::Null);
+                }
+                out.push(row);
+            }
+            continue;
+        }
         let onsets = member.onsets.as_deref().unwrap_or(&[]);
         if onsets.is_empty() {
             let mut row = head.clone();
@@ -516,7 +642,11 @@ const ONSET_COLUMNS: &[&str] = &[
     "frequency_hz",
 ];
 
-/// The header of a study's results table.
+/// A calibration member's onset-target columns, after the onset columns.
+const CALIBRATION_ONSET_COLUMNS: &[&str] = &["onset_target_percent_nominal", "coupled_with"];
+
+/// The header of a study's results table: with calibration members, `converged`, `cost` and
+/// `fitted[<name>]` after `status`, and the onset targets' columns after the onset columns.
 pub fn columns(form: VariantForm, axes: &[String], members: &[MemberResult]) -> Vec<String> {
     let mut columns = vec!["variant_index".to_string()];
     match form {
@@ -525,7 +655,16 @@ pub fn columns(form: VariantForm, axes: &[String], members: &[MemberResult]) -> 
     }
     columns.push("analysis_id".into());
     columns.push("status".into());
+    let any_calibration = members.iter().any(|m| m.calibration.is_some());
+    if any_calibration {
+        columns.push("converged".into());
+        columns.push("cost".into());
+        columns.extend(fitted_names(members).iter().map(|n| format!("fitted[{n}]")));
+    }
     columns.extend(ONSET_COLUMNS.iter().map(|c| (*c).to_string()));
+    if any_calibration {
+        columns.extend(CALIBRATION_ONSET_COLUMNS.iter().map(|c| (*c).to_string()));
+    }
     for n in sensitivity_names(axes, members) {
         columns.push(format!("d_value[{n}]"));
         columns.push(format!("d_percent_nominal[{n}]"));
@@ -718,6 +857,7 @@ mod tests {
                 variant: json!({"sweep": {"count": 3}}),
                 analysis_id: "a".into(),
                 status: "succeeded".into(),
+                calibration: None,
                 onsets: Some(vec![json!({
                     "aero_model": "wagner", "kind": "flutter", "mode": "F2",
                     "parameter": "rotor_speed", "value": 54.0, "percent_nominal": 135.0,
@@ -732,6 +872,7 @@ mod tests {
                 analysis_id: "b".into(),
                 status: "queued".into(),
                 onsets: None,
+                calibration: None,
             },
         ];
         let columns = columns(VariantForm::Patches, &[], &members);
@@ -749,5 +890,53 @@ mod tests {
              54.0,135.0,16.5,2.0,5.0"
         );
         assert_eq!(lines[2], "1,{},b,queued,,,,,,,,,,");
+    }
+
+    #[test]
+    fn a_calibration_member_has_its_fitted_values_and_one_row_per_onset_target() {
+        let answer = json!({
+            "analysis": "calibration", "converged": false, "cost": 0.5,
+            "variables": [{"name": "gj", "value": 0.8}, {"name": "cg", "value": 0.003}],
+            "onset_targets": [{
+                "aero_model": "wagner", "inter_blade_phase_index": 2, "kind": "flutter",
+                "target": 110.0, "fitted": 112.5, "coupled_with": "F1-F3", "mode": "F1",
+                "frequency_hz": 53.2
+            }],
+            "calibrated_flutter_sweep": {"rotor": {"blade_count": 4}}
+        });
+        assert_eq!(CalibrationSummary::of(&json!({"analysis": "modes"})), None);
+        let members = [
+            MemberResult {
+                index: 0,
+                variant: json!({}),
+                analysis_id: "a".into(),
+                status: "succeeded".into(),
+                onsets: None,
+                calibration: CalibrationSummary::of(&answer),
+            },
+            MemberResult {
+                index: 1,
+                variant: json!({}),
+                analysis_id: "b".into(),
+                status: "running".into(),
+                onsets: None,
+                calibration: None,
+            },
+        ];
+        let columns = columns(VariantForm::Patches, &[], &members);
+        let csv = to_csv(&columns, &rows(VariantForm::Patches, &[], &members));
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(
+            lines[0],
+            "variant_index,patch,analysis_id,status,converged,cost,fitted[gj],fitted[cg],\
+             aero_model,blade_phase,kind,mode,parameter,onset_value,percent_nominal,\
+             frequency_hz,onset_target_percent_nominal,coupled_with"
+        );
+        assert_eq!(
+            lines[1],
+            "0,{},a,succeeded,false,0.5,0.8,0.003,wagner,differential,flutter,F1,rotor_speed,,\
+             112.5,53.2,110.0,F1-F3"
+        );
+        assert_eq!(lines[2], "1,{},b,running,,,,,,,,,,,,,,");
     }
 }

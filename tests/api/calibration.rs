@@ -106,3 +106,96 @@ async fn an_onset_target_outside_its_sweeps_range_is_refused_naming_the_field() 
     let pointers = pointers_of(&problem);
     assert_eq!(pointers, ["/onset_targets/0/percent_nominal"], "{problem}");
 }
+
+/// A study whose base is a calibration: each member fits its own scatter of measured
+/// frequencies, and the study's table carries each member's fitted values as the library fits
+/// them.
+#[tokio::test]
+async fn a_study_of_calibrations_tabulates_each_members_fitted_values() {
+    let app = spawn_app();
+    let base = synthetic();
+    // a second shake test reading every frequency 1 % high
+    let shifted: Vec<Value> = base["targets"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| {
+            let mut t = t.clone();
+            t["frequency"] = json!(t["frequency"].as_f64().unwrap() * 1.01);
+            t
+        })
+        .collect();
+    let patches = [json!({}), json!({ "targets": shifted })];
+    let response = app
+        .post_json("/v1/studies", &json!({"base": base, "variants": patches}))
+        .await;
+    assert_eq!(response.status(), 202);
+    let study: Value = response.json().await.unwrap();
+    let id = study["id"].as_str().unwrap().to_string();
+    let start = std::time::Instant::now();
+    loop {
+        let body: Value = app
+            .get(&format!("/v1/studies/{id}"))
+            .await
+            .json()
+            .await
+            .unwrap();
+        if body["done"] == true {
+            assert_eq!(body["counts"]["succeeded"], 2, "{body}");
+            break;
+        }
+        assert!(start.elapsed() < Duration::from_secs(60), "{body}");
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+
+    let table: Value = app
+        .get(&format!("/v1/studies/{id}/results"))
+        .await
+        .json()
+        .await
+        .unwrap();
+    let columns: Vec<&str> = table["columns"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c.as_str().unwrap())
+        .collect();
+    let rows = table["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 2, "one row per member without onset targets");
+    let mut fitted_mass = Vec::new();
+    for (i, patch) in patches.iter().enumerate() {
+        let mut document = synthetic();
+        json_patch::merge(&mut document, patch);
+        let parsed = AnalysisDocument::from_value(document).unwrap();
+        let output = with_silent_control(|c| parsed.run(c)).unwrap();
+        let AnalysisOutput::Calibration(expected) = output else {
+            panic!("not a calibration");
+        };
+        let row = rows.iter().find(|r| r["variant_index"] == i).unwrap();
+        assert_eq!(row["converged"], expected.converged);
+        for v in &expected.variables {
+            let column = format!("fitted[{}]", v.name);
+            assert!(columns.contains(&column.as_str()), "{columns:?}");
+            let value = row[&column].as_f64().unwrap();
+            // the service's run differs from this thread's in the last bits
+            assert!(
+                (value - v.value).abs() < 1e-9 * v.value.abs(),
+                "{value} vs {}",
+                v.value
+            );
+        }
+        assert!(row["percent_nominal"].is_null(), "no onset targets");
+        fitted_mass.push(row["fitted[mass_scale]"].as_f64().unwrap());
+    }
+    // the lag stiffness is no variable: a lag frequency 1 % higher needs a lighter blade
+    assert!(fitted_mass[1] < fitted_mass[0], "{fitted_mass:?}");
+
+    let csv = app
+        .get(&format!("/v1/studies/{id}/results.csv"))
+        .await
+        .text()
+        .await
+        .unwrap();
+    assert_eq!(csv.lines().next().unwrap(), columns.join(","));
+    assert_eq!(csv.lines().count(), 3);
+}

@@ -464,41 +464,58 @@ pub async fn list(
     Ok(Json(StudyPage { items, next }))
 }
 
-/// Every member with its onsets (those that succeeded so far).
+/// One stored form of a member's result: `None` when the result has no such form.
+async fn member_form(
+    shared: &Shared,
+    member: &MemberRow,
+    hash: &str,
+    form: ResultForm,
+) -> Result<Option<String>, Problem> {
+    match integrity::read_result(&shared.pool, hash, form).await {
+        Ok(Some(text)) => Ok(text),
+        Ok(None) => Err(Problem::damaged(
+            &member.analysis_id,
+            "the analysis succeeded but its result is missing",
+        )),
+        Err(ReadFailure::Damaged(what)) => Err(Problem::damaged(&member.analysis_id, what)),
+        Err(ReadFailure::Sql(e)) => Err(Problem::from(e)),
+    }
+}
+
+/// Every member with its onsets, or for a calibration its fitted values and onset targets
+/// (those that succeeded so far).
 async fn member_results(
     shared: &Shared,
     members: &[MemberRow],
 ) -> Result<Vec<MemberResult>, Problem> {
     let mut out = Vec::with_capacity(members.len());
     for m in members {
-        let onsets = match (m.status, &m.input_hash) {
-            (Some(queue::Status::Succeeded), Some(hash)) => {
-                match integrity::read_result(&shared.pool, hash, ResultForm::Onsets).await {
-                    Ok(Some(Some(text))) => Some(
+        let (mut onsets, mut calibration) = (None, None);
+        if let (Some(queue::Status::Succeeded), Some(hash)) = (m.status, &m.input_hash) {
+            match member_form(shared, m, hash, ResultForm::Onsets).await? {
+                Some(text) => {
+                    onsets = Some(
                         serde_json::from_str::<Vec<Value>>(&text)
                             .map_err(|e| Problem::damaged(&m.analysis_id, e))?,
-                    ),
-                    Ok(Some(None)) => None,
-                    Ok(None) => {
-                        return Err(Problem::damaged(
-                            &m.analysis_id,
-                            "the analysis succeeded but its result is missing",
-                        ));
+                    );
+                }
+                // only a sweep has onsets; a calibration's row is read from its answer
+                None => {
+                    if let Some(text) = member_form(shared, m, hash, ResultForm::Json).await? {
+                        let answer = serde_json::from_str::<Value>(&text)
+                            .map_err(|e| Problem::damaged(&m.analysis_id, e))?;
+                        calibration = study::CalibrationSummary::of(&answer);
                     }
-                    Err(ReadFailure::Damaged(what)) => {
-                        return Err(Problem::damaged(&m.analysis_id, what));
-                    }
-                    Err(ReadFailure::Sql(e)) => return Err(Problem::from(e)),
                 }
             }
-            _ => None,
-        };
+        }
         out.push(MemberResult {
             index: m.index,
             variant: serde_json::from_str(&m.variant).unwrap_or(Value::Null),
             analysis_id: m.analysis_id.clone(),
             status: status_name(m).to_string(),
             onsets,
+            calibration,
         });
     }
     Ok(out)
@@ -512,7 +529,7 @@ async fn member_results(
     tag = "studies",
     operation_id = "getStudyResults",
     summary = "Every variant's onsets and sensitivities, as JSON rows",
-    description = "One row per variant and onset (one row with empty onset fields for a member without onsets, or not finished yet: `status` tells), keyed by `columns`: `variant_index`, the variant (`patch`, or `value[<name>]` per grid axis), `analysis_id`, `status`, `aero_model`, `blade_phase`, `kind`, `mode`, `parameter`, `onset_value`, `percent_nominal`, `frequency_hz`, then `d_value[<name>]` and `d_percent_nominal[<name>]` for every design variable with sensitivities.",
+    description = "One row per variant and onset (one row with empty onset fields for a member without onsets, or not finished yet: `status` tells), keyed by `columns`: `variant_index`, the variant (`patch`, or `value[<name>]` per grid axis), `analysis_id`, `status`, `aero_model`, `blade_phase`, `kind`, `mode`, `parameter`, `onset_value`, `percent_nominal`, `frequency_hz`, then `d_value[<name>]` and `d_percent_nominal[<name>]` for every design variable with sensitivities. With calibration members, `converged`, `cost` and `fitted[<name>]` follow `status`, each onset target is a row (its fitted onset in the onset columns), and `onset_target_percent_nominal` and `coupled_with` follow the onset columns.",
     params(("id" = uuid::Uuid, Path, description = "A UUID as the service issued it.")),
     responses(
         (status = 401, response = crate::service::openapi::responses::Unauthorized),
