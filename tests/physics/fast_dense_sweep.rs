@@ -242,8 +242,8 @@ fn fast_equals_dense_on_7ad_class() {
 #[test]
 fn fast_equals_dense_on_erato_class() {
     // The collective under Wagner and Wagner+ only: under Loewy the fast and dense solvers
-    // differ on this blade's T1 at 133 % (89.35 against 92.91 Hz at 8 strips and 13 points),
-    // which is the fast path's to explain, not this example's (examples/README.md).
+    // differ on this blade's T1 track at 133 % (89.35 against 92.91 Hz at 8 strips and 13
+    // points; at the shipped discretisation their Loewy onsets agree, examples/README.md).
     let mut doc = coarse_rotor("erato-class.json", false);
     doc["blade_phases"] = serde_json::json!([0]);
     doc["aero_models"] = serde_json::json!(["wagner", "wagner_inflow"]);
