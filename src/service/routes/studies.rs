@@ -467,71 +467,84 @@ pub async fn list(
     Ok(Json(StudyPage { items, next }))
 }
 
-/// One member with its onsets, when it succeeded: read whole (one form, within the chunks'
-/// budget of crate::service::result_stream while it is held) and verified.
+/// One stored form of a member's result: `None` when the result has no such form.
+async fn member_form(
+    shared: &Shared,
+    member: &MemberRow,
+    hash: &str,
+    form: ResultForm,
+) -> Result<Option<String>, Problem> {
+    match integrity::read_result(&shared.pool, hash, form).await {
+        Ok(Some(text)) => Ok(text),
+        Ok(None) => Err(Problem::damaged(
+            &member.analysis_id,
+            "the analysis succeeded but its result is missing",
+        )),
+        Err(ReadFailure::Damaged(what)) => Err(Problem::damaged(&member.analysis_id, what)),
+        Err(ReadFailure::Sql(e)) => Err(Problem::from(e)),
+    }
+}
+
+/// One member with its onsets, or for a calibration its fitted values and onset targets, when
+/// it succeeded: read whole and verified, within the chunks' budget of
+/// crate::service::result_stream while it is held.
 async fn member_result(shared: &Shared, m: &MemberRow) -> Result<MemberResult, Problem> {
-    let onsets = match (m.status, &m.input_hash) {
-        (Some(queue::Status::Succeeded), Some(hash)) => {
-            match integrity::read_result(&shared.pool, hash, ResultForm::Onsets).await {
-                Ok(Some(Some(text))) => Some(
+    let (mut onsets, mut calibration) = (None, None);
+    if let (Some(queue::Status::Succeeded), Some(hash)) = (m.status, &m.input_hash) {
+        let _held =
+            result_stream::hold(&shared.pool, &shared.chunk_budget, hash, ResultForm::Onsets)
+                .await
+                .map_err(Problem::from)?;
+        match member_form(shared, m, hash, ResultForm::Onsets).await? {
+            Some(text) => {
+                onsets = Some(
                     serde_json::from_str::<Vec<Value>>(&text)
                         .map_err(|e| Problem::damaged(&m.analysis_id, e))?,
-                ),
-                Ok(Some(None)) => None,
-                Ok(None) => {
-                    return Err(Problem::damaged(
-                        &m.analysis_id,
-                        "the analysis succeeded but its result is missing",
-                    ));
+                );
+            }
+            // only a sweep has onsets; a calibration's row is read from its answer
+            None => {
+                let _held =
+                    result_stream::hold(&shared.pool, &shared.chunk_budget, hash, ResultForm::Json)
+                        .await
+                        .map_err(Problem::from)?;
+                if let Some(text) = member_form(shared, m, hash, ResultForm::Json).await? {
+                    let answer = serde_json::from_str::<Value>(&text)
+                        .map_err(|e| Problem::damaged(&m.analysis_id, e))?;
+                    calibration = study::CalibrationSummary::of(&answer);
                 }
-                Err(ReadFailure::Damaged(what)) => {
-                    return Err(Problem::damaged(&m.analysis_id, what));
-                }
-                Err(ReadFailure::Sql(e)) => return Err(Problem::from(e)),
             }
         }
-        _ => None,
-    };
+    }
     Ok(MemberResult {
         index: m.index,
         variant: serde_json::from_str(&m.variant).unwrap_or(Value::Null),
         analysis_id: m.analysis_id.clone(),
         status: status_name(m).to_string(),
         onsets,
+        calibration,
     })
 }
 
-/// The bytes a member's onsets take while they are read and parsed, held in the chunks' budget
-/// (a member's onsets listing is one stored form, at most `--max-result-mib`).
-async fn onsets_held(
-    shared: &Shared,
-    m: &MemberRow,
-) -> Result<Option<result_stream::Held>, Problem> {
-    let (Some(queue::Status::Succeeded), Some(hash)) = (m.status, &m.input_hash) else {
-        return Ok(None);
-    };
-    Ok(Some(
-        result_stream::hold(&shared.pool, &shared.chunk_budget, hash, ResultForm::Onsets)
-            .await
-            .map_err(Problem::from)?,
-    ))
-}
-
-/// The sensitivity columns of every member's onsets: a first pass that reads the members one at
-/// a time, each dropped before the next is read, so that damage is still a 500 naming the
-/// member before anything is sent.
-async fn sensitivity_names(
+/// The table's columns beyond its fixed ones, from every member: a first pass that reads the
+/// members one at a time, each dropped before the next is read, so that damage is still a 500
+/// naming the member before anything is sent.
+async fn table_columns(
     shared: &Shared,
     axes: &[String],
     members: &[MemberRow],
-) -> Result<Vec<String>, Problem> {
+) -> Result<study::TableColumns, Problem> {
     let mut names = study::SensitivityNames::default();
+    let mut fitted = None;
     for m in members {
-        let _held = onsets_held(shared, m).await?;
         let member = member_result(shared, m).await?;
         names.add(member.onsets.as_deref().unwrap_or(&[]));
+        study::add_fitted(&mut fitted, &member);
     }
-    Ok(names.finish(axes))
+    Ok(study::TableColumns {
+        sensitivities: names.finish(axes),
+        fitted,
+    })
 }
 
 /// How one member's rows are written: `(columns, rows, whether rows were written before)`.
@@ -545,7 +558,7 @@ fn member_rows_stream(
     shared: Arc<Shared>,
     members: Vec<MemberRow>,
     row: StudyRow,
-    names: Vec<String>,
+    names: study::TableColumns,
     line: RowsText,
 ) -> impl futures_util::Stream<Item = Result<Bytes, Problem>> + Send + 'static {
     let columns = study::columns_named(row.form, &row.axes, &names);
@@ -560,7 +573,6 @@ fn member_rows_stream(
             let Some(m) = m else {
                 return Ok(None);
             };
-            let _held = onsets_held(&shared, &m).await?;
             let member = member_result(&shared, &m).await?;
             let rows = study::member_rows(row_form, &axes, &names, &member);
             let text = line(&columns, &rows, any);
@@ -578,7 +590,7 @@ fn member_rows_stream(
     tag = "studies",
     operation_id = "getStudyResults",
     summary = "Every variant's onsets and sensitivities, as JSON rows",
-    description = "One row per variant and onset (one row with empty onset fields for a member without onsets, or not finished yet: `status` tells), keyed by `columns`: `variant_index`, the variant (`patch`, or `value[<name>]` per grid axis), `analysis_id`, `status`, `aero_model`, `blade_phase`, `kind`, `mode`, `parameter`, `onset_value`, `percent_nominal`, `frequency_hz`, then `d_value[<name>]` and `d_percent_nominal[<name>]` for every design variable with sensitivities.",
+    description = "One row per variant and onset (one row with empty onset fields for a member without onsets, or not finished yet: `status` tells), keyed by `columns`: `variant_index`, the variant (`patch`, or `value[<name>]` per grid axis), `analysis_id`, `status`, `aero_model`, `blade_phase`, `kind`, `mode`, `parameter`, `onset_value`, `percent_nominal`, `frequency_hz`, then `d_value[<name>]` and `d_percent_nominal[<name>]` for every design variable with sensitivities. With calibration members, `converged`, `cost` and `fitted[<name>]` follow `status`, each onset target is a row (its fitted onset in the onset columns), and `onset_target_percent_nominal` and `coupled_with` follow the onset columns.",
     params(("id" = uuid::Uuid, Path, description = "A UUID as the service issued it.")),
     responses(
         (status = 401, response = crate::service::openapi::responses::Unauthorized),
@@ -592,7 +604,7 @@ pub async fn results(
     Path(id): Path<String>,
 ) -> Result<Response, Problem> {
     let (row, members) = study_or_404(&shared, &id).await?;
-    let names = sensitivity_names(&shared, &row.axes, &members).await?;
+    let names = table_columns(&shared, &row.axes, &members).await?;
     // the object's fields as serde writes them, the rows (its last field) sent member by member
     let head = serde_json::to_string(&StudyResults {
         columns: study::columns_named(row.form, &row.axes, &names),
@@ -649,7 +661,7 @@ pub async fn results_csv(
     Path(id): Path<String>,
 ) -> Result<Response, Problem> {
     let (row, members) = study_or_404(&shared, &id).await?;
-    let names = sensitivity_names(&shared, &row.axes, &members).await?;
+    let names = table_columns(&shared, &row.axes, &members).await?;
     let header_line = study::csv_header(&study::columns_named(row.form, &row.axes, &names));
     let study_id = row.id.clone();
     let rows = member_rows_stream(shared, members, row, names, |columns, rows, _| {
