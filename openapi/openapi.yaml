@@ -1978,6 +1978,9 @@ components:
           minimum: 0
           type: integer
         points:
+          description: |-
+            Every sweep point; empty for a repeat under `aerodynamic_roots: "onsets"`, whose points
+            are those of the result `same_system_as` names.
           items:
             $ref: '#/components/schemas/PointRecord'
           type: array
@@ -1987,8 +1990,8 @@ components:
             description: |-
               The model and index whose sweep this result repeats (the same system: e.g. Wagner at
               every index n ≠ 0, or Wagner+ off the collective, where it is Wagner's); null for a
-              sweep solved for this result. Under `aerodynamic_roots: "onsets"` a repeat lists its
-              aerodynamic roots only in its source.
+              sweep solved for this result. Under `aerodynamic_roots: "onsets"` a repeat's points are
+              written once, in its source: its `points` is empty (docs/SERVICE.md).
           - type: 'null'
         system_dimension:
           description: Size of the first-order system and the dense eigen-solves this model cost.

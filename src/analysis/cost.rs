@@ -168,6 +168,9 @@ const IDENTIFICATION_SOLVES: f64 = 9.0;
 /// Stored bytes of one sweep mode record: compact JSON (≈ 330), its CSV row (≈ 150), its share
 /// of the plot's lines (≈ 40).
 const SWEEP_MODE_BYTES: f64 = 520.0;
+/// The JSON's share of [`SWEEP_MODE_BYTES`]: what a repeat of another result's sweep does not
+/// write under `aerodynamic_roots: "onsets"` (its points are its source's).
+const SWEEP_MODE_JSON_BYTES: f64 = 330.0;
 /// The share of a certified model's points assumed to list their roots because the
 /// certificate failed (docs/MODEL.md §5.9; measured: 17 of 65 on 7ad-like's Wagner
 /// collective, beyond its divergence, 25 of 123 on HP-1).
@@ -627,6 +630,17 @@ fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
         .sum();
     let mode_record = SWEEP_MODE_BYTES + name + variable_names;
     let point = SWEEP_POINT_BYTES + name + size.modes * mode_record;
+    // A repeat's point under "onsets": its CSV rows and plot lines (the sensitivities counted
+    // as in a record), no JSON record.
+    let repeated_point =
+        size.modes * (SWEEP_MODE_BYTES - SWEEP_MODE_JSON_BYTES + name + variable_names);
+    let solved_count = per_phase.iter().map(Vec::len).sum::<usize>() as f64;
+    let point_bytes = match a.aerodynamic_roots {
+        AerodynamicRoots::All => reported_count * point,
+        AerodynamicRoots::Onsets => {
+            solved_count * point + (reported_count - solved_count).max(0.0) * repeated_point
+        }
+    };
     let pairs = size.modes * (size.modes + 1.0) / 2.0;
     // mode, tracked_mode and coupled_with
     let onset = ONSET_BYTES
@@ -635,7 +649,7 @@ fn sweep_cost(a: &FlutterSweep) -> CostEstimate {
         + pairs * (WORK_PAIR_BYTES + 2.0 * name);
     let onsets = ASSUMED_CROSSINGS_PER_MODEL * reported_count;
     let output_bytes = RESULT_FIXED_BYTES
-        + points * reported_count * point
+        + points * point_bytes
         + roots * SWEEP_ROOT_BYTES
         + onsets * ONSET_COPIES * onset;
     CostEstimate {

@@ -229,6 +229,34 @@ fn a_four_bladed_sweep_reports_every_index_and_its_lowest_onset() {
             assert_eq!(p["blade_phase"], result["blade_phase"]);
         }
     }
+    // A repeat of another result's system writes its points once, in that source (under the
+    // default "onsets"); the library keeps them under both names, equal point for point.
+    let mut repeats = 0;
+    for (r, written) in out.results.iter().zip(json["results"].as_array().unwrap()) {
+        let Some(source) = r.same_system_as else {
+            assert_eq!(written["points"].as_array().unwrap().len(), r.points.len());
+            continue;
+        };
+        repeats += 1;
+        assert_eq!(written["points"], json!([]), "{:?}", r.aero_model);
+        let of = out
+            .results
+            .iter()
+            .find(|s| {
+                s.aero_model == source.aero_model
+                    && s.blade_phase.as_ref().map(|p| p.index) == source.blade_phase
+            })
+            .unwrap();
+        assert_eq!(of.same_system_as, None);
+        for (p, q) in r.points.iter().zip(of.points.iter()) {
+            assert_eq!(p.all_stable, q.all_stable);
+            for (m, n) in p.modes.iter().zip(&q.modes) {
+                assert_eq!((&m.name, m.eigenvalue_real), (&n.name, n.eigenvalue_real));
+            }
+        }
+    }
+    // Wagner at n = 1..3, and Wagner+ and Wagner++ there (Wagner's system)
+    assert_eq!(repeats, 9);
     // the paper's three models and Loewy's, which Wagner++ brings, at each of the 4 indices
     assert_eq!(out.results.len(), 4 * 4);
     for model in [

@@ -400,7 +400,11 @@ fn model_results(
                 certified_points: sweep.solves.certified,
                 certificate_fallbacks: sweep.solves.certificate_fallbacks,
                 same_system_as: sweep.same_system_as,
-                points,
+                points: Points {
+                    records: points,
+                    written: aerodynamic_roots == AerodynamicRoots::All
+                        || sweep.same_system_as.is_none(),
+                },
                 blade_phase: run.phase.clone(),
             }
         })

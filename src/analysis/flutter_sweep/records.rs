@@ -113,13 +113,54 @@ pub struct ModelResult {
     pub certificate_fallbacks: usize,
     /// The model and index whose sweep this result repeats (the same system: e.g. Wagner at
     /// every index n ≠ 0, or Wagner+ off the collective, where it is Wagner's); null for a
-    /// sweep solved for this result. Under `aerodynamic_roots: "onsets"` a repeat lists its
-    /// aerodynamic roots only in its source.
+    /// sweep solved for this result. Under `aerodynamic_roots: "onsets"` a repeat's points are
+    /// written once, in its source: its `points` is empty (docs/SERVICE.md).
     pub same_system_as: Option<SystemSource>,
-    pub points: Vec<PointRecord>,
+    /// Every sweep point; empty for a repeat under `aerodynamic_roots: "onsets"`, whose points
+    /// are those of the result `same_system_as` names.
+    #[schema(value_type = Vec<PointRecord>)]
+    pub points: Points,
     /// The rotor's inter-blade phase index of these points (null off a rotor): a rotor has one
     /// result per model and index, in the order of `blade_phases`.
     pub blade_phase: Option<BladePhase>,
+}
+
+/// A result's points. The library keeps them for every result (the CSV, the picture and the
+/// sensitivities read a repeat's own); the JSON writes a repeat's (`written` false) as `[]`, so
+/// that the stored document carries each system's points once: on 7ad-like at the defaults
+/// nine of sixteen results repeat Wagner's sweep, 42 % of the document's bytes.
+#[derive(Debug, Clone, Default)]
+pub struct Points {
+    pub records: Vec<PointRecord>,
+    pub written: bool,
+}
+
+impl std::ops::Deref for Points {
+    type Target = Vec<PointRecord>;
+    fn deref(&self) -> &Vec<PointRecord> {
+        &self.records
+    }
+}
+
+impl std::ops::DerefMut for Points {
+    fn deref_mut(&mut self) -> &mut Vec<PointRecord> {
+        &mut self.records
+    }
+}
+
+impl<'a> IntoIterator for &'a Points {
+    type Item = &'a PointRecord;
+    type IntoIter = std::slice::Iter<'a, PointRecord>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.records.iter()
+    }
+}
+
+impl Serialize for Points {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let written: &[PointRecord] = if self.written { &self.records } else { &[] };
+        written.serialize(serializer)
+    }
 }
 
 /// A mode's share in the unstable eigenvector.
