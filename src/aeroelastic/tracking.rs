@@ -117,9 +117,19 @@ impl<'a> TrackContext<'a> {
 
 /// Modal assurance criterion |aᴴb|² / (|a|²|b|²); 0 if either is zero.
 pub fn mac(a: &[Complex64], b: &[Complex64]) -> f64 {
+    mac_of_norms(a, b, norm_sqr(a), norm_sqr(b))
+}
+
+/// Σ|x|² of a shape, the denominator's factor of [`mac`].
+fn norm_sqr(a: &[Complex64]) -> f64 {
+    a.iter().map(|x| x.norm_sqr()).sum()
+}
+
+/// [`mac`] with the shapes' Σ|x|² given: a join compares every mode with every root, and
+/// computing each shape's sum once leaves one pass over the stations per pair instead of three
+/// (the same sums in the same order, so the same value to the bit).
+fn mac_of_norms(a: &[Complex64], b: &[Complex64], aa: f64, bb: f64) -> f64 {
     let ab: Complex64 = a.iter().zip(b).map(|(x, y)| x.conj() * y).sum();
-    let aa: f64 = a.iter().map(|x| x.norm_sqr()).sum();
-    let bb: f64 = b.iter().map(|x| x.norm_sqr()).sum();
     if aa == 0.0 || bb == 0.0 {
         0.0
     } else {
@@ -130,16 +140,19 @@ pub fn mac(a: &[Complex64], b: &[Complex64]) -> f64 {
 /// The one-to-one join of `previous` modes to candidates of `solution`: per mode, the
 /// candidate index and the join's confidence.
 pub fn join(previous: &[TrackedMode], solution: &Solution, s_ref: f64) -> Vec<(usize, f64)> {
+    let candidate_norms: Vec<f64> = solution.shapes.iter().map(|q| norm_sqr(q)).collect();
     let cost: Vec<Vec<f64>> = previous
         .iter()
         .map(|p| {
             let scale = p.eigenvalue.norm().max(s_ref);
+            let own = norm_sqr(&p.shape);
             solution
                 .pairs
                 .iter()
                 .zip(&solution.shapes)
-                .map(|(c, shape)| {
-                    (1.0 - mac(&p.shape, shape))
+                .zip(&candidate_norms)
+                .map(|((c, shape), &norm)| {
+                    (1.0 - mac_of_norms(&p.shape, shape, own, norm))
                         + (c.value - p.eigenvalue).norm() / scale
                         + PARTICIPATION_WEIGHT * (1.0 - c.leading_participation)
                 })
