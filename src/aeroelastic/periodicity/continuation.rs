@@ -40,7 +40,9 @@
 
 use num_complex::Complex64;
 
-use super::newton::{JUMP_BOUND, accepted, counted_newton_root, distinct_or_none};
+use super::newton::{
+    JUMP_BOUND, SAME_ROOT_RELATIVE, accepted, counted_newton_root, distinct_or_none,
+};
 use crate::aeroelastic::classification::{Root, verdict_damping_ratio};
 use crate::aeroelastic::problem::solution::SolveCounts;
 use crate::aeroelastic::reduced::{
@@ -123,7 +125,7 @@ pub(crate) fn track_certified(
         });
     }
     let mut distinct: Vec<Option<TrackedMode>> = modes.into_iter().map(Some).collect();
-    distinct_or_none(&mut distinct, s_ref);
+    distinct_or_none(&mut distinct, s_ref, SAME_ROOT_RELATIVE);
     let Some(modes) = distinct.into_iter().collect::<Option<Vec<_>>>() else {
         return Ok((None, counts));
     };

@@ -311,7 +311,7 @@ pub(crate) fn track_modes(
         });
         modes.push(accepted);
     }
-    let out = settled(modes, s_ref, &mut counts, |k| {
+    let out = settled(modes, s_ref, ctx.tolerance, &mut counts, |k| {
         dense::mode_iteration(ctx, previous, k, &factor)
     })?;
     Ok((out, roots, counts))

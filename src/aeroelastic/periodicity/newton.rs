@@ -44,38 +44,80 @@ pub(crate) fn accepted(
     })
 }
 
-/// The fast path's modes, settled: two modes on one root are both rejected
-/// ([`distinct_or_none`]), and each rejected mode is re-done by `dense` (mode index → the
-/// mode and its dense solves) and counted as a fallback in `counts`.
+/// Relative distance within which two Newton roots are one root: both solve T(s) to a
+/// residual of 1e-10 of its norm.
+pub(crate) const SAME_ROOT_RELATIVE: f64 = 1e-8;
+
+/// How many times the iteration's tolerance two iterated roots may differ by and still be one:
+/// a mode's periodicity or returning-wake iteration stops when its frequency moves by less
+/// than `tolerance` (relative), so two modes that converge onto one self-consistent root end
+/// where their own sequences stopped, up to about that tolerance apart (erato-class under
+/// Loewy at 8 strips, 133 %: L3 and T1 on one root 2·10⁻⁷ apart, tolerance 10⁻⁶).
+const SAME_ITERATED_ROOT_TOLERANCES: f64 = 10.0;
+
+/// The fast path's modes, each converged by an iteration on its own frequency to `tolerance`
+/// (relative), settled: two modes on one root are both rejected ([`distinct_or_none`], within
+/// [`SAME_ITERATED_ROOT_TOLERANCES`] tolerances), and each rejected mode is re-done by `dense`
+/// (mode index → the mode and its dense solves) and counted as a fallback in `counts`. A mode
+/// re-done so can land on the root a Newton mode holds (one mode's iteration has two
+/// self-consistent roots: erato-class under Loewy at 8 strips, 133 %, where Newton took T1 to
+/// the root the dense iteration gives L3); that Newton mode is re-done too, until no two
+/// modes share a root or every one that does is the dense iteration's, as on the dense path.
 pub(crate) fn settled(
     mut modes: Vec<Option<TrackedMode>>,
     s_ref: f64,
+    tolerance: f64,
     counts: &mut SolveCounts,
     mut dense: impl FnMut(usize) -> Result<(TrackedMode, usize), AnalysisError>,
 ) -> Result<Vec<TrackedMode>, AnalysisError> {
-    distinct_or_none(&mut modes, s_ref);
+    let same_root = SAME_ROOT_RELATIVE.max(SAME_ITERATED_ROOT_TOLERANCES * tolerance);
+    distinct_or_none(&mut modes, s_ref, same_root);
     let mut out = Vec::with_capacity(modes.len());
+    let mut by_newton = Vec::with_capacity(modes.len());
+    let mut redo = |k: usize, counts: &mut SolveCounts| {
+        counts.fallbacks += 1;
+        dense(k).map(|(m, solves)| {
+            counts.dense += solves;
+            m
+        })
+    };
     for (k, m) in modes.into_iter().enumerate() {
-        match m {
-            Some(m) => out.push(m),
-            None => {
-                counts.fallbacks += 1;
-                let (m, solves) = dense(k)?;
-                counts.dense += solves;
-                out.push(m);
-            }
-        }
+        by_newton.push(m.is_some());
+        out.push(match m {
+            Some(m) => m,
+            None => redo(k, counts)?,
+        });
+    }
+    while let Some(k) = newton_mode_on_a_dense_ones_root(&out, &by_newton, s_ref, same_root) {
+        out[k] = redo(k, counts)?;
+        by_newton[k] = false;
     }
     Ok(out)
 }
 
-/// Two modes converged onto one root: neither is trusted.
-pub(crate) fn distinct_or_none(modes: &mut [Option<TrackedMode>], s_ref: f64) {
+/// A mode found by Newton (`by_newton`) whose root another mode of `modes` shares.
+fn newton_mode_on_a_dense_ones_root(
+    modes: &[TrackedMode],
+    by_newton: &[bool],
+    s_ref: f64,
+    same_root: f64,
+) -> Option<usize> {
+    (0..modes.len()).filter(|&k| by_newton[k]).find(|&k| {
+        let scale = modes[k].eigenvalue.norm().max(s_ref);
+        (0..modes.len()).any(|j| {
+            j != k && (modes[k].eigenvalue - modes[j].eigenvalue).norm() <= same_root * scale
+        })
+    })
+}
+
+/// Two modes converged onto one root (within `same_root` of max(|s|, `s_ref`)): neither is
+/// trusted.
+pub(crate) fn distinct_or_none(modes: &mut [Option<TrackedMode>], s_ref: f64, same_root: f64) {
     for a in 0..modes.len() {
         for b in a + 1..modes.len() {
             if let (Some(x), Some(y)) = (&modes[a], &modes[b]) {
                 let scale = x.eigenvalue.norm().max(s_ref);
-                if (x.eigenvalue - y.eigenvalue).norm() <= 1e-8 * scale {
+                if (x.eigenvalue - y.eigenvalue).norm() <= same_root * scale {
                     modes[a] = None;
                     modes[b] = None;
                 }
@@ -151,5 +193,57 @@ pub(crate) fn counted_newton_root(
             counts.lu += failure.steps;
             None
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn mode(name: &str, re: f64, im: f64) -> TrackedMode {
+        TrackedMode {
+            name: name.into(),
+            eigenvalue: Complex64::new(re, im),
+            modal: vec![],
+            shape: vec![],
+            confidence: 1.0,
+            periodicity: None,
+        }
+    }
+
+    /// The dense iteration's roots: mode 0 has two self-consistent roots, Newton found the one
+    /// the dense iteration gives mode 1.
+    fn dense(k: usize) -> Result<(TrackedMode, usize), AnalysisError> {
+        Ok(match k {
+            0 => (mode("T1", -2.0, 583.8), 3),
+            _ => (mode("L3", -18.1, 561.38), 5),
+        })
+    }
+
+    #[test]
+    fn a_newton_mode_on_the_root_a_fallback_took_is_re_done_densely() {
+        let mut counts = SolveCounts::default();
+        let newton = vec![Some(mode("T1", -18.1, 561.380_1)), None];
+        let out = settled(newton, 1.0, 1e-6, &mut counts, dense).unwrap();
+        assert_eq!(out[0].eigenvalue, Complex64::new(-2.0, 583.8));
+        assert_eq!(out[1].eigenvalue, Complex64::new(-18.1, 561.38));
+        assert_eq!((counts.fallbacks, counts.dense), (2, 8));
+    }
+
+    #[test]
+    fn distinct_newton_modes_are_kept_and_close_iterated_ones_are_both_re_done() {
+        let mut counts = SolveCounts::default();
+        let newton = vec![Some(mode("T1", -2.0, 583.0)), Some(mode("L3", -18.1, 561.0))];
+        let out = settled(newton, 1.0, 1e-6, &mut counts, dense).unwrap();
+        assert_eq!(out[0].eigenvalue, Complex64::new(-2.0, 583.0));
+        assert_eq!(counts.fallbacks, 0);
+        // 2·10⁻⁷ apart, within ten tolerances: one root, neither trusted
+        let newton = vec![
+            Some(mode("T1", -18.1, 561.38)),
+            Some(mode("L3", -18.1, 561.38 * (1.0 + 2e-7))),
+        ];
+        let out = settled(newton, 1.0, 1e-6, &mut counts, dense).unwrap();
+        assert_eq!(counts.fallbacks, 2);
+        assert_eq!(out[0].eigenvalue, Complex64::new(-2.0, 583.8));
     }
 }

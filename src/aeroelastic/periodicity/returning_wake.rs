@@ -362,7 +362,7 @@ pub(crate) fn track_modes_fast(
             accepted(prev, s, &x, n, basis, s_ref, periodicity)
         }));
     }
-    let out = settled(modes, s_ref, &mut counts, |k| {
+    let out = settled(modes, s_ref, tolerance, &mut counts, |k| {
         mode_iteration(ctx, previous, k)
     })?;
     Ok((out, roots, counts))
