@@ -416,6 +416,11 @@ components:
           description: Collective pitch of the test, degrees (turns the principal axes).
           format: double
           type: number
+        damping_targets:
+          description: Measured damping ratios under a model, read on `flutter_sweep`'s rotor.
+          items:
+            $ref: '#/components/schemas/DampingTarget'
+          type: array
         design_variables:
           items:
             $ref: '#/components/schemas/CalibrationVariable'
@@ -423,7 +428,9 @@ components:
         flutter_sweep:
           oneOf:
           - $ref: '#/components/schemas/OnsetSweep'
-            description: The flutter sweep the onset targets are found in (required with them).
+            description: |-
+              The flutter sweep the onset targets are found in, and the rotor the targets under a
+              model are read on (required with either).
           - type: 'null'
         max_iterations:
           description: Trial steps of the fit, at most (1 to 200, default 50).
@@ -446,7 +453,7 @@ components:
             $ref: '#/components/schemas/OnsetTarget'
           type: array
         targets:
-          description: Measured in-vacuo frequencies (none when the onset targets are all).
+          description: Measured frequencies, in vacuo or under a model (none when the other targets are all).
           items:
             $ref: '#/components/schemas/Target'
           type: array
@@ -468,8 +475,8 @@ components:
           type: object
         calibrated_flutter_sweep:
           description: |-
-            With onset targets: the `flutter_sweep` document of the calibrated blade that finds
-            them, ready for `rotorflutter run`.
+            With onset targets or targets under a model: the `flutter_sweep` document of the
+            calibrated blade on the section's rotor, ready for `rotorflutter run`.
           type:
           - object
           - 'null'
@@ -481,6 +488,11 @@ components:
         cost:
           format: double
           type: number
+        damping_targets:
+          description: The damping targets' results (absent without damping targets).
+          items:
+            $ref: '#/components/schemas/DampingTargetResult'
+          type: array
         identifiability:
           $ref: '#/components/schemas/Identifiability'
         iteration_count:
@@ -600,6 +612,90 @@ components:
       required:
       - design_variable
       - coefficient
+      type: object
+    DampingTarget:
+      additionalProperties: false
+      description: A measured damping ratio of a named mode at a rotor speed under an aerodynamic model.
+      properties:
+        aero_model:
+          $ref: '#/components/schemas/AeroModel'
+          description: A model the `flutter_sweep` section runs.
+        damping_ratio:
+          description: |-
+            ζ = −Re s/|s|, a fraction of critical (0.02 is 2 %), not zero: the residual is
+            relative to it.
+          format: double
+          type: number
+        inter_blade_phase_index:
+          description: 0 … N_b − 1 (default 0, the collective).
+          format: int32
+          minimum: 0
+          type: integer
+        mode:
+          description: The tracked mode's name at this point (F1, L1, T1, …).
+          type: string
+        rotor_speed:
+          format: double
+          type: number
+        rotor_speed_unit:
+          $ref: '#/components/schemas/RotorSpeedUnit'
+        weight:
+          description: Weight of the relative residual (default 1).
+          format: double
+          type: number
+      required:
+      - mode
+      - rotor_speed
+      - rotor_speed_unit
+      - aero_model
+      - damping_ratio
+      type: object
+    DampingTargetResult:
+      description: 'A damping target''s result: damping ratios ζ = −Re s/|s| (fractions of critical).'
+      properties:
+        aero_model:
+          $ref: '#/components/schemas/AeroModel'
+        fitted:
+          format: double
+          type: number
+        inter_blade_phase_index:
+          format: int32
+          minimum: 0
+          type: integer
+        mode:
+          type: string
+        relative_residual:
+          description: (fitted − target)/|target|.
+          format: double
+          type: number
+        residual:
+          description: fitted − target.
+          format: double
+          type: number
+        rotor_speed_rad_s:
+          format: double
+          type: number
+        start:
+          format: double
+          type: number
+        target:
+          description: The measured ratio, the first-guess blade's and the fitted blade's.
+          format: double
+          type: number
+        weight:
+          format: double
+          type: number
+      required:
+      - mode
+      - rotor_speed_rad_s
+      - aero_model
+      - inter_blade_phase_index
+      - weight
+      - target
+      - start
+      - fitted
+      - residual
+      - relative_residual
       type: object
     DefinitionLinks:
       properties:
@@ -1624,6 +1720,16 @@ components:
           description: The Levenberg-Marquardt damping μ after this trial.
           format: double
           type: number
+        damping_ratios:
+          description: |-
+            With damping targets: each one's damping ratio at the trial point, in the order of
+            `damping_targets` (null where the point could not be evaluated).
+          items:
+            format: double
+            type:
+            - number
+            - 'null'
+          type: array
         gain_ratio:
           format: double
           type:
@@ -3779,16 +3885,34 @@ components:
       type: object
     Target:
       additionalProperties: false
-      description: One measured frequency.
+      description: 'One measured frequency: in vacuo, or under an aerodynamic model.'
       properties:
+        aero_model:
+          oneOf:
+          - $ref: '#/components/schemas/AeroModel'
+            description: |-
+              Absent: in vacuo. A model the `flutter_sweep` section runs: the frequency is read on
+              the section's rotor at this speed under it (docs/MODEL.md §5.10).
+          - type: 'null'
         frequency:
-          description: The measured in-vacuo frequency, in `frequency_unit`.
+          description: |-
+            The measured frequency (in vacuo, or the damped frequency under `aero_model`), in
+            `frequency_unit`.
           format: double
           type: number
         frequency_unit:
           $ref: '#/components/schemas/FrequencyUnit'
+        inter_blade_phase_index:
+          description: 'With `aero_model`: 0 … N_b − 1 (default 0, the collective).'
+          format: int32
+          minimum: 0
+          type:
+          - integer
+          - 'null'
         mode:
-          description: The mode's name as the `modes` analysis gives it at this rotor speed (F1, L1, T1, …).
+          description: |-
+            The mode's name as the `modes` analysis gives it at this rotor speed (F1, L1, T1, …),
+            or under `aero_model` the tracked mode's name at this point of the section's rotor.
           type: string
         rotor_speed:
           format: double
@@ -3808,11 +3932,22 @@ components:
       type: object
     TargetResult:
       properties:
+        aero_model:
+          oneOf:
+          - $ref: '#/components/schemas/AeroModel'
+            description: 'Under a model: the model and index the frequency is read at (absent in vacuo).'
+          - type: 'null'
         fitted:
           format: double
           type: number
         frequency_unit:
           $ref: '#/components/schemas/FrequencyUnit'
+        inter_blade_phase_index:
+          format: int32
+          minimum: 0
+          type:
+          - integer
+          - 'null'
         mode:
           type: string
         relative_residual:

@@ -3,6 +3,7 @@
 //! agrees with central differences of whole modal solves, and the fit's failure modes are
 //! answers. The blades are the shipped examples' at 12 elements (a solve takes milliseconds).
 
+use rotorflutter::analysis::calibration::aero_targets::{AeroEvaluation, evaluate_aero};
 use rotorflutter::analysis::calibration::evaluate::evaluate;
 use rotorflutter::analysis::calibration::onsets::evaluate_onsets;
 use rotorflutter::analysis::calibration::{BoundSide, Calibration, CalibrationOutput};
@@ -561,4 +562,188 @@ fn an_onset_of_a_coupling_the_start_blade_does_not_have_fails_the_analysis_namin
         "{message}"
     );
     assert!(message.contains("no onset of this coupling"), "{message}");
+}
+
+/// The aeroelastic targets of the synthetic aeroelastic recovery on 7ad-like's rotor (100 rad/s
+/// nominal, the section's 10 strips under Wagner at the collective): F2's damped frequency at
+/// nominal speed, T1's damping at 100 and 110 rad/s and F2's at 110 rad/s, all below both
+/// blades' Wagner flutter onsets.
+const AERO_ROOTS: [(&str, f64, bool); 4] = [
+    ("F2", 100.0, false),
+    ("T1", 100.0, true),
+    ("T1", 110.0, true),
+    ("F2", 110.0, true),
+];
+
+/// A calibration of 7ad-like's blade with the targets of [`AERO_ROOTS`] at `values` (ζ and
+/// Hz), T1 in vacuo at nominal speed as in [`onset_document`], GJ and the CG as variables.
+fn aero_document(blade: Value, values: &[f64]) -> Value {
+    let mut doc = onset_document();
+    doc.as_object_mut().unwrap().remove("onset_targets");
+    doc["blade"] = blade;
+    let mut targets = vec![doc["targets"][0].clone()];
+    let mut damping = Vec::new();
+    for ((mode, speed, is_damping), value) in AERO_ROOTS.iter().zip(values) {
+        if *is_damping {
+            damping.push(json!({
+                "mode": mode, "rotor_speed": speed, "rotor_speed_unit": "rad_s",
+                "aero_model": "wagner", "inter_blade_phase_index": 0, "damping_ratio": value,
+            }));
+        } else {
+            targets.push(json!({
+                "mode": mode, "rotor_speed": speed, "rotor_speed_unit": "rad_s",
+                "frequency": value, "frequency_unit": "hz", "aero_model": "wagner",
+            }));
+        }
+    }
+    doc["targets"] = json!(targets);
+    doc["damping_targets"] = json!(damping);
+    doc
+}
+
+/// [`AERO_ROOTS`] of `blade` as its calibration reads them (Hz and ζ).
+fn aero_roots_of(blade: Value) -> Vec<f64> {
+    // valid targets; their values do not change the roots read
+    let placeholder = [10.0, 0.05, 0.05, 0.05];
+    let document = parsed(aero_document(blade, &placeholder));
+    let a = with_silent_control(|c| evaluate_aero(&document, &[1.0, 0.0], false, c)).unwrap();
+    let hz = a.frequencies[1].as_ref().unwrap().frequency_rad_s / (2.0 * std::f64::consts::PI);
+    let mut roots = vec![hz];
+    roots.extend(a.damping.iter().map(|r| r.damping_ratio));
+    roots
+}
+
+/// The Jacobian rows of a frequency target and of damping targets under Wagner against central
+/// differences of whole evaluations (each a one-point sweep of the section) at value ± H.
+#[test]
+fn aeroelastic_frequency_and_damping_rows_agree_with_central_differences_of_whole_evaluations() {
+    let document = parsed(aero_document(seven_ad_blade(), &[10.0, 0.05, 0.05, 0.05]));
+    let x = [1.05, 0.002];
+    let steps = [1e-3, 1e-5];
+    let at = |values: &[f64], jacobian: bool| {
+        with_silent_control(|c| evaluate_aero(&document, values, jacobian, c)).unwrap()
+    };
+    let quantities = |a: &AeroEvaluation, derivative: Option<usize>| -> Vec<f64> {
+        let f = a.frequencies[1].as_ref().unwrap();
+        let mut q = vec![match derivative {
+            Some(k) => f.d_frequency_rad_s[k],
+            None => f.frequency_rad_s,
+        }];
+        q.extend(a.damping.iter().map(|r| match derivative {
+            Some(k) => r.d_damping_ratio[k],
+            None => r.damping_ratio,
+        }));
+        q
+    };
+    let base = at(&x, true);
+    for (k, h) in steps.iter().enumerate() {
+        let mut plus = x.to_vec();
+        let mut minus = x.to_vec();
+        plus[k] += h;
+        minus[k] -= h;
+        let (qp, qm) = (
+            quantities(&at(&plus, false), None),
+            quantities(&at(&minus, false), None),
+        );
+        let analytic = quantities(&base, Some(k));
+        for (i, a) in analytic.iter().enumerate() {
+            let fd = (qp[i] - qm[i]) / (2.0 * h);
+            let error = (a - fd).abs() / fd.abs();
+            eprintln!("row {i}, variable {k}: analytic {a} central {fd} ({error:.2e})");
+            // every row moves with every variable here (the comparison is not of zeros)
+            assert!(fd.abs() > 1e-5, "row {i}, variable {k}: {fd}");
+            assert!(error < 1e-4, "row {i}, variable {k}: {a} against {fd}");
+        }
+    }
+}
+
+/// 7ad-like's blade with GJ ×1.10 and the CG 5 mm aft, seen through F2's frequency and three
+/// damping ratios under Wagner and T1 in vacuo; the fit starts from 7ad-like's blade.
+#[test]
+fn synthetic_aeroelastic_recovery_finds_torsion_stiffness_and_cg_from_damping_and_frequencies() {
+    let truth = aero_roots_of(seven_ad_changed(TRUE_GJ_SCALE, TRUE_CG_OFFSET_M));
+    let start = aero_roots_of(seven_ad_blade());
+    eprintln!("truth {truth:?}, start {start:?}");
+    // the change moves a damping target by more than a tenth of itself
+    assert!(
+        (1..truth.len()).any(|i| (start[i] / truth[i] - 1.0).abs() > 0.1),
+        "{start:?} → {truth:?}"
+    );
+    let out = run(aero_document(seven_ad_blade(), &truth)).unwrap();
+    assert!(out.converged, "{}", out.stop_reason);
+    let gj = out.variables[0].value;
+    let cg = out.variables[1].value;
+    let accepted = out.iterations.iter().skip(1).filter(|t| t.accepted).count();
+    eprintln!(
+        "GJ ×{gj}, CG {cg} m in {} trials ({accepted} accepted)",
+        out.iteration_count
+    );
+    assert!((gj / TRUE_GJ_SCALE - 1.0).abs() < 0.01, "GJ scale {gj}");
+    assert!(
+        (cg / TRUE_CG_OFFSET_M - 1.0).abs() < 0.01,
+        "CG offset {cg} m"
+    );
+    // 16 trials measured: the damping targets start up to twice their values
+    assert!(out.iteration_count <= 20, "{} trials", out.iteration_count);
+    // the answer carries the damping targets, start to fitted, and the CSV their last columns
+    assert_eq!(out.damping_targets.len(), 3);
+    for (j, d) in out.damping_targets.iter().enumerate() {
+        assert!((d.start - start[j + 1]).abs() < 1e-12, "{d:?}");
+        assert!(d.relative_residual.abs() < 1e-6, "{d:?}");
+    }
+    let aero = &out.targets[1];
+    assert_eq!(aero.aero_model, Some(rotorflutter::aero::AeroModel::Wagner));
+    assert!(aero.relative_residual.abs() < 1e-6, "{aero:?}");
+    let header = out.to_csv().lines().next().unwrap().to_string();
+    assert!(
+        header.ends_with(",value_cg,damping_0_ratio,damping_1_ratio,damping_2_ratio"),
+        "{header}"
+    );
+    assert!(out.calibrated_flutter_sweep.is_some());
+}
+
+#[test]
+fn a_damping_targets_mode_the_point_does_not_track_fails_the_analysis_naming_it() {
+    let mut doc = aero_document(seven_ad_blade(), &[10.0, 0.05, 0.05, 0.05]);
+    doc["damping_targets"][1]["mode"] = json!("T4");
+    let message = run(doc).unwrap_err().to_string();
+    assert!(
+        message.contains("damping target 1 (ζ of T4 at 110 rad_s under wagner, n = 0)"),
+        "{message}"
+    );
+    assert!(message.contains("no tracked mode named 'T4'"), "{message}");
+}
+
+#[test]
+fn targets_under_a_model_that_the_section_cannot_read_are_refused_at_their_fields() {
+    let mut doc = aero_document(seven_ad_blade(), &[10.0, 0.05, 0.05, 0.05]);
+    doc["targets"][1]["aero_model"] = json!("wagner_inflow");
+    doc["targets"][0]["inter_blade_phase_index"] = json!(1);
+    doc["damping_targets"][0]["inter_blade_phase_index"] = json!(4);
+    doc["damping_targets"][1]["rotor_speed"] = json!(250.0);
+    doc["damping_targets"][2]["damping_ratio"] = json!(0.0);
+    let errors = AnalysisDocument::from_value(doc).unwrap_err();
+    let pointers: Vec<&str> = errors.0.iter().map(|e| e.pointer.as_str()).collect();
+    for expected in [
+        "/targets/1/aero_model",
+        "/targets/0/inter_blade_phase_index",
+        "/damping_targets/0/inter_blade_phase_index",
+        "/damping_targets/1/rotor_speed",
+        "/damping_targets/2/damping_ratio",
+    ] {
+        assert!(
+            pointers.contains(&expected),
+            "{expected} not in {pointers:?}"
+        );
+    }
+    assert_eq!(pointers.len(), 5, "{pointers:?}");
+
+    let mut without = aero_document(seven_ad_blade(), &[10.0, 0.05, 0.05, 0.05]);
+    without.as_object_mut().unwrap().remove("flutter_sweep");
+    let errors = AnalysisDocument::from_value(without).unwrap_err();
+    let pointers: Vec<&str> = errors.0.iter().map(|e| e.pointer.as_str()).collect();
+    assert!(
+        pointers.contains(&"/damping_targets/0/aero_model"),
+        "{pointers:?}"
+    );
 }

@@ -1,5 +1,6 @@
 //! The calibration's admission estimate (crate::analysis::cost): the trials' beam solves and
-//! assemblies, the onset targets' sweep at every evaluation, and the stored answer.
+//! assemblies, the onset targets' sweep and the one-point sweeps of the targets under a model
+//! at every evaluation, and the stored answer.
 
 use super::Calibration;
 use crate::analysis::cost::{BEAM_MODEL_S_PER_ELEMENT, BEAM_SOLVE_S_PER_N3, CostEstimate, Driver};
@@ -73,7 +74,37 @@ impl Calibration {
             estimate.output_bytes +=
                 stations * STATION_BYTES + self.onset_targets.len() as f64 * ONSET_TARGET_BYTES;
         }
+        for point in self.point_sweep_estimates() {
+            // Every evaluation solves each speed of the targets under a model (with the
+            // sensitivities, an upper bound as above).
+            estimate.work_s += evaluations * point.work_s;
+            estimate.work_drivers.extend(point.work_drivers);
+            if point.largest_solve_s > estimate.largest_solve_s {
+                estimate.largest_solve_s = point.largest_solve_s;
+                estimate.solve_drivers = point.solve_drivers;
+            }
+        }
+        if self.has_aero_targets() {
+            estimate.output_bytes += self.damping_targets.len() as f64 * TARGET_BYTES;
+            if self.onset_targets.is_empty() {
+                // the calibrated flutter sweep's blade
+                estimate.output_bytes += stations * STATION_BYTES;
+            }
+        }
         estimate
+    }
+
+    /// The estimates of one evaluation's one-point sweeps (with the sensitivities).
+    fn point_sweep_estimates(&self) -> Vec<CostEstimate> {
+        let Some(section) = self.flutter_sweep.as_ref() else {
+            return Vec::new();
+        };
+        let start = self.start_values();
+        self.aero_speeds_rad_s()
+            .into_iter()
+            .filter_map(|omega| self.point_sweep(section, &start, true, omega).ok())
+            .map(|sweep| self.relocated(sweep))
+            .collect()
     }
 
     /// The estimate of one evaluation's onset sweep (with the sensitivities), its drivers'
@@ -84,6 +115,11 @@ impl Calibration {
             return None;
         }
         let sweep = self.onset_sweep(section, &self.start_values(), true).ok()?;
+        Some(self.relocated(sweep))
+    }
+
+    /// A sweep's estimate, its drivers' pointers into this document.
+    fn relocated(&self, sweep: crate::analysis::flutter_sweep::FlutterSweep) -> CostEstimate {
         let mut e = crate::analysis::cost::estimate(
             &crate::analysis::AnalysisDocument::FlutterSweep(Box::new(sweep)),
         );
@@ -101,7 +137,7 @@ impl Calibration {
         here(&mut e.work_drivers);
         here(&mut e.solve_drivers);
         here(&mut e.output_drivers);
-        Some(e)
+        e
     }
 }
 

@@ -16,8 +16,7 @@
 //! needed. The derivative is that of the frequency the `modes` analysis reports at the same
 //! element and mode count; a repeated eigenvalue has none ([`TIE_TOLERANCE`]).
 
-use super::onsets::OnsetTarget;
-use super::{Calibration, Target};
+use super::Calibration;
 use crate::analysis::design_variables::{DesignVariable, apply_to_blade};
 use crate::error::AnalysisError;
 use crate::structure::beam::rotating::direct_matrices;
@@ -34,12 +33,13 @@ pub const TIE_TOLERANCE: f64 = 1e-8;
 /// solves did not order the modes alike.
 const ORDER_TOLERANCE: f64 = 1e-3;
 
-/// The targets' frequencies at one set of values, and (when asked) their derivatives.
+/// The in-vacuo targets' frequencies at one set of values, and (when asked) their
+/// derivatives, in the order of [`Calibration::in_vacuo_targets`].
 #[derive(Debug, Clone)]
 pub struct Evaluation {
-    /// Per target, the frequency of its mode [rad/s].
+    /// Per in-vacuo target, the frequency of its mode [rad/s].
     pub frequencies_rad_s: Vec<f64>,
-    /// Per target, per variable, d(frequency [rad/s])/d(value); empty when not asked.
+    /// Per in-vacuo target, per variable, d(frequency [rad/s])/d(value); empty when not asked.
     pub jacobian_rad_s: Vec<Vec<f64>>,
     /// The modal models at the document's distinct rotor speeds (in [`Calibration::speeds_rad_s`]
     /// order).
@@ -50,8 +50,14 @@ pub struct Evaluation {
 /// answer.
 #[derive(Debug, Clone)]
 pub enum EvaluationError {
-    /// A target's mode is not among the retained modes at its speed, or has no derivative.
+    /// A target's mode is not among the retained (in vacuo) or tracked (under a model) modes
+    /// at its speed, or has no derivative; `index` in `targets`.
     Target {
+        index: usize,
+        message: String,
+    },
+    /// A damping target's mode is not tracked at its speed, or has no derivative.
+    Damping {
         index: usize,
         message: String,
     },
@@ -67,14 +73,21 @@ pub enum EvaluationError {
 }
 
 impl EvaluationError {
-    pub fn message(&self, targets: &[Target], onset_targets: &[OnsetTarget]) -> String {
+    pub fn message(&self, document: &Calibration) -> String {
         match self {
             Self::Target { index, message } => {
-                format!("target {index} ({}): {message}", targets[*index].label())
+                format!(
+                    "target {index} ({}): {message}",
+                    document.targets[*index].label()
+                )
             }
+            Self::Damping { index, message } => format!(
+                "damping target {index} ({}): {message}",
+                document.damping_targets[*index].label()
+            ),
             Self::Onset { index, message } => format!(
                 "onset target {index} ({}): {message}",
-                onset_targets[*index].label()
+                document.onset_targets[*index].label()
             ),
             Self::Model(m) => m.clone(),
             Self::Cancelled => "cancelled".into(),
@@ -104,7 +117,7 @@ pub fn blade_at(
     Ok(b)
 }
 
-/// The targets' frequencies at `values` and, with `jacobian`, their derivatives.
+/// The in-vacuo targets' frequencies at `values` and, with `jacobian`, their derivatives.
 pub fn evaluate(
     document: &Calibration,
     values: &[f64],
@@ -124,9 +137,11 @@ pub fn evaluate(
         models.push(blade.modal_model_with(omega, &conditions)?);
     }
     let targets = &document.targets;
-    let mut frequencies = Vec::with_capacity(targets.len());
-    let mut indices = Vec::with_capacity(targets.len());
-    for (i, t) in targets.iter().enumerate() {
+    let in_vacuo = document.in_vacuo_targets();
+    let mut frequencies = Vec::with_capacity(in_vacuo.len());
+    let mut indices = Vec::with_capacity(in_vacuo.len());
+    for &i in &in_vacuo {
+        let t = &targets[i];
         let model = &models[document.speed_index(t)];
         let Some(j) = model.modes.iter().position(|m| m.name == t.mode) else {
             let named: Vec<&str> = model.modes.iter().map(|m| m.name.as_str()).collect();
@@ -143,7 +158,7 @@ pub fn evaluate(
         frequencies.push(model.modes[j].frequency_rad_s);
         indices.push(j);
     }
-    let mut rows = vec![Vec::new(); targets.len()];
+    let mut rows = vec![Vec::new(); in_vacuo.len()];
     if jacobian {
         let BladeDefinition::Distributed(base) = &blade else {
             return Err(EvaluationError::Model(
@@ -168,8 +183,9 @@ pub fn evaluate(
         let collective = conditions.collective_pitch_rad;
         for (s, &omega) in speeds.iter().enumerate() {
             checkpoint()?;
-            let here: Vec<usize> = (0..targets.len())
-                .filter(|&i| document.speed_index(&targets[i]) == s)
+            // positions in `in_vacuo`
+            let here: Vec<usize> = (0..in_vacuo.len())
+                .filter(|&k| document.speed_index(&targets[in_vacuo[k]]) == s)
                 .collect();
             let matrices = direct_matrices(base, omega, collective);
             let count = models[s].mode_count();
@@ -191,7 +207,7 @@ pub fn evaluate(
                     > ORDER_TOLERANCE * lambda.abs().max(eig.resolution)
                 {
                     return Err(EvaluationError::Target {
-                        index: i,
+                        index: in_vacuo[i],
                         message: "the assembled beam's eigenvalue does not match the mode's \
                                   frequency (the two solves order the modes differently)"
                             .into(),
@@ -202,7 +218,7 @@ pub fn evaluate(
                 });
                 if tied || omega_j <= 0.0 {
                     return Err(EvaluationError::Target {
-                        index: i,
+                        index: in_vacuo[i],
                         message: "the mode's frequency is repeated (or not positive) at this \
                                   rotor speed and has no derivative"
                             .into(),

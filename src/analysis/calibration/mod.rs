@@ -25,6 +25,7 @@
 //! targets than variables the missing singular values are zero and their vectors are reported
 //! too.
 
+pub mod aero_targets;
 mod estimate;
 pub mod evaluate;
 pub mod fit;
@@ -37,6 +38,7 @@ use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 
+use self::aero_targets::{AeroEvaluation, DampingTarget, evaluate_aero, unit_name};
 use self::evaluate::{Evaluation, EvaluationError, blade_at, evaluate};
 use self::fit::{Point, Residuals, Stop};
 use self::onsets::{OnsetEvaluation, OnsetSweep, OnsetTarget, evaluate_onsets};
@@ -46,6 +48,7 @@ use super::design_variables::{
 };
 use super::modes::{COLLECTIVE_DEG, Modes, RotorSpeedUnit, RotorSpeeds};
 use super::{Analysis, RunControl, with_silent_control};
+use crate::aero::AeroModel;
 use crate::error::AnalysisError;
 use crate::structure::BladeDefinition;
 use crate::validation::Validator;
@@ -75,20 +78,29 @@ pub enum FrequencyUnit {
     PerRev,
 }
 
-/// One measured frequency.
+/// One measured frequency: in vacuo, or under an aerodynamic model.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, utoipa::ToSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Target {
-    /// The mode's name as the `modes` analysis gives it at this rotor speed (F1, L1, T1, …).
+    /// The mode's name as the `modes` analysis gives it at this rotor speed (F1, L1, T1, …),
+    /// or under `aero_model` the tracked mode's name at this point of the section's rotor.
     pub mode: String,
     pub rotor_speed: f64,
     pub rotor_speed_unit: RotorSpeedUnit,
-    /// The measured in-vacuo frequency, in `frequency_unit`.
+    /// The measured frequency (in vacuo, or the damped frequency under `aero_model`), in
+    /// `frequency_unit`.
     pub frequency: f64,
     pub frequency_unit: FrequencyUnit,
     /// Weight of the relative residual (default 1).
     #[serde(default = "one")]
     pub weight: f64,
+    /// Absent: in vacuo. A model the `flutter_sweep` section runs: the frequency is read on
+    /// the section's rotor at this speed under it (docs/MODEL.md §5.10).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub aero_model: Option<AeroModel>,
+    /// With `aero_model`: 0 … N_b − 1 (default 0, the collective).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inter_blade_phase_index: Option<u32>,
 }
 
 fn one() -> f64 {
@@ -96,13 +108,13 @@ fn one() -> f64 {
 }
 
 impl Target {
-    /// E.g. "F1 at 0.5 rad_s".
+    /// E.g. "F1 at 0.5 rad_s", "F1 at 100 percent_nominal under wagner, n = 0".
     pub fn label(&self) -> String {
-        let unit = serde_json::to_value(self.rotor_speed_unit)
-            .ok()
-            .and_then(|v| v.as_str().map(str::to_string))
-            .unwrap_or_default();
-        format!("{} at {} {unit}", self.mode, self.rotor_speed)
+        let unit = unit_name(self.rotor_speed_unit);
+        let under = self.aero_model.map_or(String::new(), |m| {
+            format!(" under {}, n = {}", m.name(), self.phase_index())
+        });
+        format!("{} at {} {unit}{under}", self.mode, self.rotor_speed)
     }
 }
 
@@ -156,13 +168,17 @@ pub struct Calibration {
     pub nominal_rad_s: Option<f64>,
     #[serde(default)]
     pub nominal_rpm: Option<f64>,
-    /// Measured in-vacuo frequencies (none when the onset targets are all).
+    /// Measured frequencies, in vacuo or under a model (none when the other targets are all).
     #[serde(default)]
     pub targets: Vec<Target>,
+    /// Measured damping ratios under a model, read on `flutter_sweep`'s rotor.
+    #[serde(default)]
+    pub damping_targets: Vec<DampingTarget>,
     /// Required onsets of `flutter_sweep` (docs/MODEL.md §5.10).
     #[serde(default)]
     pub onset_targets: Vec<OnsetTarget>,
-    /// The flutter sweep the onset targets are found in (required with them).
+    /// The flutter sweep the onset targets are found in, and the rotor the targets under a
+    /// model are read on (required with either).
     #[serde(default)]
     pub flutter_sweep: Option<OnsetSweep>,
     pub design_variables: Vec<CalibrationVariable>,
@@ -186,20 +202,33 @@ impl Calibration {
 
     /// A target's rotor speed [rad/s].
     pub fn rotor_speed_rad_s(&self, t: &Target) -> f64 {
-        match t.rotor_speed_unit {
-            RotorSpeedUnit::RadS => t.rotor_speed,
-            RotorSpeedUnit::Rpm => t.rotor_speed * 2.0 * PI / 60.0,
+        self.speed_rad_s(t.rotor_speed, t.rotor_speed_unit)
+    }
+
+    /// A rotor speed in `unit` [rad/s].
+    pub fn speed_rad_s(&self, speed: f64, unit: RotorSpeedUnit) -> f64 {
+        match unit {
+            RotorSpeedUnit::RadS => speed,
+            RotorSpeedUnit::Rpm => speed * 2.0 * PI / 60.0,
             RotorSpeedUnit::PercentNominal => {
-                0.01 * t.rotor_speed * self.nominal_rad_s().unwrap_or(f64::NAN)
+                0.01 * speed * self.nominal_rad_s().unwrap_or(f64::NAN)
             }
         }
     }
 
-    /// The distinct rotor speeds of the targets, increasing [rad/s].
+    /// The in-vacuo targets' indices in `targets`.
+    pub fn in_vacuo_targets(&self) -> Vec<usize> {
+        (0..self.targets.len())
+            .filter(|&i| self.targets[i].aero_model.is_none())
+            .collect()
+    }
+
+    /// The distinct rotor speeds of the in-vacuo targets, increasing [rad/s].
     pub fn speeds_rad_s(&self) -> Vec<f64> {
         let mut speeds: Vec<f64> = self
             .targets
             .iter()
+            .filter(|t| t.aero_model.is_none())
             .map(|t| self.rotor_speed_rad_s(t))
             .collect();
         speeds.sort_by(f64::total_cmp);
@@ -264,11 +293,13 @@ impl Analysis for Calibration {
             );
         }
         v.at("targets", |v| {
-            let total = self.targets.len() + self.onset_targets.len();
+            let total = self.targets.len() + self.damping_targets.len() + self.onset_targets.len();
             if total == 0 || total > MAX_TARGETS {
                 v.error(
                     "",
-                    format!("needs 1 to {MAX_TARGETS} targets (with the onset targets)"),
+                    format!(
+                        "needs 1 to {MAX_TARGETS} targets (with the damping and onset targets)"
+                    ),
                 );
             }
             for (i, t) in self.targets.iter().enumerate() {
@@ -283,6 +314,7 @@ impl Analysis for Calibration {
             );
         }
         self.validate_onsets(v);
+        self.validate_aero_targets(v);
         validate_for(Some(&self.blade), false, &variables, v);
         v.at("design_variables", |v| {
             for (k, cv) in self.design_variables.iter().enumerate() {
@@ -308,11 +340,13 @@ impl Analysis for Calibration {
             failure: None,
             trials: 0,
         };
-        let start_frequencies = evaluate(self, &start, false, &|| control.checkpoint())
-            .map_err(|e| failure(e, self))?
-            .frequencies_rad_s;
-        let start_onsets =
-            evaluate_onsets(self, &start, false, control).map_err(|e| failure(e, self))?;
+        let at = |x: &[f64]| {
+            evaluate_all(self, x, false, control)
+                .and_then(|e| Ok((e.rows(self, &targets_rad_s)?, e)))
+                .map_err(|e| failure(e, self))
+        };
+        let (start_rows, start_evaluated) = at(&start)?;
+        let start_onsets = start_evaluated.onsets;
         let result = fit::fit(&mut problem, &start, &lower, &upper, self.max_iterations).map_err(
             |Stop(message)| match problem.failure.take() {
                 Some(EvaluationError::Cancelled) => AnalysisError::Cancelled,
@@ -320,10 +354,8 @@ impl Analysis for Calibration {
                 None => AnalysisError::numerical(message),
             },
         )?;
-        let fitted = evaluate(self, &result.values, false, &|| control.checkpoint())
-            .map_err(|e| failure(e, self))?;
-        let fitted_onsets =
-            evaluate_onsets(self, &result.values, false, control).map_err(|e| failure(e, self))?;
+        let (fitted_rows, fitted_evaluated) = at(&result.values)?;
+        let fitted_onsets = fitted_evaluated.onsets;
 
         let mut warnings = Vec::new();
         let fitted_variables: Vec<FittedVariable> = self
@@ -371,17 +403,40 @@ impl Analysis for Calibration {
             .map(|(i, t)| {
                 let omega = self.rotor_speed_rad_s(t);
                 let factor = from_rad_s_factor(t.frequency_unit, omega);
-                let f = fitted.frequencies_rad_s[i];
+                let f = fitted_rows[i].value;
                 TargetResult {
                     mode: t.mode.clone(),
                     rotor_speed_rad_s: omega,
                     frequency_unit: t.frequency_unit,
                     weight: t.weight,
                     target: t.frequency,
-                    start: start_frequencies[i] * factor,
+                    start: start_rows[i].value * factor,
                     fitted: f * factor,
                     residual: f * factor - t.frequency,
                     relative_residual: (f - targets_rad_s[i]) / targets_rad_s[i],
+                    aero_model: t.aero_model,
+                    inter_blade_phase_index: t.aero_model.map(|_| t.phase_index()),
+                }
+            })
+            .collect();
+        let n = self.targets.len();
+        let damping_targets: Vec<DampingTargetResult> = self
+            .damping_targets
+            .iter()
+            .enumerate()
+            .map(|(j, t)| {
+                let (start, fitted) = (start_rows[n + j].value, fitted_rows[n + j].value);
+                DampingTargetResult {
+                    mode: t.mode.clone(),
+                    rotor_speed_rad_s: self.speed_rad_s(t.rotor_speed, t.rotor_speed_unit),
+                    aero_model: t.aero_model,
+                    inter_blade_phase_index: t.inter_blade_phase_index,
+                    weight: t.weight,
+                    target: t.damping_ratio,
+                    start,
+                    fitted,
+                    residual: fitted - t.damping_ratio,
+                    relative_residual: (fitted - t.damping_ratio) / t.damping_ratio.abs(),
                 }
             })
             .collect();
@@ -480,6 +535,7 @@ impl Analysis for Calibration {
                 .map_or(f64::NAN, |t| t.cost),
             variables: fitted_variables,
             targets,
+            damping_targets,
             onset_targets,
             iterations: result
                 .trials
@@ -494,6 +550,7 @@ impl Analysis for Calibration {
                     accepted: t.accepted,
                     values: t.values.clone(),
                     onsets_percent_nominal: self.trial_onsets(t.residuals.as_deref()),
+                    damping_ratios: self.trial_damping(t.residuals.as_deref()),
                 })
                 .collect(),
             identifiability,
@@ -506,14 +563,29 @@ impl Analysis for Calibration {
 }
 
 impl Calibration {
-    /// Frequency targets first, then onset targets: the fit's residuals.
+    /// Frequency targets first, then damping targets, then onset targets: the fit's
+    /// residuals.
     fn residual_count(&self) -> usize {
-        self.targets.len() + self.onset_targets.len()
+        self.targets.len() + self.damping_targets.len() + self.onset_targets.len()
+    }
+
+    /// The damping targets' ratios from a trial's residuals rⱼ = wⱼ(ζⱼ − tⱼ)/|tⱼ|.
+    fn trial_damping(&self, residuals: Option<&[f64]>) -> Vec<Option<f64>> {
+        let n = self.targets.len();
+        self.damping_targets
+            .iter()
+            .enumerate()
+            .map(|(j, t)| {
+                residuals
+                    .and_then(|r| r.get(n + j))
+                    .map(|r| t.damping_ratio + r * t.damping_ratio.abs() / t.weight)
+            })
+            .collect()
     }
 
     /// The onset targets' onsets [% of nominal] from a trial's residuals rᵢ = wᵢ(Ωᵢ − tᵢ)/|tᵢ|.
     fn trial_onsets(&self, residuals: Option<&[f64]>) -> Vec<Option<f64>> {
-        let n = self.targets.len();
+        let n = self.targets.len() + self.damping_targets.len();
         self.onset_targets
             .iter()
             .enumerate()
@@ -545,27 +617,7 @@ impl Calibration {
     }
 
     fn validate_target(&self, t: &Target, v: &mut Validator) {
-        // A distributed blade's modes are F, L or T with their number in the family
-        // (crate::structure::naming); a number beyond the retained modes is never found.
-        let number = t
-            .mode
-            .strip_prefix(['F', 'L', 'T'])
-            .filter(|n| !n.starts_with('0'))
-            .and_then(|n| n.parse::<usize>().ok());
-        match (number, &self.blade) {
-            (None, _) => v.error(
-                "mode",
-                "must name a mode as the modes analysis does: F, L or T and its number (F1, L2, T1)",
-            ),
-            (Some(n), BladeDefinition::Distributed(b)) if n > b.mode_count => v.error(
-                "mode",
-                format!(
-                    "the blade retains {} modes (mode_count), so it has no '{}'",
-                    b.mode_count, t.mode
-                ),
-            ),
-            _ => {}
-        }
+        self.validate_mode_name(&t.mode, v);
         v.non_negative("rotor_speed", t.rotor_speed);
         if t.rotor_speed_unit == RotorSpeedUnit::PercentNominal && self.nominal_rad_s().is_none() {
             v.error(
@@ -585,9 +637,38 @@ impl Calibration {
             .targets
             .iter()
             .take_while(|o| !std::ptr::eq(*o, t))
-            .any(|o| o.mode == t.mode && self.rotor_speed_rad_s(o) == self.rotor_speed_rad_s(t))
+            .any(|o| {
+                o.mode == t.mode
+                    && o.aero_model == t.aero_model
+                    && o.phase_index() == t.phase_index()
+                    && self.rotor_speed_rad_s(o) == self.rotor_speed_rad_s(t)
+            })
         {
             v.error("mode", "this mode at this rotor speed is a target twice");
+        }
+    }
+
+    /// A mode's name at its field `mode`.
+    fn validate_mode_name(&self, mode: &str, v: &mut Validator) {
+        // A distributed blade's modes are F, L or T with their number in the family
+        // (crate::structure::naming); a number beyond the retained modes is never found.
+        let number = mode
+            .strip_prefix(['F', 'L', 'T'])
+            .filter(|n| !n.starts_with('0'))
+            .and_then(|n| n.parse::<usize>().ok());
+        match (number, &self.blade) {
+            (None, _) => v.error(
+                "mode",
+                "must name a mode as the modes analysis does: F, L or T and its number (F1, L2, T1)",
+            ),
+            (Some(n), BladeDefinition::Distributed(b)) if n > b.mode_count => v.error(
+                "mode",
+                format!(
+                    "the blade retains {} modes (mode_count), so it has no '{mode}'",
+                    b.mode_count
+                ),
+            ),
+            _ => {}
         }
     }
 
@@ -643,9 +724,7 @@ impl Calibration {
 fn failure(e: EvaluationError, document: &Calibration) -> AnalysisError {
     match e {
         EvaluationError::Cancelled => AnalysisError::Cancelled,
-        other => {
-            AnalysisError::numerical(other.message(&document.targets, &document.onset_targets))
-        }
+        other => AnalysisError::numerical(other.message(document)),
     }
 }
 
@@ -659,41 +738,113 @@ struct Problem<'a> {
     trials: u64,
 }
 
+/// Every kind of target's values at one set of variable values.
+struct Evaluated {
+    frequencies: Evaluation,
+    aero: AeroEvaluation,
+    onsets: OnsetEvaluation,
+}
+
+/// One residual before its scale: the target's quantity (frequency [rad/s], damping ratio,
+/// onset [% of nominal]), its target, the scale wᵢ/|tᵢ| and, when asked, the derivatives.
+struct Row {
+    value: f64,
+    target: f64,
+    scale: f64,
+    derivatives: Vec<f64>,
+}
+
+fn evaluate_all(
+    document: &Calibration,
+    x: &[f64],
+    jacobian: bool,
+    control: &RunControl,
+) -> Result<Evaluated, EvaluationError> {
+    Ok(Evaluated {
+        frequencies: evaluate(document, x, jacobian, &|| control.checkpoint())?,
+        aero: evaluate_aero(document, x, jacobian, control)?,
+        onsets: evaluate_onsets(document, x, jacobian, control)?,
+    })
+}
+
+impl Evaluated {
+    /// The residuals' rows in the fit's order ([`Calibration::residual_count`]).
+    fn rows(
+        &self,
+        document: &Calibration,
+        targets_rad_s: &[f64],
+    ) -> Result<Vec<Row>, EvaluationError> {
+        let mut rows = Vec::with_capacity(document.residual_count());
+        let mut in_vacuo = 0;
+        for (i, t) in document.targets.iter().enumerate() {
+            let scale = t.weight / targets_rad_s[i].abs();
+            let (value, derivatives) = match (t.aero_model, &self.aero.frequencies[i]) {
+                (None, _) => {
+                    let k = in_vacuo;
+                    in_vacuo += 1;
+                    (
+                        self.frequencies.frequencies_rad_s[k],
+                        self.frequencies
+                            .jacobian_rad_s
+                            .get(k)
+                            .cloned()
+                            .unwrap_or_default(),
+                    )
+                }
+                (Some(_), Some(root)) => (root.frequency_rad_s, root.d_frequency_rad_s.clone()),
+                (Some(_), None) => {
+                    return Err(EvaluationError::Target {
+                        index: i,
+                        message: "its rotor speed was not solved".into(),
+                    });
+                }
+            };
+            rows.push(Row {
+                value,
+                target: targets_rad_s[i],
+                scale,
+                derivatives,
+            });
+        }
+        for (t, root) in document.damping_targets.iter().zip(&self.aero.damping) {
+            rows.push(Row {
+                value: root.damping_ratio,
+                target: t.damping_ratio,
+                scale: t.weight / t.damping_ratio.abs(),
+                derivatives: root.d_damping_ratio.clone(),
+            });
+        }
+        for (j, t) in document.onset_targets.iter().enumerate() {
+            rows.push(Row {
+                value: self.onsets.onsets[j].percent_nominal,
+                target: t.percent_nominal,
+                scale: t.weight / t.percent_nominal.abs(),
+                derivatives: self.onsets.jacobian.get(j).cloned().unwrap_or_default(),
+            });
+        }
+        Ok(rows)
+    }
+}
+
 impl Residuals for Problem<'_> {
     fn at(&mut self, x: &[f64], jacobian: bool) -> Result<Option<Point>, Stop> {
         let control = self.control;
-        let evaluated = evaluate(self.document, x, jacobian, &|| control.checkpoint())
-            .and_then(|e| evaluate_onsets(self.document, x, jacobian, control).map(|o| (e, o)));
+        let evaluated = evaluate_all(self.document, x, jacobian, control)
+            .and_then(|e| e.rows(self.document, self.targets_rad_s));
         self.trials += 1;
         control.progress(
             self.trials.min(self.document.point_count()),
             self.document.point_count(),
         );
         match evaluated {
-            Ok((e, o)) => {
-                let targets = &self.document.targets;
-                let onset_targets = &self.document.onset_targets;
-                let n = targets.len();
-                let rows = self.document.residual_count();
-                let scale: Vec<f64> = (0..rows)
-                    .map(|i| match i.checked_sub(n) {
-                        None => targets[i].weight / self.targets_rad_s[i].abs(),
-                        Some(j) => onset_targets[j].weight / onset_targets[j].percent_nominal.abs(),
-                    })
-                    .collect();
-                let value = |i: usize, e: &Evaluation, o: &OnsetEvaluation| match i.checked_sub(n) {
-                    None => e.frequencies_rad_s[i] - self.targets_rad_s[i],
-                    Some(j) => o.onsets[j].percent_nominal - onset_targets[j].percent_nominal,
-                };
-                let residuals =
-                    DVector::from_iterator(rows, (0..rows).map(|i| scale[i] * value(i, &e, &o)));
+            Ok(rows) => {
+                let residuals = DVector::from_iterator(
+                    rows.len(),
+                    rows.iter().map(|r| r.scale * (r.value - r.target)),
+                );
                 let jacobian = jacobian.then(|| {
-                    DMatrix::from_fn(rows, x.len(), |i, k| {
-                        scale[i]
-                            * match i.checked_sub(n) {
-                                None => e.jacobian_rad_s[i][k],
-                                Some(j) => o.jacobian[j][k],
-                            }
+                    DMatrix::from_fn(rows.len(), x.len(), |i, k| {
+                        rows[i].scale * rows[i].derivatives.get(k).copied().unwrap_or(f64::NAN)
                     })
                 });
                 Ok(Some(Point {
@@ -707,7 +858,7 @@ impl Residuals for Problem<'_> {
             }
             Err(e) => {
                 if self.trials == 1 {
-                    let message = e.message(&self.document.targets, &self.document.onset_targets);
+                    let message = e.message(self.document);
                     self.failure = Some(e);
                     return Err(Stop(message));
                 }

@@ -230,9 +230,16 @@ impl Calibration {
         })
     }
 
-    /// The indices swept: the section's, or those the targets name (increasing).
+    /// The indices swept: the section's, or those the onset targets name (increasing), or
+    /// without onset targets those the targets under a model name.
     fn onset_phases(&self, section: &OnsetSweep) -> Vec<u32> {
         section.blade_phases.clone().unwrap_or_else(|| {
+            if self.onset_targets.is_empty() {
+                // an index beyond the rotor's is refused at its target
+                let mut n = self.aero_phases();
+                n.retain(|&n| n < section.rotor.blade_count);
+                return n;
+            }
             let mut n: Vec<u32> = self
                 .onset_targets
                 .iter()
@@ -285,10 +292,11 @@ impl Calibration {
             }
             return;
         };
-        if self.onset_targets.is_empty() {
+        if self.onset_targets.is_empty() && !self.has_aero_targets() {
             v.error(
                 "flutter_sweep",
-                "is only used by onset_targets: give them or leave it out",
+                "is only used by onset_targets and targets under an aero_model: give them or \
+                 leave it out",
             );
         }
         if section.sweep.unit == SweepUnit::MS {

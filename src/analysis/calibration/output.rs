@@ -48,6 +48,29 @@ pub struct TargetResult {
     pub residual: f64,
     /// (fitted − target)/target.
     pub relative_residual: f64,
+    /// Under a model: the model and index the frequency is read at (absent in vacuo).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub aero_model: Option<AeroModel>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub inter_blade_phase_index: Option<u32>,
+}
+
+/// A damping target's result: damping ratios ζ = −Re s/|s| (fractions of critical).
+#[derive(Debug, Clone, PartialEq, Serialize, utoipa::ToSchema)]
+pub struct DampingTargetResult {
+    pub mode: String,
+    pub rotor_speed_rad_s: f64,
+    pub aero_model: AeroModel,
+    pub inter_blade_phase_index: u32,
+    pub weight: f64,
+    /// The measured ratio, the first-guess blade's and the fitted blade's.
+    pub target: f64,
+    pub start: f64,
+    pub fitted: f64,
+    /// fitted − target.
+    pub residual: f64,
+    /// (fitted − target)/|target|.
+    pub relative_residual: f64,
 }
 
 /// An onset target's result, in per cent of the sweep rotor's nominal speed.
@@ -93,6 +116,10 @@ pub struct IterationRecord {
     /// `onset_targets` (null where the point could not be evaluated).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub onsets_percent_nominal: Vec<Option<f64>>,
+    /// With damping targets: each one's damping ratio at the trial point, in the order of
+    /// `damping_targets` (null where the point could not be evaluated).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub damping_ratios: Vec<Option<f64>>,
 }
 
 /// A combination Σ cₖ·xₖ/(bound widthₖ) of the variables (unit vector c).
@@ -132,6 +159,9 @@ pub struct CalibrationOutput {
     pub cost: f64,
     pub variables: Vec<FittedVariable>,
     pub targets: Vec<TargetResult>,
+    /// The damping targets' results (absent without damping targets).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub damping_targets: Vec<DampingTargetResult>,
     /// The onset targets' results (absent without onset targets).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub onset_targets: Vec<OnsetTargetResult>,
@@ -143,8 +173,8 @@ pub struct CalibrationOutput {
     pub calibrated_document: Value,
     /// That document's result: the calibrated blade's modes at the targets' speeds.
     pub calibrated_modes: ModesOutput,
-    /// With onset targets: the `flutter_sweep` document of the calibrated blade that finds
-    /// them, ready for `rotorflutter run`.
+    /// With onset targets or targets under a model: the `flutter_sweep` document of the
+    /// calibrated blade on the section's rotor, ready for `rotorflutter run`.
     #[serde(skip_serializing_if = "Option::is_none")]
     #[schema(value_type = Option<Object>)]
     pub calibrated_flutter_sweep: Option<Value>,
@@ -217,7 +247,7 @@ pub fn identifiability(
 
 impl CalibrationOutput {
     /// The iterations: one row per trial step, the variables' values in columns
-    /// `value_<name>`.
+    /// `value_<name>`, then each onset target's onset and each damping target's ratio.
     pub fn to_csv(&self) -> String {
         let mut header: Vec<String> = [
             "iteration",
@@ -232,6 +262,7 @@ impl CalibrationOutput {
         .collect();
         header.extend(self.variables.iter().map(|v| format!("value_{}", v.name)));
         header.extend((0..self.onset_targets.len()).map(|j| format!("onset_{j}_percent_nominal")));
+        header.extend((0..self.damping_targets.len()).map(|j| format!("damping_{j}_ratio")));
         let columns: Vec<&str> = header.iter().map(String::as_str).collect();
         let mut t = CsvTable::with_header(&columns);
         for r in &self.iterations {
@@ -245,6 +276,7 @@ impl CalibrationOutput {
             ];
             row.extend(r.values.iter().map(|x| number(Some(*x))));
             row.extend(r.onsets_percent_nominal.iter().map(|x| number(*x)));
+            row.extend(r.damping_ratios.iter().map(|x| number(*x)));
             t.push_row(row);
         }
         t.finish()
