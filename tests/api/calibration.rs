@@ -107,6 +107,34 @@ async fn an_onset_target_outside_its_sweeps_range_is_refused_naming_the_field() 
     assert_eq!(pointers, ["/onset_targets/0/percent_nominal"], "{problem}");
 }
 
+#[tokio::test]
+async fn targets_under_a_model_the_section_does_not_run_are_refused_naming_the_fields() {
+    let app = spawn_app();
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/calibration-7ad-class.json");
+    let mut document: Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    document["targets"][0]["aero_model"] = json!("wagner_inflow");
+    document["damping_targets"] = json!([
+        { "mode": "T1", "rotor_speed": 100.0, "rotor_speed_unit": "percent_nominal",
+          "aero_model": "wagner", "inter_blade_phase_index": 4, "damping_ratio": 0.05 },
+        { "mode": "F1", "rotor_speed": 30.0, "rotor_speed_unit": "percent_nominal",
+          "aero_model": "wagner", "damping_ratio": 0.05 },
+    ]);
+    let response = app.post_json("/v1/analyses", &document).await;
+    let problem = expect_problem(response, 422).await;
+    let mut pointers = pointers_of(&problem);
+    pointers.sort_unstable();
+    assert_eq!(
+        pointers,
+        [
+            "/damping_targets/0/inter_blade_phase_index",
+            "/damping_targets/1/rotor_speed",
+            "/targets/0/aero_model",
+        ],
+        "{problem}"
+    );
+}
+
 /// A study whose base is a calibration: each member fits its own scatter of measured
 /// frequencies, and the study's table carries each member's fitted values as the library fits
 /// them.
