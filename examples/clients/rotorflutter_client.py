@@ -18,7 +18,8 @@ a full queue (503) is retried after its Retry-After.
 A `calibration` document (docs/MODEL.md §5.10) is run by `Client.calibrate`, which returns
 the fitted design-variable values with how the fit ended, the variables held at a bound, the
 combinations the targets cannot identify and the calibrated blade's `modes` document; with
-onset targets also each onset's result and the calibrated blade's `flutter_sweep` document.
+damping targets each one's result, and with onset targets or targets under an aerodynamic
+model the calibrated blade's `flutter_sweep` document (and each onset's result).
 
 Command line:
 
@@ -91,15 +92,21 @@ class Calibration:
     """Each combination the targets cannot identify, as {variable name: coefficient}."""
     targets: list = field(default_factory=list)
     """Each target's result (mode, rotor_speed_rad_s, target, start, fitted, residual,
-    relative_residual), as the service reports it."""
+    relative_residual, and under a model its aero_model and inter_blade_phase_index), as the
+    service reports it."""
     calibrated_document: dict = field(default_factory=dict)
     """A `modes` document of the calibrated blade, ready to submit."""
     onset_targets: list = field(default_factory=list)
     """Each onset target's result (aero_model, inter_blade_phase_index, kind, coupling, target,
     start, fitted, residual, relative_residual in per cent of nominal, and the fitted onset's
     coupled_with, mode and frequency_hz), as the service reports it."""
+    damping_targets: list = field(default_factory=list)
+    """Each damping target's result (mode, rotor_speed_rad_s, aero_model,
+    inter_blade_phase_index, target, start, fitted, residual, relative_residual; damping ratios
+    as fractions of critical), as the service reports it."""
     calibrated_flutter_sweep: dict = field(default_factory=dict)
-    """With onset targets: the calibrated blade's `flutter_sweep` document, ready to submit."""
+    """With onset targets or targets under a model: the calibrated blade's `flutter_sweep`
+    document, ready to submit."""
     warnings: list = field(default_factory=list)
 
 
@@ -279,6 +286,7 @@ class Client:
             targets=out["targets"],
             calibrated_document=out["calibrated_document"],
             onset_targets=out.get("onset_targets", []),
+            damping_targets=out.get("damping_targets", []),
             calibrated_flutter_sweep=out.get("calibrated_flutter_sweep") or {},
             warnings=out.get("warnings", []),
         )
@@ -350,8 +358,20 @@ def _calibrate(client: Client, document: dict, timeout_s: float) -> int:
     except ServiceError as e:
         return _report(e)
     for t in result.targets:
+        under = (
+            f" under {t['aero_model']}, n = {t['inter_blade_phase_index']}"
+            if t.get("aero_model")
+            else ""
+        )
         print(
-            f"{t['mode']} at {t['rotor_speed_rad_s']:.3f} rad/s: target {t['target']:.6g}, "
+            f"{t['mode']} at {t['rotor_speed_rad_s']:.3f} rad/s{under}: target "
+            f"{t['target']:.6g}, fitted {t['fitted']:.6g} ({t['relative_residual']:+.2e})",
+            file=sys.stderr,
+        )
+    for t in result.damping_targets:
+        print(
+            f"damping of {t['mode']} at {t['rotor_speed_rad_s']:.3f} rad/s under "
+            f"{t['aero_model']}, n = {t['inter_blade_phase_index']}: target {t['target']:.6g}, "
             f"fitted {t['fitted']:.6g} ({t['relative_residual']:+.2e})",
             file=sys.stderr,
         )
