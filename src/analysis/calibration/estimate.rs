@@ -74,14 +74,36 @@ impl Calibration {
             estimate.output_bytes +=
                 stations * STATION_BYTES + self.onset_targets.len() as f64 * ONSET_TARGET_BYTES;
         }
-        for point in self.point_sweep_estimates() {
+        let points = self.point_sweep_estimates();
+        for point in &points {
             // Every evaluation solves each speed of the targets under a model (with the
             // sensitivities, an upper bound as above).
             estimate.work_s += evaluations * point.work_s;
-            estimate.work_drivers.extend(point.work_drivers);
             if point.largest_solve_s > estimate.largest_solve_s {
                 estimate.largest_solve_s = point.largest_solve_s;
-                estimate.solve_drivers = point.solve_drivers;
+                estimate.solve_drivers = point.solve_drivers.clone();
+            }
+        }
+        if let Some(first) = points.first() {
+            // A point sweep's one point is not the section's count: the targets' distinct
+            // speeds drive their number.
+            let speeds = Driver {
+                pointer: if self.damping_targets.is_empty() {
+                    "/targets".into()
+                } else {
+                    "/damping_targets".into()
+                },
+                value: points.len() as f64,
+            };
+            for d in &first.work_drivers {
+                let d = if d.pointer == "/flutter_sweep/sweep/count" {
+                    speeds.clone()
+                } else {
+                    d.clone()
+                };
+                if !estimate.work_drivers.iter().any(|o| o.pointer == d.pointer) {
+                    estimate.work_drivers.push(d);
+                }
             }
         }
         if self.has_aero_targets() {
