@@ -1,15 +1,20 @@
 //! A minimal CSV writer (RFC 4180 quoting) for result tables. Written by hand because the
 //! tables are flat and the `csv` crate would add a dependency for a dozen lines.
 
-/// Builds CSV text row by row.
+pub mod budget;
+
+use budget::TextBuffer;
+
+/// Builds CSV text row by row, in a buffer bounded by the run's text budget when one is set
+/// ([`budget::within`]).
 pub struct CsvTable {
-    text: String,
+    text: TextBuffer,
 }
 
 impl CsvTable {
     pub fn with_header(columns: &[&str]) -> Self {
         let mut t = Self {
-            text: String::new(),
+            text: TextBuffer::default(),
         };
         t.push_row(columns.iter().map(|c| c.to_string()));
         t
@@ -32,7 +37,7 @@ impl CsvTable {
     }
 
     pub fn finish(self) -> String {
-        self.text
+        self.text.finish()
     }
 }
 

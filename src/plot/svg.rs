@@ -8,6 +8,8 @@
 
 use std::fmt::Write;
 
+use crate::analysis::csv::budget::TextBuffer;
+
 /// Escapes text content and attribute values (`&`, `<`, `>`, `"`, `'`) and drops the characters
 /// that XML 1.0 does not allow at all (most C0 controls), so any user string stays well-formed.
 pub fn escape(text: &str) -> String {
@@ -91,7 +93,8 @@ impl From<f64> for Value<'_> {
 /// An SVG document being written. Elements opened with [`Svg::open`] are closed by
 /// [`Svg::close`] or, at the latest, by [`Svg::finish`].
 pub struct Svg {
-    out: String,
+    /// Bounded by the run's text budget when one is set ([`crate::analysis::csv::budget`]).
+    out: TextBuffer,
     open: Vec<&'static str>,
 }
 
@@ -99,7 +102,7 @@ impl Svg {
     /// A document of `width` × `height` pixels with a white background and the shared styles.
     pub fn new(width: f64, height: f64) -> Self {
         let mut svg = Self {
-            out: String::with_capacity(64 * 1024),
+            out: TextBuffer::with_capacity(64 * 1024),
             open: Vec::new(),
         };
         let _ = write!(
@@ -192,7 +195,7 @@ impl Svg {
         while let Some(tag) = self.open.pop() {
             let _ = writeln!(self.out, "</{tag}>");
         }
-        self.out
+        self.out.finish()
     }
 }
 

@@ -67,10 +67,10 @@ impl Engine for CoreEngine {
             Some(onsets) => Some(fallible::json_text("onsets listing", &onsets, &mut left)?),
             None => None,
         };
-        // the CSV and the picture are built by the output's own writers (plain allocations);
-        // what they took is counted against the same budget before they are stored
-        let csv = fallible::counted("CSV", output.to_csv(), &mut left, texts)?;
-        let svg = fallible::counted("SVG", crate::plot::render_svg(&output), &mut left, texts)?;
+        // the CSV and the picture are written by the output's own writers, whose buffers take
+        // their capacity from what is left of the budget before they reserve it
+        let csv = fallible::written("CSV", &mut left, texts, || output.to_csv())?;
+        let svg = fallible::written("SVG", &mut left, texts, || crate::plot::render_svg(&output))?;
         Ok(Finished {
             json,
             csv,
@@ -151,24 +151,29 @@ mod fallible {
             .map_err(|e| AnalysisError::numerical(format!("the result is not UTF-8: {e}")))
     }
 
-    /// `text`, built by a writer of its own, counted against the `left` bytes of the run's
-    /// budget: beyond them the run fails, naming the text, before it is stored.
-    pub(super) fn counted(
+    /// The text `write` builds in [`TextBuffer`](crate::analysis::csv::budget::TextBuffer)s
+    /// within the `left` bytes of the run's budget (which it takes from them): a text that would
+    /// need more, or whose memory the allocator refuses, stops growing there and fails the run,
+    /// naming the text, before the memory is taken.
+    pub(super) fn written(
         what: &str,
-        text: String,
         left: &mut usize,
         budget: crate::service::engine::TextBudget,
+        write: impl FnOnce() -> String,
     ) -> Result<String, AnalysisError> {
-        if text.len() > *left {
-            return Err(AnalysisError::numerical(format!(
-                "the result's {what} of {} bytes is beyond the run's {} bytes for its texts \
-                 (its share of --max-memory-mib); ask for fewer points, modes or models",
-                text.len(),
+        let (text, outcome) = crate::analysis::csv::budget::within(*left, write);
+        match outcome {
+            Ok(taken) => {
+                *left -= taken.min(*left);
+                Ok(text)
+            }
+            Err(refused) => Err(AnalysisError::numerical(format!(
+                "the result's {what} could not get its memory: its writer {refused}, the rest \
+                 of the run's {} bytes for its texts (its share of --max-memory-mib); ask for \
+                 fewer points, modes or models",
                 budget.bytes
-            )));
+            ))),
         }
-        *left -= text.len();
-        Ok(text)
     }
 
     #[cfg(test)]
