@@ -209,3 +209,49 @@ async fn stalled_readers_of_a_stored_blade_hold_at_most_the_chunk_budget() {
     assert!(whole.len() > 5_000_000, "{}", whole.len());
     second_reader_waits_for_the_budget(&app, &path, &whole, &["/healthz", "/v1/blades"]).await;
 }
+
+/// A study with its members is answered within the same budget: its variants together may be
+/// about the body limit (here 100 members of 50 kB each, a 5 MB answer), readers that stop
+/// reading it hold at most the budget, and a further reader waits for room; other clients are
+/// answered meanwhile.
+#[tokio::test]
+async fn stalled_readers_of_a_large_study_hold_at_most_the_chunk_budget() {
+    let note = "n".repeat(50_000);
+    let variants: Vec<_> = (1..=100)
+        .map(|k| json!({ "points": k, "note": note }))
+        .collect();
+    let request = json!({ "base": { "analysis": "fake", "points": 1 }, "variants": variants });
+    let app = spawn_app_with(Arc::new(FakeEngine), |c| {
+        c.workers = 1;
+        c.body_limit_bytes = 8 << 20;
+        c.write_timeout = Duration::from_millis(1500);
+        c.chunk_budget_bytes = 5_300_000;
+    });
+    let response = app.post_json("/v1/studies", &request).await;
+    assert_eq!(response.status(), 202);
+    let id = response.json::<serde_json::Value>().await.unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let path = format!("/v1/studies/{id}");
+    // once every member has finished, the answer no longer changes
+    let started = Instant::now();
+    let whole = loop {
+        let whole = app.get(&path).await.bytes().await.unwrap();
+        let view: serde_json::Value = serde_json::from_slice(&whole).unwrap();
+        if view["done"] == true {
+            break whole;
+        }
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "the study is not done"
+        );
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    };
+    assert!(
+        (5_000_000..5_300_000).contains(&whole.len()),
+        "{}",
+        whole.len()
+    );
+    second_reader_waits_for_the_budget(&app, &path, &whole, &["/healthz", "/v1/studies"]).await;
+}

@@ -62,7 +62,15 @@ pub fn refuse_when_stopping(stopping: bool) -> Result<(), Problem> {
 /// `202 Accepted` with the resource at `location`; `replayed` when it answers a retry with a
 /// known key (`Idempotent-Replayed: true`).
 pub fn accepted(location: &str, body: impl Serialize, replayed: bool) -> Response {
-    let mut response = (StatusCode::ACCEPTED, Json(body)).into_response();
+    with_location(
+        (StatusCode::ACCEPTED, Json(body)).into_response(),
+        location,
+        replayed,
+    )
+}
+
+/// `response` with the `Location` of what it accepted, and whether it is a replay.
+pub fn with_location(mut response: Response, location: &str, replayed: bool) -> Response {
     let headers = response.headers_mut();
     if let Ok(v) = HeaderValue::from_str(location) {
         headers.insert(header::LOCATION, v);

@@ -279,9 +279,10 @@ fn pointer_of(form: study::VariantForm) -> &'static str {
 /// `202 Accepted`, `Location`, and the study.
 async fn accepted(shared: &Shared, row: &StudyRow, replayed: bool) -> Result<Response, Problem> {
     let members = study_store::members(&shared.pool, &row.id).await?;
-    Ok(idempotency::accepted(
+    let response = budgeted_view(shared, StatusCode::ACCEPTED, row, &members).await;
+    Ok(idempotency::with_location(
+        response,
         &location(&row.id),
-        view(row, &members, true),
         replayed,
     ))
 }
@@ -376,9 +377,37 @@ pub async fn submit(
 pub async fn get(
     State(shared): State<Arc<Shared>>,
     Path(id): Path<String>,
-) -> Result<Json<StudyView>, Problem> {
+) -> Result<Response, Problem> {
     let (row, members) = study_or_404(&shared, &id).await?;
-    Ok(Json(view(&row, &members, true)))
+    Ok(budgeted_view(&shared, StatusCode::OK, &row, &members).await)
+}
+
+/// Bytes of a member's entry in a study's representation besides its variant: its index,
+/// analysis id, status and link (about 200).
+const MEMBER_VIEW_BYTES: usize = 256;
+
+/// A study with its members, answered within the chunks' budget of crate::service::result_stream:
+/// its members' variants together may be about the body limit, and a client may stop reading
+/// it, so its room is taken before it is built and held until it has been written.
+async fn budgeted_view(
+    shared: &Shared,
+    status: StatusCode,
+    row: &StudyRow,
+    members: &[MemberRow],
+) -> Response {
+    let len = members
+        .iter()
+        .map(|m| m.variant.len() + MEMBER_VIEW_BYTES)
+        .sum::<usize>()
+        + row.axes.iter().map(|a| a.len() + 4).sum::<usize>()
+        + 1024;
+    let mut response = result_stream::budgeted_json(&shared.chunk_budget, len, || {
+        // a view of strings and numbers always serialises
+        serde_json::to_value(view(row, members, true)).unwrap_or_default()
+    })
+    .await;
+    *response.status_mut() = status;
+    response
 }
 
 /// `DELETE /v1/studies/{id}`: cancels every unfinished member (queued ones at once, running ones
@@ -430,7 +459,7 @@ pub async fn cancel(
     } else {
         StatusCode::OK
     };
-    Ok((status, Json(view(&row, &members, true))).into_response())
+    Ok(budgeted_view(&shared, status, &row, &members).await)
 }
 
 /// `GET /v1/studies?limit=&before=`: newest first, without their member lists.
