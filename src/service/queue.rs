@@ -589,6 +589,23 @@ pub async fn succeed(
 
 /// Marks a running analysis `failed` or `cancelled`, with the progress it had reached
 /// (`points`: done, total), which the row's periodic progress may trail.
+/// The most bytes of an analysis's stored error. It is answered with every read of the
+/// analysis (each poll, each long-poll), and a failure's message may quote what it failed on.
+pub const MAX_ERROR_BYTES: usize = 4096;
+
+/// `error` within [`MAX_ERROR_BYTES`]: cut at a character boundary, saying how long it was.
+pub fn bounded_error(error: &str) -> std::borrow::Cow<'_, str> {
+    if error.len() <= MAX_ERROR_BYTES {
+        return error.into();
+    }
+    let note = format!(" … (cut: {} bytes in all)", error.len());
+    let mut end = MAX_ERROR_BYTES - note.len();
+    while !error.is_char_boundary(end) {
+        end -= 1;
+    }
+    format!("{}{note}", &error[..end]).into()
+}
+
 pub async fn finish_unsuccessfully(
     pool: &Pool,
     id: &str,
@@ -605,7 +622,7 @@ pub async fn finish_unsuccessfully(
     )
     .bind(id)
     .bind(status.as_str())
-    .bind(error)
+    .bind(error.map(|e| bounded_error(e).into_owned()))
     .bind(now)
     .bind(instance)
     .bind(points.0)

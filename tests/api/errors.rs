@@ -166,3 +166,47 @@ async fn a_panic_or_numerical_failure_fails_that_analysis_and_the_workers_carry_
     let body = expect_problem(app.get(&format!("/v1/analyses/{id}/results")).await, 409).await;
     assert!(body["detail"].as_str().unwrap().contains("singular matrix"));
 }
+
+/// A failure's message is stored within 4 KiB (crate::service::queue::MAX_ERROR_BYTES): it is
+/// answered with every poll of the analysis and in the 409 of its results, and a message may
+/// quote what it failed on. A 2 MB message is cut, saying how long it was; the status and the
+/// 409 stay small.
+#[tokio::test]
+async fn a_failures_message_is_stored_within_4_kib() {
+    let app = spawn_app_with(Arc::new(FakeEngine), |c| c.workers = 1);
+    let fails = app
+        .submit(&json!({
+            "analysis": "fake", "points": 2, "fail_at": 0, "fail_message_bytes": 2_000_000
+        }))
+        .await;
+    let id = fails["id"].as_str().unwrap();
+    let fails = app.wait_terminal(id, Duration::from_secs(20)).await;
+    assert_eq!(fails["status"], "failed");
+    let error = fails["error"].as_str().unwrap();
+    assert!(
+        error.len() <= 4096,
+        "a stored error of {} bytes",
+        error.len()
+    );
+    assert!(
+        error.starts_with("numerical failure: singular matrix at point 0qqq")
+            && error.ends_with("(cut: 2000045 bytes in all)"),
+        "{}…{}",
+        &error[..80],
+        &error[error.len() - 60..]
+    );
+    let status = app
+        .get(&format!("/v1/analyses/{id}"))
+        .await
+        .bytes()
+        .await
+        .unwrap();
+    assert!(status.len() < 5000, "a status of {} bytes", status.len());
+    let conflict = app
+        .get(&format!("/v1/analyses/{id}/results"))
+        .await
+        .bytes()
+        .await
+        .unwrap();
+    assert!(conflict.len() < 5000, "a 409 of {} bytes", conflict.len());
+}

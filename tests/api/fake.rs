@@ -1,6 +1,6 @@
 //! An engine that misbehaves on request, for the paths the real core should never take: a panic
 //! inside a run, a numerical failure. `{"analysis": "fake", "points": N, "point_ms": M,
-//! "panic_at": K, "fail_at": K, "pad": P}` (`pad`: P times a run of one- to four-byte UTF-8
+//! "panic_at": K, "fail_at": K, "fail_message_bytes": B, "pad": P}` (`pad`: P times a run of one- to four-byte UTF-8
 //! characters in the JSON and the SVG, to make them large).
 
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -65,8 +65,12 @@ impl Engine for FakeEngine {
                 panic!("fake engine panics at point {i}");
             }
             if field(document, "fail_at") == Some(i) {
+                // `fail_message_bytes`: a message as long as one quoting a large input
+                let quoted = "q".repeat(
+                    usize::try_from(field(document, "fail_message_bytes").unwrap_or(0)).unwrap(),
+                );
                 return Err(AnalysisError::numerical(format!(
-                    "singular matrix at point {i}"
+                    "singular matrix at point {i}{quoted}"
                 )));
             }
             std::thread::sleep(pause);
