@@ -50,7 +50,9 @@ pub async fn read_result(
         bytes_of(body),
         bytes_of(checksum)
     ));
+    // not a cached statement, which would keep the form it read (SQLite) on its connection
     let Some(row) = sqlx::query(sql)
+        .persistent(false)
         .bind(input_hash)
         .fetch_optional(pool)
         .await?

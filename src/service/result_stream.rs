@@ -2,18 +2,21 @@
 //! a connection holds one chunk of a large result, not the whole of it.
 //!
 //! Each chunk is read by its own query (no connection is held between chunks), in chunks of
-//! [`chunk_units`] units (64 Ki, or a sixteenth of the form when that is more):
+//! [`chunk_bytes`] bytes (64 KiB, or a sixteenth of the form when that is more, at most
+//! [`MAX_CHUNK_BYTES`] and at most the chunks' budget), counted in bytes on both engines:
 //!
-//! - **SQLite**: `substr(CAST(column AS BLOB), offset, size)`, counted in bytes. On a BLOB
-//!   `substr` counts bytes, and the bytes are those the text was stored as, so damage that
-//!   leaves text which is not UTF-8 is still read (and refused by its checksum).
-//! - **PostgreSQL**: `convert_to(substr(column, offset, size), 'UTF8')`, counted in characters
-//!   of the `TEXT` column (the database's encoding is UTF-8, and `substr` never splits a
-//!   character). A chunk is at most 4 bytes a character; the results are mostly ASCII.
+//! - **SQLite**: `substr(CAST(column AS BLOB), offset, size)`. On a BLOB `substr` counts bytes,
+//!   and the bytes are those the text was stored as, so damage that leaves text which is not
+//!   UTF-8 is still read (and refused by its checksum).
+//! - **PostgreSQL**: `substring(convert_to(column, 'UTF8') FROM offset FOR size)`, a range of
+//!   the text's UTF-8 bytes (counting characters would let a chunk of multi-byte text be up to
+//!   four times its size).
 //!
-//! Either way the chunks are consecutive, non-overlapping ranges in one unit that together
-//! cover the column, so their bytes concatenated are the stored text's bytes. A chunk of fewer
-//! units than asked is the last.
+//! So a chunk is bounded by construction: the database answers at most the bytes asked for, its
+//! size was fixed when the stream was opened from the stored length, and a chunk that is
+//! longer all the same is refused as a changed result before it is kept. The chunks are
+//! consecutive, non-overlapping byte ranges that together cover the column, so their bytes
+//! concatenated are the stored text's bytes. A chunk shorter than asked is the last.
 //!
 //! A result is verified before any status is sent, so that damage is still a 500 naming the
 //! analysis: its length in bytes and SHA-256 are computed by one pass over its chunks (SQLite)
@@ -53,13 +56,17 @@ pub const MIN_CHUNK: i64 = 64 * 1024;
 /// pass linear in the length, at most about this many reads of the whole.
 pub const MAX_CHUNKS: u64 = 16;
 
-/// The units of each chunk of a form of `len` bytes: at least [`MIN_CHUNK`], and few enough
-/// chunks ([`MAX_CHUNKS`]). A result is at most `--max-result-mib` (64 MiB by default) a form,
-/// so a chunk is at most a sixteenth of that (4 MiB).
-pub fn chunk_units(len: u64) -> i64 {
+/// The most bytes of a chunk, whatever the form's length: a sixteenth of a 64 MiB form (the
+/// default `--max-result-mib`). A longer form is read in more chunks (slower: see
+/// [`MAX_CHUNKS`]), never in larger ones.
+pub const MAX_CHUNK_BYTES: i64 = 4 << 20;
+
+/// The bytes of each chunk of a form of `len` bytes: at least [`MIN_CHUNK`], few enough chunks
+/// ([`MAX_CHUNKS`]) up to [`MAX_CHUNK_BYTES`] each.
+pub fn chunk_bytes(len: u64) -> i64 {
     i64::try_from(len.div_ceil(MAX_CHUNKS))
         .unwrap_or(i64::MAX)
-        .max(MIN_CHUNK)
+        .clamp(MIN_CHUNK, MAX_CHUNK_BYTES)
 }
 
 /// A stored form of a result, ready to be sent.
@@ -104,7 +111,7 @@ pub struct Chunks {
     budget: Budget,
     input_hash: String,
     form: ResultForm,
-    /// Units of each chunk ([`chunk_units`]).
+    /// Bytes of each chunk ([`chunk_bytes`], at most the budget).
     size: i64,
     /// Bytes, as verified.
     len: u64,
@@ -131,39 +138,42 @@ fn columns(form: ResultForm) -> (&'static str, &'static str) {
     }
 }
 
-/// The units `bytes` of one chunk count (see the module's documentation).
-fn units(backend: Backend, bytes: &[u8]) -> usize {
-    match backend {
-        Backend::Sqlite => bytes.len(),
-        // UTF-8: every byte but a continuation byte starts a character
-        Backend::Postgres => bytes.iter().filter(|b| **b & 0xC0 != 0x80).count(),
-    }
-}
-
 /// SQLite reads a stored value whole to answer `substr` of it (it has no partial read of a
 /// column in SQL), so each chunk's query holds the whole form in this process while it runs.
 /// One such query at a time: the memory that every reader together holds is then one whole
 /// form (at most `--max-result-mib`) plus one chunk per connection, instead of a whole form per
 /// pooled connection (measured with 30 stalled readers of a 43 MB JSON, scripts/stalled_readers.sh:
 /// 268 MB above the idle server without it). PostgreSQL's copies are in its own processes.
+/// The length queries hold it too: `length(CAST(column AS BLOB))` of a `TEXT` column converts,
+/// and so reads, the whole value.
 static SQLITE_CHUNK_READS: tokio::sync::Semaphore = tokio::sync::Semaphore::const_new(1);
 
-/// Chunk `index` (from 0) of `form`: `Ok(None)` when the result is not there, `Ok(Some(None))`
-/// when it lacks the form.
+/// The turn of a query that reads a whole stored form (SQLite; none needed on PostgreSQL).
+async fn whole_form_read(pool: &Pool) -> Option<tokio::sync::SemaphorePermit<'static>> {
+    match Backend::of(pool) {
+        // the semaphore is never closed, so `acquire` cannot fail
+        Backend::Sqlite => SQLITE_CHUNK_READS.acquire().await.ok(),
+        Backend::Postgres => None,
+    }
+}
+
+/// Chunk `index` (from 0) of `form`, at most `bytes_per_chunk` bytes: `Ok(None)` when the
+/// result is not there, `Ok(Some(None))` when it lacks the form.
 async fn chunk(
     pool: &Pool,
     input_hash: &str,
     form: ResultForm,
     index: i64,
-    units_per_chunk: i64,
-) -> Result<Option<Option<Vec<u8>>>, sqlx::Error> {
+    bytes_per_chunk: i64,
+) -> Result<Option<Option<Vec<u8>>>, ChunkError> {
     let (column, _) = columns(form);
     let part = match Backend::of(pool) {
         Backend::Sqlite => {
             format!("substr(CAST({column} AS BLOB), CAST($2 AS INTEGER), CAST($3 AS INTEGER))")
         }
         Backend::Postgres => format!(
-            "convert_to(substr({column}, CAST($2 AS INTEGER), CAST($3 AS INTEGER)), 'UTF8')"
+            "substring(convert_to({column}, 'UTF8') FROM CAST($2 AS INTEGER) \
+             FOR CAST($3 AS INTEGER))"
         ),
     };
     // whether the form is there is asked apart from the chunk: SQLite answers an empty BLOB as
@@ -172,15 +182,15 @@ async fn chunk(
         "SELECT {part} AS chunk, CAST(CASE WHEN {column} IS NULL THEN 1 ELSE 0 END AS BIGINT) \
          AS absent FROM results WHERE input_hash = $1"
     ));
-    // the semaphore is never closed, so `acquire` cannot fail
-    let _one_at_a_time = match Backend::of(pool) {
-        Backend::Sqlite => SQLITE_CHUNK_READS.acquire().await.ok(),
-        Backend::Postgres => None,
-    };
+    let _one_at_a_time = whole_form_read(pool).await;
+    // not a cached statement: SQLite keeps the values a statement computed (the whole stored
+    // value `substr` read) until it is run again, so a cached one would hold a whole form on
+    // every pooled connection that read a chunk, outside the budget
     let row = sqlx::query(sql)
+        .persistent(false)
         .bind(input_hash)
-        .bind(index * units_per_chunk + 1)
-        .bind(units_per_chunk)
+        .bind(index * bytes_per_chunk + 1)
+        .bind(bytes_per_chunk)
         .fetch_optional(pool)
         .await?;
     let Some(row) = row else {
@@ -189,8 +199,43 @@ async fn chunk(
     if row.try_get::<i64, _>("absent")? != 0 {
         return Ok(Some(None));
     }
-    let bytes = row.try_get_unchecked::<Option<Vec<u8>>, _>("chunk")?;
-    Ok(Some(Some(bytes.unwrap_or_default())))
+    let bytes = row
+        .try_get_unchecked::<Option<Vec<u8>>, _>("chunk")?
+        .unwrap_or_default();
+    if bytes.len() as u64 > bytes_per_chunk.unsigned_abs() {
+        return Err(ChunkError::Oversized {
+            bytes: bytes.len(),
+            asked: bytes_per_chunk,
+        });
+    }
+    Ok(Some(Some(bytes)))
+}
+
+/// Why a chunk could not be read.
+#[derive(Debug, thiserror::Error)]
+enum ChunkError {
+    #[error(transparent)]
+    Sql(#[from] sqlx::Error),
+    #[error("the database answered a chunk of {bytes} bytes for {asked} asked")]
+    Oversized { bytes: usize, asked: i64 },
+}
+
+impl From<ChunkError> for StreamError {
+    fn from(e: ChunkError) -> Self {
+        match e {
+            ChunkError::Sql(e) => Self::Sql(e),
+            ChunkError::Oversized { .. } => Self::Changed,
+        }
+    }
+}
+
+impl From<ChunkError> for ReadFailure {
+    fn from(e: ChunkError) -> Self {
+        match e {
+            ChunkError::Sql(e) => e.into(),
+            oversized => Self::Damaged(oversized.to_string()),
+        }
+    }
 }
 
 /// The stored checksum of `form`: `Ok(None)` when there is no result.
@@ -229,25 +274,27 @@ async fn measure_by_chunks(
     pool: &Pool,
     input_hash: &str,
     form: ResultForm,
-) -> Result<Option<Option<(u64, String)>>, sqlx::Error> {
+    max_chunk_bytes: i64,
+) -> Result<Option<Option<(u64, String)>>, ChunkError> {
     let (column, _) = columns(form);
-    // SQLite answers the length of a BLOB from the record's header, without reading it
     let sql = sqlx::AssertSqlSafe(format!(
         "SELECT CAST(length(CAST({column} AS BLOB)) AS BIGINT) AS len FROM results \
          WHERE input_hash = $1"
     ));
+    let one_at_a_time = whole_form_read(pool).await;
     let Some(row) = sqlx::query(sql)
+        .persistent(false)
         .bind(input_hash)
         .fetch_optional(pool)
         .await?
     else {
         return Ok(None);
     };
+    drop(one_at_a_time);
     let Some(stored_len) = row.try_get::<Option<i64>, _>("len")? else {
         return Ok(Some(None));
     };
-    let size = chunk_units(u64::try_from(stored_len).unwrap_or_default());
-    let backend = Backend::of(pool);
+    let size = chunk_bytes(u64::try_from(stored_len).unwrap_or_default()).min(max_chunk_bytes);
     let mut hasher = Sha256::new();
     let mut len = 0u64;
     for index in 0.. {
@@ -257,7 +304,7 @@ async fn measure_by_chunks(
         };
         hasher.update(&bytes);
         len += bytes.len() as u64;
-        if units(backend, &bytes) < size as usize {
+        if bytes.len() < size as usize {
             break;
         }
     }
@@ -306,7 +353,7 @@ pub async fn open(
     };
     let (column, _) = columns(form);
     let measured = match Backend::of(pool) {
-        Backend::Sqlite => measure_by_chunks(pool, input_hash, form).await?,
+        Backend::Sqlite => measure_by_chunks(pool, input_hash, form, budget.chunk_bytes()).await?,
         Backend::Postgres => measure_on_server(pool, input_hash, form).await?,
     };
     let (len, sha256) = match measured {
@@ -341,7 +388,7 @@ pub async fn open(
         budget: budget.clone(),
         input_hash: input_hash.to_string(),
         form,
-        size: chunk_units(len),
+        size: chunk_bytes(len).min(budget.chunk_bytes()),
         len,
         sha256,
     }))))
@@ -374,6 +421,12 @@ impl Budget {
             permits: std::sync::Arc::new(tokio::sync::Semaphore::new(whole)),
             whole,
         }
+    }
+
+    /// The most bytes a chunk may have: the whole budget, whose room a chunk takes before it
+    /// is read.
+    fn chunk_bytes(&self) -> i64 {
+        i64::try_from(self.whole * BUDGET_UNIT).unwrap_or(i64::MAX)
     }
 
     /// Bytes of chunks read and not yet written, and of forms being read whole, right now.
@@ -423,13 +476,17 @@ pub async fn hold(
     let sql = sqlx::AssertSqlSafe(format!(
         "SELECT CAST({length} AS BIGINT) AS len FROM results WHERE input_hash = $1"
     ));
+    let one_at_a_time = whole_form_read(pool).await;
     let len: Option<i64> = sqlx::query(sql)
+        .persistent(false)
         .bind(input_hash)
         .fetch_optional(pool)
         .await?
         .map(|row| row.try_get::<Option<i64>, _>("len"))
         .transpose()?
         .flatten();
+    // not held while waiting for room: the streams that would free it read under it
+    drop(one_at_a_time);
     Ok(Held(budget.take(len.unwrap_or(0)).await))
 }
 
@@ -509,7 +566,7 @@ impl Chunks {
             s.next += 1;
             s.sent += bytes.len() as u64;
             s.hasher.update(&bytes);
-            if units(Backend::of(&c.pool), &bytes) < c.size as usize {
+            if bytes.len() < c.size as usize {
                 s.done = true;
                 let sha256 = format!("{:x}", std::mem::take(&mut s.hasher).finalize());
                 if s.sent != c.len || sha256 != c.sha256 {
@@ -583,7 +640,7 @@ mod tests {
         assert_eq!(chunks.len(), text.len() as u64);
         let parts: Vec<Bytes> = chunks.into_stream().try_collect().await.unwrap();
         assert!(parts.len() > 4, "{} chunks", parts.len());
-        assert_eq!(chunk_units(text.len() as u64), MIN_CHUNK);
+        assert_eq!(chunk_bytes(text.len() as u64), MIN_CHUNK);
         assert!(parts.iter().all(|p| p.len() <= MIN_CHUNK as usize));
         assert_eq!(parts.concat(), text.as_bytes());
         // an empty form is one empty chunk
@@ -600,11 +657,13 @@ mod tests {
     }
 
     #[test]
-    fn a_form_is_read_in_at_most_about_sixteen_chunks_of_at_least_64_kib() {
-        assert_eq!(chunk_units(0), MIN_CHUNK);
-        assert_eq!(chunk_units(16 * 65_536), MIN_CHUNK);
-        assert_eq!(chunk_units(64 << 20), 4 << 20);
-        assert_eq!(chunk_units((64 << 20) + 1), (4 << 20) + 1);
+    fn a_form_is_read_in_about_sixteen_chunks_of_64_kib_to_4_mib() {
+        assert_eq!(chunk_bytes(0), MIN_CHUNK);
+        assert_eq!(chunk_bytes(16 * 65_536), MIN_CHUNK);
+        assert_eq!(chunk_bytes(64 << 20), 4 << 20);
+        // a longer form (a larger --max-result-mib) is read in more chunks, not larger ones
+        assert_eq!(chunk_bytes((64 << 20) + 1), MAX_CHUNK_BYTES);
+        assert_eq!(chunk_bytes(1 << 40), MAX_CHUNK_BYTES);
     }
 
     #[tokio::test]

@@ -178,3 +178,62 @@ async fn a_large_onsets_listing_is_streamed_in_chunks() {
     assert_eq!(whole, onsets);
     assert_truncated_when_deleted(&app, &id, "onsets").await;
 }
+
+/// Every chunk of a stored result is bounded by construction: at most the chunks' budget,
+/// whatever the form's length, and in bytes on both engines (a chunk counted in characters
+/// would be up to four times its size in multi-byte text). Read with a budget of one 64 KiB
+/// unit, a 2 MB form of one- to four-byte characters arrives in chunks of at most 64 KiB,
+/// which together are the stored bytes.
+#[tokio::test]
+async fn every_chunk_of_a_stored_result_is_at_most_the_chunks_budget() {
+    use futures_util::TryStreamExt;
+    use rotorflutter::service::queue::ResultForm;
+    use rotorflutter::service::result_stream::{self, Budget, Payload};
+
+    let app = spawn_app_with(Arc::new(FakeEngine), |c| c.workers = 1);
+    let id = app
+        .submit(&json!({ "analysis": "fake", "points": 10, "pad": 200_000 }))
+        .await["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let done = app.wait_terminal(&id, Duration::from_secs(30)).await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+    let pool = connect(&app.database).await;
+    let row = sqlx::query("SELECT input_hash, output_json, output_svg FROM results")
+        .fetch_one(&pool)
+        .await
+        .unwrap();
+    let hash: String = row.try_get("input_hash").unwrap();
+    let budget_bytes = 64 << 10;
+    for (form, column) in [
+        (ResultForm::Json, "output_json"),
+        (ResultForm::Svg, "output_svg"),
+    ] {
+        let stored: String = row.try_get(column).unwrap();
+        assert!(
+            stored.len() > 16 * budget_bytes,
+            "{column}: {}",
+            stored.len()
+        );
+        let Some(Some(Payload::Streamed(chunks))) =
+            result_stream::open(&pool, &Budget::new(budget_bytes), &hash, form)
+                .await
+                .unwrap()
+        else {
+            panic!("{column}: a result with a checksum is streamed");
+        };
+        // each chunk is dropped before the next is read: it holds the whole budget until then
+        let mut stream = std::pin::pin!(chunks.into_stream());
+        let (mut received, mut largest) = (Vec::new(), 0);
+        while let Some(part) = stream.try_next().await.unwrap() {
+            largest = largest.max(part.len());
+            received.extend_from_slice(&part);
+        }
+        assert!(
+            largest <= budget_bytes,
+            "{column}: a chunk of {largest} bytes under a budget of {budget_bytes}"
+        );
+        assert_eq!(received, stored.as_bytes(), "{column}");
+    }
+}
