@@ -1,19 +1,29 @@
 #!/usr/bin/env bash
 # Thirty clients that request the largest stored result and never read it, against the release
-# binary under an address-space limit (docs/OPERATIONS.md, "Slow clients, disks, integrity and
-# retention"): prints the server's resident memory (VmRSS, VmHWM from /proc/PID/status) before
-# and while they stall, the chunk each holds, and the time a health check and a submission take
-# meanwhile. Everything runs on 127.0.0.1 and stops by itself.
+# binary under an address-space limit of the stated memory bound plus a margin
+# (docs/OPERATIONS.md, "Thirty stalled readers on the release binary"): prints the server's
+# resident memory (VmRSS, VmHWM from /proc/PID/status) before and while they stall, against the
+# readers' bound and the process's, and what the other clients got meanwhile: health checks,
+# and submissions each polled until it finished. Everything runs on 127.0.0.1 and stops by
+# itself; it exits non-zero when a bound is exceeded or another client was not answered.
 #
-#   scripts/stalled_readers.sh            # BIN=target/release/rotorflutter, 30 readers, 1 GiB
-#   BIN=... READERS=30 AS_MIB=1024 scripts/stalled_readers.sh
+#   scripts/stalled_readers.sh     # BIN=target/release/rotorflutter, 30 readers, 512 MiB runs
+#   BIN=... READERS=30 CLIENTS=4 MAX_MEMORY_MIB=512 AS_MIB=... scripts/stalled_readers.sh
 #
 # Build the binary first: cargo build --release --bin rotorflutter
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin="${BIN:-target/release/rotorflutter}"
 readers="${READERS:-30}"
-as_mib="${AS_MIB:-1024}"
+# normal clients, each submitting and polling its analysis until it finished, meanwhile
+clients="${CLIENTS:-4}"
+# the stated bound (docs/OPERATIONS.md, "Peak memory"): the idle server (18 MiB), the runs'
+# shares (--max-memory-mib), the chunks' budget (64 MiB), one whole form SQLite reads to answer
+# a chunk's query (at most --max-result-mib, 64 MiB), and 32 MiB for the socket buffers and the
+# allocator; the address space gets 256 MiB more for code, thread stacks and arenas' reserve
+max_memory_mib="${MAX_MEMORY_MIB:-512}"
+bound_mib=$((18 + max_memory_mib + 64 + 64 + 32))
+as_mib="${AS_MIB:-$((bound_mib + 256))}"
 [[ -x "$bin" ]] || { echo "no $bin: cargo build --release --bin rotorflutter" >&2; exit 1; }
 
 dir="$(mktemp -d -t rotorflutter-stalled.XXXXXX)"
@@ -34,13 +44,13 @@ trap cleanup EXIT
 # the live memory instead of the allocator's retention (docs/OPERATIONS.md)
 MALLOC_ARENA_MAX=2 MALLOC_MMAP_THRESHOLD_=131072 prlimit --as=$((as_mib << 20)) -- "$bin" serve \
     --bind "127.0.0.1:$port" --database "$dir/rotorflutter.db" --workers 1 \
-    --write-timeout-s 120 >"$dir/server.log" 2>&1 &
+    --max-memory-mib "$max_memory_mib" --write-timeout-s 120 >"$dir/server.log" 2>&1 &
 server=$!
 
-python3 - "$port" "$server" "$readers" "$as_mib" <<'PY'
-import json, socket, sys, time, urllib.request
+python3 - "$port" "$server" "$readers" "$as_mib" "$bound_mib" "$clients" <<'PY'
+import json, socket, sys, threading, time, urllib.request
 
-port, pid, readers, as_mib = int(sys.argv[1]), int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
+port, pid, readers, as_mib, bound_mib, client_count = (int(a) for a in sys.argv[1:7])
 base = f"http://127.0.0.1:{port}"
 
 def call(method, path, body=None, timeout=120):
@@ -91,7 +101,7 @@ if status != "succeeded":
 request = urllib.request.Request(base + f"/v1/analyses/{analysis}/results", method="GET")
 with urllib.request.urlopen(request, timeout=60) as response:
     length = int(response.headers["content-length"])
-chunk = max(64 * 1024, -(-length // 16))
+chunk = min(max(64 * 1024, -(-length // 16)), 4 << 20)
 print(f"stored result: JSON {length} bytes; one chunk {chunk} bytes")
 rss_before, hwm_before = status_kib("VmRSS"), status_kib("VmHWM")
 print(f"before the readers: VmRSS {rss_before} KiB, VmHWM {hwm_before} KiB (the run's peak)")
@@ -106,25 +116,55 @@ for _ in range(readers):
 time.sleep(3)
 
 rss_max = 0
-health_s, submit_s = [], []
+health_s, submit_s, finished_s, failures = [], [], [], []
 started = time.time()
-k = 0
+
+def client(n):
+    # a normal client: submits, then polls its analysis until it has finished
+    k = 0
+    while time.time() - started < 15:
+        quick = {"analysis": "frequency_response",
+                 "section": {"semichord_m": 0.5, "elastic_axis_a_h": -0.5},
+                 "airspeed_m_s": 50.0 + n + k * 1e-3, "motion": "pitch",
+                 "aero_models": ["wagner"],
+                 "frequencies": {"axis": "reduced_frequency", "from": 0.01, "to": 1.0,
+                                 "count": 20}}
+        k += 1
+        try:
+            t = time.time()
+            code, _, body = call("POST", "/v1/analyses", quick, timeout=10)
+            submit_s.append(time.time() - t)
+            analysis = json.loads(body)["id"]
+            while True:
+                _, _, body = call("GET", f"/v1/analyses/{analysis}?wait=5", timeout=20)
+                status = json.loads(body)["status"]
+                if status in ("succeeded", "failed", "cancelled"):
+                    break
+            if status != "succeeded":
+                failures.append(f"analysis {analysis} {status}")
+            finished_s.append(time.time() - t)
+        except Exception as e:
+            failures.append(repr(e))
+
+clients = [threading.Thread(target=client, args=(n,)) for n in range(client_count)]
+for c in clients:
+    c.start()
+parts_at_max = ""
 while time.time() - started < 15:
-    rss_max = max(rss_max, status_kib("VmRSS"))
+    rss = status_kib("VmRSS")
+    if rss > rss_max:
+        rss_max = rss
+        # anonymous (the heap) against file-backed and shared (mapped files) resident pages
+        parts_at_max = ", ".join(f"{f} {status_kib(f)} KiB" for f in ("RssAnon", "RssFile", "RssShmem"))
     t = time.time()
-    call("GET", "/healthz", timeout=10)
-    health_s.append(time.time() - t)
-    t = time.time()
-    quick = {"analysis": "frequency_response",
-             "section": {"semichord_m": 0.5, "elastic_axis_a_h": -0.5},
-             "airspeed_m_s": 50.0 + k * 1e-3, "motion": "pitch", "aero_models": ["wagner"],
-             "frequencies": {"axis": "reduced_frequency", "from": 0.01, "to": 1.0,
-                             "count": 20}}
-    code, _, _ = call("POST", "/v1/analyses", quick, timeout=10)
-    assert code == 202, code
-    submit_s.append(time.time() - t)
-    k += 1
+    try:
+        call("GET", "/healthz", timeout=10)
+        health_s.append(time.time() - t)
+    except Exception as e:
+        failures.append(f"health check: {e!r}")
     time.sleep(0.5)
+for c in clients:
+    c.join()
 hwm = status_kib("VmHWM")
 for s in sockets:
     s.close()
@@ -135,9 +175,18 @@ grown = rss_max - rss_before
 bound = 64 * 1024 + length // 1024 + 32 * 1024
 print(f"{readers} stalled readers: VmRSS at most {rss_max} KiB ({grown:+} KiB; bound {bound} KiB "
       f"= 64 MiB of chunks + one whole form + 32 MiB), VmHWM {hwm} KiB, "
-      f"address-space limit {as_mib} MiB")
+      f"address-space limit {as_mib} MiB; at the most: {parts_at_max}")
 print(f"meanwhile: {len(health_s)} health checks, slowest {max(health_s) * 1e3:.1f} ms; "
-      f"{len(submit_s)} submissions (202), slowest {max(submit_s) * 1e3:.1f} ms")
+      f"{len(submit_s)} submissions (202), slowest {max(submit_s, default=0) * 1e3:.1f} ms; "
+      f"{len(finished_s)} polled until succeeded, slowest {max(finished_s, default=0) * 1e3:.1f} ms "
+      f"from submission; {len(failures)} not answered")
+print(f"the process's peak: VmHWM {hwm} KiB = {hwm / 1024:.1f} MiB against the stated bound of "
+      f"{bound_mib} MiB (18 MiB idle + --max-memory-mib + 64 MiB of chunks + one 64 MiB form "
+      f"+ 32 MiB)")
+if failures:
+    sys.exit(f"other clients were not answered: {failures[:5]}")
 if grown > bound:
     sys.exit(f"the readers held {grown} KiB, more than the bound of {bound} KiB")
+if hwm > bound_mib * 1024:
+    sys.exit(f"the process's peak {hwm} KiB is above the stated bound of {bound_mib} MiB")
 PY
