@@ -60,10 +60,14 @@ pub fn within<R>(budget_bytes: usize, write: impl FnOnce() -> R) -> (R, Result<u
         }))
     });
     let written = write();
-    let budget = BUDGET.with(|b| b.replace(outer)).expect("set above");
-    let outcome = match budget.refused {
-        Some(refused) => Err(refused),
-        None => Ok(budget.budget_bytes - budget.left_bytes),
+    let outcome = match BUDGET.with(|b| b.replace(outer)) {
+        Some(Budget {
+            refused: Some(refused),
+            ..
+        }) => Err(refused),
+        Some(budget) => Ok(budget.budget_bytes - budget.left_bytes),
+        // set above on this thread; a nested `within` puts back the budget it found
+        None => Ok(0),
     };
     (written, outcome)
 }
