@@ -41,9 +41,15 @@ trap pg_cluster_stop EXIT
 
 "${as_pg[@]}" "$pg_bin/initdb" -D "$pg_dir/data" -U postgres -A trust -E UTF8 --no-locale >"$pg_dir/initdb.log" 2>&1 \
     || { cat "$pg_dir/initdb.log" >&2; exit 1; }
-# 200 connections: each service instance pools up to 8, and the suite runs tests in parallel
+# 200 connections: each service instance pools up to 8, and the suite runs tests in parallel.
+# No fsync, no synchronous commit, no full-page writes: the cluster is thrown away at exit and
+# no test crashes PostgreSQL itself (the multi-instance test SIGKILLs a service instance, whose
+# committed rows stay visible to the others), so durability across a server crash is never
+# exercised, while every test's CREATE DATABASE and every committed transaction otherwise waits
+# for the disk.
 "${as_pg[@]}" "$pg_bin/pg_ctl" -D "$pg_dir/data" -l "$pg_dir/server.log" -w -t 60 \
-    -o "-h 127.0.0.1 -p $pg_port -k $pg_dir -c max_connections=200" start >/dev/null \
+    -o "-h 127.0.0.1 -p $pg_port -k $pg_dir -c max_connections=200 -c fsync=off -c synchronous_commit=off -c full_page_writes=off" \
+    start >/dev/null \
     || { cat "$pg_dir/server.log" >&2; exit 1; }
 export ROTORFLUTTER_TEST_DATABASE_URL="postgres://postgres@127.0.0.1:${pg_port}/postgres"
 echo "postgres.sh: PostgreSQL $("$pg_bin/postgres" --version | awk '{print $3}') on 127.0.0.1:$pg_port ($pg_dir)" >&2
