@@ -59,8 +59,17 @@ fn compare(name: &str, doc: Value) -> [u64; 6] {
     let range = (num(&doc["sweep"], "to") - num(&doc["sweep"], "from")).abs();
     let step = range / (num(&doc["sweep"], "count") - 1.0);
     let mut jumps = 0;
-    let dense = run(doc.clone(), "dense");
-    let fast = run(doc, "fast");
+    // Side by side: each run is single-threaded, and these are the physics crate's longest
+    // tests, so that its last of them does not leave a core idle.
+    let (dense, fast) = std::thread::scope(|s| {
+        let dense_doc = doc.clone();
+        let dense = s.spawn(move || run(dense_doc, "dense"));
+        let fast = run(doc, "fast");
+        let dense = dense
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        (dense, fast)
+    });
     assert_eq!(dense["solver"], "dense");
     assert_eq!(fast["solver"], "fast");
     let mut counts = [0; 6];

@@ -128,12 +128,7 @@ fn compare(name: &str, problem: &BladeProblem, values: &[f64]) -> (SolveCounts, 
 /// them, so twice their step, which makes the tracking harder, not easier).
 #[test]
 fn fast_periodicity_matches_dense_on_every_rotor_example() {
-    for name in [
-        "erato-like.json",
-        "7ad-like.json",
-        "hingeless.json",
-        "hingeless-rotor-flutter.json",
-    ] {
+    let check = |name: &str| {
         let doc = document(name, Some(20), 33);
         let (problem, values) = problem(&doc);
         let (counts, mode_points) = compare(name, &problem, &values);
@@ -144,7 +139,23 @@ fn fast_periodicity_matches_dense_on_every_rotor_example() {
             "{name}: {counts:?} over {mode_points} mode-points"
         );
         assert!(counts.dense >= values.len());
-    }
+    };
+    // The examples side by side (each comparison is single-threaded and this is one of the
+    // physics crate's longest tests); a failure is re-raised as it was.
+    std::thread::scope(|s| {
+        let examples = [
+            "erato-like.json",
+            "7ad-like.json",
+            "hingeless.json",
+            "hingeless-rotor-flutter.json",
+        ]
+        .map(|name| s.spawn(move || check(name)));
+        for example in examples {
+            example
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        }
+    });
 }
 
 /// A(P) = A0 + P·ΔA exactly: the assembled Wagner++ system at P = 0.37 and -0.8 against the
