@@ -88,8 +88,21 @@ fn compare(name: &str, doc: Value) -> [u64; 6] {
             d["lu_factorisations"], 0,
             "{name} {model}: dense does no LU"
         );
-        let (dp, fp) = (items(d, "points"), items(f, "points"));
-        assert_eq!(dp.len(), fp.len());
+        // Under "onsets" a repeat of another result's system writes its points in that
+        // source alone: the dense run ("all") writes them under every name.
+        let source = &f["same_system_as"];
+        let fp = if source.is_null() {
+            items(f, "points")
+        } else {
+            assert!(items(f, "points").is_empty(), "{name} {model}: a repeat");
+            let of = fm.iter().find(|r| {
+                r["aero_model"] == source["aero_model"]
+                    && r["blade_phase"]["index"] == source["blade_phase"]
+            });
+            items(of.expect("the repeat's source"), "points")
+        };
+        let dp = items(d, "points");
+        assert_eq!(dp.len(), fp.len(), "{name} {model}");
         for (a, b) in dp.iter().zip(fp) {
             let at = num(a, "value");
             assert_eq!(a["all_stable"], b["all_stable"], "{name} {model} at {at}");
@@ -250,12 +263,12 @@ fn fast_equals_dense_on_7ad_class() {
 
 #[test]
 fn fast_equals_dense_on_erato_class() {
-    // The collective under Wagner and Wagner+ only: under Loewy the fast and dense solvers
-    // differ on this blade's T1 track at 133 % (89.35 against 92.91 Hz at 8 strips and 13
-    // points; at the shipped discretisation their Loewy onsets agree, examples/README.md).
+    // The collective. Under Loewy, at 133 %, this blade's T1 iteration has two
+    // self-consistent roots, one of them the root the dense iteration gives L3: the fast
+    // path must not leave T1 on it (crate::aeroelastic::periodicity::newton::settled).
     let mut doc = coarse_rotor("erato-class.json", false);
     doc["blade_phases"] = serde_json::json!([0]);
-    doc["aero_models"] = serde_json::json!(["wagner", "wagner_inflow"]);
+    doc["aero_models"] = serde_json::json!(["wagner", "wagner_inflow", "loewy"]);
     compare("erato-class", doc);
 }
 

@@ -233,7 +233,10 @@ mod tests {
     #[test]
     fn distinct_newton_modes_are_kept_and_close_iterated_ones_are_both_re_done() {
         let mut counts = SolveCounts::default();
-        let newton = vec![Some(mode("T1", -2.0, 583.0)), Some(mode("L3", -18.1, 561.0))];
+        let newton = vec![
+            Some(mode("T1", -2.0, 583.0)),
+            Some(mode("L3", -18.1, 561.0)),
+        ];
         let out = settled(newton, 1.0, 1e-6, &mut counts, dense).unwrap();
         assert_eq!(out[0].eigenvalue, Complex64::new(-2.0, 583.0));
         assert_eq!(counts.fallbacks, 0);
