@@ -31,18 +31,20 @@ pub mod evaluate;
 pub mod fit;
 pub mod onsets;
 pub mod output;
+mod residuals;
 
 use std::f64::consts::PI;
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 
-use self::aero_targets::{AeroEvaluation, DampingTarget, evaluate_aero, unit_name};
-use self::evaluate::{Evaluation, EvaluationError, blade_at, evaluate};
-use self::fit::{Point, Residuals, Stop};
-use self::onsets::{OnsetEvaluation, OnsetSweep, OnsetTarget, evaluate_onsets};
+use self::aero_targets::{DampingTarget, unit_name};
+use self::evaluate::{EvaluationError, blade_at};
+use self::fit::Stop;
+use self::onsets::{OnsetSweep, OnsetTarget};
 pub use self::output::*;
+use self::residuals::{Problem, evaluate_all};
 use super::design_variables::{
     DesignOperation, DesignVariable, Property, apply_to_blade, validate_for,
 };
@@ -725,146 +727,5 @@ fn failure(e: EvaluationError, document: &Calibration) -> AnalysisError {
     match e {
         EvaluationError::Cancelled => AnalysisError::Cancelled,
         other => AnalysisError::numerical(other.message(document)),
-    }
-}
-
-/// The fit's view of the document: weighted relative residuals and their Jacobian.
-struct Problem<'a> {
-    document: &'a Calibration,
-    control: &'a RunControl<'a>,
-    targets_rad_s: &'a [f64],
-    /// The last evaluation's failure (the start point's is the answer).
-    failure: Option<EvaluationError>,
-    trials: u64,
-}
-
-/// Every kind of target's values at one set of variable values.
-struct Evaluated {
-    frequencies: Evaluation,
-    aero: AeroEvaluation,
-    onsets: OnsetEvaluation,
-}
-
-/// One residual before its scale: the target's quantity (frequency [rad/s], damping ratio,
-/// onset [% of nominal]), its target, the scale wᵢ/|tᵢ| and, when asked, the derivatives.
-struct Row {
-    value: f64,
-    target: f64,
-    scale: f64,
-    derivatives: Vec<f64>,
-}
-
-fn evaluate_all(
-    document: &Calibration,
-    x: &[f64],
-    jacobian: bool,
-    control: &RunControl,
-) -> Result<Evaluated, EvaluationError> {
-    Ok(Evaluated {
-        frequencies: evaluate(document, x, jacobian, &|| control.checkpoint())?,
-        aero: evaluate_aero(document, x, jacobian, control)?,
-        onsets: evaluate_onsets(document, x, jacobian, control)?,
-    })
-}
-
-impl Evaluated {
-    /// The residuals' rows in the fit's order ([`Calibration::residual_count`]).
-    fn rows(
-        &self,
-        document: &Calibration,
-        targets_rad_s: &[f64],
-    ) -> Result<Vec<Row>, EvaluationError> {
-        let mut rows = Vec::with_capacity(document.residual_count());
-        let mut in_vacuo = 0;
-        for (i, t) in document.targets.iter().enumerate() {
-            let scale = t.weight / targets_rad_s[i].abs();
-            let (value, derivatives) = match (t.aero_model, &self.aero.frequencies[i]) {
-                (None, _) => {
-                    let k = in_vacuo;
-                    in_vacuo += 1;
-                    (
-                        self.frequencies.frequencies_rad_s[k],
-                        self.frequencies
-                            .jacobian_rad_s
-                            .get(k)
-                            .cloned()
-                            .unwrap_or_default(),
-                    )
-                }
-                (Some(_), Some(root)) => (root.frequency_rad_s, root.d_frequency_rad_s.clone()),
-                (Some(_), None) => {
-                    return Err(EvaluationError::Target {
-                        index: i,
-                        message: "its rotor speed was not solved".into(),
-                    });
-                }
-            };
-            rows.push(Row {
-                value,
-                target: targets_rad_s[i],
-                scale,
-                derivatives,
-            });
-        }
-        for (t, root) in document.damping_targets.iter().zip(&self.aero.damping) {
-            rows.push(Row {
-                value: root.damping_ratio,
-                target: t.damping_ratio,
-                scale: t.weight / t.damping_ratio.abs(),
-                derivatives: root.d_damping_ratio.clone(),
-            });
-        }
-        for (j, t) in document.onset_targets.iter().enumerate() {
-            rows.push(Row {
-                value: self.onsets.onsets[j].percent_nominal,
-                target: t.percent_nominal,
-                scale: t.weight / t.percent_nominal.abs(),
-                derivatives: self.onsets.jacobian.get(j).cloned().unwrap_or_default(),
-            });
-        }
-        Ok(rows)
-    }
-}
-
-impl Residuals for Problem<'_> {
-    fn at(&mut self, x: &[f64], jacobian: bool) -> Result<Option<Point>, Stop> {
-        let control = self.control;
-        let evaluated = evaluate_all(self.document, x, jacobian, control)
-            .and_then(|e| e.rows(self.document, self.targets_rad_s));
-        self.trials += 1;
-        control.progress(
-            self.trials.min(self.document.point_count()),
-            self.document.point_count(),
-        );
-        match evaluated {
-            Ok(rows) => {
-                let residuals = DVector::from_iterator(
-                    rows.len(),
-                    rows.iter().map(|r| r.scale * (r.value - r.target)),
-                );
-                let jacobian = jacobian.then(|| {
-                    DMatrix::from_fn(rows.len(), x.len(), |i, k| {
-                        rows[i].scale * rows[i].derivatives.get(k).copied().unwrap_or(f64::NAN)
-                    })
-                });
-                Ok(Some(Point {
-                    residuals,
-                    jacobian,
-                }))
-            }
-            Err(EvaluationError::Cancelled) => {
-                self.failure = Some(EvaluationError::Cancelled);
-                Err(Stop("cancelled".into()))
-            }
-            Err(e) => {
-                if self.trials == 1 {
-                    let message = e.message(self.document);
-                    self.failure = Some(e);
-                    return Err(Stop(message));
-                }
-                self.failure = Some(e);
-                Ok(None)
-            }
-        }
     }
 }
