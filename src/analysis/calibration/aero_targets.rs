@@ -18,7 +18,7 @@ use std::f64::consts::PI;
 use serde::{Deserialize, Serialize};
 
 use super::evaluate::EvaluationError;
-use super::onsets::OnsetSweep;
+use super::onsets::{OnsetSweep, index_in_rotor, model_names};
 use super::{Calibration, Target};
 use crate::aero::AeroModel;
 use crate::analysis::Analysis;
@@ -229,24 +229,11 @@ impl Calibration {
                     format!(
                         "'{}' is not among the flutter_sweep section's models ({})",
                         model.name(),
-                        models
-                            .iter()
-                            .map(|m| m.name())
-                            .collect::<Vec<_>>()
-                            .join(", ")
+                        model_names(&models)
                     ),
                 );
             }
-            if index >= section.rotor.blade_count {
-                v.error(
-                    "inter_blade_phase_index",
-                    format!(
-                        "a rotor of {} blades has the indices 0 to {}",
-                        section.rotor.blade_count,
-                        section.rotor.blade_count.saturating_sub(1)
-                    ),
-                );
-            }
+            index_in_rotor(index, section.rotor.blade_count, v);
             let values = sweep.values();
             let (first, last) = (
                 values.first().copied().unwrap_or(f64::NAN),

@@ -351,24 +351,13 @@ impl Calibration {
                 format!(
                     "'{}' is not among the sweep's models ({})",
                     t.aero_model.name(),
-                    models
-                        .iter()
-                        .map(|m| m.name())
-                        .collect::<Vec<_>>()
-                        .join(", ")
+                    model_names(models)
                 ),
             );
         }
-        if t.inter_blade_phase_index >= section.rotor.blade_count {
-            v.error(
-                "inter_blade_phase_index",
-                format!(
-                    "a rotor of {} blades has the indices 0 to {}",
-                    section.rotor.blade_count,
-                    section.rotor.blade_count.saturating_sub(1)
-                ),
-            );
-        } else if !phases.contains(&t.inter_blade_phase_index) {
+        if index_in_rotor(t.inter_blade_phase_index, section.rotor.blade_count, v)
+            && !phases.contains(&t.inter_blade_phase_index)
+        {
             v.error(
                 "inter_blade_phase_index",
                 "is not among the sweep's blade_phases",
@@ -534,4 +523,30 @@ pub fn evaluate_onsets(
         onsets,
         jacobian: rows,
     })
+}
+
+/// The models' names, for a message that lists them.
+pub(super) fn model_names(models: &[AeroModel]) -> String {
+    models
+        .iter()
+        .map(|m| m.name())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Whether a target's inter-blade phase `index` is one of a rotor of `blade_count` blades'; an
+/// error at `inter_blade_phase_index` otherwise.
+pub(super) fn index_in_rotor(index: u32, blade_count: u32, v: &mut Validator) -> bool {
+    let in_rotor = index < blade_count;
+    if !in_rotor {
+        v.error(
+            "inter_blade_phase_index",
+            format!(
+                "a rotor of {} blades has the indices 0 to {}",
+                blade_count,
+                blade_count.saturating_sub(1)
+            ),
+        );
+    }
+    in_rotor
 }
