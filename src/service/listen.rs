@@ -36,7 +36,7 @@ use std::time::{Duration, Instant};
 
 use axum::Router;
 use axum::body::Body;
-use axum::http::{Request, Response};
+use axum::http::{HeaderName, HeaderValue, Request, Response};
 use http_body_util::BodyExt;
 use hyper::body::Incoming;
 use hyper_util::rt::{TokioIo, TokioTimer};
@@ -309,6 +309,18 @@ impl Drop for Busy {
     }
 }
 
+/// `Keep-Alive` (RFC 2068 §19.7.1.1) is not among the `http` crate's names: HTTP/1.1 dropped
+/// it, but clients such as Node's undici still read its `timeout`.
+const KEEP_ALIVE: HeaderName = HeaderName::from_static("keep-alive");
+
+/// The `Keep-Alive: timeout=N` hint: an idle keep-alive connection is closed by the header
+/// timeout, and a client that reuses it at that moment sees its request fail unanswered. A client
+/// that reads the hint (or keeps its pool's idle time below N) never sends on a closing socket.
+fn keep_alive_hint(header_timeout: Duration) -> HeaderValue {
+    HeaderValue::from_str(&format!("timeout={}", header_timeout.as_secs()))
+        .unwrap_or_else(|_| HeaderValue::from_static("timeout=0"))
+}
+
 /// Serves `app` on `listener` until `stop` resolves; then stops accepting, lets requests in
 /// progress finish for up to `limits.drain`, and closes what is left.
 pub async fn serve(
@@ -367,14 +379,17 @@ pub async fn serve(
             let service = {
                 let conn = Arc::clone(&conn);
                 let tracker = Arc::clone(&tracker);
+                let keep_alive = keep_alive_hint(limits.header_timeout);
                 hyper::service::service_fn(move |request: Request<Incoming>| {
                     let busy = Busy::new(&conn, &tracker);
                     let response = app.clone().oneshot(request.map(Body::new));
+                    let keep_alive = keep_alive.clone();
                     async move {
-                        let response: Response<Body> = match response.await {
+                        let mut response: Response<Body> = match response.await {
                             Ok(r) => r,
                             Err(never) => match never {},
                         };
+                        response.headers_mut().insert(KEEP_ALIVE, keep_alive);
                         // the connection stays busy until the body has been sent
                         Ok::<_, Infallible>(response.map(move |body| {
                             Body::new(body.map_frame(move |frame| {

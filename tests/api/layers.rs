@@ -1,4 +1,5 @@
-//! The tower-http layers: request ids (generated or propagated), CORS, readiness.
+//! The tower-http layers (request ids generated or propagated, CORS, readiness) and the
+//! listener's keep-alive hint.
 
 use std::sync::Arc;
 
@@ -75,4 +76,17 @@ async fn readiness_reports_workers_and_queue() {
     assert_eq!(ready["workers"], 1);
     assert_eq!(ready["queue"]["capacity"], 7);
     assert_eq!(ready["queue"]["queued"], 0);
+}
+
+/// An idle keep-alive connection is closed by the header timeout; every response says after how
+/// long, so that a client's pool can retire the connection first (see `service::listen`).
+#[tokio::test]
+async fn every_response_states_the_idle_keep_alive_timeout() {
+    let app = spawn_app_with(Arc::new(FakeEngine), |c| {
+        c.header_timeout = std::time::Duration::from_secs(7);
+    });
+    for path in ["/healthz", "/v1/analyses/not-an-id", "/v1/analyses"] {
+        let response = app.get(path).await;
+        assert_eq!(response.headers()["keep-alive"], "timeout=7", "{path}");
+    }
 }

@@ -106,6 +106,9 @@ impl Binary {
             address,
             client: reqwest::Client::builder()
                 .timeout(Duration::from_secs(60))
+                // below the server's idle keep-alive close (its header timeout, 10 s), so that a pooled
+                // connection is never reused at the moment the server closes it
+                .pool_idle_timeout(Duration::from_secs(3))
                 .build()
                 .expect("client"),
         }
