@@ -1,8 +1,10 @@
-//! The `"fast"` and `"dense"` solvers give the same flutter sweep on every
-//! shipped flutter-sweep example (examples/*.json with `"analysis": "flutter_sweep"`): the
-//! same modes at every point with frequencies (relative) and damping ratios (absolute) to
-//! 1e-6, the same other roots (eigenvalues to 1e-6 relative), the same stability verdicts, and the same onsets and offsets (kind, model, mode)
-//! at parameter values within 1e-4 of the sweep range (the refinement's own tolerance), at
+//! The `"fast"` and `"dense"` solvers give the same flutter sweep on every shipped
+//! flutter-sweep example (examples/*.json with `"analysis": "flutter_sweep"`), the fast one
+//! under both `aerodynamic_roots` settings: the same modes at every point with frequencies
+//! (relative) and damping ratios (absolute) to 1e-6, the same other roots (eigenvalues to 1e-6
+//! relative) wherever the fast run lists them, the same stability verdicts and least damped
+//! root at every point, and the same onsets and offsets (kind, model, mode) at parameter
+//! values within 1e-4 of the sweep range (the refinement's own tolerance), at
 //! every inter-blade phase index. An onset flagged `damping_jump` (the damping jumps across
 //! the threshold inside the bracket: measured at the differential index n = 2 of 7ad-like and
 //! hingeless-rotor-flutter, where the flutter frequency passes 2/rev, Loewy's wake resonance)
@@ -26,13 +28,9 @@ fn example(name: &str) -> Value {
     serde_json::from_str(&std::fs::read_to_string(path).expect("example exists")).expect("json")
 }
 
-fn run(mut doc: Value, solver: &str) -> Value {
+fn run(mut doc: Value, solver: &str, aerodynamic_roots: &str) -> Value {
     doc["solver"] = solver.into();
-    // The reference lists every point's aerodynamic roots; the fast solver runs at the
-    // default, where they are listed at the reported points and certified elsewhere.
-    if solver == "dense" {
-        doc["aerodynamic_roots"] = "all".into();
-    }
+    doc["aerodynamic_roots"] = aerodynamic_roots.into();
     let doc = AnalysisDocument::from_value(doc).expect("valid");
     let out = with_silent_control(|c| doc.run(c)).expect("runs");
     let AnalysisOutput::FlutterSweep(_) = &out else {
@@ -53,27 +51,42 @@ fn items<'a>(v: &'a Value, key: &str) -> &'a Vec<Value> {
         .unwrap_or_else(|| panic!("{key} is an array"))
 }
 
-/// Compares the two solvers' outputs of `doc`; returns (dense solves, fast dense solves, fast
-/// LUs, fast fallbacks, certified points, certificate fallbacks) summed over the models.
+/// Compares the dense solver's output of `doc` (every point's roots listed, the reference)
+/// with the fast solver's under both `aerodynamic_roots` settings: "onsets" (the default,
+/// certified points between the reported ones) and "all"; returns (dense solves, fast dense
+/// solves, fast LUs, fast fallbacks, certified points, certificate fallbacks) of the default,
+/// summed over the models.
 fn compare(name: &str, doc: Value) -> [u64; 6] {
     let range = (num(&doc["sweep"], "to") - num(&doc["sweep"], "from")).abs();
     let step = range / (num(&doc["sweep"], "count") - 1.0);
-    let mut jumps = 0;
     // Side by side: each run is single-threaded, and these are the physics crate's longest
-    // tests, so that its last of them does not leave a core idle.
-    let (dense, fast) = std::thread::scope(|s| {
+    // tests, so that its last of them does not leave a core idle (the dense run is the
+    // longest of the three).
+    let (dense, fast, fast_all) = std::thread::scope(|s| {
         let dense_doc = doc.clone();
-        let dense = s.spawn(move || run(dense_doc, "dense"));
-        let fast = run(doc, "fast");
+        let dense = s.spawn(move || run(dense_doc, "dense", "all"));
+        let fast = run(doc.clone(), "fast", "onsets");
+        let fast_all = run(doc, "fast", "all");
         let dense = dense
             .join()
             .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
-        (dense, fast)
+        (dense, fast, fast_all)
     });
+    assert_eq!(fast["aerodynamic_roots"], "onsets");
+    assert_eq!(fast_all["aerodynamic_roots"], "all");
+    let all = check(&format!("{name} (all)"), &dense, &fast_all, range, step);
+    // Under "all" every point lists its roots, so none is certified.
+    assert_eq!(all[4], 0, "{name}: no certified point under \"all\"");
+    check(name, &dense, &fast, range, step)
+}
+
+/// [`compare`] of one fast run against the dense one.
+fn check(name: &str, dense: &Value, fast: &Value, range: f64, step: f64) -> [u64; 6] {
+    let mut jumps = 0;
     assert_eq!(dense["solver"], "dense");
     assert_eq!(fast["solver"], "fast");
     let mut counts = [0; 6];
-    let (dm, fm) = (items(&dense, "results"), items(&fast, "results"));
+    let (dm, fm) = (items(dense, "results"), items(fast, "results"));
     assert_eq!(dm.len(), fm.len(), "{name}");
     for (d, f) in dm.iter().zip(fm) {
         let model = d["aero_model"].as_str().expect("model").to_string();
@@ -89,9 +102,10 @@ fn compare(name: &str, doc: Value) -> [u64; 6] {
             "{name} {model}: dense does no LU"
         );
         // Under "onsets" a repeat of another result's system writes its points in that
-        // source alone: the dense run ("all") writes them under every name.
+        // source alone: under "all" they are written under every name.
         let source = &f["same_system_as"];
-        let fp = if source.is_null() {
+        let listing_all = fast["aerodynamic_roots"] == "all";
+        let fp = if source.is_null() || listing_all {
             items(f, "points")
         } else {
             assert!(items(f, "points").is_empty(), "{name} {model}: a repeat");
@@ -135,6 +149,12 @@ fn compare(name: &str, doc: Value) -> [u64; 6] {
             // Every other root where the fast solver lists them (Wagner++'s own-periodicity
             // ones by Newton under fast).
             assert_eq!(a["aerodynamic_roots_listed"], true);
+            if listing_all {
+                assert_eq!(
+                    b["aerodynamic_roots_listed"], true,
+                    "{name} {model} at {at}"
+                );
+            }
             if b["aerodynamic_roots_listed"] != true {
                 assert!(items(b, "aerodynamic_roots").is_empty());
                 continue;
@@ -157,7 +177,7 @@ fn compare(name: &str, doc: Value) -> [u64; 6] {
         }
     }
     for key in ["onsets", "offsets"] {
-        let (a, b) = (items(&dense, key), items(&fast, key));
+        let (a, b) = (items(dense, key), items(fast, key));
         assert_eq!(a.len(), b.len(), "{name}: {key} {a:?} vs {b:?}");
         for (x, y) in a.iter().zip(b) {
             for field in [
@@ -217,7 +237,7 @@ fn compare(name: &str, doc: Value) -> [u64; 6] {
             })
             .collect()
     };
-    assert_eq!(words(&dense), words(&fast), "{name}");
+    assert_eq!(words(dense), words(fast), "{name}");
     eprintln!(
         "{name}: dense {} solves; fast {} solves + {} LUs, {} fallbacks, {} certified points, {} certificate fallbacks; {} onsets ({jumps} jumps)",
         counts[0],
