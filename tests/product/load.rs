@@ -281,6 +281,9 @@ fn spawn_clients(
     let http = reqwest::Client::builder()
         .timeout(Duration::from_secs(30))
         .pool_max_idle_per_host(n)
+        // below the server's idle keep-alive close (its header timeout, 10 s), so that a pooled
+        // connection is never reused at the moment the server closes it
+        .pool_idle_timeout(Duration::from_secs(3))
         .build()
         .expect("client");
     (0..n)
