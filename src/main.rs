@@ -120,11 +120,14 @@ mod rotorflutter_cli {
             }
             let bar = self.bar.get_or_init(|| {
                 let bar = ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::stderr());
-                let style = ProgressStyle::with_template(
-                    "{msg} [{bar:40}] {pos}/{len} points, {elapsed} (about {eta} left)",
-                )
-                .unwrap_or_else(|_| ProgressStyle::default_bar())
-                .progress_chars("=> ");
+                // No time-left guess: the points' rate is not the run's (the models after the
+                // first iterate per mode, and the refinement and the discretisation check
+                // come after the last point), so a rate-based estimate read low by several
+                // times on the rotor examples.
+                let style =
+                    ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} points, {elapsed}")
+                        .unwrap_or_else(|_| ProgressStyle::default_bar())
+                        .progress_chars("=> ");
                 bar.set_style(style);
                 bar.set_message(self.label);
                 // The clock runs on between reports (the refinement after the last point).
