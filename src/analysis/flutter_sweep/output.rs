@@ -115,6 +115,9 @@ pub(super) fn output(
         SweepParameter::Airspeed => None,
     };
     let scale = Scale { nominal };
+    if let Some(warning) = below_nominal(runs, nominal) {
+        warnings.push(warning);
+    }
     let results = model_results(
         runs,
         damping_threshold,
@@ -266,6 +269,30 @@ pub(super) fn output(
         solver,
         aerodynamic_roots,
         design_variables: None,
+    })
+}
+
+/// A rotor sweep of several points that ends below the nominal rotor speed says nothing of the
+/// blade in operation: most often a unit mistaken (`rpm` for `percent_nominal`), which would
+/// otherwise read as a clean "no flutter".
+fn below_nominal(runs: &[PhaseRun], nominal_rad_s: Option<f64>) -> Option<String> {
+    let nominal_rad_s = nominal_rad_s?;
+    let sweep_points = runs.first()?.result.models.first()?.points.len();
+    let top_rad_s = runs
+        .iter()
+        .flat_map(|r| &r.result.models)
+        .flat_map(|m| &m.points)
+        .filter_map(|p| p.rotor_speed_rad_s)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let below = sweep_points > 1 && top_rad_s < nominal_rad_s * (1.0 - 1e-9);
+    below.then(|| {
+        format!(
+            "the sweep ends at {:.4} rad/s, {:.2} % of the nominal rotor speed ({:.4} rad/s): \
+             it says nothing of the blade at or above nominal (check the sweep's unit)",
+            top_rad_s,
+            100.0 * top_rad_s / nominal_rad_s,
+            nominal_rad_s
+        )
     })
 }
 
