@@ -318,7 +318,13 @@ fn a_fit_stopped_by_its_iteration_limit_says_so_and_where() {
 fn a_target_mode_that_is_not_retained_fails_the_analysis_naming_the_target() {
     let mut doc = synthetic_document();
     doc["targets"][3]["mode"] = json!("T4");
-    let message = run(doc).unwrap_err().to_string();
+    let error = run(doc).unwrap_err();
+    // the start blade's own modes: an input error at the target's field
+    let AnalysisError::Invalid(errors) = &error else {
+        panic!("not an input error: {error}");
+    };
+    assert_eq!(errors.0[0].pointer, "/targets/3/mode", "{errors}");
+    let message = error.to_string();
     assert!(
         message.contains("target 3 (T4 at 0 percent_nominal)"),
         "{message}"

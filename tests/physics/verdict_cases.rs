@@ -180,3 +180,35 @@ fn seven_ad_like_untracked_onset_is_found_again_with_twice_the_strips() {
     );
     assert!(check.strip_difference.unwrap() < -0.3, "{check:?}");
 }
+
+/// hingeless-rotor-flutter swept 40 to 200 rpm where 40 to 200 % was meant (nominal 382 rpm):
+/// no onset, and before, no warning either, a clean "no flutter". The sweep now says that it
+/// ends below nominal; the shipped sweep through nominal does not.
+#[test]
+fn a_rotor_sweep_that_ends_below_nominal_speed_says_so() {
+    let mut doc = example("hingeless-rotor-flutter.json");
+    doc["strip_count"] = json!(8);
+    doc["blade_phases"] = json!([0]);
+    doc["aero_models"] = json!(["wagner"]);
+    doc["discretisation_check"] = json!(false);
+    doc["sweep"] = json!({ "unit": "rpm", "from": 40, "to": 200, "count": 5 });
+    let below = run_sweep(doc.clone());
+    assert!(below.onsets.is_empty());
+    let said: Vec<&String> = below
+        .warnings
+        .iter()
+        .filter(|w| w.contains("below the nominal") || w.contains("of the nominal rotor speed"))
+        .collect();
+    assert_eq!(said.len(), 1, "{:?}", below.warnings);
+    assert!(said[0].contains("52.36 % of the nominal"), "{}", said[0]);
+    doc["sweep"] = json!({ "unit": "percent_nominal", "from": 40, "to": 200, "count": 5 });
+    let through = run_sweep(doc);
+    assert!(
+        !through
+            .warnings
+            .iter()
+            .any(|w| w.contains("of the nominal rotor speed")),
+        "{:?}",
+        through.warnings
+    );
+}

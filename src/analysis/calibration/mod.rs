@@ -53,7 +53,7 @@ use super::{Analysis, RunControl, with_silent_control};
 use crate::aero::AeroModel;
 use crate::error::AnalysisError;
 use crate::structure::BladeDefinition;
-use crate::validation::Validator;
+use crate::validation::{ValidationErrors, Validator};
 
 /// Largest number of targets of one document.
 pub const MAX_TARGETS: usize = 200;
@@ -347,7 +347,9 @@ impl Analysis for Calibration {
                 .and_then(|e| Ok((e.rows(self, &targets_rad_s)?, e)))
                 .map_err(|e| failure(e, self))
         };
-        let (start_rows, start_evaluated) = at(&start)?;
+        let (start_rows, start_evaluated) = evaluate_all(self, &start, false, control)
+            .and_then(|e| Ok((e.rows(self, &targets_rad_s)?, e)))
+            .map_err(|e| start_failure(e, self))?;
         let start_onsets = start_evaluated.onsets;
         let result = fit::fit(&mut problem, &start, &lower, &upper, self.max_iterations).map_err(
             |Stop(message)| match problem.failure.take() {
@@ -720,6 +722,19 @@ impl Calibration {
             }
         }
     }
+}
+
+/// A target that the document's own start values cannot meet (its mode not retained or not
+/// tracked at its speed, its onset not found): an input error at that target's field, since
+/// the fit never began, with the same message as [`failure`].
+fn start_failure(e: EvaluationError, document: &Calibration) -> AnalysisError {
+    let pointer = match &e {
+        EvaluationError::Target { index, .. } => format!("/targets/{index}/mode"),
+        EvaluationError::Damping { index, .. } => format!("/damping_targets/{index}/mode"),
+        EvaluationError::Onset { index, .. } => format!("/onset_targets/{index}"),
+        EvaluationError::Model(_) | EvaluationError::Cancelled => return failure(e, document),
+    };
+    AnalysisError::Invalid(ValidationErrors::single(pointer, e.message(document)))
 }
 
 /// The failure of an evaluation outside the fit's trials, as the analysis's answer.
