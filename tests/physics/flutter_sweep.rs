@@ -253,3 +253,31 @@ fn goland_wing_flutter_speed_and_frequency() {
     assert!((omega / 70.7 - 1.0).abs() < 0.03, "ω_F = {omega}");
     assert_eq!(wagner.coupled_with, "F1-T1");
 }
+
+/// A sweep's ends lie in the physical range of the sweep's unit (docs/SERVICE.md "Bounds"):
+/// an airspeed to 1e5 m/s, a rotor speed to 2e5 rad/s, are refused at `/sweep/to`; the same
+/// numbers in per cent of nominal (dimensionless, up to 1e6) or rpm are not.
+#[test]
+fn sweep_ends_beyond_their_units_physical_range_are_refused_at_the_field() {
+    use rotorflutter::analysis::AnalysisDocument;
+    let refused = |mut doc: serde_json::Value, unit: &str, to: f64| {
+        doc["sweep"]["unit"] = json!(unit);
+        doc["sweep"]["to"] = json!(to);
+        AnalysisDocument::from_value(doc)
+            .err()
+            .map(|e| e.0.iter().map(|f| f.pointer.clone()).collect::<Vec<_>>())
+    };
+    let section = example("typical-section-hp1.json");
+    assert_eq!(
+        refused(section.clone(), "m_s", 1e5),
+        Some(vec!["/sweep/to".to_string()])
+    );
+    assert_eq!(refused(section, "m_s", 1e4), None);
+    let rotor = example("hingeless-rotor-flutter.json");
+    assert_eq!(
+        refused(rotor.clone(), "rad_s", 2e5),
+        Some(vec!["/sweep/to".to_string()])
+    );
+    assert_eq!(refused(rotor.clone(), "rpm", 2e5), None);
+    assert_eq!(refused(rotor, "percent_nominal", 2e5), None);
+}

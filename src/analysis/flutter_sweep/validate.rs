@@ -2,7 +2,7 @@
 
 use super::document::*;
 use crate::analysis::design_variables;
-use crate::validation::Validator;
+use crate::validation::{Validator, physical_range};
 
 impl FlutterSweep {
     pub(super) fn check(&self, v: &mut Validator) {
@@ -91,8 +91,27 @@ impl FlutterSweep {
                     },
                 );
             }
-            v.positive("from", r.from);
-            v.positive("to", r.to);
+            // The ends' physical range is their unit's (docs/SERVICE.md "Bounds"), not that of
+            // a dimensionless number: an airspeed sweep to 1e5 m/s was accepted and run.
+            let (smallest, largest) = physical_range(match r.unit {
+                SweepUnit::MS => "_m_s",
+                SweepUnit::RadS => "_rad_s",
+                SweepUnit::Rpm => "_rpm",
+                SweepUnit::PercentNominal => "percent",
+            });
+            for (field, value) in [("from", r.from), ("to", r.to)] {
+                if value.is_finite() && value > largest {
+                    v.error(
+                        field,
+                        format!(
+                            "must lie in [{smallest:e}, {largest:e}], the physical range of the \
+                             sweep's unit (got {value:e})"
+                        ),
+                    );
+                } else {
+                    v.positive(field, value);
+                }
+            }
             if r.from.is_finite() && r.to.is_finite() && r.to <= r.from && r.count > 1 {
                 v.error("to", "must be greater than from");
             }
