@@ -12,7 +12,14 @@
 //!   runtime need descriptors too). A connection accepted at the limit closes the connection that
 //!   has been idle longest (one that has no request in progress: half-sent headers or a
 //!   keep-alive wait), so that a new client (a health probe) is served while slow clients hold
-//!   the rest; when every connection has a request in progress the new one is closed instead.
+//!   the rest.
+//!   When every connection has a request in progress, the one that has waited longest on its
+//!   client is closed instead: a request body still arriving (a POST whose body trickles) or a
+//!   response its client is not reading (a write blocked); the service's own waits (a
+//!   long-poll, at most half the limit, or a handler at work) are kept. When none waits on its
+//!   client either, the new connection is answered `503` with `Retry-After` and closed (at most
+//!   [`CLOSING_SLACK`] such answers at once; beyond them it is closed unanswered), so that a
+//!   submission or a health probe is always answered while the descriptors stay bounded.
 //!   A connection told to close keeps its descriptor until its task has dropped the socket; while
 //!   [`CLOSING_SLACK`] of them are pending the accept loop waits, so that the descriptors in use
 //!   stay below the limit plus the slack.
@@ -37,6 +44,7 @@ use std::time::{Duration, Instant};
 use axum::Router;
 use axum::body::Body;
 use axum::http::{HeaderName, HeaderValue, Request, Response};
+use axum::response::IntoResponse;
 use http_body_util::BodyExt;
 use hyper::body::Incoming;
 use hyper_util::rt::{TokioIo, TokioTimer};
@@ -44,6 +52,8 @@ use tokio::net::TcpListener;
 use tokio::sync::{Notify, watch};
 use tokio::task::JoinSet;
 use tower::ServiceExt;
+
+use super::problem::{Kind, Problem};
 
 /// Descriptors kept out of the connection limit: the database pool (8 connections, each with
 /// the database, its WAL and shared-memory files), the listener, stdio, the runtime's epoll and
@@ -54,6 +64,11 @@ pub const RESERVED_FDS: u64 = 64;
 /// Connections closed for the limit whose sockets are not dropped yet, at most, before the
 /// accept loop waits for them (their descriptors are still open); within [`RESERVED_FDS`].
 pub const CLOSING_SLACK: usize = 16;
+
+/// How long a connection must have waited on its client (a body arriving, a write blocked)
+/// before a new connection at the limit may replace it: a transfer in progress pauses for
+/// moments, a slow client for seconds.
+pub const CLIENT_WAIT_MS: u64 = 250;
 
 /// How long the accept loop waits after a failed accept (out of descriptors) before trying again.
 pub const ACCEPT_BACKOFF: Duration = Duration::from_millis(20);
@@ -97,6 +112,27 @@ struct Conn {
     close: Notify,
     /// Told to close; its socket is open until its task ends.
     closing: std::sync::atomic::AtomicBool,
+    /// Milliseconds since the tracker's epoch since which a request's body has been arriving
+    /// (its headers are in, its last byte is not); 0 when none is.
+    receiving_since_ms: AtomicU64,
+    /// Milliseconds since the tracker's epoch at which the pending write began (the client's
+    /// receive window and the kernel's send buffer are full: the client is not reading); 0
+    /// when no write is pending.
+    blocked_since_ms: AtomicU64,
+}
+
+impl Conn {
+    /// Since when the connection has been waiting on its client (a body arriving, a write
+    /// blocked), the earlier of the two; None when it is not.
+    fn waiting_on_client_since_ms(&self) -> Option<u64> {
+        [
+            self.receiving_since_ms.load(Ordering::SeqCst),
+            self.blocked_since_ms.load(Ordering::SeqCst),
+        ]
+        .into_iter()
+        .filter(|&ms| ms != 0)
+        .min()
+    }
 }
 
 /// Every connection whose socket is open, those told to close included.
@@ -115,6 +151,8 @@ struct Tracker {
     last_warning_ms: AtomicU64,
     /// Told when a connection's task ends (its socket is closed).
     ended: Notify,
+    /// Connections beyond the limit being answered `503` (their sockets are open too).
+    refusing: AtomicUsize,
 }
 
 impl Tracker {
@@ -125,6 +163,7 @@ impl Tracker {
             shed_total: AtomicU64::new(0),
             last_warning_ms: AtomicU64::new(0),
             ended: Notify::new(),
+            refusing: AtomicUsize::new(0),
         }
     }
 
@@ -136,18 +175,32 @@ impl Tracker {
         self.table.lock().unwrap_or_else(PoisonError::into_inner)
     }
 
-    /// Registers a new connection, first closing the longest-idle one when `limit` are open.
-    /// None: every open connection has a request in progress; the new one is refused.
+    /// Registers a new connection, first closing the longest-idle one when `limit` are open,
+    /// or, when every one has a request in progress, the one that has waited longest on its
+    /// client. None: every open connection is busy with the service's own work; the new one is
+    /// refused.
     fn admit(&self, limit: usize) -> Option<(u64, Arc<Conn>)> {
         let now = self.now_ms();
         let mut table = self.lock();
         if table.open.len() - table.closing >= limit {
-            let victim = table
-                .open
-                .values()
-                .filter(|c| !c.closing.load(Ordering::SeqCst) && c.busy.load(Ordering::SeqCst) == 0)
-                .min_by_key(|c| c.idle_since_ms.load(Ordering::SeqCst))
-                .cloned();
+            let open = || {
+                table
+                    .open
+                    .values()
+                    .filter(|c| !c.closing.load(Ordering::SeqCst))
+            };
+            let idle = open()
+                .filter(|c| c.busy.load(Ordering::SeqCst) == 0)
+                .min_by_key(|c| c.idle_since_ms.load(Ordering::SeqCst));
+            let waited_since_ms = now.saturating_sub(CLIENT_WAIT_MS);
+            let slow_client = || {
+                open()
+                    .filter_map(|c| c.waiting_on_client_since_ms().map(|since| (since, c)))
+                    .filter(|(since, _)| *since <= waited_since_ms)
+                    .min_by_key(|(since, _)| *since)
+                    .map(|(_, c)| c)
+            };
+            let victim = idle.or_else(slow_client).cloned();
             let shed = self.shed_total.fetch_add(1, Ordering::Relaxed) + 1;
             // at most one warning a second, however fast connections arrive
             let last = self.last_warning_ms.load(Ordering::Relaxed);
@@ -175,6 +228,8 @@ impl Tracker {
             idle_since_ms: AtomicU64::new(now),
             close: Notify::new(),
             closing: std::sync::atomic::AtomicBool::new(false),
+            receiving_since_ms: AtomicU64::new(0),
+            blocked_since_ms: AtomicU64::new(0),
         });
         table.open.insert(id, Arc::clone(&conn));
         Some((id, conn))
@@ -201,9 +256,8 @@ impl Tracker {
 /// window and the kernel's send buffer are full: the client is not reading).
 struct WatchedStream {
     inner: tokio::net::TcpStream,
-    /// Milliseconds since the tracker's epoch at which the pending write began; 0 when no
-    /// write is pending.
-    blocked_since_ms: Arc<AtomicU64>,
+    /// Its `blocked_since_ms` notes the pending write.
+    conn: Arc<Conn>,
     tracker: Arc<Tracker>,
 }
 
@@ -212,14 +266,14 @@ impl WatchedStream {
         match polled {
             Poll::Pending => {
                 let now = self.tracker.now_ms().max(1);
-                let _ = self.blocked_since_ms.compare_exchange(
+                let _ = self.conn.blocked_since_ms.compare_exchange(
                     0,
                     now,
                     Ordering::SeqCst,
                     Ordering::SeqCst,
                 );
             }
-            Poll::Ready(_) => self.blocked_since_ms.store(0, Ordering::SeqCst),
+            Poll::Ready(_) => self.conn.blocked_since_ms.store(0, Ordering::SeqCst),
         }
     }
 }
@@ -309,6 +363,97 @@ impl Drop for Busy {
     }
 }
 
+/// A request's body as the connection limit sees it: from its headers until its last byte has
+/// arrived (or the body is dropped unread), the connection waits on its client.
+struct Receiving {
+    inner: Incoming,
+    conn: Arc<Conn>,
+}
+
+impl Receiving {
+    fn new(inner: Incoming, conn: &Arc<Conn>, tracker: &Tracker) -> Self {
+        if !axum::body::HttpBody::is_end_stream(&inner) {
+            conn.receiving_since_ms
+                .store(tracker.now_ms().max(1), Ordering::SeqCst);
+        }
+        Self {
+            inner,
+            conn: Arc::clone(conn),
+        }
+    }
+
+    fn arrived(&self) {
+        self.conn.receiving_since_ms.store(0, Ordering::SeqCst);
+    }
+}
+
+impl axum::body::HttpBody for Receiving {
+    type Data = axum::body::Bytes;
+    type Error = hyper::Error;
+
+    fn poll_frame(
+        mut self: Pin<&mut Self>,
+        cx: &mut Context<'_>,
+    ) -> Poll<Option<Result<hyper::body::Frame<Self::Data>, Self::Error>>> {
+        let polled = Pin::new(&mut self.inner).poll_frame(cx);
+        let ended = match &polled {
+            Poll::Ready(None | Some(Err(_))) => true,
+            Poll::Ready(Some(Ok(_))) => self.inner.is_end_stream(),
+            Poll::Pending => false,
+        };
+        if ended {
+            self.arrived();
+        }
+        polled
+    }
+
+    fn is_end_stream(&self) -> bool {
+        self.inner.is_end_stream()
+    }
+
+    fn size_hint(&self) -> hyper::body::SizeHint {
+        self.inner.size_hint()
+    }
+}
+
+impl Drop for Receiving {
+    fn drop(&mut self) {
+        self.arrived();
+    }
+}
+
+/// `Retry-After` of a connection refused at the limit, in seconds.
+pub const REFUSED_RETRY_AFTER_S: u64 = 1;
+
+/// How long a connection refused at the limit may take to send its request before its `503`
+/// (read and discarded, so that closing the socket does not reset the answer away).
+const REFUSED_READ: Duration = Duration::from_secs(1);
+
+/// Answers `stream`'s request `503` with `Retry-After` and closes it: a connection beyond the
+/// limit while every open one is busy with the service's own work.
+async fn refuse(stream: tokio::net::TcpStream, header_timeout: Duration) {
+    let mut http = hyper::server::conn::http1::Builder::new();
+    http.timer(TokioTimer::new())
+        .header_read_timeout(header_timeout.min(REFUSED_READ))
+        .keep_alive(false);
+    let service = hyper::service::service_fn(|request: Request<Incoming>| async move {
+        let mut body = request.into_body();
+        let _ = tokio::time::timeout(REFUSED_READ, async {
+            while let Some(Ok(_)) = body.frame().await {}
+        })
+        .await;
+        let response = Problem::new(
+            Kind::Unavailable,
+            "every connection the service allows is busy; retry later",
+        )
+        .retry_after(REFUSED_RETRY_AFTER_S)
+        .into_response();
+        Ok::<_, Infallible>(response)
+    });
+    let served = http.serve_connection(TokioIo::new(stream), service);
+    let _ = tokio::time::timeout(REFUSED_READ * 2, served).await;
+}
+
 /// `Keep-Alive` (RFC 2068 §19.7.1.1) is not among the `http` crate's names: HTTP/1.1 dropped
 /// it, but clients such as Node's undici still read its `timeout`.
 const KEEP_ALIVE: HeaderName = HeaderName::from_static("keep-alive");
@@ -366,8 +511,18 @@ pub async fn serve(
             }
         };
         let Some((id, conn)) = tracker.admit(limits.max_connections) else {
-            // every connection has a request in progress: this one is closed unanswered
-            drop(stream);
+            // every connection is busy with the service's own work: this one is answered 503,
+            // within the slack of descriptors, or closed unanswered beyond it
+            if tracker.refusing.fetch_add(1, Ordering::SeqCst) < CLOSING_SLACK {
+                let tracker = Arc::clone(&tracker);
+                tasks.spawn(async move {
+                    refuse(stream, limits.header_timeout).await;
+                    tracker.refusing.fetch_sub(1, Ordering::SeqCst);
+                });
+            } else {
+                tracker.refusing.fetch_sub(1, Ordering::SeqCst);
+                drop(stream);
+            }
             continue;
         };
         let _ = stream.set_nodelay(true);
@@ -382,7 +537,9 @@ pub async fn serve(
                 let keep_alive = keep_alive_hint(limits.header_timeout);
                 hyper::service::service_fn(move |request: Request<Incoming>| {
                     let busy = Busy::new(&conn, &tracker);
-                    let response = app.clone().oneshot(request.map(Body::new));
+                    let request =
+                        request.map(|body| Body::new(Receiving::new(body, &conn, &tracker)));
+                    let response = app.clone().oneshot(request);
                     let keep_alive = keep_alive.clone();
                     async move {
                         let mut response: Response<Body> = match response.await {
@@ -400,10 +557,9 @@ pub async fn serve(
                     }
                 })
             };
-            let blocked_since_ms = Arc::new(AtomicU64::new(0));
             let stream = WatchedStream {
                 inner: stream,
-                blocked_since_ms: Arc::clone(&blocked_since_ms),
+                conn: Arc::clone(&conn),
                 tracker: Arc::clone(&tracker),
             };
             let connection = http.serve_connection(TokioIo::new(stream), service);
@@ -415,7 +571,7 @@ pub async fn serve(
                     }
                 }
                 () = conn.close.notified() => {}
-                () = write_stalled(&blocked_since_ms, &tracker, limits.write_timeout) => {
+                () = write_stalled(&conn.blocked_since_ms, &tracker, limits.write_timeout) => {
                     tracing::info!(
                         write_timeout_ms = u64::try_from(limits.write_timeout.as_millis())
                             .unwrap_or(u64::MAX),
@@ -470,6 +626,38 @@ mod tests {
         assert!(tracker.admit(2).is_none());
         assert_eq!(tracker.sockets(), 2);
         assert_eq!(tracker.lock().closing, 0);
+    }
+
+    #[test]
+    fn when_all_are_busy_the_one_longest_waiting_on_its_client_is_closed() {
+        // a tracker opened 10 s ago, so that waits of seconds can be stated
+        let tracker = Arc::new(Tracker {
+            epoch: Instant::now() - Duration::from_secs(10),
+            ..Tracker::new()
+        });
+        let (long_poll, conn_a) = tracker.admit(3).unwrap();
+        let (body, conn_b) = tracker.admit(3).unwrap();
+        let (reader, conn_c) = tracker.admit(3).unwrap();
+        let _busy = [&conn_a, &conn_b, &conn_c].map(|c| Busy::new(c, &tracker));
+        let now = tracker.now_ms();
+        // a body arriving for 2 s, a response unread for 1 s; the long-poll waits on the service
+        conn_b
+            .receiving_since_ms
+            .store(now - 2000, Ordering::SeqCst);
+        conn_c.blocked_since_ms.store(now - 1000, Ordering::SeqCst);
+        let closing = |id: u64| tracker.lock().open[&id].closing.load(Ordering::SeqCst);
+        let (_d, conn_d) = tracker.admit(3).unwrap();
+        assert!(closing(body) && !closing(reader) && !closing(long_poll));
+        let _busy_d = Busy::new(&conn_d, &tracker);
+        let (_e, conn_e) = tracker.admit(3).unwrap();
+        assert!(closing(reader) && !closing(long_poll));
+        // a write blocked for less than CLIENT_WAIT_MS is a transfer's pause, not a slow client
+        let _busy_e = Busy::new(&conn_e, &tracker);
+        conn_d
+            .blocked_since_ms
+            .store(tracker.now_ms(), Ordering::SeqCst);
+        assert!(tracker.admit(3).is_none());
+        assert!(!closing(long_poll));
     }
 
     #[test]

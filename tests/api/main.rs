@@ -9,6 +9,7 @@ mod cancel;
 mod counted;
 mod csv;
 mod definitions;
+mod descriptors;
 mod docs;
 mod errors;
 mod fake;
