@@ -237,12 +237,37 @@ fn check_axes(base: &Value, axes: &[GridAxis]) -> Result<usize, ValidationErrors
         if axis.values.is_empty() {
             error(at("values"), "an axis needs at least one value".into());
         }
-        for (j, v) in axis.values.iter().enumerate() {
+        // a design variable's value and span range are dimensionless: its physical range
+        // (crate::validation::physical_range), at the axis's own field
+        let (_, largest) = crate::validation::physical_range("value");
+        let mut bounded = |pointer: String, v: f64| {
             if !v.is_finite() {
-                error(format!("/grid/{i}/values/{j}"), "must be finite".into());
+                error(pointer, "must be finite".into());
+            } else if v.abs() > largest {
+                error(
+                    pointer,
+                    format!(
+                        "must lie in [-{largest:e}, {largest:e}], its physical range (got {v:e})"
+                    ),
+                );
             }
+        };
+        for (j, v) in axis.values.iter().enumerate() {
+            bounded(format!("/grid/{i}/values/{j}"), *v);
         }
-        let defined = base_variable(base, &axis.name).is_some();
+        for (j, v) in axis.span_range.iter().flatten().enumerate() {
+            bounded(format!("/grid/{i}/span_range/{j}"), *v);
+        }
+        let defined = base_variable(base, &axis.name);
+        // the base's own value, which the axis replaces in every member, is in range too
+        if let Some(k) = defined
+            && let Some(v) = base["design_variables"][k]
+                .get("value")
+                .and_then(Value::as_f64)
+        {
+            bounded(format!("/base/design_variables/{k}/value"), v);
+        }
+        let defined = defined.is_some();
         let restated = axis.property.is_some() || axis.operation.is_some();
         if defined && (restated || axis.span_range.is_some()) {
             error(

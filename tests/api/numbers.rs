@@ -99,3 +99,142 @@ async fn a_stored_definition_s_numbers_are_bounded_too() {
         });
     assert!(named, "{problem}");
 }
+
+/// Whether a problem's `named` pointer names the field at `pointer`: itself, the pair or list
+/// it is an item of (`/bounds` for `/bounds/0`), or for a study's base the same field of a
+/// member (`/variants/3/...` for `/base/...`).
+fn names(named: &str, pointer: &str) -> bool {
+    let item_of = |list: &str| {
+        pointer
+            .strip_prefix(list)
+            .and_then(|rest| rest.strip_prefix('/'))
+            .is_some_and(|index| index.parse::<usize>().is_ok())
+    };
+    if named == pointer || item_of(named) {
+        return true;
+    }
+    let Some(field) = pointer.strip_prefix("/base") else {
+        return false;
+    };
+    named
+        .strip_prefix("/variants/")
+        .and_then(|rest| rest.split_once('/'))
+        .is_some_and(|(index, rest)| index.parse::<usize>().is_ok() && format!("/{rest}") == field)
+}
+
+/// The problem `route` answers for `document` with `x` at `pointer`: a `422`, naming that field
+/// when `named` (None when it was accepted). Never a `500` nor any other status.
+async fn answer_at(
+    app: &crate::helpers::TestApp,
+    route: &str,
+    document: &Value,
+    pointer: &str,
+    x: f64,
+    named: bool,
+) -> Option<Value> {
+    let mut changed = document.clone();
+    *changed.pointer_mut(pointer).expect("pointer") = json!(x);
+    let response = app.post_json(route, &changed).await;
+    let status = response.status().as_u16();
+    if status == 202 {
+        return None;
+    }
+    assert_eq!(status, 422, "{route} {pointer} = {x:e} answered {status}");
+    let problem = expect_problem(response, 422).await;
+    let is_named = problem["errors"]
+        .as_array()
+        .expect("errors")
+        .iter()
+        .any(|e| e["pointer"].as_str().is_some_and(|p| names(p, pointer)));
+    assert!(
+        is_named || !named,
+        "{route} {pointer} = {x:e} not named: {problem}"
+    );
+    Some(problem)
+}
+
+/// Walks every real number of `document`: ±1e150 is refused naming its field, and 1e-300 is
+/// refused (a tiny value may make another field invalid) or accepted, never a `500`.
+async fn every_number_bounded(app: &crate::helpers::TestApp, route: &str, document: &Value) {
+    let mut pointers = Vec::new();
+    real_numbers(document, "", &mut pointers);
+    assert!(!pointers.is_empty());
+    for pointer in &pointers {
+        for x in [1e150, -1e150] {
+            assert!(
+                answer_at(app, route, document, pointer, x, true)
+                    .await
+                    .is_some(),
+                "{route} {pointer} = {x:e} is accepted"
+            );
+        }
+        let _ = answer_at(app, route, document, pointer, 1e-300, false).await;
+    }
+}
+
+#[tokio::test]
+async fn every_number_of_a_calibration_is_bounded_targets_and_variables_included() {
+    let app = crate::helpers::spawn_app_configured(|c| c.workers = 1);
+    for name in [
+        "calibration-7ad-damping-synthetic.json",
+        "calibration-hingeless-synthetic.json",
+    ] {
+        every_number_bounded(&app, "/v1/analyses", &example(name)).await;
+    }
+}
+
+fn section() -> Value {
+    json!({
+        "analysis": "flutter_sweep",
+        "blade": {"type": "typical_section", "semichord_m": 1.0, "elastic_axis_a_h": -0.2,
+                  "static_unbalance_x_alpha": 0.1, "radius_of_gyration_squared": 0.24,
+                  "mass_ratio": 20.0, "plunge_frequency_rad_s": 0.4,
+                  "pitch_frequency_rad_s": 1.0},
+        "density_kg_m3": 1.225,
+        "sweep": {"unit": "m_s", "from": 0.5, "to": 3.0, "count": 11},
+        "aero_models": ["wagner"]
+    })
+}
+
+#[tokio::test]
+async fn every_number_of_a_study_is_bounded_patches_grid_values_and_ranges_included() {
+    let app = crate::helpers::spawn_app_configured(|c| c.workers = 1);
+    let patches = json!({
+        "base": section(),
+        "variants": [{"blade": {"mass_ratio": 10.0}}, {"sweep": {"to": 2.5}}]
+    });
+    every_number_bounded(&app, "/v1/studies", &patches).await;
+    let mut base = section();
+    base["design_variables"] = json!([
+        {"name": "ka", "property": "torsion_stiffness", "operation": "scale", "value": 1.0}
+    ]);
+    let grid = json!({
+        "base": base,
+        "grid": [
+            {"name": "ka", "values": [0.99, 1.01]},
+            {"name": "xa", "property": "cg_position", "operation": "offset",
+             "values": [0.0, 0.01]}
+        ]
+    });
+    every_number_bounded(&app, "/v1/studies", &grid).await;
+    // a new variable's span range, on a distributed blade
+    let ranged = json!({
+        "base": example("7ad-like.json"),
+        "grid": [{"name": "gj", "property": "torsion_stiffness", "operation": "scale",
+                  "span_range": [0.5, 1.0], "values": [0.9, 1.1]}]
+    });
+    for pointer in [
+        "/grid/0/span_range/0",
+        "/grid/0/span_range/1",
+        "/grid/0/values/1",
+    ] {
+        for x in [1e150, -1e150] {
+            assert!(
+                answer_at(&app, "/v1/studies", &ranged, pointer, x, true)
+                    .await
+                    .is_some()
+            );
+        }
+        let _ = answer_at(&app, "/v1/studies", &ranged, pointer, 1e-300, false).await;
+    }
+}
