@@ -23,9 +23,11 @@ use super::problem::{StorageFailed, ensure_problem_json};
 use super::routes::{analyses, blades, health, openapi, rotors, studies};
 use super::state::Shared;
 
-/// The operations whose time limit starts after the long-poll's `max_wait`.
+/// The operations whose time limit starts after the long-poll's `max_wait`: the long-poll
+/// alone (a `DELETE` on the same path waits on nothing but the database, and has the time
+/// limit of every other operation).
 fn long_poll_routes() -> OpenApiRouter<Arc<Shared>> {
-    OpenApiRouter::new().routes(routes!(analyses::get, analyses::cancel))
+    OpenApiRouter::new().routes(routes!(analyses::get))
 }
 
 /// Every other operation.
@@ -39,6 +41,7 @@ fn other_routes() -> OpenApiRouter<Arc<Shared>> {
         .routes(routes!(rotors::list, rotors::create))
         .routes(routes!(rotors::get))
         .routes(routes!(analyses::list, analyses::submit))
+        .routes(routes!(analyses::cancel))
         .routes(routes!(analyses::results))
         .routes(routes!(analyses::results_csv))
         .routes(routes!(analyses::onsets))

@@ -83,6 +83,18 @@ impl Payload {
     pub fn empty() -> Self {
         Self::Whole(String::new())
     }
+
+    /// The payload with each chunk's query given at most `limit` (the service's request
+    /// timeout), after which the stream ends.
+    pub fn with_read_limit(self, limit: std::time::Duration) -> Self {
+        match self {
+            Self::Streamed(chunks) => Self::Streamed(Chunks {
+                read_limit: limit,
+                ..chunks
+            }),
+            whole @ Self::Whole(_) => whole,
+        }
+    }
 }
 
 impl IntoResponse for Payload {
@@ -116,7 +128,15 @@ pub struct Chunks {
     /// Bytes, as verified.
     len: u64,
     sha256: String,
+    /// The longest a chunk's query may take (the database's wait, a lock or a pool that has no
+    /// connection to give) before the stream ends: the response has begun, so the service's
+    /// stall can no longer be a `503`, and a transfer that never ends would hold its
+    /// connection for as long as the database stalls.
+    read_limit: std::time::Duration,
 }
+
+/// A chunk's time limit unless the service sets its own (its request timeout's default).
+pub const CHUNK_READ_LIMIT: std::time::Duration = std::time::Duration::from_secs(30);
 
 /// Why a stream ended before its last byte.
 #[derive(Debug, thiserror::Error)]
@@ -127,6 +147,8 @@ pub enum StreamError {
     Gone,
     #[error("the result's bytes changed while they were sent")]
     Changed,
+    #[error("the database did not answer a chunk of the result within {limit_s} s")]
+    Stalled { limit_s: f64 },
 }
 
 fn columns(form: ResultForm) -> (&'static str, &'static str) {
@@ -391,6 +413,7 @@ pub async fn open(
         size: chunk_bytes(len).min(budget.chunk_bytes()),
         len,
         sha256,
+        read_limit: CHUNK_READ_LIMIT,
     }))))
 }
 
@@ -559,8 +582,12 @@ impl Chunks {
             let c = &s.chunks;
             // the chunk's share of the memory budget, held until the chunk has been written
             let permit = c.budget.take(c.size).await;
-            let bytes = chunk(&c.pool, &c.input_hash, c.form, s.next, c.size)
-                .await?
+            let read = chunk(&c.pool, &c.input_hash, c.form, s.next, c.size);
+            let bytes = tokio::time::timeout(c.read_limit, read)
+                .await
+                .map_err(|_| StreamError::Stalled {
+                    limit_s: c.read_limit.as_secs_f64(),
+                })??
                 .flatten()
                 .ok_or(StreamError::Gone)?;
             s.next += 1;

@@ -73,3 +73,166 @@ async fn a_client_that_does_not_send_its_body_in_time_is_408() {
         "{answer}"
     );
 }
+
+/// A stored result whose database stalls in the middle of its transfer (a lock on the results
+/// table, taken once the response has begun): the stream ends within the request timeout, short
+/// of its Content-Length, instead of holding the connection for as long as the lock is held.
+/// PostgreSQL only: on SQLite a reader is never blocked by another connection's lock (WAL).
+#[tokio::test]
+async fn a_database_stalled_in_the_middle_of_a_streamed_result_ends_the_transfer() {
+    if crate::helpers::postgres_url().is_none() {
+        eprintln!(
+            "skipped on SQLite (its readers are never blocked by a lock); the PostgreSQL pass runs it"
+        );
+        return;
+    }
+    let app = crate::helpers::spawn_app_configured(|c| {
+        c.request_timeout = Duration::from_secs(1);
+        // one 64 KiB chunk at a time, so that the transfer has many chunks still to read
+        c.chunk_budget_bytes = 64 << 10;
+    });
+    let id = app.submit(&crate::docs::long(1, 41)).await["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let done = app.wait_terminal(&id, Duration::from_secs(60)).await;
+    assert_eq!(done["status"], "succeeded", "{done}");
+    let mut response = reqwest::Client::new()
+        .get(app.url(&format!("/v1/analyses/{id}/results")))
+        .send()
+        .await
+        .unwrap();
+    assert_eq!(response.status(), 200);
+    let len = response.content_length().expect("a Content-Length");
+    let first = response.chunk().await.unwrap().expect("a first chunk");
+    let pool = connect(&app.database).await;
+    let mut holder = pool.acquire().await.unwrap();
+    for sql in ["BEGIN", "LOCK TABLE results IN ACCESS EXCLUSIVE MODE"] {
+        sqlx::query(sql).execute(&mut *holder).await.unwrap();
+    }
+    let asked = Instant::now();
+    let read = tokio::time::timeout(Duration::from_secs(15), async {
+        let mut got = first.len() as u64;
+        loop {
+            match response.chunk().await {
+                Ok(Some(c)) => got += c.len() as u64,
+                Ok(None) => return Ok(got),
+                Err(_) => return Err(got),
+            }
+        }
+    })
+    .await;
+    let waited = asked.elapsed();
+    sqlx::query("ROLLBACK").execute(&mut *holder).await.unwrap();
+    match read {
+        Ok(Err(got)) => assert!(got < len, "{got} of {len} bytes"),
+        Ok(Ok(got)) => panic!("the whole result arrived ({got} of {len} bytes) past the lock"),
+        Err(_) => panic!("the transfer still waited on the lock after {waited:?}"),
+    }
+    assert!(waited < Duration::from_secs(10), "{waited:?}");
+    // the result is served whole once the lock is gone
+    let whole = app
+        .get(&format!("/v1/analyses/{id}/results"))
+        .await
+        .bytes()
+        .await
+        .unwrap();
+    assert_eq!(whole.len() as u64, len);
+}
+
+/// Every write path, and readiness, while another client of the database holds every table:
+/// each answers within the request timeout, `503` with `Retry-After` (the service's wait),
+/// never `408` and never past the time limit.
+#[tokio::test]
+async fn every_write_path_under_a_held_lock_is_503_with_retry_after_within_the_time_limit() {
+    let app = crate::helpers::spawn_app_configured(|c| {
+        c.request_timeout = Duration::from_secs(1);
+    });
+    // a finished analysis to delete, before the lock
+    let finished = app.submit(&crate::docs::quick_tagged(51)).await;
+    let finished = finished["id"].as_str().unwrap().to_string();
+    assert_eq!(
+        app.wait_terminal(&finished, Duration::from_secs(30)).await["status"],
+        "succeeded"
+    );
+    let blade = json!({"name": "held", "type": "typical_section", "semichord_m": 1.0,
+        "elastic_axis_a_h": -0.2, "static_unbalance_x_alpha": 0.1,
+        "radius_of_gyration_squared": 0.24, "mass_ratio": 20.0,
+        "plunge_frequency_rad_s": 0.4, "pitch_frequency_rad_s": 1.0});
+    let study = json!({"base": crate::docs::quick(), "variants": [{}, {"airspeed_m_s": 61.0}]});
+    let pool = connect(&app.database).await;
+    let mut holder = pool.acquire().await.unwrap();
+    let locks: &[&str] = match app.database {
+        Database::Sqlite(_) => &["BEGIN IMMEDIATE"],
+        Database::Postgres(_) => &[
+            "BEGIN",
+            "LOCK TABLE analyses, results, studies, study_members, blades, rotors, \
+             idempotency_keys, study_idempotency_keys, storage_probe IN EXCLUSIVE MODE",
+        ],
+    };
+    for sql in locks {
+        sqlx::query(*sql).execute(&mut *holder).await.unwrap();
+    }
+    let client = reqwest::Client::builder()
+        .timeout(Duration::from_secs(20))
+        .build()
+        .unwrap();
+    let requests = [
+        (
+            "POST /v1/studies",
+            client.post(app.url("/v1/studies")).json(&study),
+        ),
+        (
+            "POST /v1/blades",
+            client.post(app.url("/v1/blades")).json(&blade),
+        ),
+        (
+            "DELETE /v1/analyses/{id}",
+            client.delete(app.url(&format!("/v1/analyses/{finished}"))),
+        ),
+        (
+            "POST /v1/analyses with an Idempotency-Key",
+            client
+                .post(app.url("/v1/analyses"))
+                .header("idempotency-key", "held-lock-1")
+                .json(&crate::docs::quick_tagged(52)),
+        ),
+        (
+            "POST /v1/studies with an Idempotency-Key",
+            client
+                .post(app.url("/v1/studies"))
+                .header("idempotency-key", "held-lock-2")
+                .json(&study),
+        ),
+    ];
+    for (what, request) in requests {
+        let asked = Instant::now();
+        let response = request.send().await.unwrap();
+        let waited = asked.elapsed();
+        let status = response.status().as_u16();
+        assert_eq!(status, 503, "{what}: {status}");
+        assert!(response.headers().contains_key("retry-after"), "{what}");
+        // the request's time limit (1 s), not the database's lock timeout (10 s)
+        assert!(waited < Duration::from_secs(5), "{what}: {waited:?}");
+    }
+    // readiness reads and writes its probe: ready or 503 with Retry-After, within the limit
+    let asked = Instant::now();
+    let ready = client.get(app.url("/readyz")).send().await.unwrap();
+    assert!(
+        asked.elapsed() < Duration::from_secs(5),
+        "{:?}",
+        asked.elapsed()
+    );
+    match ready.status().as_u16() {
+        200 => {}
+        503 => assert!(ready.headers().contains_key("retry-after")),
+        other => panic!("/readyz: {other}"),
+    }
+    sqlx::query("ROLLBACK").execute(&mut *holder).await.unwrap();
+    drop(holder);
+    assert_eq!(
+        app.post_json("/v1/blades", &blade).await.status(),
+        201,
+        "the same write once the lock is gone"
+    );
+}

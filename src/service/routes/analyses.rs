@@ -392,7 +392,7 @@ async fn streamed(
 ) -> Result<(AnalysisRow, Option<Payload>), Problem> {
     let row = succeeded(shared, id).await?;
     let read = result_stream::open(&shared.pool, &shared.chunk_budget, &row.input_hash, form).await;
-    let body = found(&row.id, read)?;
+    let body = found(&row.id, read)?.map(|p| p.with_read_limit(shared.config.request_timeout));
     Ok((row, body))
 }
 
