@@ -614,6 +614,23 @@ mod tests {
             "calibrated_flutter_sweep": {"rotor": {"blade_count": 4}}
         });
         assert_eq!(CalibrationSummary::of(&json!({"analysis": "modes"})), None);
+        // from the stored text, the same summary, with the rest of the answer skipped unbuilt:
+        // a number no tree of values can hold, where the answer's iterations would be
+        let text = answer.to_string();
+        let stored = format!(
+            "{}, \"iterations\": [{}]}}",
+            text.trim_end_matches('}'),
+            vec!["{\"cost\": 1e400}"; 1000].join(",")
+        );
+        assert!(serde_json::from_str::<serde_json::Value>(&stored).is_err());
+        assert_eq!(
+            CalibrationSummary::of_text(&stored).unwrap(),
+            CalibrationSummary::of(&answer)
+        );
+        assert_eq!(
+            CalibrationSummary::of_text(r#"{"analysis": "modes", "x": 1e400}"#).unwrap(),
+            None
+        );
         let members = [
             MemberResult {
                 index: 0,

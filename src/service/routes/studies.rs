@@ -538,9 +538,8 @@ async fn member_result(shared: &Shared, m: &MemberRow) -> Result<MemberResult, P
                         .await
                         .map_err(Problem::from)?;
                 if let Some(text) = member_form(shared, m, hash, ResultForm::Json).await? {
-                    let answer = serde_json::from_str::<Value>(&text)
+                    calibration = study::CalibrationSummary::of_text(&text)
                         .map_err(|e| Problem::damaged(&m.analysis_id, e))?;
-                    calibration = study::CalibrationSummary::of(&answer);
                 }
             }
         }

@@ -32,7 +32,57 @@ pub struct CalibrationSummary {
     pub onsets: Vec<Map<String, Value>>,
 }
 
+/// The parts of a stored answer that [`CalibrationSummary::of`] reads; serde skips every other
+/// field without building it, so that the summary of a member whose answer is megabytes (its
+/// iterations, its calibrated documents) holds the stored text and these few values, never the
+/// answer's whole tree (several times the text).
+#[derive(Debug, serde::Deserialize, serde::Serialize)]
+struct SummaryFields {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    converged: Option<Value>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    cost: Option<Value>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    variables: Option<Value>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    onset_targets: Option<Value>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    calibrated_flutter_sweep: Option<SweepFields>,
+}
+
+#[derive(Debug, serde::Deserialize, serde::Serialize)]
+struct SweepFields {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    rotor: Option<RotorFields>,
+}
+
+#[derive(Debug, serde::Deserialize, serde::Serialize)]
+struct RotorFields {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    blade_count: Option<Value>,
+}
+
+/// An answer's `analysis`, and nothing else of it.
+#[derive(Debug, serde::Deserialize)]
+struct KindField {
+    #[serde(default)]
+    analysis: Option<Value>,
+}
+
 impl CalibrationSummary {
+    /// From a calibration's stored answer, building only the fields the summary reads (the
+    /// same summary as [`Self::of`] of the whole answer); `None` for any other analysis.
+    pub fn of_text(text: &str) -> Result<Option<Self>, serde_json::Error> {
+        let kind: KindField = serde_json::from_str(text)?;
+        if kind.analysis.as_ref().and_then(Value::as_str) != Some("calibration") {
+            return Ok(None);
+        }
+        let fields: SummaryFields = serde_json::from_str(text)?;
+        let mut answer = serde_json::to_value(fields)?;
+        answer["analysis"] = json!("calibration");
+        Ok(Self::of(&answer))
+    }
+
     /// From a calibration's answer; `None` for any other analysis.
     pub fn of(answer: &Value) -> Option<Self> {
         if answer.get("analysis").and_then(Value::as_str) != Some("calibration") {
