@@ -233,3 +233,79 @@ async fn when_every_connection_waits_on_the_service_a_new_one_is_503_with_retry_
     assert_eq!(poll.await.unwrap().expect("answered"), 200);
     assert_eq!(app.get("/healthz").await.status(), 200);
 }
+
+#[tokio::test]
+async fn readers_that_stopped_reading_at_the_connection_limit_give_way_to_a_submission() {
+    let app = spawn_app_with(Arc::new(FakeEngine), |c| {
+        c.workers = 1;
+        c.max_connections = 3;
+        c.write_timeout = Duration::from_secs(30);
+    });
+    // a CSV of about 10 MB: more than the kernel's buffers on both ends hold
+    let setup = fresh_client(Duration::from_secs(30));
+    let submitted: Value = setup
+        .post(app.url("/v1/analyses"))
+        .json(&json!({ "analysis": "fake", "points": 1_500_000 }))
+        .send()
+        .await
+        .unwrap()
+        .json()
+        .await
+        .unwrap();
+    let id = submitted["id"].as_str().expect("an analysis").to_string();
+    let started = Instant::now();
+    loop {
+        let body: Value = setup
+            .get(app.url(&format!("/v1/analyses/{id}")))
+            .send()
+            .await
+            .unwrap()
+            .json()
+            .await
+            .unwrap();
+        if body["status"] == "succeeded" {
+            break;
+        }
+        assert!(started.elapsed() < Duration::from_secs(30), "{body}");
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+    // three readers over a 4 KiB receive window that never read
+    let mut readers = Vec::new();
+    for _ in 0..3 {
+        let socket = tokio::net::TcpSocket::new_v4().unwrap();
+        socket.set_recv_buffer_size(4096).unwrap();
+        let address = app.address.trim_start_matches("http://").parse().unwrap();
+        let mut stream = socket.connect(address).await.unwrap();
+        stream
+            .write_all(
+                format!("GET /v1/analyses/{id}/results.csv HTTP/1.1\r\nHost: test\r\n\r\n")
+                    .as_bytes(),
+            )
+            .await
+            .unwrap();
+        readers.push(stream);
+    }
+    // their writes block, for longer than a transfer's pause (listen::CLIENT_WAIT_MS)
+    tokio::time::sleep(Duration::from_millis(800)).await;
+    let client = fresh_client(Duration::from_secs(3));
+    let asked = Instant::now();
+    let accepted = client
+        .post(app.url("/v1/analyses"))
+        .json(&json!({ "analysis": "fake", "points": 1 }))
+        .send()
+        .await
+        .expect("a submission at the limit is answered");
+    assert_eq!(accepted.status(), 202);
+    let health = client
+        .get(app.url("/healthz"))
+        .send()
+        .await
+        .expect("answered");
+    assert_eq!(health.status(), 200);
+    assert!(
+        asked.elapsed() < Duration::from_secs(2),
+        "{:?}",
+        asked.elapsed()
+    );
+    drop(readers);
+}
