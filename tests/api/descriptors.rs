@@ -40,23 +40,13 @@ async fn trickling_body(app: &TestApp) -> TcpStream {
     stream
 }
 
-#[tokio::test]
-async fn trickling_bodies_at_the_connection_limit_give_way_to_a_submission_and_healthz() {
-    let app = spawn_app_with(Arc::new(FakeEngine), |c| {
-        c.max_connections = 4;
-        c.request_timeout = Duration::from_secs(20);
-    });
-    let mut held = Vec::new();
-    for _ in 0..4 {
-        held.push(trickling_body(&app).await);
-    }
-    // longer than a transfer's pause (listen::CLIENT_WAIT_MS)
-    tokio::time::sleep(Duration::from_millis(500)).await;
+/// A submission and `/healthz`, each on a new connection, are answered within 2 s.
+async fn submission_and_healthz_answered(app: &TestApp, document: &Value) {
     let client = fresh_client(Duration::from_secs(3));
     let asked = Instant::now();
     let submitted = client
         .post(app.url("/v1/analyses"))
-        .json(&json!({ "analysis": "fake", "points": 1 }))
+        .json(document)
         .send()
         .await
         .expect("a submission at the limit is answered");
@@ -72,6 +62,21 @@ async fn trickling_bodies_at_the_connection_limit_give_way_to_a_submission_and_h
         "{:?}",
         asked.elapsed()
     );
+}
+
+#[tokio::test]
+async fn trickling_bodies_at_the_connection_limit_give_way_to_a_submission_and_healthz() {
+    let app = spawn_app_with(Arc::new(FakeEngine), |c| {
+        c.max_connections = 4;
+        c.request_timeout = Duration::from_secs(20);
+    });
+    let mut held = Vec::new();
+    for _ in 0..4 {
+        held.push(trickling_body(&app).await);
+    }
+    // longer than a transfer's pause (listen::CLIENT_WAIT_MS)
+    tokio::time::sleep(Duration::from_millis(500)).await;
+    submission_and_healthz_answered(&app, &json!({ "analysis": "fake", "points": 1 })).await;
     drop(held);
 }
 
@@ -287,25 +292,6 @@ async fn readers_that_stopped_reading_at_the_connection_limit_give_way_to_a_subm
     }
     // their writes block, for longer than a transfer's pause (listen::CLIENT_WAIT_MS)
     tokio::time::sleep(Duration::from_millis(800)).await;
-    let client = fresh_client(Duration::from_secs(3));
-    let asked = Instant::now();
-    let accepted = client
-        .post(app.url("/v1/analyses"))
-        .json(&json!({ "analysis": "fake", "points": 1 }))
-        .send()
-        .await
-        .expect("a submission at the limit is answered");
-    assert_eq!(accepted.status(), 202);
-    let health = client
-        .get(app.url("/healthz"))
-        .send()
-        .await
-        .expect("answered");
-    assert_eq!(health.status(), 200);
-    assert!(
-        asked.elapsed() < Duration::from_secs(2),
-        "{:?}",
-        asked.elapsed()
-    );
+    submission_and_healthz_answered(&app, &json!({ "analysis": "fake", "points": 1 })).await;
     drop(readers);
 }

@@ -183,28 +183,15 @@ async fn every_number_of_a_calibration_is_bounded_targets_and_variables_included
     }
 }
 
-fn section() -> Value {
-    json!({
-        "analysis": "flutter_sweep",
-        "blade": {"type": "typical_section", "semichord_m": 1.0, "elastic_axis_a_h": -0.2,
-                  "static_unbalance_x_alpha": 0.1, "radius_of_gyration_squared": 0.24,
-                  "mass_ratio": 20.0, "plunge_frequency_rad_s": 0.4,
-                  "pitch_frequency_rad_s": 1.0},
-        "density_kg_m3": 1.225,
-        "sweep": {"unit": "m_s", "from": 0.5, "to": 3.0, "count": 11},
-        "aero_models": ["wagner"]
-    })
-}
-
 #[tokio::test]
 async fn every_number_of_a_study_is_bounded_patches_grid_values_and_ranges_included() {
     let app = crate::helpers::spawn_app_configured(|c| c.workers = 1);
     let patches = json!({
-        "base": section(),
+        "base": crate::studies::section(),
         "variants": [{"blade": {"mass_ratio": 10.0}}, {"sweep": {"to": 2.5}}]
     });
     every_number_bounded(&app, "/v1/studies", &patches).await;
-    let mut base = section();
+    let mut base = crate::studies::section();
     base["design_variables"] = json!([
         {"name": "ka", "property": "torsion_stiffness", "operation": "scale", "value": 1.0}
     ]);

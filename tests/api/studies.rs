@@ -14,7 +14,7 @@ use crate::helpers::{TestApp, expect_problem, spawn_app, spawn_app_configured};
 
 /// The HP-1 typical section (examples/typical-section-hp1.json) on a short airspeed sweep with
 /// one model: a flutter onset in range, milliseconds of computing.
-fn section() -> Value {
+pub fn section() -> Value {
     json!({
         "analysis": "flutter_sweep",
         "blade": {"type": "typical_section", "semichord_m": 1.0, "elastic_axis_a_h": -0.2,
