@@ -4192,11 +4192,12 @@ paths:
           maximum: 100
           minimum: 1
           type: integer
-      - description: The id of the last item of the previous page (see `next`).
+      - description: The id of the last item of the previous page (see `next`); anything that is not an id is a 400.
         in: query
         name: before
         required: false
         schema:
+          format: uuid
           type: string
       responses:
         '200':
@@ -4588,11 +4589,12 @@ paths:
           maximum: 100
           minimum: 1
           type: integer
-      - description: The id of the last item of the previous page (see `next`).
+      - description: The id of the last item of the previous page (see `next`); anything that is not an id is a 400.
         in: query
         name: before
         required: false
         schema:
+          format: uuid
           type: string
       responses:
         '200':
@@ -4715,11 +4717,12 @@ paths:
           maximum: 100
           minimum: 1
           type: integer
-      - description: The id of the last item of the previous page (see `next`).
+      - description: The id of the last item of the previous page (see `next`); anything that is not an id is a 400.
         in: query
         name: before
         required: false
         schema:
+          format: uuid
           type: string
       responses:
         '200':
@@ -4848,11 +4851,12 @@ paths:
           maximum: 100
           minimum: 1
           type: integer
-      - description: The id of the last item of the previous page (see `next`).
+      - description: The id of the last item of the previous page (see `next`); anything that is not an id is a 400.
         in: query
         name: before
         required: false
         schema:
+          format: uuid
           type: string
       responses:
         '200':

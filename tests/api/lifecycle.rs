@@ -124,4 +124,20 @@ async fn the_list_is_newest_first_and_paginated() {
         next = page["next"].as_str().map(str::to_string);
     }
     assert_eq!(seen, ids);
+    // A cursor that is not an item's id is refused on every list, not answered as the first
+    // page; the same id in upper case is the same cursor.
+    for list in ["/v1/analyses", "/v1/blades", "/v1/rotors", "/v1/studies"] {
+        let response = app
+            .get(&format!("{list}?limit=2&before=not-a-cursor"))
+            .await;
+        assert_eq!(response.status(), 400, "{list}");
+    }
+    let upper = app
+        .get(&format!(
+            "/v1/analyses?limit=2&before={}",
+            ids[1].to_uppercase()
+        ))
+        .await;
+    let page: Value = upper.json().await.unwrap();
+    assert_eq!(page["items"][0]["id"], ids[2].as_str());
 }

@@ -302,7 +302,7 @@ pub async fn cancel(
     tag = "analyses",
     operation_id = "listAnalyses",
     summary = "List analyses, newest first",
-    params(("limit" = Option<i64>, Query, description = "Items per page (default 20)."), ("before" = Option<String>, Query, description = "The id of the last item of the previous page (see `next`).")),
+    params(("limit" = Option<i64>, Query, description = "Items per page (default 20)."), ("before" = Option<uuid::Uuid>, Query, description = "The id of the last item of the previous page (see `next`); anything that is not an id is a 400.")),
     responses(
         (status = 401, response = crate::service::openapi::responses::Unauthorized),
         (status = 200, description = "One page.", body = crate::service::openapi::schemas::AnalysisPage),
@@ -314,7 +314,7 @@ pub async fn list(
     QueryParams(page): QueryParams<PageParams>,
 ) -> Result<Json<Value>, Problem> {
     let limit = page.limit()?;
-    let rows = queue::list(&shared.pool, page.before.as_deref(), limit).await?;
+    let rows = queue::list(&shared.pool, page.before()?.as_deref(), limit).await?;
     let items = rows.iter().map(|r| (r.id.as_str(), view(&shared, r)));
     Ok(Json(page.page("/v1/analyses", limit, items)))
 }

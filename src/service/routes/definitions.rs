@@ -148,7 +148,7 @@ pub async fn list(
     page: PageParams,
 ) -> Result<Json<Value>, Problem> {
     let limit = page.limit()?;
-    let rows = store::list(&shared.pool, kind, page.before.as_deref(), limit).await?;
+    let rows = store::list(&shared.pool, kind, page.before()?.as_deref(), limit).await?;
     let items = rows.iter().map(|r| (r.id.as_str(), summary(kind, r)));
     Ok(Json(page.page(base(kind), limit, items)))
 }
@@ -227,7 +227,7 @@ macro_rules! definition_routes {
             tag = "definitions",
             operation_id = $list_id,
             summary = $list_summary,
-            params(("limit" = Option<i64>, Query, description = "Items per page (default 20)."), ("before" = Option<String>, Query, description = "The id of the last item of the previous page (see `next`).")),
+            params(("limit" = Option<i64>, Query, description = "Items per page (default 20)."), ("before" = Option<uuid::Uuid>, Query, description = "The id of the last item of the previous page (see `next`); anything that is not an id is a 400.")),
             responses(
                 (status = 401, response = crate::service::openapi::responses::Unauthorized),
                 (status = 200, description = "One page.", body = crate::service::openapi::schemas::DefinitionPage),

@@ -41,6 +41,29 @@ impl PageParams {
         }
     }
 
+    /// The cursor: the id of the previous page's last item, as its `next` link gives it
+    /// (hyphenated lower case, the form ids are stored in). Anything else is a 400: compared
+    /// as text, it would silently answer some other page (the first, for most strings).
+    pub fn before(&self) -> Result<Option<String>, Problem> {
+        self.before
+            .as_deref()
+            .map(|b| {
+                uuid::Uuid::parse_str(b)
+                    .map(|u| u.hyphenated().to_string())
+                    .map_err(|_| {
+                        Problem::new(
+                            Kind::BadRequest,
+                            format!(
+                                "before must be the id of the previous page's last item, as \
+                                 its next link gives it (got {:?})",
+                                b.chars().take(64).collect::<String>()
+                            ),
+                        )
+                    })
+            })
+            .transpose()
+    }
+
     /// The link to the page after one whose last id is `last`, when the page was full.
     pub fn next(&self, base: &str, limit: i64, count: usize, last: Option<&str>) -> Option<String> {
         match last {

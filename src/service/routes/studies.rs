@@ -469,7 +469,7 @@ pub async fn cancel(
     tag = "studies",
     operation_id = "listStudies",
     summary = "List studies, newest first (without their member lists)",
-    params(("limit" = Option<i64>, Query, description = "Items per page (default 20)."), ("before" = Option<String>, Query, description = "The id of the last item of the previous page (see `next`).")),
+    params(("limit" = Option<i64>, Query, description = "Items per page (default 20)."), ("before" = Option<uuid::Uuid>, Query, description = "The id of the last item of the previous page (see `next`); anything that is not an id is a 400.")),
     responses(
         (status = 401, response = crate::service::openapi::responses::Unauthorized),
         (status = 200, description = "One page.", body = StudyPage),
@@ -481,7 +481,7 @@ pub async fn list(
     QueryParams(page): QueryParams<PageParams>,
 ) -> Result<Json<StudyPage>, Problem> {
     let limit = page.limit()?;
-    let rows = study_store::list(&shared.pool, page.before.as_deref(), limit).await?;
+    let rows = study_store::list(&shared.pool, page.before()?.as_deref(), limit).await?;
     let mut items = Vec::with_capacity(rows.len());
     for row in &rows {
         let members = study_store::members(&shared.pool, &row.id).await?;
