@@ -246,7 +246,7 @@ fn check(name: &str, dense: &Value, fast: &Value, range: f64, step: f64) -> [u64
         counts[3],
         counts[4],
         counts[5],
-        items(&fast, "onsets").len()
+        items(fast, "onsets").len()
     );
     counts
 }
