@@ -18,7 +18,7 @@ use crate::service::admission::{self, Definitions};
 use crate::service::digest::canonical;
 use crate::service::extract::{JsonBody, QueryParams};
 use crate::service::integrity::{self, ReadFailure};
-use crate::service::problem::Problem;
+use crate::service::problem::{Kind, Problem};
 use crate::service::queue::{self, CancelOutcome, ResultForm};
 use crate::service::result_stream;
 use crate::service::retention;
@@ -580,8 +580,8 @@ type RowsText = fn(&[String], &[serde_json::Map<String, Value>], bool) -> String
 
 /// A study's table, sent member by member: a second pass reads each member's onsets again,
 /// one at a time, and sends its rows, so that a connection holds one member's onsets, not the
-/// study's. A member that cannot be read now (deleted meanwhile) ends the stream, which the
-/// client sees as an incomplete chunked transfer.
+/// study's. A member that cannot be read now (deleted meanwhile, or not within the request
+/// timeout) ends the stream, which the client sees as an incomplete chunked transfer.
 fn member_rows_stream(
     shared: Arc<Shared>,
     members: Vec<MemberRow>,
@@ -601,7 +601,22 @@ fn member_rows_stream(
             let Some(m) = m else {
                 return Ok(None);
             };
-            let member = member_result(&shared, &m).await?;
+            // the response has begun, so a stalled database can no longer be a 503: each
+            // member's read has the request timeout, as a streamed result's chunks do
+            // (crate::service::result_stream), after which the transfer ends
+            let limit = shared.config.request_timeout;
+            let member = tokio::time::timeout(limit, member_result(&shared, &m))
+                .await
+                .map_err(|_| {
+                    Problem::new(
+                        Kind::ServerTimeout,
+                        format!(
+                            "the database did not answer member {} within {} s",
+                            m.index,
+                            limit.as_secs_f64()
+                        ),
+                    )
+                })??;
             let rows = study::member_rows(row_form, &axes, &names, &member);
             let text = line(&columns, &rows, any);
             any = any || !rows.is_empty();
