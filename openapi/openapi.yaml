@@ -415,6 +415,8 @@ components:
         collective_deg:
           description: Collective pitch of the test, degrees (turns the principal axes).
           format: double
+          maximum: 45.0
+          minimum: -45.0
           type: number
         damping_targets:
           description: Measured damping ratios under a model, read on `flutter_sweep`'s rotor.
@@ -434,16 +436,21 @@ components:
           - type: 'null'
         max_iterations:
           description: Trial steps of the fit, at most (1 to 200, default 50).
-          minimum: 0
+          maximum: 200
+          minimum: 1
           type: integer
         nominal_rad_s:
           description: Nominal rotor speed of targets given in per cent of it.
           format: double
+          maximum: 100000.0
+          minimum: 1e-10
           type:
           - number
           - 'null'
         nominal_rpm:
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type:
           - number
           - 'null'
@@ -622,8 +629,8 @@ components:
           description: A model the `flutter_sweep` section runs.
         damping_ratio:
           description: |-
-            ζ = −Re s/|s|, a fraction of critical (0.02 is 2 %), not zero: the residual is
-            relative to it.
+            ζ = −Re s/|s|, a fraction of critical (0.02 is 2 %) in (−1, 1), not zero: the
+            residual is relative to it.
           format: double
           type: number
         inter_blade_phase_index:
@@ -636,12 +643,16 @@ components:
           type: string
         rotor_speed:
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type: number
         rotor_speed_unit:
           $ref: '#/components/schemas/RotorSpeedUnit'
         weight:
           description: Weight of the relative residual (default 1).
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type: number
       required:
       - mode
@@ -1549,6 +1560,8 @@ components:
           description: The values of its `value`, in order.
           items:
             format: double
+            maximum: 1000000.0
+            minimum: -1000000.0
             type: number
           type: array
       required:
@@ -2629,10 +2642,14 @@ components:
           $ref: '#/components/schemas/OnsetKind'
         percent_nominal:
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type: number
         weight:
           description: Weight of the relative residual (default 1).
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type: number
       required:
       - aero_model
@@ -3902,6 +3919,8 @@ components:
             The measured frequency (in vacuo, or the damped frequency under `aero_model`), in
             `frequency_unit`.
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type: number
         frequency_unit:
           $ref: '#/components/schemas/FrequencyUnit'
@@ -3919,12 +3938,16 @@ components:
           type: string
         rotor_speed:
           format: double
+          maximum: 1000000.0
+          minimum: 0
           type: number
         rotor_speed_unit:
           $ref: '#/components/schemas/RotorSpeedUnit'
         weight:
           description: Weight of the relative residual (default 1).
           format: double
+          maximum: 1000000.0
+          minimum: 1e-9
           type: number
       required:
       - mode

@@ -42,6 +42,7 @@ fn the_committed_openapi_yaml_is_what_the_code_generates() {
 
 use rotorflutter::analysis::AnalysisDocument;
 use rotorflutter::service::openapi::bounds::{Bound, RULES, Target};
+use rotorflutter::service::study;
 use serde_json::{Value, json};
 
 fn station(radius_m: f64) -> Value {
@@ -181,6 +182,33 @@ fn response_strip(trim: (&str, f64)) -> Value {
     })
 }
 
+/// A shipped calibration, with every optional number the rules bound given explicitly.
+fn calibration(name: &str) -> Value {
+    let path = format!("{}/examples/{name}", env!("CARGO_MANIFEST_DIR"));
+    let mut doc: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    doc["max_iterations"] = json!(50);
+    for list in ["targets", "damping_targets", "onset_targets"] {
+        for target in doc
+            .get_mut(list)
+            .and_then(Value::as_array_mut)
+            .into_iter()
+            .flatten()
+        {
+            target["weight"] = json!(1.0);
+        }
+    }
+    doc
+}
+
+/// A study of the typical section over a grid of one variable that the base does not define.
+fn grid_study() -> Value {
+    json!({
+        "base": typical_section(("mass_ratio", 20.0)),
+        "grid": [{"name": "xa", "property": "cg_position", "operation": "offset",
+                  "values": [0.0, 0.01]}]
+    })
+}
+
 /// Where each schema is found in the sample documents: (document, pointer of the object).
 fn instances(schema: &str) -> Vec<(Value, &'static str)> {
     let rotors = || {
@@ -238,6 +266,27 @@ fn instances(schema: &str) -> Vec<(Value, &'static str)> {
             at(vec![response_strip(("pitch_deg", 8.0))], "/frequencies"),
         ]
         .concat(),
+        "Calibration" => [
+            at(
+                vec![calibration("calibration-hingeless-synthetic.json")],
+                "",
+            ),
+            at(vec![calibration("calibration-7ad-class.json")], ""),
+        ]
+        .concat(),
+        "Target" => at(
+            vec![calibration("calibration-hingeless-synthetic.json")],
+            "/targets/0",
+        ),
+        "DampingTarget" => at(
+            vec![calibration("calibration-7ad-damping-synthetic.json")],
+            "/damping_targets/0",
+        ),
+        "OnsetTarget" => at(
+            vec![calibration("calibration-7ad-class.json")],
+            "/onset_targets/0",
+        ),
+        "GridAxis" => at(vec![grid_study()], "/grid/0"),
         other => panic!("no sample document holds a {other}: add one to instances()"),
     }
 }
@@ -245,6 +294,13 @@ fn instances(schema: &str) -> Vec<(Value, &'static str)> {
 /// The pointers of the validator's errors for `doc` (a document that does not parse names
 /// the field serde stopped at).
 fn error_pointers(doc: &Value) -> Vec<String> {
+    if doc.get("base").is_some() {
+        // a study: its request and its axes, which the service checks before the members
+        let expanded = study::parse(doc.clone()).and_then(|r| study::expand(&r).map(drop));
+        return expanded.err().map_or_else(Vec::new, |errors| {
+            errors.0.into_iter().map(|e| e.pointer).collect()
+        });
+    }
     match AnalysisDocument::from_value(doc.clone()) {
         Ok(_) => Vec::new(),
         Err(errors) => errors.0.into_iter().map(|e| e.pointer).collect(),
@@ -324,8 +380,9 @@ fn every_bound_of_the_schemas_is_the_validators() {
                 assert!(
                     names(&error_pointers(&changed), &pointer),
                     "{schema}.{path} = {value} is outside the schema's {:?} but the validator \
-                     accepts it",
-                    rule.bound
+                     accepts it: {:?}",
+                    rule.bound,
+                    error_pointers(&changed)
                 );
             }
             for value in inside {

@@ -43,8 +43,8 @@ pub struct DampingTarget {
     /// 0 … N_b − 1 (default 0, the collective).
     #[serde(default)]
     pub inter_blade_phase_index: u32,
-    /// ζ = −Re s/|s|, a fraction of critical (0.02 is 2 %), not zero: the residual is
-    /// relative to it.
+    /// ζ = −Re s/|s|, a fraction of critical (0.02 is 2 %) in (−1, 1), not zero: the
+    /// residual is relative to it.
     pub damping_ratio: f64,
     /// Weight of the relative residual (default 1).
     #[serde(default = "super::one")]

@@ -8,6 +8,7 @@ use serde_json::{Value, json};
 
 use super::{GenerateError, missing};
 use crate::aero::airfoil::{MIN_POLAR_POINTS, POLAR_ALPHA_DEG, PROFILE_DRAG, ZERO_LIFT_ANGLE_DEG};
+use crate::analysis::calibration::MAX_ITERATIONS;
 use crate::analysis::definitions::{BLADE_COUNT, COLLECTIVE_DEG};
 use crate::analysis::flutter_sweep::{
     AIRSTREAM_PITCH_DEG, DAMPING_THRESHOLD, PERIODICITY_ITERATIONS, PERIODICITY_TOLERANCE,
@@ -22,7 +23,7 @@ use crate::structure::distributed::{
     CHORD_FRACTION, DAMPING_RATIO, MAX_ELEMENT_COUNT, PRECONE_DEG, TWIST_DEG,
 };
 use crate::structure::typical_section::ELASTIC_AXIS_A_H;
-use crate::validation::physical_range;
+use crate::validation::{DIMENSIONLESS_MAXIMUM, physical_range};
 
 /// What a bound applies to.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -293,6 +294,30 @@ pub const RULES: &[Rule] = &[
         Bound::Items(1, Some(MAX_FREQUENCIES as u64)),
     ),
     p("Frequencies", "values/items", Positive),
+    // calibration (the damping ratio's open (-1, 1) without zero and the indices below the
+    // rotor's blade count are in the fields' descriptions)
+    p(
+        "Calibration",
+        "collective_deg",
+        within(&modes::COLLECTIVE_DEG),
+    ),
+    p("Calibration", "nominal_rad_s", Positive),
+    p("Calibration", "nominal_rpm", Positive),
+    p("Calibration", "max_iterations", integer(1, MAX_ITERATIONS)),
+    p("Target", "rotor_speed", NonNegative),
+    p("Target", "frequency", Positive),
+    p("Target", "weight", Positive),
+    // under a model the speed lies in the flutter_sweep section's range, which starts above 0
+    p("DampingTarget", "rotor_speed", Positive),
+    p("DampingTarget", "weight", Positive),
+    p("OnsetTarget", "percent_nominal", Positive),
+    p("OnsetTarget", "weight", Positive),
+    // studies: a grid's values are a design variable's, dimensionless
+    p(
+        "GridAxis",
+        "values/items",
+        Bound::Within(-DIMENSIONLESS_MAXIMUM, DIMENSIONLESS_MAXIMUM),
+    ),
     // parameters
     Rule {
         target: Target::Parameter {
