@@ -136,9 +136,9 @@ fn divergence_comes_first_with_the_elastic_axis_behind_mid_chord() {
     let start = onsets_of(&out, "quasi_steady")[0];
     assert!(start.from_sweep_start && start.value == 0.5);
     assert!(out.warnings.iter().any(|w| w.contains("first sweep point")));
-    // Review finding 6(a): an onset from the sweep's start has no bracket to solve again; its
-    // check is skipped and says so, rather than finding the mode's re-stabilisation ("not
-    // found within 8 sweep steps").
+    // An onset from the sweep's start has no bracket to solve again; its check is skipped and
+    // says so, rather than finding the mode's re-stabilisation ("not
+    // found within the sweep's range of its bracket").
     let check = start.discretisation_check.as_ref().unwrap();
     assert_eq!(check.status, CheckStatus::Skipped, "{check:?}");
     assert!(check.reason.as_ref().unwrap().contains("first point"));
@@ -153,6 +153,37 @@ fn divergence_comes_first_with_the_elastic_axis_behind_mid_chord() {
         out.warnings
     );
     assert_no_unreported_instability(&out);
+}
+
+/// The same divergence on a fine grid around it (0.25 points a step): 4 more modes move it by
+/// almost 4 points, 16 of these steps, so the check's search widens beyond its first 8 steps
+/// and the onset is checked and refined to the value the coarse grid gives, not lost.
+#[test]
+fn a_fine_grid_checks_and_refines_7ad_likes_divergence_as_a_coarse_grid_does() {
+    let refined = |sweep: Value| {
+        let mut doc = example("7ad-like.json");
+        doc["aero_models"] = json!(["wagner"]);
+        doc["blade_phases"] = json!([0]);
+        doc["sweep"] = sweep;
+        let out = run_sweep(doc);
+        assert!(
+            !out.warnings.iter().any(|w| w.contains("lost the event")),
+            "{:?}",
+            out.warnings
+        );
+        let divergence = onsets_of(&out, "wagner")
+            .into_iter()
+            .find(|o| o.kind == InstabilityKind::Divergence)
+            .unwrap_or_else(|| panic!("{:?}", out.onsets));
+        let check = divergence.discretisation_check.as_ref().unwrap();
+        assert_eq!(check.status, CheckStatus::Checked, "{check:?}");
+        assert_eq!(check.refinement.last().unwrap().mode_count, 16, "{check:?}");
+        divergence.percent_nominal.unwrap()
+    };
+    let fine = refined(json!({"unit": "percent_nominal", "from": 176, "to": 188, "count": 49}));
+    let coarse = refined(json!({"unit": "percent_nominal", "from": 130, "to": 200, "count": 29}));
+    // each bisected to 1e-4 of its range
+    assert!((fine - coarse).abs() < 0.02, "fine {fine}, coarse {coarse}");
 }
 
 /// 7ad-like swept to 200 % under Wagner: the real root that crosses zero near 184 % is a

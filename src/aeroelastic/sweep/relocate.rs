@@ -16,8 +16,12 @@
 //!   the one followed before; the event is that root's Re s passing the neutral bound σ_0.
 //!
 //! From the start the variant is marched in steps of `step` (the sweep's spacing) forward, or
-//! backward if the event has already happened there, until the event is bracketed, at most
-//! [`MAX_STEPS`] steps; the bracket is then bisected to the sweep's tolerance (under the fast
+//! backward if the event has already happened there, until the event is bracketed: at most
+//! [`MAX_STEPS`] steps, then up to [`MAX_WIDENING_STEPS`] more, each twice the one before, and
+//! never further than the sweep's range from the start. A fine grid's spacing so does not
+//! narrow the search below what a discretisation can move an onset (7ad-like's divergence moves
+//! about 4 points with 4 more modes: 8 steps of a 65-point sweep over 40-200 %, but 12 of a
+//! 500-point one). The bracket is then bisected to the sweep's tolerance (under the fast
 //! solver refined by Illinois steps on the event's signed distance, `Illinois`). The root found
 //! on the unstable side must be of the nominal onset's kind (flutter, divergence,
 //! aerodynamic). An event not found within the march, or found as another kind, is
@@ -34,6 +38,11 @@ use crate::error::AnalysisError;
 
 /// Steps of the sweep's spacing that the variant's onset is searched for on either side.
 pub const MAX_STEPS: usize = 8;
+
+/// Further steps of the search once the spacing's have not bracketed the event, each twice
+/// the one before (the ninth is two spacings, the sixteenth 256): at most 518 spacings in all,
+/// and at most the sweep's range.
+pub const MAX_WIDENING_STEPS: usize = 8;
 
 /// What the variant gave.
 #[derive(Debug, Clone, PartialEq)]
@@ -152,10 +161,19 @@ pub fn relocate(
     let direction = if forward { 1.0 } else { -1.0 };
     let mut previous = first;
     let mut found = None;
-    for _ in 0..MAX_STEPS {
+    let reach = match settings.values.as_slice() {
+        [first, .., last] => (last - first).abs(),
+        _ => 0.0,
+    }
+    .max(MAX_STEPS as f64 * step);
+    let mut stride = step;
+    for k in 0..MAX_STEPS + MAX_WIDENING_STEPS {
         control.checkpoint()?;
-        let value = previous.result.value + direction * step;
-        if value <= 0.0 {
+        if k >= MAX_STEPS {
+            stride *= 2.0;
+        }
+        let value = previous.result.value + direction * stride;
+        if value <= 0.0 || (value - start).abs() > reach * (1.0 + 1e-9) {
             break;
         }
         let point = evaluate(variant, value)?;
@@ -175,9 +193,9 @@ pub fn relocate(
         previous = next;
     }
     let Some((clear, done)) = found else {
-        return Ok(Relocation::Lost(format!(
-            "not found within {MAX_STEPS} sweep steps of its bracket"
-        )));
+        return Ok(Relocation::Lost(
+            "not found within the sweep's range of its bracket".into(),
+        ));
     };
     // Order the bracket by the parameter; bisect, following from the lower end.
     let (mut lo, mut hi) = if forward {
