@@ -74,7 +74,7 @@ async fn a_client_that_stops_reading_a_large_result_is_closed_after_the_write_ti
 }
 
 /// A client that asks for `path` over a 4 KiB receive window and never reads it.
-async fn stalled_reader(app: &TestApp, path: &str) -> tokio::net::TcpStream {
+pub(crate) async fn stalled_reader(app: &TestApp, path: &str) -> tokio::net::TcpStream {
     let socket = tokio::net::TcpSocket::new_v4().unwrap();
     socket.set_recv_buffer_size(4096).unwrap();
     let address = app.address.trim_start_matches("http://").parse().unwrap();

@@ -236,3 +236,94 @@ async fn every_write_path_under_a_held_lock_is_503_with_retry_after_within_the_t
         "the same write once the lock is gone"
     );
 }
+
+/// A study's table whose database stalls once it has begun to be sent (its second pass reads
+/// each member again as it sends its rows): the stream ends within the request timeout,
+/// without its last chunk, instead of holding the connection for as long as the lock is held.
+/// The reader's 4 KiB window keeps the sender in the middle of the 10 MB table while the lock
+/// is taken: more than twice what the sender's socket buffer (at most 4 MiB) and hyper's
+/// write buffer can take ahead. PostgreSQL only, as above.
+#[tokio::test]
+async fn a_database_stalled_in_the_middle_of_a_study_table_ends_the_transfer() {
+    if crate::helpers::postgres_url().is_none() {
+        eprintln!(
+            "skipped on SQLite (its readers are never blocked by a lock); the PostgreSQL pass runs it"
+        );
+        return;
+    }
+    // each member's row carries its 100 kB patch
+    let note = "n".repeat(100_000);
+    let variants: Vec<_> = (1..=100)
+        .map(|k| json!({ "points": k, "note": note }))
+        .collect();
+    let request = json!({ "base": { "analysis": "fake", "points": 1 }, "variants": variants });
+    let app = spawn_app_with(Arc::new(FakeEngine), |c| {
+        c.workers = 1;
+        c.body_limit_bytes = 16 << 20;
+        c.request_timeout = Duration::from_secs(2);
+    });
+    let response = app.post_json("/v1/studies", &request).await;
+    assert_eq!(response.status(), 202);
+    let id = response.json::<serde_json::Value>().await.unwrap()["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let started = Instant::now();
+    while app
+        .get(&format!("/v1/studies/{id}"))
+        .await
+        .json::<serde_json::Value>()
+        .await
+        .unwrap()["done"]
+        != true
+    {
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "the study is not done"
+        );
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+    let path = format!("/v1/studies/{id}/results");
+    let whole = app.get(&path).await.bytes().await.unwrap();
+    assert!(whole.len() > 10_000_000, "{}", whole.len());
+    let mut reader = crate::stalled_readers::stalled_reader(&app, &path).await;
+    // the headers come after the first pass; the second is then sending, held by the window
+    let mut received = Vec::new();
+    let mut buf = vec![0u8; 64 << 10];
+    while !received.windows(4).any(|w| w == b"\r\n\r\n") {
+        let n = reader.read(&mut buf).await.unwrap();
+        assert!(n > 0, "closed before the headers");
+        received.extend_from_slice(&buf[..n]);
+    }
+    let pool = connect(&app.database).await;
+    let mut holder = pool.acquire().await.unwrap();
+    for sql in ["BEGIN", "LOCK TABLE results IN ACCESS EXCLUSIVE MODE"] {
+        sqlx::query(sql).execute(&mut *holder).await.unwrap();
+    }
+    let asked = Instant::now();
+    let read = tokio::time::timeout(Duration::from_secs(15), async {
+        loop {
+            match reader.read(&mut buf).await {
+                Ok(0) | Err(_) => return,
+                Ok(n) => received.extend_from_slice(&buf[..n]),
+            }
+        }
+    })
+    .await;
+    let waited = asked.elapsed();
+    sqlx::query("ROLLBACK").execute(&mut *holder).await.unwrap();
+    assert!(
+        read.is_ok(),
+        "the table still waited on the lock after {waited:?} ({} bytes)",
+        received.len()
+    );
+    assert!(waited < Duration::from_secs(10), "{waited:?}");
+    assert!(
+        received.starts_with(b"HTTP/1.1 200") && !received.ends_with(b"0\r\n\r\n"),
+        "{} bytes, ending {:?}",
+        received.len(),
+        String::from_utf8_lossy(&received[received.len().saturating_sub(40)..])
+    );
+    // the whole table once the lock is gone
+    assert_eq!(app.get(&path).await.bytes().await.unwrap(), whole);
+}
