@@ -97,3 +97,13 @@ impl Engine for FakeEngine {
         })
     }
 }
+
+/// A study of `members` fake analyses whose patches each carry a note of `note_bytes`, which
+/// every member's view and every row of the study's table repeat.
+pub fn padded_study(members: usize, note_bytes: usize) -> Value {
+    let note = "n".repeat(note_bytes);
+    let variants: Vec<_> = (1..=members)
+        .map(|k| serde_json::json!({ "points": k, "note": note }))
+        .collect();
+    serde_json::json!({ "base": { "analysis": "fake", "points": 1 }, "variants": variants })
+}

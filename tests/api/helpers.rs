@@ -298,3 +298,13 @@ pub fn sqlite_only(why: &str) -> bool {
     }
     on_postgres
 }
+
+/// For a test that only applies to PostgreSQL: true, after saying so on stderr, when the suite
+/// runs on SQLite; the PostgreSQL pass of `.ci/run` runs it.
+pub fn postgres_only(why: &str) -> bool {
+    let on_sqlite = postgres_url().is_none();
+    if on_sqlite {
+        eprintln!("skipped on SQLite (PostgreSQL only: {why}); the PostgreSQL pass runs it");
+    }
+    on_sqlite
+}

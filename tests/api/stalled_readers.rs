@@ -216,11 +216,7 @@ async fn stalled_readers_of_a_stored_blade_hold_at_most_the_chunk_budget() {
 /// answered meanwhile.
 #[tokio::test]
 async fn stalled_readers_of_a_large_study_hold_at_most_the_chunk_budget() {
-    let note = "n".repeat(50_000);
-    let variants: Vec<_> = (1..=100)
-        .map(|k| json!({ "points": k, "note": note }))
-        .collect();
-    let request = json!({ "base": { "analysis": "fake", "points": 1 }, "variants": variants });
+    let request = crate::fake::padded_study(100, 50_000);
     let app = spawn_app_with(Arc::new(FakeEngine), |c| {
         c.workers = 1;
         c.body_limit_bytes = 8 << 20;

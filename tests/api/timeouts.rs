@@ -80,10 +80,7 @@ async fn a_client_that_does_not_send_its_body_in_time_is_408() {
 /// PostgreSQL only: on SQLite a reader is never blocked by another connection's lock (WAL).
 #[tokio::test]
 async fn a_database_stalled_in_the_middle_of_a_streamed_result_ends_the_transfer() {
-    if crate::helpers::postgres_url().is_none() {
-        eprintln!(
-            "skipped on SQLite (its readers are never blocked by a lock); the PostgreSQL pass runs it"
-        );
+    if crate::helpers::postgres_only("its readers are never blocked by a lock") {
         return;
     }
     let app = crate::helpers::spawn_app_configured(|c| {
@@ -245,18 +242,11 @@ async fn every_write_path_under_a_held_lock_is_503_with_retry_after_within_the_t
 /// write buffer can take ahead. PostgreSQL only, as above.
 #[tokio::test]
 async fn a_database_stalled_in_the_middle_of_a_study_table_ends_the_transfer() {
-    if crate::helpers::postgres_url().is_none() {
-        eprintln!(
-            "skipped on SQLite (its readers are never blocked by a lock); the PostgreSQL pass runs it"
-        );
+    if crate::helpers::postgres_only("its readers are never blocked by a lock") {
         return;
     }
     // each member's row carries its 100 kB patch
-    let note = "n".repeat(100_000);
-    let variants: Vec<_> = (1..=100)
-        .map(|k| json!({ "points": k, "note": note }))
-        .collect();
-    let request = json!({ "base": { "analysis": "fake", "points": 1 }, "variants": variants });
+    let request = crate::fake::padded_study(100, 100_000);
     let app = spawn_app_with(Arc::new(FakeEngine), |c| {
         c.workers = 1;
         c.body_limit_bytes = 16 << 20;
