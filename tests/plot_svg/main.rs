@@ -183,6 +183,24 @@ fn rotor_sweep_has_nominal_and_per_rev_lines_and_percent_onsets() {
     );
 }
 
+/// A rotor at a very low nominal speed (1e-4 rpm) puts its modes at millions of per-rev: the
+/// picture still draws only as many n/rev lines as its panel can space 30 px apart, not one
+/// per rev (which made an SVG of 88 MB from a 2 kB document, and at lower speeds never ended).
+#[test]
+fn a_very_low_nominal_speed_draws_only_the_per_rev_lines_the_panel_can_space() {
+    let mut document = example("hingeless-rotor-flutter.json");
+    document["rotor"]["nominal_rotor_speed_rpm"] = serde_json::json!(1e-4);
+    document["sweep"] =
+        serde_json::json!({ "unit": "percent_nominal", "from": 40.0, "to": 200.0, "count": 3 });
+    document["aero_models"] = serde_json::json!(["wagner"]);
+    let svg = rotorflutter::plot::render_svg(&run(document));
+    check_well_formed(&svg);
+    let per_rev = texts(&svg).iter().filter(|t| t.ends_with("/rev")).count();
+    // a panel of 240 px holds at most 9 lines 30 px apart
+    assert!((1..=9).contains(&per_rev), "{per_rev} per-rev labels");
+    assert!(svg.len() < 200_000, "{} bytes", svg.len());
+}
+
 #[test]
 fn campbell_diagram_has_a_line_per_mode_and_the_per_rev_lines() {
     let output = run(example("uniform-rotating-beam.json"));

@@ -485,15 +485,12 @@ pub fn render(output: &FlutterSweepOutput) -> String {
                     attrs!["fill" => "#444444", "font-size" => 10.0],
                 );
             }
-            // Every n/rev while they are at least 30 px apart, else every 2nd, 5th, … (a sweep
-            // that starts at low speed has per-rev frequencies far above the interesting ones).
+            // Every n/rev at least 30 px apart: every 1, 2 or 5 × 10ᵏ-th (a sweep that starts at
+            // low speed, or a low nominal speed, puts the per-rev frequencies far above the
+            // interesting ones), and only those inside the panel, so that there are at most its
+            // height over 30 px of them whatever the speeds.
             let px_per_rev = frequency.height / (frequency_axis.hi - frequency_axis.lo);
-            let every = [1.0, 2.0, 5.0, 10.0, 20.0, 50.0]
-                .into_iter()
-                .find(|k| k * px_per_rev >= 30.0)
-                .unwrap_or(100.0);
-            let mut n = every;
-            while n <= frequency_axis.hi {
+            for n in per_rev_lines(frequency_axis.lo, frequency_axis.hi, 30.0 / px_per_rev) {
                 frequency.hline(&mut svg, n, "#777777", 1.0, "2 3");
                 // Above its line, or below it where above would leave the panel (and meet the
                 // caption).
@@ -511,7 +508,6 @@ pub fn render(output: &FlutterSweepOutput) -> String {
                     &label,
                     attrs!["fill" => "#666666", "font-size" => 10.0, "text-anchor" => "end"],
                 );
-                n += every;
             }
         }
 
@@ -558,9 +554,53 @@ pub fn render(output: &FlutterSweepOutput) -> String {
     svg.finish()
 }
 
+/// The per-rev lines inside a frequency axis [`lo`, `hi`] (in per rev): every `step`-th
+/// n/rev, `step` the smallest 1, 2 or 5 × 10ᵏ (at least 1) not below `min_step`, and none at
+/// all when the axis or the step is not finite. Each line is computed from its index, not by
+/// adding steps: at 10¹⁷/rev a step of 1 would add nothing and never end.
+fn per_rev_lines(lo: f64, hi: f64, min_step: f64) -> Vec<f64> {
+    if !(lo.is_finite() && hi.is_finite() && min_step.is_finite() && hi > lo) {
+        return Vec::new();
+    }
+    let magnitude = 10f64.powf(min_step.max(1.0).log10().floor());
+    let Some(step) = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .map(|m| m * magnitude)
+        .find(|s| *s >= min_step.max(1.0) * (1.0 - 1e-12))
+    else {
+        return Vec::new();
+    };
+    let first = (lo / step).ceil().max(1.0);
+    let last = (hi / step).floor();
+    if last < first {
+        return Vec::new();
+    }
+    // the panel's height over the 30 px spacing is well below this
+    let count = ((last - first) as usize + 1).min(64);
+    (0..count).map(|k| (first + k as f64) * step).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn per_rev_lines_are_at_most_the_panel_can_space_whatever_the_speeds() {
+        // 0 to 10 /rev on 240 px: every rev (24 px a rev is below 30 px, so every 2nd)
+        assert_eq!(
+            per_rev_lines(0.0, 10.0, 30.0 / 24.0),
+            [2.0, 4.0, 6.0, 8.0, 10.0]
+        );
+        assert_eq!(per_rev_lines(0.0, 4.0, 0.5), [1.0, 2.0, 3.0, 4.0]);
+        // a low nominal speed: 10⁷ /rev on the panel, every 2·10⁶-th
+        let lines = per_rev_lines(0.0, 1e7, 30.0 * 1e7 / 240.0);
+        assert_eq!(lines.len(), 5, "{lines:?}");
+        assert_eq!(lines[0], 2e6);
+        // a narrow axis far up, where adding a step of 1 would change nothing
+        assert!(per_rev_lines(1e17, 1e17 + 1e3, 30.0 * 1e3 / 240.0).len() <= 64);
+        assert!(per_rev_lines(0.0, f64::INFINITY, 1.0).is_empty());
+        assert!(per_rev_lines(0.0, 1.0, f64::NAN).is_empty());
+    }
 
     #[test]
     fn damping_axis_is_symmetric_and_scaled_to_the_data_near_zero() {
