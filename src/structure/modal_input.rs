@@ -82,7 +82,8 @@ pub struct ModalBlade {
     pub modes: Vec<InputMode>,
     #[serde(default)]
     pub root_cutout_m: Option<f64>,
-    /// C with G_Coriolis = Ω·C in modal coordinates; n×n, skew-symmetric.
+    /// C with G_Coriolis = Ω·C in modal coordinates; n×n, skew-symmetric, each entry within
+    /// ±1e5 (the physical range of a `_rad_s` quantity).
     #[serde(default)]
     pub coriolis_matrix_per_rad_s: Option<Vec<Vec<f64>>>,
 }
@@ -178,6 +179,14 @@ impl ModalBlade {
         v.at("modes", |v| {
             for (i, m) in self.modes.iter().enumerate() {
                 v.at(i, |v| validate_mode(m, n_st, v));
+                // the output tells modes apart by name: two of one name would be one mode's
+                if let Some(name) = &m.name
+                    && let Some(k) = self.modes[..i]
+                        .iter()
+                        .position(|o| o.name.as_deref() == Some(name.as_str()))
+                {
+                    v.at(i, |v| v.error("name", format!("is mode {k}'s name too")));
+                }
             }
         });
         if let Some(rc) = self.root_cutout_m {
@@ -200,9 +209,10 @@ impl ModalBlade {
                 let scale = c.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
                 for (i, row) in c.iter().enumerate() {
                     for (j, &x) in row.iter().enumerate() {
-                        if !x.is_finite() {
-                            v.at(i, |v| v.error(&j.to_string(), "must be a finite number"));
-                        } else if (x + c[j][i]).abs() > 1e-9 * scale {
+                        // each entry in the physical range its name's unit gives (_rad_s)
+                        let mut bounded = false;
+                        v.at(i, |v| bounded = v.finite(&j.to_string(), x));
+                        if bounded && (x + c[j][i]).abs() > 1e-9 * scale {
                             v.at(i, |v| {
                                 v.error(
                                     &j.to_string(),
@@ -318,6 +328,12 @@ fn tributary(r: &[f64], i: usize) -> f64 {
 fn validate_mode(m: &InputMode, stations: usize, v: &mut Validator) {
     if let Some(name) = &m.name {
         v.short_name("name", name, crate::validation::MAX_MODE_NAME_CHARS);
+        if name.trim().is_empty() {
+            v.error(
+                "name",
+                "must not be empty or blank (leave it out for a generated name)",
+            );
+        }
     }
     v.positive("generalized_mass_kg", m.generalized_mass_kg);
     let damping = &crate::structure::distributed::DAMPING_RATIO;

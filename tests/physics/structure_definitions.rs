@@ -496,3 +496,59 @@ fn errors_inside_tagged_definitions_name_the_field_through_the_document() {
     let errors = AnalysisDocument::from_value(section).unwrap_err();
     assert_eq!(errors.0[0].pointer, format!("/blade/{field}"));
 }
+
+/// A modal blade's Coriolis matrix is bounded as every number is (an entry of 1e150 made the
+/// picture's axis run to 10⁷/rev and a singular mass matrix beyond), and its modes' names, which
+/// the output tells modes apart by, are neither blank nor given twice.
+#[test]
+fn a_modal_blades_coriolis_entries_and_mode_names_are_refused_at_their_fields() {
+    use rotorflutter::analysis::AnalysisDocument;
+    let modal = |edit: &dyn Fn(&mut serde_json::Value)| {
+        let mut doc = json!({
+            "analysis": "modes",
+            "blade": {
+                "type": "modal",
+                "stations": [
+                    {"radius_m": 0.1, "chord_m": 0.1, "twist_deg": 1.0,
+                     "elastic_axis_chord_fraction": 0.25},
+                    {"radius_m": 1.0, "chord_m": 0.1, "twist_deg": 1.0,
+                     "elastic_axis_chord_fraction": 0.25}
+                ],
+                "modes": [
+                    {"nonrotating_frequency_rad_s": 5.0, "southwell_coefficient": 1.0,
+                     "generalized_mass_kg": 1.0, "flap_m": [0.0, 1.0], "pitch_rad": [0.0, 0.0]},
+                    {"nonrotating_frequency_rad_s": 20.0, "generalized_mass_kg": 1.0,
+                     "flap_m": [0.0, 0.0], "pitch_rad": [0.0, 1.0]}
+                ],
+                "coriolis_matrix_per_rad_s": [[0.0, 0.5], [-0.5, 0.0]]
+            },
+            "rotor_speeds": {"unit": "rpm", "nominal_rpm": 100.0, "values": [0.0, 100.0]}
+        });
+        edit(&mut doc);
+        match AnalysisDocument::from_value(doc) {
+            Ok(_) => Vec::new(),
+            Err(errors) => errors.0.into_iter().map(|e| e.pointer).collect::<Vec<_>>(),
+        }
+    };
+    assert_eq!(modal(&|_| {}), Vec::<String>::new());
+    let c = "/blade/coriolis_matrix_per_rad_s";
+    for x in [1e150, -1e6] {
+        let errors = modal(&|d| {
+            d["blade"]["coriolis_matrix_per_rad_s"] = json!([[0.0, x], [-x, 0.0]]);
+        });
+        assert_eq!(errors, [format!("{c}/0/1"), format!("{c}/1/0")], "{x}");
+    }
+    // within the range it is only its symmetry that is checked
+    let errors =
+        modal(&|d| d["blade"]["coriolis_matrix_per_rad_s"] = json!([[0.0, 1e4], [1e4, 0.0]]));
+    assert_eq!(errors, [format!("{c}/0/1"), format!("{c}/1/0")]);
+    for name in ["", "  "] {
+        let errors = modal(&|d| d["blade"]["modes"][0]["name"] = json!(name));
+        assert_eq!(errors, ["/blade/modes/0/name"], "{name:?}");
+    }
+    let errors = modal(&|d| {
+        d["blade"]["modes"][0]["name"] = json!("T1");
+        d["blade"]["modes"][1]["name"] = json!("T1");
+    });
+    assert_eq!(errors, ["/blade/modes/1/name"]);
+}
