@@ -165,6 +165,10 @@ pub async fn enforce_quota(pool: &Pool, quota_bytes: u64) -> Result<(u64, usize)
 /// count too.
 pub const ROW_OVERHEAD_BYTES: u64 = 256;
 
+/// A typical submission's writes: a quota with less room than this left is full for every
+/// client, and readiness says so.
+pub const SMALL_SUBMISSION_BYTES: u64 = 64 * 1024;
+
 /// What a submission writes, as the quota counts it: the texts of its rows and
 /// [`ROW_OVERHEAD_BYTES`] per row.
 pub fn incoming_bytes<'a>(texts: impl IntoIterator<Item = &'a str>) -> u64 {
@@ -182,22 +186,35 @@ pub fn incoming_bytes<'a>(texts: impl IntoIterator<Item = &'a str>) -> u64 {
 pub async fn ensure_room(shared: &Shared, incoming: u64) -> Result<(), Problem> {
     shared.storage.check_writable()?;
     let quota = shared.config.quota_bytes;
-    let storage_full = |detail: String| {
-        shared.storage.note_failure(&detail);
+    // Readiness is told only when the database cannot take a small submission either: a
+    // request too large for what is left is that request's refusal, and must not take the
+    // instance out of its load balancer for every other client.
+    let storage_full = |detail: String, for_everyone: bool| {
+        if for_everyone {
+            shared.storage.note_failure(&detail);
+        }
         Problem::new(Kind::StorageFull, detail).retry_after(STORAGE_RETRY_AFTER_S)
     };
     if incoming > quota {
-        return Err(storage_full(format!(
-            "this request writes about {incoming} bytes, more than the database's quota of {quota}"
-        )));
+        return Err(storage_full(
+            format!(
+                "this request writes about {incoming} bytes, more than the database's quota of \
+                 {quota}"
+            ),
+            false,
+        ));
     }
     let (used, _) = enforce_quota(&shared.pool, quota - incoming).await?;
     if used + incoming > quota {
-        return Err(storage_full(format!(
-            "the database holds {used} bytes and this request writes about {incoming} more, \
+        let for_everyone = used.saturating_add(SMALL_SUBMISSION_BYTES) > quota;
+        return Err(storage_full(
+            format!(
+                "the database holds {used} bytes and this request writes about {incoming} more, \
              above its quota of {quota}, and nothing finished is left to evict; retry when \
              queued analyses have finished"
-        )));
+            ),
+            for_everyone,
+        ));
     }
     Ok(())
 }

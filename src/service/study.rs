@@ -35,6 +35,13 @@ use crate::validation::{FieldError, ValidationErrors, located};
 /// The most members one study may have.
 pub const MAX_MEMBERS: usize = 100;
 
+/// The most bytes of documents a study's members may hold together (compact JSON, before
+/// stored definitions are resolved): each member is a copy of the base, built whole in memory
+/// (about seven times its JSON as a value tree) and stored as its own row, so that a base near
+/// the body limit times 100 members would take gigabytes for one request. A large blade is
+/// stored once (`POST /v1/blades`) and referred to by id, which every member then shares.
+pub const MAX_MEMBER_DOCUMENT_BYTES: usize = 8 << 20;
+
 /// The most axes of a grid.
 pub const MAX_AXES: usize = 8;
 
@@ -162,6 +169,37 @@ pub fn expand(request: &StudyRequest) -> Result<Expanded, ValidationErrors> {
     }
 }
 
+fn json_bytes(value: &Value) -> usize {
+    serde_json::to_string(value).map_or(0, |text| text.len())
+}
+
+/// Refuses, at `pointer`, a study whose `count` members (copies of `base`, with `extra_bytes`
+/// of patches among them) would hold more than [`MAX_MEMBER_DOCUMENT_BYTES`], before any is
+/// built.
+fn within_member_bytes(
+    base: &Value,
+    count: usize,
+    extra_bytes: usize,
+    pointer: &str,
+) -> Result<(), ValidationErrors> {
+    let bytes = count
+        .saturating_mul(json_bytes(base))
+        .saturating_add(extra_bytes);
+    if bytes <= MAX_MEMBER_DOCUMENT_BYTES {
+        return Ok(());
+    }
+    Err(ValidationErrors::single(
+        pointer,
+        format!(
+            "the study's {count} members would hold {:.1} MiB of documents together, above \
+             {} MiB: store a large blade or rotor once (POST /v1/blades, /v1/rotors) and refer \
+             to it by id in the base, or make fewer members",
+            bytes as f64 / (1u64 << 20) as f64,
+            MAX_MEMBER_DOCUMENT_BYTES >> 20
+        ),
+    ))
+}
+
 fn expand_patches(base: &Value, patches: &[Value]) -> Result<Expanded, ValidationErrors> {
     if patches.is_empty() || patches.len() > MAX_MEMBERS {
         return Err(ValidationErrors::single(
@@ -172,6 +210,8 @@ fn expand_patches(base: &Value, patches: &[Value]) -> Result<Expanded, Validatio
             ),
         ));
     }
+    let patch_bytes = patches.iter().map(json_bytes).sum();
+    within_member_bytes(base, patches.len(), patch_bytes, "/variants")?;
     let members = patches
         .iter()
         .enumerate()
@@ -306,6 +346,7 @@ fn check_axes(base: &Value, axes: &[GridAxis]) -> Result<usize, ValidationErrors
 
 fn expand_grid(base: &Value, axes: &[GridAxis]) -> Result<Expanded, ValidationErrors> {
     let count = check_axes(base, axes)?;
+    within_member_bytes(base, count, 0, "/grid")?;
     let mut members = Vec::with_capacity(count);
     for index in 0..count {
         // mixed radix, the last axis fastest

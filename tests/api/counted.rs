@@ -64,6 +64,9 @@ async fn a_write_larger_than_the_room_left_in_the_quota_is_507_on_every_path() {
         "nothing of the study is stored"
     );
     assert_eq!(document_bytes(&app).await, 0);
+    // those were the requests' own refusals: the instance stays ready for every other client
+    let ready = app.get("/readyz").await;
+    assert_eq!(ready.status(), 200, "{}", ready.text().await.unwrap());
 
     // what fits is accepted
     let response = app.post_json("/v1/blades", &blade).await;
@@ -180,4 +183,41 @@ async fn a_mode_name_the_output_would_copy_is_bounded_at_its_field() {
             "{problem}"
         );
     }
+}
+
+/// A study whose members would be copies of a large inline blade is refused before any member
+/// is built, naming the variants and the way out (store the blade, refer to it): 40 copies of a
+/// 270 kB blade would have been 11 MB of documents, built whole in memory and stored 40 times.
+/// The same study over the stored blade is admitted, each member holding the reference.
+#[tokio::test]
+async fn a_study_of_copies_of_a_large_inline_blade_is_refused_before_its_members_are_built() {
+    let app = spawn_app_configured(|c| c.workers = 1);
+    let blade = blade_of_stations(1000);
+    let variants: Vec<Value> = (0..40)
+        .map(|k| json!({ "sweep": { "to": 110 + k } }))
+        .collect();
+    let study = json!({ "base": sweep(blade.clone(), 110.0), "variants": variants });
+    let problem = expect_problem(app.post_json("/v1/studies", &study).await, 422).await;
+    assert_eq!(problem["errors"][0]["pointer"], "/variants", "{problem}");
+    let message = problem["errors"][0]["message"].as_str().unwrap();
+    assert!(
+        message.contains("/v1/blades") && message.contains("MiB"),
+        "{message}"
+    );
+    assert_eq!(document_bytes(&app).await, 0);
+
+    let stored: Value = app
+        .post_json("/v1/blades", &blade)
+        .await
+        .json()
+        .await
+        .unwrap();
+    let referenced = json!({ "base": sweep(stored["id"].clone(), 110.0), "variants": variants });
+    let response = app.post_json("/v1/studies", &referenced).await;
+    assert_eq!(response.status(), 202, "{}", response.text().await.unwrap());
+    let definition = stored["definition"].to_string().len() as i64;
+    assert!(
+        document_bytes(&app).await < definition,
+        "the members hold the reference"
+    );
 }

@@ -195,7 +195,7 @@ async fn study_or_404(shared: &Shared, id: &str) -> Result<(StudyRow, Vec<Member
 /// in the study request.
 async fn prepare(shared: &Arc<Shared>, body: Value) -> Result<NewStudy, Problem> {
     let capacity = usize::try_from(shared.config.queue_capacity).unwrap_or(usize::MAX);
-    let mut expanded = tokio::task::spawn_blocking(move || {
+    let expanded = tokio::task::spawn_blocking(move || {
         let request = study::parse(body).map_err(Problem::validation)?;
         let expanded = study::expand(&request).map_err(Problem::validation)?;
         if expanded.members.len() > capacity {
@@ -211,61 +211,62 @@ async fn prepare(shared: &Arc<Shared>, body: Value) -> Result<NewStudy, Problem>
     })
     .await
     .map_err(Problem::internal)??;
-    // one read of each stored definition, however many members reference it
+    // one read of each stored definition, however many members reference it; each member
+    // resolved and admitted in turn, its resolved copy dropped before the next is built, so
+    // that a definition 100 members refer to is held once, not 100 times
     let mut known = Definitions::default();
-    let mut resolved = Vec::with_capacity(expanded.members.len());
-    for draft in &mut expanded.members {
+    let at = pointer_of(expanded.form);
+    let created_at = now_ms();
+    let mut errors: Vec<FieldError> = Vec::new();
+    let mut members = Vec::with_capacity(expanded.members.len());
+    let mut total_work_s = 0.0;
+    for draft in &expanded.members {
         let submitted = canonical(&draft.document);
-        let outcome = admission::resolve(shared, &mut known, &mut draft.document).await?;
-        resolved.push(outcome.map(|()| submitted));
-    }
-    let shared = Arc::clone(shared);
-    tokio::task::spawn_blocking(move || {
-        let at = pointer_of(expanded.form);
-        let created_at = now_ms();
-        let mut errors: Vec<FieldError> = Vec::new();
-        let mut members = Vec::with_capacity(expanded.members.len());
-        let mut total_work_s = 0.0;
-        for (draft, resolved) in expanded.members.iter().zip(resolved) {
-            let admitted = resolved.and_then(|submitted| {
-                admission::admit(&shared, &draft.document, submitted, created_at)
-            });
-            match admitted {
-                Ok(admitted) => {
-                    total_work_s += admitted.work_s;
-                    members.push(NewMember {
-                        index: i64::try_from(draft.index).unwrap_or(i64::MAX),
-                        variant: draft.variant.to_string(),
-                        analysis: admitted.analysis,
-                    });
-                }
-                Err(e) => errors.extend(study::locate(expanded.form, draft, e)),
+        let mut document = draft.document.clone();
+        let admitted = match admission::resolve(shared, &mut known, &mut document).await? {
+            Ok(()) => {
+                let shared = Arc::clone(shared);
+                tokio::task::spawn_blocking(move || {
+                    admission::admit(&shared, &document, submitted, created_at)
+                })
+                .await
+                .map_err(Problem::internal)?
             }
+            Err(e) => Err(e),
+        };
+        match admitted {
+            Ok(admitted) => {
+                total_work_s += admitted.work_s;
+                members.push(NewMember {
+                    index: i64::try_from(draft.index).unwrap_or(i64::MAX),
+                    variant: draft.variant.to_string(),
+                    analysis: admitted.analysis,
+                });
+            }
+            Err(e) => errors.extend(study::locate(expanded.form, draft, e)),
         }
-        let limit_s = shared.config.limits.max_work_s * study::STUDY_WORK_MULTIPLE;
-        if errors.is_empty() && total_work_s > limit_s {
-            errors.push(FieldError {
-                pointer: at.to_string(),
-                message: format!(
-                    "the study's estimated computing time {total_work_s:.0} s exceeds the \
+    }
+    let limit_s = shared.config.limits.max_work_s * study::STUDY_WORK_MULTIPLE;
+    if errors.is_empty() && total_work_s > limit_s {
+        errors.push(FieldError {
+            pointer: at.to_string(),
+            message: format!(
+                "the study's estimated computing time {total_work_s:.0} s exceeds the \
                      limit of {limit_s:.0} s ({} times the limit of one analysis)",
-                    study::STUDY_WORK_MULTIPLE
-                ),
-            });
-        }
-        if !errors.is_empty() {
-            return Err(Problem::validation(ValidationErrors(errors)));
-        }
-        Ok(NewStudy {
-            id: uuid::Uuid::now_v7().to_string(),
-            form: expanded.form,
-            axes: serde_json::to_string(&expanded.axes).map_err(Problem::internal)?,
-            created_at,
-            members,
-        })
+                study::STUDY_WORK_MULTIPLE
+            ),
+        });
+    }
+    if !errors.is_empty() {
+        return Err(Problem::validation(ValidationErrors(errors)));
+    }
+    Ok(NewStudy {
+        id: uuid::Uuid::now_v7().to_string(),
+        form: expanded.form,
+        axes: serde_json::to_string(&expanded.axes).map_err(Problem::internal)?,
+        created_at,
+        members,
     })
-    .await
-    .map_err(Problem::internal)?
 }
 
 /// Where a problem of the study's members as a whole is named.
