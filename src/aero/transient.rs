@@ -30,6 +30,9 @@ use super::wagner::{A1, A2, B1, B2};
 
 /// Time steps between two questions to the caller's stop condition (about 10 ms of marching).
 pub const STOP_CHECK_STEPS: usize = 1 << 16;
+
+/// The most RK4 steps one simulation takes (measured at 3.8 s, crate::analysis::cost).
+pub const MAX_TIME_STEPS: f64 = 2e7;
 /// A strip and its pitch history.
 #[derive(Debug, Clone)]
 pub struct PitchStepCase {
@@ -145,10 +148,17 @@ impl PitchStepCase {
         if self.ramp_time_s > 0.0 {
             dt = dt.min(self.ramp_time_s / 200.0);
         }
-        let steps = (duration / dt).ceil().max(1.0) as usize;
-        if steps > 20_000_000 {
-            return Err(format!("{steps} time steps needed; shorten duration_s"));
+        // counted as a real number: a tiny semichord over a fast rotor needs more steps than a
+        // usize holds, and the cast would saturate into a meaningless count
+        let steps_needed = (duration / dt).ceil().max(1.0);
+        if steps_needed.is_nan() || steps_needed > MAX_TIME_STEPS {
+            return Err(format!(
+                "{steps_needed:.3e} time steps of {dt:.3e} s needed for {duration:.3e} s, more \
+                 than the {MAX_TIME_STEPS:.0e} allowed (a step is at most 5 % of the time the \
+                 flow takes to cross the semichord); shorten duration_s"
+            ));
         }
+        let steps = steps_needed as usize;
         let dt = duration / steps as f64;
 
         let (speed_ratio, climb, dct_dl, omega) = match &self.rotor {
