@@ -41,7 +41,7 @@ components:
         application/problem+json:
           schema:
             $ref: '#/components/schemas/Problem'
-      description: Neither JSON nor CSV is acceptable (`not-acceptable`).
+      description: The request's `Accept` admits none of the media types this operation answers (`not-acceptable`).
     NotFound:
       content:
         application/problem+json:
@@ -1846,7 +1846,9 @@ components:
       description: Modes from the user's own finite-element program.
       properties:
         coriolis_matrix_per_rad_s:
-          description: C with G_Coriolis = Ω·C in modal coordinates; n×n, skew-symmetric.
+          description: |-
+            C with G_Coriolis = Ω·C in modal coordinates; n×n, skew-symmetric, each entry within
+            ±1e5 (the physical range of a `_rad_s` quantity).
           items:
             items:
               format: double
@@ -2257,7 +2259,9 @@ components:
         description: Modes from the user's own finite-element program.
         properties:
           coriolis_matrix_per_rad_s:
-            description: C with G_Coriolis = Ω·C in modal coordinates; n×n, skew-symmetric.
+            description: |-
+              C with G_Coriolis = Ω·C in modal coordinates; n×n, skew-symmetric, each entry within
+              ±1e5 (the physical range of a `_rad_s` quantity).
             items:
               items:
                 format: double
@@ -4164,6 +4168,8 @@ paths:
               schema:
                 $ref: '#/components/schemas/Health'
           description: The process is alive.
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
       security: []
       summary: Liveness
       tags:
@@ -4180,6 +4186,8 @@ paths:
           description: The OpenAPI description of the API (this file, as YAML).
         '401':
           $ref: '#/components/responses/Unauthorized'
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
         '500':
           $ref: '#/components/responses/Internal'
       summary: This document
@@ -4196,6 +4204,8 @@ paths:
               schema:
                 $ref: '#/components/schemas/Readiness'
           description: Ready to take work.
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
         '503':
           $ref: '#/components/responses/Unavailable'
       security: []
@@ -4233,6 +4243,8 @@ paths:
           $ref: '#/components/responses/BadRequest'
         '401':
           $ref: '#/components/responses/Unauthorized'
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
       summary: List analyses, newest first
       tags:
       - analyses
@@ -4380,6 +4392,8 @@ paths:
           $ref: '#/components/responses/BadRequest'
         '401':
           $ref: '#/components/responses/Unauthorized'
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
         '413':
           $ref: '#/components/responses/PayloadTooLarge'
         '415':
@@ -4424,6 +4438,8 @@ paths:
           $ref: '#/components/responses/Unauthorized'
         '404':
           $ref: '#/components/responses/NotFound'
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
         '503':
           $ref: '#/components/responses/StorageUnavailable'
         '507':
@@ -4463,6 +4479,8 @@ paths:
           $ref: '#/components/responses/Unauthorized'
         '404':
           $ref: '#/components/responses/NotFound'
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
         '500':
           $ref: '#/components/responses/DamagedResult'
         '503':
@@ -4493,6 +4511,8 @@ paths:
           $ref: '#/components/responses/Unauthorized'
         '404':
           $ref: '#/components/responses/NotFound'
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
         '409':
           $ref: '#/components/responses/Conflict'
         '500':
@@ -4523,6 +4543,8 @@ paths:
           $ref: '#/components/responses/Unauthorized'
         '404':
           $ref: '#/components/responses/NotFound'
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
         '409':
           $ref: '#/components/responses/Conflict'
         '500':
@@ -4592,6 +4614,8 @@ paths:
           $ref: '#/components/responses/Unauthorized'
         '404':
           $ref: '#/components/responses/NotFound'
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
         '409':
           $ref: '#/components/responses/Conflict'
         '500':
@@ -4630,6 +4654,8 @@ paths:
           $ref: '#/components/responses/BadRequest'
         '401':
           $ref: '#/components/responses/Unauthorized'
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
       summary: List stored blades, newest first
       tags:
       - definitions
@@ -4689,6 +4715,8 @@ paths:
           $ref: '#/components/responses/BadRequest'
         '401':
           $ref: '#/components/responses/Unauthorized'
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
         '413':
           $ref: '#/components/responses/PayloadTooLarge'
         '415':
@@ -4724,6 +4752,8 @@ paths:
           $ref: '#/components/responses/Unauthorized'
         '404':
           $ref: '#/components/responses/NotFound'
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
       summary: A stored blade
       tags:
       - definitions
@@ -4758,6 +4788,8 @@ paths:
           $ref: '#/components/responses/BadRequest'
         '401':
           $ref: '#/components/responses/Unauthorized'
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
       summary: List stored rotors, newest first
       tags:
       - definitions
@@ -4823,6 +4855,8 @@ paths:
           $ref: '#/components/responses/BadRequest'
         '401':
           $ref: '#/components/responses/Unauthorized'
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
         '413':
           $ref: '#/components/responses/PayloadTooLarge'
         '415':
@@ -4858,6 +4892,8 @@ paths:
           $ref: '#/components/responses/Unauthorized'
         '404':
           $ref: '#/components/responses/NotFound'
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
       summary: A stored rotor
       tags:
       - definitions
@@ -4892,6 +4928,8 @@ paths:
           $ref: '#/components/responses/BadRequest'
         '401':
           $ref: '#/components/responses/Unauthorized'
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
       summary: List studies, newest first (without their member lists)
       tags:
       - studies
@@ -4937,6 +4975,8 @@ paths:
           $ref: '#/components/responses/BadRequest'
         '401':
           $ref: '#/components/responses/Unauthorized'
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
         '413':
           $ref: '#/components/responses/PayloadTooLarge'
         '415':
@@ -4979,6 +5019,8 @@ paths:
           $ref: '#/components/responses/Unauthorized'
         '404':
           $ref: '#/components/responses/NotFound'
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
         '503':
           $ref: '#/components/responses/StorageUnavailable'
         '507':
@@ -5007,6 +5049,8 @@ paths:
           $ref: '#/components/responses/Unauthorized'
         '404':
           $ref: '#/components/responses/NotFound'
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
       summary: A study's status, counts per state and members
       tags:
       - studies
@@ -5033,6 +5077,8 @@ paths:
           $ref: '#/components/responses/Unauthorized'
         '404':
           $ref: '#/components/responses/NotFound'
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
         '500':
           $ref: '#/components/responses/DamagedResult'
       summary: Every variant's onsets and sensitivities, as JSON rows
@@ -5060,6 +5106,8 @@ paths:
           $ref: '#/components/responses/Unauthorized'
         '404':
           $ref: '#/components/responses/NotFound'
+        '406':
+          $ref: '#/components/responses/NotAcceptable'
         '500':
           $ref: '#/components/responses/DamagedResult'
       summary: Every variant's onsets and sensitivities, as CSV

@@ -125,6 +125,8 @@ pub fn router(shared: Arc<Shared>) -> Router {
                 response
             }
         }))
+        // every success in a media type the request's Accept admits, else 406
+        .layer(axum::middleware::from_fn(super::negotiate::enforce))
         // outside the routes, so that an unauthenticated request learns nothing of them
         .layer(from_fn_with_state(Arc::clone(&shared), auth::require_token))
         .with_state(shared)

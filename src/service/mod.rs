@@ -12,6 +12,7 @@
 //!   handlers and workers share (the runs in progress, the wake-ups).
 //! - [`engine`]: the seam to [`crate::analysis`], and [`core_engine`] its implementation.
 //! - [`app`], [`routes`], [`extract`], [`problem`]: HTTP, errors as RFC 9457 problem+json;
+//!   [`negotiate`]: `Accept` on every route;
 //!   [`openapi`]: the contract, generated from the routes.
 //! - [`auth`]: the optional bearer token.
 //! - [`listen`]: the listener (header timeout, connection limit below the open-file limit).
@@ -35,6 +36,7 @@ pub mod extract;
 pub mod integrity;
 pub mod listen;
 pub mod migrations;
+pub mod negotiate;
 pub mod openapi;
 pub mod problem;
 pub mod queue;

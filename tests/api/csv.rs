@@ -72,6 +72,49 @@ async fn csv_by_accept_and_by_path_has_the_header_and_every_row() {
         .await
         .unwrap();
     expect_problem(response, 406).await;
+    // every route answers only what Accept admits (crate::service::negotiate)
+    let accepting = |path: String, accept: &'static str| {
+        app.client
+            .get(app.url(&path))
+            .header("accept", accept)
+            .send()
+    };
+    for (path, accept, status) in [
+        (
+            format!("/v1/analyses/{id}/results.csv"),
+            "application/json",
+            406,
+        ),
+        (
+            format!("/v1/analyses/{id}/plot.svg"),
+            "application/xml, text/html",
+            406,
+        ),
+        (
+            format!("/v1/analyses/{id}/plot.svg"),
+            "image/*;q=0, */*",
+            406,
+        ),
+        (format!("/v1/analyses/{id}/plot.svg"), "image/svg+xml", 200),
+        ("/v1/analyses".to_string(), "*/*;q=0", 406),
+        ("/v1/analyses".to_string(), "application/json", 200),
+        (
+            format!("/v1/analyses/{id}"),
+            "text/*, application/*;q=0.1",
+            200,
+        ),
+    ] {
+        let response = accepting(path.clone(), accept).await.unwrap();
+        if status == 406 {
+            let problem = expect_problem(response, 406).await;
+            assert!(
+                problem["detail"].as_str().unwrap().contains("Accept"),
+                "{path}: {problem}"
+            );
+        } else {
+            assert_eq!(response.status(), status, "{path} with {accept}");
+        }
+    }
 
     // compression on request
     let gzipped = app

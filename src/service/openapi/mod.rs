@@ -145,8 +145,33 @@ pub fn finish(doc: &mut Value) -> Result<(), GenerateError> {
     stored_definitions(doc)?;
     cross_field(doc)?;
     outputs(doc)?;
+    not_acceptable(doc);
     examples::apply(doc)?;
     Ok(())
+}
+
+/// Every operation that answers a body may answer `406` (crate::service::negotiate, a layer
+/// on every route): stated on each, as the `/results` operations state it already.
+fn not_acceptable(doc: &mut Value) {
+    let Some(paths) = doc.get_mut("paths").and_then(Value::as_object_mut) else {
+        return;
+    };
+    for operation in paths.values_mut().filter_map(Value::as_object_mut) {
+        for op in operation.values_mut() {
+            let Some(responses) = op.get_mut("responses").and_then(Value::as_object_mut) else {
+                continue;
+            };
+            let answers_a_body = responses
+                .iter()
+                .any(|(status, r)| status.starts_with('2') && r.get("content").is_some());
+            if answers_a_body && !responses.contains_key("406") {
+                responses.insert(
+                    "406".into(),
+                    json!({ "$ref": "#/components/responses/NotAcceptable" }),
+                );
+            }
+        }
+    }
 }
 
 /// Info, servers, security, tags and the shared headers and security scheme.

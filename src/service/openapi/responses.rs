@@ -60,7 +60,8 @@ problem_response!(
 problem_response!(NotFound, "No resource with this id (`not-found`).");
 problem_response!(
     NotAcceptable,
-    "Neither JSON nor CSV is acceptable (`not-acceptable`)."
+    "The request's `Accept` admits none of the media types this operation answers \
+     (`not-acceptable`)."
 );
 problem_response!(
     Conflict,
