@@ -984,7 +984,7 @@ components:
         mass_per_length_kg_m:
           format: double
           maximum: 10000.0
-          minimum: 1.0000000000000001e-11
+          minimum: 1e-11
           type: number
         radius_m:
           description: Distance from the rotation axis, measured along the undeformed (preconed) blade axis.
@@ -1008,7 +1008,7 @@ components:
           description: Polar mass moment of inertia per length about the elastic axis, Σ m (η² + ζ²).
           format: double
           maximum: 10000.0
-          minimum: 1.0000000000000001e-11
+          minimum: 1e-11
           type: number
         twist_deg:
           description: Built-in twist, positive nose-up.
@@ -1215,7 +1215,7 @@ components:
           description: Air density of an airstream sweep [kg/m³] (a rotor has its own).
           format: double
           maximum: 10000.0
-          minimum: 1.0000000000000001e-11
+          minimum: 1e-11
           type:
           - number
           - 'null'
@@ -1432,7 +1432,7 @@ components:
         airspeed_m_s:
           format: double
           maximum: 10000.0
-          minimum: 1.0000000000000001e-11
+          minimum: 1e-11
           type:
           - number
           - 'null'
@@ -1442,7 +1442,7 @@ components:
         density_kg_m3:
           format: double
           maximum: 10000.0
-          minimum: 1.0000000000000001e-11
+          minimum: 1e-11
           type: number
         frequencies:
           $ref: '#/components/schemas/Frequencies'
@@ -2137,7 +2137,7 @@ components:
           description: Air density, needed only by a typical section given by its mass ratio.
           format: double
           maximum: 10000.0
-          minimum: 1.0000000000000001e-11
+          minimum: 1e-11
           type:
           - number
           - 'null'
@@ -2313,7 +2313,7 @@ components:
           mass_per_length_kg_m:
             format: double
             maximum: 10000.0
-            minimum: 1.0000000000000001e-11
+            minimum: 1e-11
             type:
             - number
             - 'null'
@@ -2816,7 +2816,7 @@ components:
           description: Onset speed of a wing section [m/s] (give this or `rotor_strip`).
           format: double
           maximum: 10000.0
-          minimum: 1.0000000000000001e-11
+          minimum: 1e-11
           type:
           - number
           - 'null'
@@ -2826,7 +2826,7 @@ components:
         density_kg_m3:
           format: double
           maximum: 10000.0
-          minimum: 1.0000000000000001e-11
+          minimum: 1e-11
           type: number
         duration_s:
           description: 'Simulated time; default: long enough for both the Wagner and the inflow transient [s].'
@@ -3317,7 +3317,7 @@ components:
         density_kg_m3:
           format: double
           maximum: 10000.0
-          minimum: 1.0000000000000001e-11
+          minimum: 1e-11
           type: number
         nominal_rotor_speed_rad_s:
           description: Nominal rotor speed Ω_nom [rad/s] (give this or `nominal_rotor_speed_rpm`).
@@ -3383,7 +3383,7 @@ components:
         density_kg_m3:
           format: double
           maximum: 10000.0
-          minimum: 1.0000000000000001e-11
+          minimum: 1e-11
           type: number
         name:
           description: Shown in listings.
@@ -4029,7 +4029,7 @@ components:
         mass_per_length_kg_m:
           format: double
           maximum: 10000.0
-          minimum: 1.0000000000000001e-11
+          minimum: 1e-11
           type:
           - number
           - 'null'

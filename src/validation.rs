@@ -54,7 +54,9 @@ pub fn physical_range(name: &str) -> (f64, f64) {
         .iter()
         .find(|(suffix, _, _)| name.ends_with(suffix))
         .map_or(DIMENSIONLESS_MAXIMUM, |(_, max, _)| *max);
-    (max * SMALLEST_FRACTION, max)
+    // divided by the fraction's reciprocal, an exact 10¹⁵, so that the bound is the decimal
+    // it reads as (1e4 × 1e-15 is 1.0000000000000001e-11, which refused an airspeed of 1e-11)
+    (max / SMALLEST_FRACTION.recip().round(), max)
 }
 
 /// One offending field.
@@ -385,6 +387,26 @@ impl Validator {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_smallest_positive_value_is_the_decimal_it_reads_as() {
+        assert_eq!(physical_range("airspeed_m_s").0, 1e-11);
+        for (suffix, max, _) in UNIT_MAXIMA {
+            let field = format!("x{suffix}");
+            let (smallest, largest) = physical_range(&field);
+            assert_eq!(largest, *max);
+            // printed shortest-round-trip: 1 or 5 times a power of ten, no other digits
+            let printed = format!("{smallest:e}");
+            assert!(
+                printed.starts_with("1e") || printed.starts_with("5e"),
+                "{suffix}: {printed}"
+            );
+            // the bound as a client reads and sends it back is admitted
+            let mut v = Validator::new();
+            v.positive(&field, printed.parse().unwrap());
+            assert!(v.finish().is_ok(), "{suffix}: {printed}");
+        }
+    }
 
     #[test]
     fn nested_pointers_are_escaped_and_all_errors_kept() {
