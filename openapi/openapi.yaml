@@ -2009,6 +2009,7 @@ components:
         family:
           $ref: '#/components/schemas/ModeFamily'
         frequency_hz:
+          description: As `frequency_rad_s`, in Hz (negative for a statically divergent mode).
           format: double
           type: number
         frequency_per_rev:
@@ -2018,6 +2019,9 @@ components:
           - number
           - 'null'
         frequency_rad_s:
+          description: |-
+            Signed: a mode whose stiffness is negative at this speed (ω² < 0, statically divergent,
+            e.g. a negative Southwell coefficient beyond its speed) is reported as −√|ω²|.
           format: double
           type: number
         name:

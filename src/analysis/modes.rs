@@ -163,7 +163,10 @@ pub struct ModeResult {
     pub family: ModeFamily,
     /// E.g. "F2 (78 % flap, 20 % torsion)".
     pub description: String,
+    /// Signed: a mode whose stiffness is negative at this speed (ω² < 0, statically divergent,
+    /// e.g. a negative Southwell coefficient beyond its speed) is reported as −√|ω²|.
     pub frequency_rad_s: f64,
+    /// As `frequency_rad_s`, in Hz (negative for a statically divergent mode).
     pub frequency_hz: f64,
     /// ω/Ω; absent at Ω = 0.
     pub frequency_per_rev: Option<f64>,
