@@ -440,10 +440,9 @@ fn random_document(kind: u8, a: usize, b: usize, c: usize, flags: u8, seed: u64)
     let names: Vec<Option<String>> = (0..6)
         .map(|k| {
             (flags >> (3 + k % 4) & 1 == 1).then(|| {
-                mode_name(
-                    (seed as usize >> (k * 5)) % (cost::MAX_MODE_NAME_CHARS + 1),
-                    seed ^ k as u64,
-                )
+                // 1 to 32 characters, led by the mode's index: neither blank nor another's
+                let len = (seed as usize >> (k * 5)) % cost::MAX_MODE_NAME_CHARS;
+                format!("{k}{}", mode_name(len, seed ^ k as u64))
             })
         })
         .collect();
