@@ -237,16 +237,17 @@ async fn every_write_path_under_a_held_lock_is_503_with_retry_after_within_the_t
 /// A study's table whose database stalls once it has begun to be sent (its second pass reads
 /// each member again as it sends its rows): the stream ends within the request timeout,
 /// without its last chunk, instead of holding the connection for as long as the lock is held.
-/// The reader's 4 KiB window keeps the sender in the middle of the 10 MB table while the lock
-/// is taken: more than twice what the sender's socket buffer (at most 4 MiB) and hyper's
-/// write buffer can take ahead. PostgreSQL only, as above.
+/// The reader's 4 KiB window keeps the sender in the middle of the 8 MB table while the lock
+/// is taken: about twice what the sender's socket buffer (at most 4 MiB) and hyper's write
+/// buffer can take ahead, and within the 8 MiB a study's member documents may hold.
+/// PostgreSQL only, as above.
 #[tokio::test]
 async fn a_database_stalled_in_the_middle_of_a_study_table_ends_the_transfer() {
     if crate::helpers::postgres_only("its readers are never blocked by a lock") {
         return;
     }
-    // each member's row carries its 100 kB patch
-    let request = crate::fake::padded_study(100, 100_000);
+    // each member's row carries its 80 kB patch
+    let request = crate::fake::padded_study(100, 80_000);
     let app = spawn_app_with(Arc::new(FakeEngine), |c| {
         c.workers = 1;
         c.body_limit_bytes = 16 << 20;
@@ -275,7 +276,7 @@ async fn a_database_stalled_in_the_middle_of_a_study_table_ends_the_transfer() {
     }
     let path = format!("/v1/studies/{id}/results");
     let whole = app.get(&path).await.bytes().await.unwrap();
-    assert!(whole.len() > 10_000_000, "{}", whole.len());
+    assert!(whole.len() > 8_000_000, "{}", whole.len());
     let mut reader = crate::stalled_readers::stalled_reader(&app, &path).await;
     // the headers come after the first pass; the second is then sending, held by the window
     let mut received = Vec::new();
