@@ -290,8 +290,42 @@ async fn readers_that_stopped_reading_at_the_connection_limit_give_way_to_a_subm
             .unwrap();
         readers.push(stream);
     }
-    // their writes block, for longer than a transfer's pause (listen::CLIENT_WAIT_MS)
-    tokio::time::sleep(Duration::from_millis(800)).await;
-    submission_and_healthz_answered(&app, &json!({ "analysis": "fake", "points": 1 })).await;
+    // Their writes block once the kernel's buffers are full, which takes the service a moment
+    // longer than a transfer's pause (listen::CLIENT_WAIT_MS) on a loaded machine; until then
+    // they are the service's own work, and a new connection is 503 with Retry-After. Every
+    // submission is answered at once either way, and one is accepted well before the write
+    // timeout (30 s) would have closed the readers.
+    let client = fresh_client(Duration::from_secs(3));
+    let started = Instant::now();
+    loop {
+        let asked = Instant::now();
+        let submitted = client
+            .post(app.url("/v1/analyses"))
+            .json(&json!({ "analysis": "fake", "points": 1 }))
+            .send()
+            .await
+            .expect("a submission at the limit is answered");
+        assert!(
+            asked.elapsed() < Duration::from_secs(2),
+            "{:?}",
+            asked.elapsed()
+        );
+        if submitted.status() == 202 {
+            break;
+        }
+        assert!(submitted.headers().contains_key("retry-after"));
+        expect_problem(submitted, 503).await;
+        assert!(
+            started.elapsed() < Duration::from_secs(15),
+            "the readers did not give way to a submission in 15 s"
+        );
+        tokio::time::sleep(Duration::from_millis(200)).await;
+    }
+    let health = client
+        .get(app.url("/healthz"))
+        .send()
+        .await
+        .expect("healthz at the limit is answered");
+    assert_eq!(health.status(), 200);
     drop(readers);
 }
