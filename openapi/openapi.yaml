@@ -17,7 +17,7 @@ components:
         application/problem+json:
           schema:
             $ref: '#/components/schemas/Problem'
-      description: Malformed JSON (`malformed-json`, with line and column), an object with a key twice (`duplicate-key`, naming it by JSON pointer, with line and column) or bad parameters (`bad-request`).
+      description: Malformed JSON (`malformed-json`, with line and column), an object with a key twice (`duplicate-key`, naming it by JSON pointer, with line and column), bad parameters (`bad-request`), or a query parameter the operation does not take (`bad-request`, naming it and those the operation takes).
     Conflict:
       content:
         application/problem+json:
@@ -4172,6 +4172,8 @@ paths:
               schema:
                 $ref: '#/components/schemas/Health'
           description: The process is alive.
+        '400':
+          $ref: '#/components/responses/BadRequest'
         '406':
           $ref: '#/components/responses/NotAcceptable'
       security: []
@@ -4188,6 +4190,8 @@ paths:
               schema:
                 $ref: '#/components/schemas/OpenApiDocument'
           description: The OpenAPI description of the API (this file, as YAML).
+        '400':
+          $ref: '#/components/responses/BadRequest'
         '401':
           $ref: '#/components/responses/Unauthorized'
         '406':
@@ -4208,6 +4212,8 @@ paths:
               schema:
                 $ref: '#/components/schemas/Readiness'
           description: Ready to take work.
+        '400':
+          $ref: '#/components/responses/BadRequest'
         '406':
           $ref: '#/components/responses/NotAcceptable'
         '503':
@@ -4438,6 +4444,8 @@ paths:
           description: Cancellation requested; the worker stops at its next point.
         '204':
           description: The finished analysis and its stored results were deleted.
+        '400':
+          $ref: '#/components/responses/BadRequest'
         '401':
           $ref: '#/components/responses/Unauthorized'
         '404':
@@ -4511,6 +4519,8 @@ paths:
               schema:
                 $ref: '#/components/schemas/Onsets'
           description: The onsets.
+        '400':
+          $ref: '#/components/responses/BadRequest'
         '401':
           $ref: '#/components/responses/Unauthorized'
         '404':
@@ -4543,6 +4553,8 @@ paths:
               schema:
                 type: string
           description: The picture.
+        '400':
+          $ref: '#/components/responses/BadRequest'
         '401':
           $ref: '#/components/responses/Unauthorized'
         '404':
@@ -4583,6 +4595,8 @@ paths:
               description: '`accept`: the representation depends on it.'
               schema:
                 type: string
+        '400':
+          $ref: '#/components/responses/BadRequest'
         '401':
           $ref: '#/components/responses/Unauthorized'
         '404':
@@ -4614,6 +4628,8 @@ paths:
               schema:
                 type: string
           description: The CSV table, header line first.
+        '400':
+          $ref: '#/components/responses/BadRequest'
         '401':
           $ref: '#/components/responses/Unauthorized'
         '404':
@@ -4752,6 +4768,8 @@ paths:
               schema:
                 $ref: '#/components/schemas/StoredDefinition'
           description: The blade.
+        '400':
+          $ref: '#/components/responses/BadRequest'
         '401':
           $ref: '#/components/responses/Unauthorized'
         '404':
@@ -4892,6 +4910,8 @@ paths:
               schema:
                 $ref: '#/components/schemas/StoredDefinition'
           description: The rotor.
+        '400':
+          $ref: '#/components/responses/BadRequest'
         '401':
           $ref: '#/components/responses/Unauthorized'
         '404':
@@ -5019,6 +5039,8 @@ paths:
               schema:
                 $ref: '#/components/schemas/StudyView'
           description: Running members were asked to stop.
+        '400':
+          $ref: '#/components/responses/BadRequest'
         '401':
           $ref: '#/components/responses/Unauthorized'
         '404':
@@ -5049,6 +5071,8 @@ paths:
               schema:
                 $ref: '#/components/schemas/StudyView'
           description: The study; `done` when every member is finished.
+        '400':
+          $ref: '#/components/responses/BadRequest'
         '401':
           $ref: '#/components/responses/Unauthorized'
         '404':
@@ -5077,6 +5101,8 @@ paths:
               schema:
                 $ref: '#/components/schemas/StudyResults'
           description: The table.
+        '400':
+          $ref: '#/components/responses/BadRequest'
         '401':
           $ref: '#/components/responses/Unauthorized'
         '404':
@@ -5106,6 +5132,8 @@ paths:
               schema:
                 type: string
           description: The table of `/v1/studies/{id}/results`, header line first.
+        '400':
+          $ref: '#/components/responses/BadRequest'
         '401':
           $ref: '#/components/responses/Unauthorized'
         '404':

@@ -20,6 +20,7 @@ use utoipa_axum::routes;
 use super::auth;
 use super::deadline::{self, Deadlines};
 use super::problem::{StorageFailed, ensure_problem_json};
+use super::query_params::Declared;
 use super::routes::{analyses, blades, health, openapi, rotors, studies};
 use super::state::Shared;
 
@@ -75,6 +76,19 @@ fn contract() -> openapi::Contract {
         .clone()
 }
 
+/// The query parameters each operation of [`api_routes`] takes, read once per process from
+/// its contract (crate::service::query_params).
+fn declared_query_parameters() -> Declared {
+    static DECLARED: OnceLock<Declared> = OnceLock::new();
+    DECLARED
+        .get_or_init(|| {
+            crate::service::openapi::document(&api_routes().into_openapi())
+                .map(|contract| Declared::from_contract(&contract))
+                .unwrap_or_default()
+        })
+        .clone()
+}
+
 /// The API's router: the routes of [`api_routes`] with their time limits and the layers.
 pub fn router(shared: Arc<Shared>) -> Router {
     let config = &shared.config;
@@ -127,6 +141,11 @@ pub fn router(shared: Arc<Shared>) -> Router {
         }))
         // every success in a media type the request's Accept admits, else 406
         .layer(axum::middleware::from_fn(super::negotiate::enforce))
+        // a query parameter the operation does not take is a 400, not ignored
+        .layer(from_fn_with_state(
+            declared_query_parameters(),
+            super::query_params::enforce,
+        ))
         // outside the routes, so that an unauthenticated request learns nothing of them
         .layer(from_fn_with_state(Arc::clone(&shared), auth::require_token))
         .with_state(shared)

@@ -39,6 +39,7 @@ pub mod migrations;
 pub mod negotiate;
 pub mod openapi;
 pub mod problem;
+pub mod query_params;
 pub mod queue;
 pub mod result_stream;
 pub mod retention;

@@ -231,6 +231,11 @@ impl Problem {
         self.kind
     }
 
+    /// What went wrong, as the answer's `detail` says it.
+    pub fn detail(&self) -> &str {
+        &self.detail
+    }
+
     /// The `type` URI of a problem kind.
     pub fn type_uri(kind: Kind) -> String {
         format!("urn:rotorflutter:problem:{}", kind.slug())

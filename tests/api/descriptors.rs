@@ -132,9 +132,20 @@ async fn long_polls_and_trickling_bodies_at_the_limit_leave_room_and_a_study_ans
         expect_problem(refused, 503).await["type"],
         "urn:rotorflutter:problem:unavailable"
     );
-    // a study has no long-poll: `wait` does not hold its connection
-    let got = client
+    // a study has no long-poll: `wait` is refused at once (crate::service::query_params),
+    // it does not hold a connection, and the study answers at once
+    let refused = client
         .get(app.url(&format!("/v1/studies/{study_id}?wait=30")))
+        .send()
+        .await
+        .expect("answered");
+    let problem = expect_problem(refused, 400).await;
+    assert!(
+        problem["detail"].as_str().unwrap().contains("\"wait\""),
+        "{problem}"
+    );
+    let got = client
+        .get(app.url(&format!("/v1/studies/{study_id}")))
         .send()
         .await
         .expect("answered");

@@ -210,3 +210,60 @@ async fn a_failures_message_is_stored_within_4_kib() {
         .unwrap();
     assert!(conflict.len() < 5000, "a 409 of {} bytes", conflict.len());
 }
+
+/// Every operation of the contract refuses a query parameter it does not take (400 naming it
+/// and those it takes, crate::service::query_params), before its handler runs: a stray
+/// parameter is a client's mistake, not something to ignore. The parameters an operation
+/// does take are still accepted.
+#[tokio::test]
+async fn every_operation_refuses_a_query_parameter_it_does_not_take() {
+    let app = spawn_app_with(Arc::new(FakeEngine), |_| {});
+    let contract = rotorflutter::service::openapi::document(
+        &rotorflutter::service::app::api_routes().into_openapi(),
+    )
+    .unwrap();
+    let id = "6f1c0a5e-2b7d-4c1e-9a3f-0d2b4e6a8c10";
+    let mut operations = 0;
+    for (path, item) in contract["paths"].as_object().unwrap() {
+        for (method, operation) in item.as_object().unwrap() {
+            let takes: Vec<&str> = operation["parameters"]
+                .as_array()
+                .into_iter()
+                .flatten()
+                .filter(|p| p["in"] == "query")
+                .map(|p| p["name"].as_str().unwrap())
+                .collect();
+            let url = app.url(&format!("{}?format=csv", path.replace("{id}", id)));
+            let method = reqwest::Method::from_bytes(method.to_uppercase().as_bytes()).unwrap();
+            let response = app
+                .client
+                .request(method.clone(), url)
+                .send()
+                .await
+                .unwrap();
+            let problem = expect_problem(response, 400).await;
+            let detail = problem["detail"].as_str().unwrap();
+            assert!(detail.contains("\"format\""), "{method} {path}: {problem}");
+            let named = if takes.is_empty() {
+                "takes none".to_string()
+            } else {
+                format!("takes {}", takes.join(", "))
+            };
+            assert!(detail.contains(&named), "{method} {path}: {problem}");
+            operations += 1;
+        }
+    }
+    assert!(operations >= 20, "{operations} operations in the contract");
+    // what an operation takes passes the layer
+    assert_eq!(app.get("/v1/analyses?limit=1").await.status(), 200);
+    let id = app
+        .submit(&json!({ "analysis": "fake", "points": 1 }))
+        .await["id"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    assert_eq!(
+        app.get(&format!("/v1/analyses/{id}?wait=0")).await.status(),
+        200
+    );
+}

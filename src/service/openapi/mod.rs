@@ -146,6 +146,7 @@ pub fn finish(doc: &mut Value) -> Result<(), GenerateError> {
     cross_field(doc)?;
     outputs(doc)?;
     not_acceptable(doc);
+    unknown_query_parameters(doc);
     examples::apply(doc)?;
     Ok(())
 }
@@ -168,6 +169,26 @@ fn not_acceptable(doc: &mut Value) {
                 responses.insert(
                     "406".into(),
                     json!({ "$ref": "#/components/responses/NotAcceptable" }),
+                );
+            }
+        }
+    }
+}
+
+/// Every operation answers `400` to a query parameter it does not take
+/// (crate::service::query_params, a layer on every route): stated on each.
+fn unknown_query_parameters(doc: &mut Value) {
+    let Some(paths) = doc.get_mut("paths").and_then(Value::as_object_mut) else {
+        return;
+    };
+    for operation in paths.values_mut().filter_map(Value::as_object_mut) {
+        for op in operation.values_mut() {
+            if let Some(responses) = op.get_mut("responses").and_then(Value::as_object_mut)
+                && !responses.contains_key("400")
+            {
+                responses.insert(
+                    "400".into(),
+                    json!({ "$ref": "#/components/responses/BadRequest" }),
                 );
             }
         }

@@ -54,8 +54,9 @@ problem_response!(
 problem_response!(
     BadRequest,
     "Malformed JSON (`malformed-json`, with line and column), an object with a key twice \
-     (`duplicate-key`, naming it by JSON pointer, with line and column) or bad parameters \
-     (`bad-request`)."
+     (`duplicate-key`, naming it by JSON pointer, with line and column), bad parameters \
+     (`bad-request`), or a query parameter the operation does not take (`bad-request`, naming \
+     it and those the operation takes)."
 );
 problem_response!(NotFound, "No resource with this id (`not-found`).");
 problem_response!(

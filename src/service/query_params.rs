@@ -1,0 +1,178 @@
+//! Query parameters an operation does not define are refused on every route: `400
+//! bad-request` naming the parameter and the ones the operation takes. Without this layer, a
+//! parameter the handler does not read is ignored silently, so a client's mistake looks like a
+//! success: `GET /v1/analyses/{id}/results?format=csv` answered JSON, and
+//! `GET /v1/studies/{id}?wait=30` (the analyses' long-poll) answered at once, which a client
+//! polling in a loop would turn into a busy loop.
+//!
+//! What each operation takes is read from the OpenAPI contract (its `in: query` parameters),
+//! so the layer and the document cannot disagree. The handlers' own extractors
+//! (crate::service::extract::QueryParams, `deny_unknown_fields`) still judge the values.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use axum::extract::{MatchedPath, Query, Request, State};
+use axum::http::Method;
+use axum::middleware::Next;
+use axum::response::{IntoResponse, Response};
+use serde_json::Value;
+
+use super::problem::{Kind, Problem};
+
+/// The query parameters of every operation: (method, path template) → names.
+#[derive(Debug, Clone, Default)]
+pub struct Declared(Arc<HashMap<(Method, String), Vec<String>>>);
+
+impl Declared {
+    /// The `in: query` parameters of each operation of `contract` (the OpenAPI document as
+    /// JSON).
+    pub fn from_contract(contract: &Value) -> Self {
+        let mut declared = HashMap::new();
+        let paths = contract.get("paths").and_then(Value::as_object);
+        for (path, item) in paths.into_iter().flatten() {
+            let Some(item) = item.as_object() else {
+                continue;
+            };
+            for (method, operation) in item {
+                let Ok(method) = Method::from_bytes(method.to_ascii_uppercase().as_bytes()) else {
+                    continue;
+                };
+                let names = operation
+                    .get("parameters")
+                    .and_then(Value::as_array)
+                    .into_iter()
+                    .flatten()
+                    .filter(|p| p.get("in").and_then(Value::as_str) == Some("query"))
+                    .filter_map(|p| p.get("name").and_then(Value::as_str))
+                    .map(str::to_string)
+                    .collect();
+                declared.insert((method, path.clone()), names);
+            }
+        }
+        Self(Arc::new(declared))
+    }
+
+    /// The names `method` on `path` takes; None for an operation the contract does not have
+    /// (the router answers those itself: 404, 405).
+    fn of(&self, method: &Method, path: &str) -> Option<&[String]> {
+        // axum serves HEAD by the GET handler
+        let method = if method == Method::HEAD {
+            &Method::GET
+        } else {
+            method
+        };
+        self.0
+            .get(&(method.clone(), path.to_string()))
+            .map(Vec::as_slice)
+    }
+
+    /// The first parameter of `query` that `method` on `path` does not take, as a problem.
+    fn refuse(&self, method: &Method, path: &str, query: &str) -> Option<Problem> {
+        let takes = self.of(method, path)?;
+        // an undecodable query is left to the handler's extractor, which names the fault
+        let Query(pairs) =
+            Query::<Vec<(String, String)>>::try_from_uri(&format!("/?{query}").parse().ok()?)
+                .ok()?;
+        let (unknown, _) = pairs
+            .iter()
+            .find(|(name, _)| !takes.iter().any(|t| t == name))?;
+        let shown: String = unknown.chars().take(64).collect();
+        let detail = if takes.is_empty() {
+            format!("unknown query parameter {shown:?}: {method} {path} takes none")
+        } else {
+            format!(
+                "unknown query parameter {shown:?}: {method} {path} takes {}",
+                takes.join(", ")
+            )
+        };
+        Some(Problem::new(Kind::BadRequest, detail))
+    }
+}
+
+/// The layer (on the router, where the matched route is known): a request with a query
+/// parameter its operation does not take is answered `400` before its handler runs.
+pub async fn enforce(State(declared): State<Declared>, request: Request, next: Next) -> Response {
+    let refused = match (
+        request.uri().query(),
+        request.extensions().get::<MatchedPath>(),
+    ) {
+        (Some(query), Some(path)) if !query.is_empty() => {
+            declared.refuse(request.method(), path.as_str(), query)
+        }
+        _ => None,
+    };
+    match refused {
+        Some(problem) => problem.into_response(),
+        None => next.run(request).await,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use serde_json::json;
+
+    use super::*;
+
+    fn declared() -> Declared {
+        Declared::from_contract(&json!({
+            "paths": {
+                "/v1/analyses": {
+                    "get": { "parameters": [
+                        { "name": "limit", "in": "query" },
+                        { "name": "before", "in": "query" },
+                    ]},
+                    "post": {},
+                },
+                "/v1/analyses/{id}": {
+                    "get": { "parameters": [
+                        { "name": "id", "in": "path" },
+                        { "name": "wait", "in": "query" },
+                    ]},
+                },
+            }
+        }))
+    }
+
+    #[test]
+    fn a_parameter_the_operation_does_not_take_is_named_with_those_it_takes() {
+        let d = declared();
+        let problem = d
+            .refuse(&Method::GET, "/v1/analyses", "limit=5&limt=5")
+            .expect("limt is not a parameter of the list");
+        assert!(
+            problem.detail().contains("\"limt\""),
+            "{}",
+            problem.detail()
+        );
+        assert!(problem.detail().contains("takes limit, before"));
+        let problem = d
+            .refuse(&Method::POST, "/v1/analyses", "wait=3")
+            .expect("a submission takes no query");
+        assert!(
+            problem.detail().contains("takes none"),
+            "{}",
+            problem.detail()
+        );
+        // a path parameter is not a query parameter
+        assert!(
+            d.refuse(&Method::GET, "/v1/analyses/{id}", "id=1")
+                .is_some()
+        );
+    }
+
+    #[test]
+    fn declared_parameters_and_operations_the_contract_does_not_have_pass() {
+        let d = declared();
+        assert!(
+            d.refuse(&Method::GET, "/v1/analyses", "limit=5&before=x")
+                .is_none()
+        );
+        assert!(
+            d.refuse(&Method::HEAD, "/v1/analyses/{id}", "wait=1")
+                .is_none()
+        );
+        assert!(d.refuse(&Method::PUT, "/v1/analyses", "x=1").is_none());
+        assert!(d.refuse(&Method::GET, "/v2/other", "x=1").is_none());
+    }
+}
