@@ -276,6 +276,12 @@ impl Validator {
         });
     }
 
+    /// The errors recorded so far (a check that needs valid fields runs only when none was
+    /// added since it began).
+    pub fn error_count(&self) -> usize {
+        self.errors.len()
+    }
+
     /// Requires a finite number; returns whether it was.
     fn finite_only(&mut self, field: &str, value: f64) -> bool {
         if value.is_finite() {

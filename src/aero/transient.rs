@@ -65,6 +65,36 @@ pub struct PitchStepSample {
     pub thrust_coefficient: f64,
 }
 
+/// The time grid of a march ([`PitchStepCase::time_grid`]).
+#[derive(Debug, Clone)]
+pub struct TimeGrid {
+    pub initial: SteadyStrip,
+    pub final_steady: SteadyStrip,
+    pub duration_s: f64,
+    pub time_step_s: f64,
+    pub steps: usize,
+}
+
+/// Why a march has no time grid.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TimeGridError {
+    /// A steady state before or after the step was not found.
+    #[error("{0}")]
+    Steady(String),
+    /// The duration needs more than [`MAX_TIME_STEPS`] steps.
+    #[error(
+        "{steps_needed:.3e} time steps of {time_step_s:.3e} s needed for {duration_s:.3e} s, \
+         more than the {MAX_TIME_STEPS:.0e} allowed (a step is at most 5 % of the time the flow \
+         takes to cross the semichord); shorten duration_s to at most {:.3e} s",
+        MAX_TIME_STEPS * time_step_s
+    )]
+    TooManySteps {
+        steps_needed: f64,
+        time_step_s: f64,
+        duration_s: f64,
+    },
+}
+
 /// The simulated history and the steady states before and after the step.
 #[derive(Debug, Clone)]
 pub struct PitchStepResponse {
@@ -101,20 +131,20 @@ impl PitchStepCase {
         )
     }
 
-    /// Runs the simulation.
-    pub fn simulate(&self) -> Result<PitchStepResponse, String> {
-        self.simulate_until(&|| false)
-    }
-
-    /// [`Self::simulate`], abandoned with an error as soon as `stop` answers true (asked every
-    /// [`STOP_CHECK_STEPS`] time steps: a long march, up to 2·10⁷ steps, stays cancellable).
-    pub fn simulate_until(&self, stop: &dyn Fn() -> bool) -> Result<PitchStepResponse, String> {
-        let initial = self.steady(self.initial_pitch_rad)?;
-        let final_steady = self.steady(self.initial_pitch_rad + self.pitch_step_rad)?;
+    /// The march's time grid and the steady states it runs between: the duration (given, or
+    /// long enough for both the Wagner and the inflow transients), the step (at most 5 % of the
+    /// time the flow takes to cross the semichord, and fine enough for the inflow pole and the
+    /// ramp), and their count, at most [`MAX_TIME_STEPS`]. Cheap (two steady solves): the
+    /// validator asks it before a simulation is accepted.
+    pub fn time_grid(&self) -> Result<TimeGrid, TimeGridError> {
+        let initial = self
+            .steady(self.initial_pitch_rad)
+            .map_err(TimeGridError::Steady)?;
+        let final_steady = self
+            .steady(self.initial_pitch_rad + self.pitch_step_rad)
+            .map_err(TimeGridError::Steady)?;
         let (b, u) = (self.semichord_m, self.onset_speed_m_s);
-        let nu = u / b;
         let has_inflow = self.model.has_inflow() && self.rotor.is_some();
-        let wagner = self.model.circulation() == super::strip::Circulation::Wagner;
 
         let inflow_rate_scale = self
             .rotor
@@ -152,14 +182,41 @@ impl PitchStepCase {
         // usize holds, and the cast would saturate into a meaningless count
         let steps_needed = (duration / dt).ceil().max(1.0);
         if steps_needed.is_nan() || steps_needed > MAX_TIME_STEPS {
-            return Err(format!(
-                "{steps_needed:.3e} time steps of {dt:.3e} s needed for {duration:.3e} s, more \
-                 than the {MAX_TIME_STEPS:.0e} allowed (a step is at most 5 % of the time the \
-                 flow takes to cross the semichord); shorten duration_s"
-            ));
+            return Err(TimeGridError::TooManySteps {
+                steps_needed,
+                time_step_s: dt,
+                duration_s: duration,
+            });
         }
         let steps = steps_needed as usize;
-        let dt = duration / steps as f64;
+        Ok(TimeGrid {
+            initial,
+            final_steady,
+            duration_s: duration,
+            time_step_s: duration / steps as f64,
+            steps,
+        })
+    }
+
+    /// Runs the simulation.
+    pub fn simulate(&self) -> Result<PitchStepResponse, String> {
+        self.simulate_until(&|| false)
+    }
+
+    /// [`Self::simulate`], abandoned with an error as soon as `stop` answers true (asked every
+    /// [`STOP_CHECK_STEPS`] time steps: a long march, up to 2·10⁷ steps, stays cancellable).
+    pub fn simulate_until(&self, stop: &dyn Fn() -> bool) -> Result<PitchStepResponse, String> {
+        let TimeGrid {
+            initial,
+            final_steady,
+            duration_s: duration,
+            time_step_s: dt,
+            steps,
+        } = self.time_grid().map_err(|e| e.to_string())?;
+        let (b, u) = (self.semichord_m, self.onset_speed_m_s);
+        let nu = u / b;
+        let has_inflow = self.model.has_inflow() && self.rotor.is_some();
+        let wagner = self.model.circulation() == super::strip::Circulation::Wagner;
 
         let (speed_ratio, climb, dct_dl, omega) = match &self.rotor {
             Some(r) => (

@@ -17,7 +17,7 @@ use super::section_input::{Flow, RotorStrip, Section, default_density_kg_m3};
 use super::{Analysis, RunControl};
 use crate::aero::loewy::miller;
 use crate::aero::steady::{StripRotor, incremental_lift_deficiency};
-use crate::aero::transient::PitchStepCase;
+use crate::aero::transient::{PitchStepCase, TimeGridError};
 use crate::aero::{AeroModel, LoadComponents};
 use crate::error::AnalysisError;
 use crate::validation::Validator;
@@ -160,6 +160,7 @@ impl Analysis for PitchStep {
     type Output = PitchStepOutput;
 
     fn validate(&self, v: &mut Validator) {
+        let errors_before = v.error_count();
         v.at("section", |v| self.section.validate(v));
         let flow = self.flow();
         flow.validate(v);
@@ -194,6 +195,13 @@ impl Analysis for PitchStep {
                     OUTPUT_SAMPLES.end()
                 ),
             );
+        }
+        // The march's length is known before it runs (two steady solves): a duration that
+        // needs more steps than one simulation may take is refused here, not when it runs.
+        if v.error_count() == errors_before
+            && let Err(e @ TimeGridError::TooManySteps { .. }) = self.case().time_grid()
+        {
+            v.error("duration_s", e.to_string());
         }
     }
 

@@ -12,17 +12,22 @@ use serde_json::json;
 /// The rotor strip's pitch step at the core's step limit: a 6 ms ramp (a 30 µs step) over
 /// 600 s.
 fn longest_march() -> AnalysisDocument {
-    AnalysisDocument::from_value(json!({
+    AnalysisDocument::from_value(march(0.006, 600.0)).unwrap()
+}
+
+/// The rotor strip's pitch step with a ramp of `ramp_time_s` (a step of a 200th of it) over
+/// `duration_s`.
+fn march(ramp_time_s: f64, duration_s: f64) -> serde_json::Value {
+    json!({
         "analysis": "pitch_step",
         "section": { "semichord_m": 0.05, "elastic_axis_a_h": -0.5 },
         "rotor_strip": { "blade_count": 2, "rotor_radius_m": 1.0, "rotor_speed_rad_s": 62.83 },
         "aero_model": "wagner_inflow",
         "pitch_step_deg": 1.0,
-        "ramp_time_s": 0.006,
-        "duration_s": 600.0,
+        "ramp_time_s": ramp_time_s,
+        "duration_s": duration_s,
         "output_samples": 1000
-    }))
-    .unwrap()
+    })
 }
 
 #[test]
@@ -66,4 +71,24 @@ fn the_same_march_runs_to_its_end_uncancelled() {
         "{}",
         json.to_string().chars().take(300).collect::<String>()
     );
+}
+
+/// The step limit is known before a march runs (crate::aero::transient::PitchStepCase::
+/// time_grid): the longest march is accepted, and the same 600 s with half the ramp (twice
+/// the steps) is refused by the validator, naming `duration_s` and the longest duration this
+/// strip allows, instead of failing once a worker has taken it up.
+#[test]
+fn a_march_beyond_the_step_limit_is_refused_at_validation_naming_duration_s() {
+    let document = longest_march();
+    document.validate().expect("the longest march is allowed");
+    let errors = match AnalysisDocument::from_value(march(0.003, 600.0)) {
+        Ok(document) => document
+            .validate()
+            .expect_err("4e7 steps are more than one march's"),
+        Err(errors) => errors,
+    };
+    let text = format!("{errors:?}");
+    assert!(text.contains("/duration_s"), "{text}");
+    assert!(text.contains("4.000e7 time steps"), "{text}");
+    assert!(text.contains("at most 3.000e2 s"), "{text}");
 }
