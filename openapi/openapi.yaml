@@ -41,7 +41,7 @@ components:
         application/problem+json:
           schema:
             $ref: '#/components/schemas/Problem'
-      description: The request's `Accept` admits none of the media types this operation answers (`not-acceptable`).
+      description: 'The request''s `Accept` admits none of the media types this operation answers, or its `Accept-Encoding` admits neither gzip nor identity (`not-acceptable`). Decided before the operation runs: nothing is stored, queued or cancelled.'
     NotFound:
       content:
         application/problem+json:

@@ -19,6 +19,7 @@ use utoipa_axum::routes;
 
 use super::auth;
 use super::deadline::{self, Deadlines};
+use super::operations::Operations;
 use super::problem::{StorageFailed, ensure_problem_json};
 use super::query_params::Declared;
 use super::routes::{analyses, blades, health, openapi, rotors, studies};
@@ -76,14 +77,14 @@ fn contract() -> openapi::Contract {
         .clone()
 }
 
-/// The query parameters each operation of [`api_routes`] takes, read once per process from
-/// its contract (crate::service::query_params).
-fn declared_query_parameters() -> Declared {
-    static DECLARED: OnceLock<Declared> = OnceLock::new();
-    DECLARED
+/// What each operation of [`api_routes`] takes and answers, read once per process from its
+/// contract (crate::service::operations).
+fn operations() -> Operations {
+    static OPERATIONS: OnceLock<Operations> = OnceLock::new();
+    OPERATIONS
         .get_or_init(|| {
             crate::service::openapi::document(&api_routes().into_openapi())
-                .map(|contract| Declared::from_contract(&contract))
+                .map(|contract| Operations::from_contract(&contract))
                 .unwrap_or_default()
         })
         .clone()
@@ -139,11 +140,12 @@ pub fn router(shared: Arc<Shared>) -> Router {
                 response
             }
         }))
-        // every success in a media type the request's Accept admits, else 406
-        .layer(axum::middleware::from_fn(super::negotiate::enforce))
+        // every success in a media type the request's Accept admits, else 406 (before the
+        // handler runs when the contract shows it)
+        .layer(from_fn_with_state(operations(), super::negotiate::enforce))
         // a query parameter the operation does not take is a 400, not ignored
         .layer(from_fn_with_state(
-            declared_query_parameters(),
+            Declared(operations()),
             super::query_params::enforce,
         ))
         // outside the routes, so that an unauthenticated request learns nothing of them
@@ -175,6 +177,8 @@ pub fn router(shared: Arc<Shared>) -> Router {
                 )
                 .layer(PropagateRequestIdLayer::x_request_id())
                 .layer(cors)
+                // before the compression, which would answer its own 406 after the handler
+                .layer(axum::middleware::from_fn(super::content_coding::decide))
                 .layer(CompressionLayer::new()),
         )
 }

@@ -9,67 +9,22 @@
 //! so the layer and the document cannot disagree. The handlers' own extractors
 //! (crate::service::extract::QueryParams, `deny_unknown_fields`) still judge the values.
 
-use std::collections::HashMap;
-use std::sync::Arc;
-
 use axum::extract::{MatchedPath, Query, Request, State};
 use axum::http::Method;
 use axum::middleware::Next;
 use axum::response::{IntoResponse, Response};
-use serde_json::Value;
 
+use super::operations::Operations;
 use super::problem::{Kind, Problem};
 
-/// The query parameters of every operation: (method, path template) → names.
+/// The query parameters of every operation, as the contract states them.
 #[derive(Debug, Clone, Default)]
-pub struct Declared(Arc<HashMap<(Method, String), Vec<String>>>);
+pub struct Declared(pub Operations);
 
 impl Declared {
-    /// The `in: query` parameters of each operation of `contract` (the OpenAPI document as
-    /// JSON).
-    pub fn from_contract(contract: &Value) -> Self {
-        let mut declared = HashMap::new();
-        let paths = contract.get("paths").and_then(Value::as_object);
-        for (path, item) in paths.into_iter().flatten() {
-            let Some(item) = item.as_object() else {
-                continue;
-            };
-            for (method, operation) in item {
-                let Ok(method) = Method::from_bytes(method.to_ascii_uppercase().as_bytes()) else {
-                    continue;
-                };
-                let names = operation
-                    .get("parameters")
-                    .and_then(Value::as_array)
-                    .into_iter()
-                    .flatten()
-                    .filter(|p| p.get("in").and_then(Value::as_str) == Some("query"))
-                    .filter_map(|p| p.get("name").and_then(Value::as_str))
-                    .map(str::to_string)
-                    .collect();
-                declared.insert((method, path.clone()), names);
-            }
-        }
-        Self(Arc::new(declared))
-    }
-
-    /// The names `method` on `path` takes; None for an operation the contract does not have
-    /// (the router answers those itself: 404, 405).
-    fn of(&self, method: &Method, path: &str) -> Option<&[String]> {
-        // axum serves HEAD by the GET handler
-        let method = if method == Method::HEAD {
-            &Method::GET
-        } else {
-            method
-        };
-        self.0
-            .get(&(method.clone(), path.to_string()))
-            .map(Vec::as_slice)
-    }
-
     /// The first parameter of `query` that `method` on `path` does not take, as a problem.
     fn refuse(&self, method: &Method, path: &str, query: &str) -> Option<Problem> {
-        let takes = self.of(method, path)?;
+        let takes = &self.0.of(method, path)?.query;
         // an undecodable query is left to the handler's extractor, which names the fault
         let Query(pairs) =
             Query::<Vec<(String, String)>>::try_from_uri(&format!("/?{query}").parse().ok()?)
@@ -115,7 +70,7 @@ mod tests {
     use super::*;
 
     fn declared() -> Declared {
-        Declared::from_contract(&json!({
+        Declared(Operations::from_contract(&json!({
             "paths": {
                 "/v1/analyses": {
                     "get": { "parameters": [
@@ -131,7 +86,7 @@ mod tests {
                     ]},
                 },
             }
-        }))
+        })))
     }
 
     #[test]

@@ -115,6 +115,25 @@ async fn csv_by_accept_and_by_path_has_the_header_and_every_row() {
             assert_eq!(response.status(), status, "{path} with {accept}");
         }
     }
+    // /results chooses as the 406 layer reads Accept: JSON refused, the rest admitted, is CSV
+    for (accept, media) in [
+        ("application/json;q=0, */*", "text/csv"),
+        ("text/csv, application/json", "text/csv"),
+        ("*/*", "application/json"),
+    ] {
+        let response = accepting(format!("/v1/analyses/{id}/results"), accept)
+            .await
+            .unwrap();
+        assert_eq!(response.status(), 200, "{accept}");
+        assert!(
+            response.headers()["content-type"]
+                .to_str()
+                .unwrap()
+                .starts_with(media),
+            "{accept}: {:?}",
+            response.headers()["content-type"]
+        );
+    }
 
     // compression on request
     let gzipped = app

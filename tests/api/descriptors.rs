@@ -40,9 +40,13 @@ async fn trickling_body(app: &TestApp) -> TcpStream {
     stream
 }
 
-/// A submission and `/healthz`, each on a new connection, are answered within 2 s.
-async fn submission_and_healthz_answered(app: &TestApp, document: &Value) {
-    let client = fresh_client(Duration::from_secs(3));
+/// A submission and `/healthz` on `client` are answered, `202` and `200`, within `within`.
+async fn submission_and_healthz_answered(
+    app: &TestApp,
+    client: &reqwest::Client,
+    document: &Value,
+    within: Duration,
+) {
     let asked = Instant::now();
     let submitted = client
         .post(app.url("/v1/analyses"))
@@ -57,11 +61,7 @@ async fn submission_and_healthz_answered(app: &TestApp, document: &Value) {
         .await
         .expect("healthz at the limit is answered");
     assert_eq!(health.status(), 200);
-    assert!(
-        asked.elapsed() < Duration::from_secs(2),
-        "{:?}",
-        asked.elapsed()
-    );
+    assert!(asked.elapsed() < within, "{:?}", asked.elapsed());
 }
 
 #[tokio::test]
@@ -76,7 +76,13 @@ async fn trickling_bodies_at_the_connection_limit_give_way_to_a_submission_and_h
     }
     // longer than a transfer's pause (listen::CLIENT_WAIT_MS)
     tokio::time::sleep(Duration::from_millis(500)).await;
-    submission_and_healthz_answered(&app, &json!({ "analysis": "fake", "points": 1 })).await;
+    submission_and_healthz_answered(
+        &app,
+        &fresh_client(Duration::from_secs(3)),
+        &json!({ "analysis": "fake", "points": 1 }),
+        Duration::from_secs(2),
+    )
+    .await;
     drop(held);
 }
 
@@ -150,19 +156,13 @@ async fn long_polls_and_trickling_bodies_at_the_limit_leave_room_and_a_study_ans
         .await
         .expect("answered");
     assert_eq!(got.status(), 200);
-    let submitted = client
-        .post(app.url("/v1/analyses"))
-        .json(&crate::docs::quick_tagged(91))
-        .send()
-        .await
-        .expect("a submission at the limit is answered");
-    assert_eq!(submitted.status(), 202);
-    let health = client
-        .get(app.url("/healthz"))
-        .send()
-        .await
-        .expect("answered");
-    assert_eq!(health.status(), 200);
+    submission_and_healthz_answered(
+        &app,
+        &client,
+        &crate::docs::quick_tagged(91),
+        Duration::from_secs(3),
+    )
+    .await;
     assert!(
         asked.elapsed() < Duration::from_secs(3),
         "{:?}",

@@ -21,6 +21,7 @@ mod leases;
 mod lifecycle;
 mod long_poll;
 mod memory;
+mod negotiation;
 mod numbers;
 mod onsets;
 mod openapi;

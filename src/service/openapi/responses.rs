@@ -61,8 +61,9 @@ problem_response!(
 problem_response!(NotFound, "No resource with this id (`not-found`).");
 problem_response!(
     NotAcceptable,
-    "The request's `Accept` admits none of the media types this operation answers \
-     (`not-acceptable`)."
+    "The request's `Accept` admits none of the media types this operation answers, or its \
+     `Accept-Encoding` admits neither gzip nor identity (`not-acceptable`). Decided before \
+     the operation runs: nothing is stored, queued or cancelled."
 );
 problem_response!(
     Conflict,

@@ -326,34 +326,21 @@ enum Representation {
     Csv,
 }
 
-/// Content negotiation between JSON (the default) and CSV by `Accept` and its q-values.
+/// Content negotiation between JSON (the default) and CSV by `Accept`, as the 406 layer reads
+/// it (crate::service::negotiate::choose: the higher `q` of each type's most specific range,
+/// then the more specific range, then the one listed first).
 fn negotiate(headers: &HeaderMap) -> Result<Representation, Problem> {
     let Some(accept) = headers.get(header::ACCEPT).and_then(|v| v.to_str().ok()) else {
         return Ok(Representation::Json);
     };
-    let mut best: Option<(f32, Representation)> = None;
-    for range in accept.split(',') {
-        let mut parts = range.split(';');
-        let media = parts.next().unwrap_or("").trim().to_ascii_lowercase();
-        let q = parts
-            .filter_map(|p| p.trim().strip_prefix("q="))
-            .find_map(|q| q.trim().parse::<f32>().ok())
-            .unwrap_or(1.0);
-        let candidate = match media.as_str() {
-            "application/json" | "application/*" | "*/*" => Representation::Json,
-            "text/csv" | "text/*" => Representation::Csv,
-            _ => continue,
-        };
-        if q > 0.0 && best.is_none_or(|(bq, _)| q > bq) {
-            best = Some((q, candidate));
-        }
-    }
-    best.map(|(_, r)| r).ok_or_else(|| {
-        Problem::new(
+    match crate::service::negotiate::choose(accept, &["application/json", "text/csv"]) {
+        Some("text/csv") => Ok(Representation::Csv),
+        Some(_) => Ok(Representation::Json),
+        None => Err(Problem::new(
             Kind::NotAcceptable,
             "results are served as application/json or text/csv",
-        )
-    })
+        )),
+    }
 }
 
 /// The row of a succeeded analysis (a 409 naming its status otherwise).
