@@ -341,6 +341,8 @@ fn bounds_and_targets_that_cannot_be_met_are_refused_at_their_fields() {
     doc["targets"][0]["frequency"] = json!(-1.0);
     doc["targets"][1]["frequency_unit"] = json!("per_rev");
     doc["targets"][2]["rotor_speed_unit"] = json!("percent_nominal");
+    // a sign is no mode number: `usize` parses "+1", no mode is named "F+1"
+    doc["targets"][3]["mode"] = json!("F+1");
     doc["targets"][4]["mode"] = json!("F7");
     doc["targets"][5]["mode"] = json!("first flap");
     doc.as_object_mut().unwrap().remove("nominal_rpm");
@@ -353,6 +355,7 @@ fn bounds_and_targets_that_cannot_be_met_are_refused_at_their_fields() {
         "/targets/0/frequency",
         "/targets/1/frequency_unit",
         "/targets/2/rotor_speed_unit",
+        "/targets/3/mode",
         "/targets/4/mode",
         "/targets/5/mode",
     ] {

@@ -656,9 +656,12 @@ impl Calibration {
     fn validate_mode_name(&self, mode: &str, v: &mut Validator) {
         // A distributed blade's modes are F, L or T with their number in the family
         // (crate::structure::naming); a number beyond the retained modes is never found.
+        // Digits only: `usize`'s parser also takes a sign (F+1), a name no mode has.
         let number = mode
             .strip_prefix(['F', 'L', 'T'])
-            .filter(|n| !n.starts_with('0'))
+            .filter(|n| {
+                !n.starts_with('0') && !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit())
+            })
             .and_then(|n| n.parse::<usize>().ok());
         match (number, &self.blade) {
             (None, _) => v.error(
