@@ -116,6 +116,8 @@ pub struct MemberDraft {
     pub document: Value,
     /// The merge patch, or the grid values as `{name: value}`.
     pub variant: Value,
+    /// For a grid member, the index of its value in each axis's `values` (empty for a patch).
+    pub value_indices: Vec<usize>,
 }
 
 /// The members of a study, in variant order.
@@ -124,6 +126,9 @@ pub struct Expanded {
     pub form: VariantForm,
     /// The grid's design-variable names in axis order (empty for patches).
     pub axes: Vec<String>,
+    /// Per axis, whether it adds its design variable (gives its `property`) rather than set
+    /// the base's (empty for patches).
+    pub axis_adds_variable: Vec<bool>,
     pub members: Vec<MemberDraft>,
 }
 
@@ -154,6 +159,13 @@ fn valid_name(name: &str) -> bool {
 /// The members of a request, or every problem with its variants (the members' documents are
 /// validated afterwards, by the engine).
 pub fn expand(request: &StudyRequest) -> Result<Expanded, ValidationErrors> {
+    // else every member's document would be refused, at a pointer under each variant
+    if !request.base.is_object() {
+        return Err(ValidationErrors::single(
+            "/base",
+            "must be an analysis document (a JSON object with its `analysis`)",
+        ));
+    }
     match (&request.variants, &request.grid) {
         (Some(patches), None) => expand_patches(&request.base, patches),
         (None, Some(axes)) => expand_grid(&request.base, axes),
@@ -223,12 +235,14 @@ fn expand_patches(base: &Value, patches: &[Value]) -> Result<Expanded, Validatio
                 index,
                 document,
                 variant: patch.clone(),
+                value_indices: Vec::new(),
             }
         })
         .collect();
     Ok(Expanded {
         form: VariantForm::Patches,
         axes: Vec::new(),
+        axis_adds_variable: Vec::new(),
         members,
     })
 }
@@ -352,8 +366,10 @@ fn expand_grid(base: &Value, axes: &[GridAxis]) -> Result<Expanded, ValidationEr
         // mixed radix, the last axis fastest
         let mut rest = index;
         let mut picks = vec![0.0; axes.len()];
+        let mut value_indices = vec![0; axes.len()];
         for (k, axis) in axes.iter().enumerate().rev() {
             let n = axis.values.len();
+            value_indices[k] = rest % n;
             picks[k] = axis.values[rest % n];
             rest /= n;
         }
@@ -367,11 +383,13 @@ fn expand_grid(base: &Value, axes: &[GridAxis]) -> Result<Expanded, ValidationEr
             index,
             document,
             variant: Value::Object(variant),
+            value_indices,
         });
     }
     Ok(Expanded {
         form: VariantForm::Grid,
         axes: axes.iter().map(|a| a.name.clone()).collect(),
+        axis_adds_variable: axes.iter().map(|a| a.property.is_some()).collect(),
         members,
     })
 }
@@ -413,46 +431,8 @@ fn set_variable(document: &mut Value, axis: &GridAxis, value: f64) {
     }
 }
 
-/// The member's document errors, named in the study request: `/variants/i/...` for a patch,
-/// `/base/...` with the grid values in the message for a grid member.
-pub fn locate(
-    form: VariantForm,
-    member: &MemberDraft,
-    errors: ValidationErrors,
-) -> Vec<FieldError> {
-    errors
-        .0
-        .into_iter()
-        .map(|e| match form {
-            VariantForm::Patches => FieldError {
-                pointer: format!("/variants/{}{}", member.index, e.pointer),
-                message: e.message,
-            },
-            VariantForm::Grid => FieldError {
-                pointer: format!("/base{}", e.pointer),
-                message: format!(
-                    "grid member {} ({}): {}",
-                    member.index,
-                    grid_values(&member.variant),
-                    e.message
-                ),
-            },
-        })
-        .collect()
-}
-
-fn grid_values(variant: &Value) -> String {
-    variant
-        .as_object()
-        .map(|m| {
-            m.iter()
-                .map(|(k, v)| format!("{k} = {v}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        })
-        .unwrap_or_default()
-}
-
+mod locate;
+pub use locate::*;
 mod table;
 pub use table::*;
 
@@ -585,18 +565,14 @@ mod tests {
     }
 
     #[test]
-    fn patch_errors_are_located_under_their_variant() {
-        let member = MemberDraft {
-            index: 3,
-            document: json!({}),
-            variant: json!({"sweep": {"count": 1}}),
+    fn a_base_that_is_not_an_object_is_named_at_base() {
+        let request = StudyRequest {
+            base: json!(null),
+            variants: Some(vec![json!({})]),
+            grid: None,
         };
-        let located = locate(
-            VariantForm::Patches,
-            &member,
-            ValidationErrors::single("/sweep/count", "must lie in [2, 2001]"),
-        );
-        assert_eq!(located[0].pointer, "/variants/3/sweep/count");
+        let errors = expand(&request).unwrap_err();
+        assert_eq!(errors.0[0].pointer, "/base", "{errors}");
     }
 
     #[test]

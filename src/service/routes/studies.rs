@@ -243,9 +243,10 @@ async fn prepare(shared: &Arc<Shared>, body: Value) -> Result<NewStudy, Problem>
                     analysis: admitted.analysis,
                 });
             }
-            Err(e) => errors.extend(study::locate(expanded.form, draft, e)),
+            Err(e) => errors.extend(study::locate(&expanded, draft, e)),
         }
     }
+    let mut errors = study::dedup_errors(errors);
     let limit_s = shared.config.limits.max_work_s * study::STUDY_WORK_MULTIPLE;
     if errors.is_empty() && total_work_s > limit_s {
         errors.push(FieldError {
