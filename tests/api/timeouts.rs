@@ -72,6 +72,22 @@ async fn a_client_that_does_not_send_its_body_in_time_is_408() {
         answer.contains("urn:rotorflutter:problem:timeout"),
         "{answer}"
     );
+    // an answer of the layers on every route: every operation states it, with their 400, 413
+    // and 503
+    let contract = rotorflutter::service::openapi::document(
+        &rotorflutter::service::app::api_routes().into_openapi(),
+    )
+    .unwrap();
+    for (path, item) in contract["paths"].as_object().unwrap() {
+        for (method, operation) in item.as_object().unwrap() {
+            for status in ["400", "408", "413", "503"] {
+                assert!(
+                    operation["responses"].get(status).is_some(),
+                    "{method} {path} does not state {status}"
+                );
+            }
+        }
+    }
 }
 
 /// A stored result whose database stalls in the middle of its transfer (a lock on the results

@@ -45,6 +45,8 @@ use utoipa::OpenApi;
         responses::NotAcceptable,
         responses::Conflict,
         responses::PayloadTooLarge,
+        responses::RequestTimeout,
+        responses::ServerTimeout,
         responses::UnsupportedMediaType,
         responses::ValidationFailed,
         responses::QueueFull,
@@ -146,7 +148,7 @@ pub fn finish(doc: &mut Value) -> Result<(), GenerateError> {
     cross_field(doc)?;
     outputs(doc)?;
     not_acceptable(doc);
-    unknown_query_parameters(doc);
+    layer_answers(doc);
     examples::apply(doc)?;
     Ok(())
 }
@@ -175,21 +177,32 @@ fn not_acceptable(doc: &mut Value) {
     }
 }
 
-/// Every operation answers `400` to a query parameter it does not take
-/// (crate::service::query_params, a layer on every route): stated on each.
-fn unknown_query_parameters(doc: &mut Value) {
+/// What the layers on every route answer, stated on each operation that does not state it
+/// already: `400` (a query parameter the operation does not take, crate::service::query_params;
+/// a body that cannot be read), `408` and `503` (crate::service::deadline's body and handler
+/// limits; the listener's `503` at its connection limit) and `413` (the body limit, which a
+/// request without a documented body meets too).
+fn layer_answers(doc: &mut Value) {
     let Some(paths) = doc.get_mut("paths").and_then(Value::as_object_mut) else {
         return;
     };
     for operation in paths.values_mut().filter_map(Value::as_object_mut) {
         for op in operation.values_mut() {
-            if let Some(responses) = op.get_mut("responses").and_then(Value::as_object_mut)
-                && !responses.contains_key("400")
-            {
-                responses.insert(
-                    "400".into(),
-                    json!({ "$ref": "#/components/responses/BadRequest" }),
-                );
+            let Some(responses) = op.get_mut("responses").and_then(Value::as_object_mut) else {
+                continue;
+            };
+            for (status, component) in [
+                ("400", "BadRequest"),
+                ("408", "RequestTimeout"),
+                ("413", "PayloadTooLarge"),
+                ("503", "ServerTimeout"),
+            ] {
+                if !responses.contains_key(status) {
+                    responses.insert(
+                        status.into(),
+                        json!({ "$ref": format!("#/components/responses/{component}") }),
+                    );
+                }
             }
         }
     }

@@ -75,6 +75,18 @@ problem_response!(
     "The body exceeds the configured limit (`payload-too-large`; 1 MiB by default)."
 );
 problem_response!(
+    RequestTimeout,
+    "The request's body did not arrive within the request timeout (`timeout`; 30 s by \
+     default): a client that declared a length and sent less, or sent it too slowly."
+);
+problem_response!(
+    ServerTimeout,
+    "The service did not answer within its time limit (`server-timeout`): its storage or its \
+     work was slow; or every connection is busy with the service's own work (`unavailable`). \
+     Retry after `Retry-After`.",
+    headers = [("Retry-After", "RetryAfter")]
+);
+problem_response!(
     UnsupportedMediaType,
     "The body was sent with a media type other than JSON (`unsupported-media-type`)."
 );
