@@ -395,18 +395,15 @@ pub fn columns_named(form: VariantForm, axes: &[String], table: &TableColumns) -
     columns
 }
 
-/// RFC 4180 field: quoted when it holds a comma, a quote or a line break.
+/// One CSV field of `value` (crate::analysis::csv::field: RFC 4180 quoting, formulas
+/// neutralised).
 fn csv_field(value: &Value) -> String {
     let text = match value {
         Value::Null => String::new(),
         Value::String(s) => s.clone(),
         other => other.to_string(),
     };
-    if text.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", text.replace('"', "\"\""))
-    } else {
-        text
-    }
+    crate::analysis::csv::field(&text).into_owned()
 }
 
 /// The results table as CSV (header first, `\n` line ends).
