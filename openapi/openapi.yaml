@@ -119,7 +119,7 @@ components:
         application/problem+json:
           schema:
             $ref: '#/components/schemas/Problem'
-      description: The body was sent with a media type other than JSON (`unsupported-media-type`).
+      description: 'The body was sent with a media type other than JSON, or with a content coding (`Content-Encoding`: bodies are read uncompressed) (`unsupported-media-type`).'
     ValidationFailed:
       content:
         application/problem+json:

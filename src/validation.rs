@@ -376,8 +376,15 @@ impl Validator {
     pub fn short_name(&mut self, field: &str, name: &str, max_chars: usize) {
         if name.chars().count() > max_chars {
             self.error(field, format!("must have at most {max_chars} characters"));
-        } else if name.chars().any(char::is_control) {
-            self.error(field, "must not contain control characters");
+        } else if name.chars().any(|c| {
+            // and the bidirectional embeddings, overrides and isolates, which reorder the
+            // text shown after them (a name that reads as another)
+            c.is_control() || matches!(c, '\u{202A}'..='\u{202E}' | '\u{2066}'..='\u{2069}')
+        }) {
+            self.error(
+                field,
+                "must not contain control characters or bidirectional overrides",
+            );
         }
     }
 

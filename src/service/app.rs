@@ -100,6 +100,7 @@ pub fn router(shared: Arc<Shared>) -> Router {
         Deadlines {
             body: config.request_timeout,
             handler: config.max_wait + config.request_timeout,
+            body_limit_bytes: config.body_limit_bytes,
         },
         deadline::limit,
     ));
@@ -108,6 +109,7 @@ pub fn router(shared: Arc<Shared>) -> Router {
         Deadlines {
             body: config.request_timeout,
             handler: config.request_timeout,
+            body_limit_bytes: config.body_limit_bytes,
         },
         deadline::limit,
     ));
@@ -154,7 +156,9 @@ pub fn router(shared: Arc<Shared>) -> Router {
         .layer(DefaultBodyLimit::max(body_limit))
         .layer(RequestBodyLimitLayer::new(body_limit))
         // outside the limit layers, so that their bare 413 becomes a problem
-        .layer(map_response(ensure_problem_json))
+        .layer(map_response(move |response| {
+            ensure_problem_json(response, body_limit)
+        }))
         .layer(
             ServiceBuilder::new()
                 .layer(SetRequestIdLayer::x_request_id(MakeRequestUuid))

@@ -29,6 +29,8 @@ pub struct Deadlines {
     pub body: Duration,
     /// Time allowed for the service to answer once the body is in.
     pub handler: Duration,
+    /// The body limit, stated in the `413` of a body over it.
+    pub body_limit_bytes: usize,
 }
 
 /// Whether reading the body failed because it exceeds the body limit.
@@ -51,11 +53,7 @@ pub async fn limit(State(deadlines): State<Deadlines>, request: Request, next: N
         match tokio::time::timeout(deadlines.body, axum::body::to_bytes(body, usize::MAX)).await {
             Ok(Ok(bytes)) => bytes,
             Ok(Err(error)) if is_length_limit(&error) => {
-                return Problem::new(
-                    Kind::PayloadTooLarge,
-                    "the request body exceeds the configured limit",
-                )
-                .into_response();
+                return Problem::body_too_large(deadlines.body_limit_bytes).into_response();
             }
             Ok(Err(error)) => {
                 return Problem::new(

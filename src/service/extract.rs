@@ -36,9 +36,31 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
                     format!(
                         "the body was sent as {:?}; send it as application/json",
                         String::from_utf8_lossy(ct.as_bytes())
+                            .chars()
+                            .take(200)
+                            .collect::<String>()
                     ),
                 ));
             }
+        }
+        // a coded body would be read as JSON and refused as malformed, or (the header wrong,
+        // the body plain) read as if the header were absent: neither says what happened
+        if let Some(coding) = req.headers().get(header::CONTENT_ENCODING)
+            && !coding
+                .to_str()
+                .is_ok_and(|c| c.trim().eq_ignore_ascii_case("identity"))
+        {
+            return Err(Problem::new(
+                Kind::UnsupportedMediaType,
+                format!(
+                    "the body was sent with Content-Encoding {:?}; request bodies are read \
+                     without a content coding: send it uncompressed",
+                    String::from_utf8_lossy(coding.as_bytes())
+                        .chars()
+                        .take(64)
+                        .collect::<String>()
+                ),
+            ));
         }
         let bytes = Bytes::from_request(req, state).await.map_err(|e| {
             if e.status() == StatusCode::PAYLOAD_TOO_LARGE {
@@ -53,10 +75,19 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
                 )
             }
         })?;
-        parse_strict(&bytes).map(JsonBody).map_err(|e| {
+        // RFC 8259 §8.1: a parser may ignore a byte order mark, and a client's editor may add one
+        let text = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&bytes);
+        parse_strict(text).map(JsonBody).map_err(|e| {
             let (kind, error) = match e {
                 StrictError::Syntax(e) => (Kind::MalformedJson, e),
                 StrictError::DuplicateKey(e) => (Kind::DuplicateKey, e),
+                StrictError::OutOfRange { pointer, .. } => {
+                    return Problem::validation(crate::validation::ValidationErrors::single(
+                        pointer,
+                        "must lie in the double-precision range, |x| ≤ 1.7976931348623157e308 \
+                         (got a number beyond it)",
+                    ));
+                }
             };
             Problem::new(
                 kind,
@@ -77,6 +108,11 @@ pub enum StrictError {
     Syntax(serde_json::Error),
     /// An object has a key twice; the message names it by JSON pointer.
     DuplicateKey(serde_json::Error),
+    /// A number beyond the range of an f64 (valid JSON, which serde_json refuses), at `pointer`.
+    OutOfRange {
+        pointer: String,
+        error: serde_json::Error,
+    },
 }
 
 /// Parses JSON into a [`Value`], refusing an object that has a key twice: `serde_json` keeps the
@@ -85,16 +121,23 @@ pub enum StrictError {
 pub fn parse_strict(bytes: &[u8]) -> Result<Value, StrictError> {
     use serde::de::DeserializeSeed;
     let duplicate = std::cell::Cell::new(false);
+    let failed_at = std::cell::RefCell::new(None);
     let mut de = serde_json::Deserializer::from_slice(bytes);
     let parsed = Strict {
         pointer: String::new(),
         duplicate: &duplicate,
+        failed_at: &failed_at,
     }
     .deserialize(&mut de)
     .and_then(|v| de.end().map(|()| v));
     parsed.map_err(|e| {
         if duplicate.get() {
             StrictError::DuplicateKey(e)
+        } else if e.to_string().starts_with("number out of range") {
+            match failed_at.into_inner() {
+                Some(pointer) => StrictError::OutOfRange { pointer, error: e },
+                None => StrictError::Syntax(e),
+            }
         } else {
             StrictError::Syntax(e)
         }
@@ -105,6 +148,8 @@ pub fn parse_strict(bytes: &[u8]) -> Result<Value, StrictError> {
 struct Strict<'a> {
     pointer: String,
     duplicate: &'a std::cell::Cell<bool>,
+    /// The innermost value whose reading failed (a number out of range is named there).
+    failed_at: &'a std::cell::RefCell<Option<String>>,
 }
 
 impl Strict<'_> {
@@ -116,6 +161,7 @@ impl Strict<'_> {
                 crate::validation::escape_token(token)
             ),
             duplicate: self.duplicate,
+            failed_at: self.failed_at,
         }
     }
 }
@@ -124,7 +170,10 @@ impl<'de> serde::de::DeserializeSeed<'de> for Strict<'_> {
     type Value = Value;
 
     fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<Value, D::Error> {
-        d.deserialize_any(self)
+        let (pointer, failed_at) = (self.pointer.clone(), self.failed_at);
+        d.deserialize_any(self).inspect_err(|_| {
+            failed_at.borrow_mut().get_or_insert(pointer);
+        })
     }
 }
 

@@ -181,6 +181,19 @@ impl Problem {
     /// make a ten-megabyte answer).
     pub fn validation(errors: ValidationErrors) -> Self {
         let n = errors.0.len();
+        // a pointer and a message repeat what the client sent (an unknown key, a value), so
+        // each is bounded: a 200 kB key must not come back four times over
+        let errors = ValidationErrors(
+            errors
+                .0
+                .into_iter()
+                .take(MAX_LISTED_ERRORS.max(crate::validation::MAX_DISPLAYED_ERRORS))
+                .map(|e| crate::validation::FieldError {
+                    pointer: bounded(e.pointer, MAX_ECHOED_POINTER_CHARS),
+                    message: bounded(e.message, MAX_ECHOED_MESSAGE_CHARS),
+                })
+                .collect(),
+        );
         let mut p = Self::new(
             Kind::Validation,
             format!(
@@ -194,6 +207,19 @@ impl Problem {
         p.errors = listed;
         p.error_count = Some(n);
         p
+    }
+
+    /// A `413` for a body over `limit_bytes`, stating the limit.
+    pub fn body_too_large(limit_bytes: usize) -> Self {
+        Self::new(
+            Kind::PayloadTooLarge,
+            format!(
+                "the request body exceeds the limit of {limit_bytes} bytes ({:.2} MiB, \
+                 --body-limit-bytes); store a large blade or rotor once (POST /v1/blades, \
+                 /v1/rotors) and refer to it by id",
+                limit_bytes as f64 / f64::from(1u32 << 20)
+            ),
+        )
     }
 
     /// A stored result of `analysis` that cannot be served as stored: logged, answered 500
@@ -239,6 +265,22 @@ impl Problem {
     /// The `type` URI of a problem kind.
     pub fn type_uri(kind: Kind) -> String {
         format!("urn:rotorflutter:problem:{}", kind.slug())
+    }
+}
+
+/// The longest pointer a validation problem repeats, in characters (the rest is elided).
+pub const MAX_ECHOED_POINTER_CHARS: usize = 256;
+/// The longest message of one field a validation problem repeats, in characters.
+pub const MAX_ECHOED_MESSAGE_CHARS: usize = 512;
+
+/// `text` cut to `max` characters, saying how many were left out.
+fn bounded(text: String, max: usize) -> String {
+    match text.char_indices().nth(max) {
+        None => text,
+        Some((cut, _)) => {
+            let left_out = text[cut..].chars().count();
+            format!("{}… ({left_out} more characters)", &text[..cut])
+        }
     }
 }
 
@@ -312,7 +354,7 @@ impl IntoResponse for Problem {
 
 /// Middleware: an error response that is not problem+json yet (the router's 404 and 405, the
 /// body limit's 413, the timeout's 408) is replaced by the problem for its status.
-pub async fn ensure_problem_json(response: Response) -> Response {
+pub async fn ensure_problem_json(response: Response, body_limit_bytes: usize) -> Response {
     let status = response.status();
     if !(status.is_client_error() || status.is_server_error()) {
         return response;
@@ -328,7 +370,7 @@ pub async fn ensure_problem_json(response: Response) -> Response {
     let detail = match kind {
         Kind::NotFound => "no such resource; the API is described at /openapi.yaml",
         Kind::MethodNotAllowed => "this resource does not support the method",
-        Kind::PayloadTooLarge => "the request body exceeds the configured limit",
+        Kind::PayloadTooLarge => return Problem::body_too_large(body_limit_bytes).into_response(),
         Kind::Timeout => "the request was not sent within the time limit",
         _ => kind.title(),
     };

@@ -84,8 +84,12 @@ async fn unknown_ids_routes_and_methods_are_problems() {
 async fn a_body_over_the_limit_is_a_413_problem() {
     let app = spawn_app_with(Arc::new(FakeEngine), |c| c.body_limit_bytes = 1024);
     let big = json!({ "analysis": "fake", "points": 1, "padding": "x".repeat(4096) });
-    // with a Content-Length (rejected before the handler) ...
-    expect_problem(app.post_json("/v1/analyses", &big).await, 413).await;
+    // with a Content-Length (rejected before the handler), stating the limit ...
+    let problem = expect_problem(app.post_json("/v1/analyses", &big).await, 413).await;
+    assert!(
+        problem["detail"].as_str().unwrap().contains("1024 bytes"),
+        "{problem}"
+    );
     // ... and streamed in chunks without a Content-Length (rejected while reading)
     let text = big.to_string();
     let (head, tail) = text.split_at(600);
@@ -108,6 +112,7 @@ async fn a_body_over_the_limit_is_a_413_problem() {
             .to_ascii_lowercase()
             .contains("content-type: application/problem+json")
     );
+    assert!(answer.contains("1024 bytes"), "{answer}");
 }
 
 #[tokio::test]
@@ -266,4 +271,104 @@ async fn every_operation_refuses_a_query_parameter_it_does_not_take() {
         app.get(&format!("/v1/analyses/{id}?wait=0")).await.status(),
         200
     );
+}
+
+/// What a body may carry beside its JSON: a byte order mark is ignored (RFC 8259 §8.1); a
+/// content coding is refused naming it (415), where a gzip body was refused as malformed JSON
+/// and a plain one under `Content-Encoding: gzip` read as if the header were absent.
+#[tokio::test]
+async fn a_bom_is_ignored_and_a_content_coding_is_a_415_naming_it() {
+    let app = spawn_app_with(Arc::new(FakeEngine), |_| {});
+    let document = json!({ "analysis": "fake", "points": 1 }).to_string();
+    let post = |body: Vec<u8>, coding: Option<&'static str>| {
+        let mut request = app
+            .client
+            .post(app.url("/v1/analyses"))
+            .header("content-type", "application/json")
+            .body(body);
+        if let Some(coding) = coding {
+            request = request.header("content-encoding", coding);
+        }
+        request.send()
+    };
+    let mut with_bom = b"\xEF\xBB\xBF".to_vec();
+    with_bom.extend_from_slice(document.as_bytes());
+    assert_eq!(post(with_bom, None).await.unwrap().status(), 202);
+    for coding in ["gzip", "br"] {
+        let problem = expect_problem(
+            post(document.clone().into_bytes(), Some(coding))
+                .await
+                .unwrap(),
+            415,
+        )
+        .await;
+        assert!(
+            problem["detail"].as_str().unwrap().contains(coding),
+            "{problem}"
+        );
+    }
+    assert_eq!(
+        post(document.into_bytes(), Some("identity"))
+            .await
+            .unwrap()
+            .status(),
+        202
+    );
+}
+
+/// A number beyond the double-precision range is valid JSON: it is a 422 at its field, like
+/// 1e308 beyond a field's physical range, not a 400 at a line and column.
+#[tokio::test]
+async fn a_number_beyond_the_double_range_is_a_422_at_its_field() {
+    let app = spawn_app_with(Arc::new(FakeEngine), |_| {});
+    let response = app
+        .client
+        .post(app.url("/v1/analyses"))
+        .header("content-type", "application/json")
+        .body(r#"{"analysis": "fake", "points": 1, "nested": {"list": [1, -1e400]}}"#)
+        .send()
+        .await
+        .unwrap();
+    let problem = expect_problem(response, 422).await;
+    assert_eq!(
+        problem["errors"][0]["pointer"], "/nested/list/1",
+        "{problem}"
+    );
+}
+
+/// An answer repeats at most a bounded part of what the client sent: a 200 kB unknown key
+/// comes back elided, not four times over; two Idempotency-Keys are a 400, not one of them
+/// chosen silently; a definition's name takes no control characters.
+#[tokio::test]
+async fn what_a_problem_repeats_is_bounded_and_ambiguous_or_hidden_text_is_refused() {
+    let app = spawn_app_with(Arc::new(FakeEngine), |_| {});
+    let mut document = crate::docs::quick();
+    document["k".repeat(200_000)] = json!(1);
+    let response = app.post_json("/v1/analyses", &document).await;
+    assert_eq!(response.status(), 422);
+    let body = response.bytes().await.unwrap();
+    assert!(body.len() < 8 * 1024, "{} bytes", body.len());
+    let twice = app
+        .client
+        .post(app.url("/v1/analyses"))
+        .header("idempotency-key", "a")
+        .header("idempotency-key", "b")
+        .json(&json!({ "analysis": "fake", "points": 1 }))
+        .send()
+        .await
+        .unwrap();
+    let problem = expect_problem(twice, 400).await;
+    assert!(
+        problem["detail"]
+            .as_str()
+            .unwrap()
+            .contains("more than once"),
+        "{problem}"
+    );
+    for name in ["a\u{0}b", "line\nbreak", "evil\u{202E}txt.exe"] {
+        let mut blade = crate::definitions::blade_of_stations(3);
+        blade["name"] = json!(name);
+        let problem = expect_problem(app.post_json("/v1/blades", &blade).await, 422).await;
+        assert_eq!(problem["errors"][0]["pointer"], "/name", "{problem}");
+    }
 }

@@ -88,7 +88,8 @@ problem_response!(
 );
 problem_response!(
     UnsupportedMediaType,
-    "The body was sent with a media type other than JSON (`unsupported-media-type`)."
+    "The body was sent with a media type other than JSON, or with a content coding \
+     (`Content-Encoding`: bodies are read uncompressed) (`unsupported-media-type`)."
 );
 problem_response!(
     ValidationFailed,

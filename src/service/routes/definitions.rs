@@ -52,13 +52,14 @@ fn summary(kind: Definition, row: &DefinitionSummary) -> Value {
 fn split_name(mut body: Value) -> Result<(Option<String>, Value), Problem> {
     let name = match body.as_object_mut().and_then(|o| o.remove("name")) {
         None => None,
-        Some(Value::String(name)) if name.chars().count() > MAX_NAME_CHARS => {
-            return Err(Problem::validation(ValidationErrors::single(
-                "/name",
-                format!("must have at most {MAX_NAME_CHARS} characters"),
-            )));
+        // at most MAX_NAME_CHARS, and no control characters (a NUL, an escape, a newline
+        // or a bidirectional override would be copied into every listing)
+        Some(Value::String(name)) => {
+            let mut v = crate::validation::Validator::new();
+            v.short_name("name", &name, MAX_NAME_CHARS);
+            v.finish().map_err(Problem::validation)?;
+            Some(name)
         }
-        Some(Value::String(name)) => Some(name),
         Some(_) => {
             return Err(Problem::validation(ValidationErrors::single(
                 "/name",

@@ -26,6 +26,13 @@ pub fn request_key(headers: &HeaderMap, body: &Value) -> Result<Option<Idempoten
     let Some(raw) = headers.get("idempotency-key") else {
         return Ok(None);
     };
+    // two keys: which retry this is would be a guess
+    if headers.get_all("idempotency-key").iter().nth(1).is_some() {
+        return Err(Problem::new(
+            Kind::BadRequest,
+            "Idempotency-Key is given more than once; give one key",
+        ));
+    }
     match raw.to_str() {
         Ok(key)
             if IDEMPOTENCY_KEY_LEN.contains(&key.len())
