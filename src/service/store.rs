@@ -48,12 +48,18 @@ pub async fn get(
     kind: Definition,
     id: &str,
 ) -> Result<Option<DefinitionRow>, sqlx::Error> {
+    // the id as it is stored (hyphenated, lower case), from any form a UUID is read in (upper
+    // case, braces, `urn:uuid:`, no hyphens), so that a document's reference finds what the
+    // same id in a URL finds
+    let Ok(id) = uuid::Uuid::parse_str(id).map(|u| u.hyphenated().to_string()) else {
+        return Ok(None);
+    };
     let sql = match kind {
         Definition::Blade => "SELECT id, name, definition, created_at FROM blades WHERE id = $1",
         Definition::Rotor => "SELECT id, name, definition, created_at FROM rotors WHERE id = $1",
     };
     sqlx::query(sql)
-        .bind(id)
+        .bind(&id)
         .fetch_optional(pool)
         .await?
         .as_ref()

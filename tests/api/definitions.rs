@@ -82,6 +82,11 @@ async fn blades_and_rotors_are_stored_listed_and_referenced() {
         format!("/v1/rotors?limit=1&before={rotor_id}").as_str()
     );
 
+    // a reference in any form a UUID is read in finds it, as the same id in a URL does
+    let braced = rotor(json!(format!("{{{}}}", blade_id.to_uppercase())));
+    let (_, stored) = create(&app, "/v1/rotors", &braced).await;
+    assert_eq!(stored["definition"], braced);
+
     // a sweep of the stored rotor (whose blade is stored too) ...
     let submitted = app.submit(&sweep(json!(rotor_id))).await;
     let done = app
@@ -93,6 +98,13 @@ async fn blades_and_rotors_are_stored_listed_and_referenced() {
     let inline = app.submit(&sweep(rotor(blade()))).await;
     assert_eq!(inline["status"], "succeeded", "{inline}");
     assert_eq!(inline["reused_result"], true);
+    let upper = app
+        .submit(&sweep(json!(format!(
+            "urn:uuid:{}",
+            rotor_id.to_uppercase()
+        ))))
+        .await;
+    assert_eq!(upper["reused_result"], true, "{upper}");
 }
 
 #[tokio::test]
