@@ -678,14 +678,18 @@ pub enum CancelOutcome {
     NotFound,
 }
 
+/// The `error` of an analysis a client cancelled, queued or running alike.
+pub const CANCELLED_BY_CLIENT: &str = "cancelled by a client";
+
 pub async fn cancel(pool: &Pool, id: &str, now: i64) -> Result<CancelOutcome, sqlx::Error> {
     let mut tx = super::db::begin_immediate(pool).await?;
     let queued = sqlx::query(
-        "UPDATE analyses SET status = 'cancelled', cancel_requested = 1, finished_at = $2 \
-         WHERE id = $1 AND status = 'queued'",
+        "UPDATE analyses SET status = 'cancelled', cancel_requested = 1, finished_at = $2, \
+         error = $3 WHERE id = $1 AND status = 'queued'",
     )
     .bind(id)
     .bind(now)
+    .bind(CANCELLED_BY_CLIENT)
     .execute(&mut *tx)
     .await?
     .rows_affected();

@@ -227,7 +227,7 @@ fn run_one(shared: &Shared, rt: &Handle, job: Claimed) {
                 &job.id,
                 instance,
                 Status::Cancelled,
-                Some("cancelled by a client"),
+                Some(queue::CANCELLED_BY_CLIENT),
                 now,
                 points,
             )),

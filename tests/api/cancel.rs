@@ -30,6 +30,8 @@ async fn cancel_queued_and_running_analyses() {
     let body: Value = response.json().await.unwrap();
     assert_eq!(body["status"], "cancelled");
     assert!(body["started_at"].is_null());
+    // the same reason as a running one's
+    assert_eq!(body["error"], "cancelled by a client", "{body}");
 
     let response = app
         .client
@@ -43,6 +45,7 @@ async fn cancel_queued_and_running_analyses() {
 
     let done = app.wait_terminal(running_id, limit).await;
     assert_eq!(done["status"], "cancelled", "{done}");
+    assert_eq!(done["error"], "cancelled by a client", "{done}");
     let (points, total) = (
         done["progress"]["points_done"].as_u64().unwrap(),
         done["progress"]["points_total"].as_u64().unwrap(),
