@@ -187,7 +187,6 @@ impl Problem {
             errors
                 .0
                 .into_iter()
-                .take(MAX_LISTED_ERRORS.max(crate::validation::MAX_DISPLAYED_ERRORS))
                 .map(|e| crate::validation::FieldError {
                     pointer: bounded(e.pointer, MAX_ECHOED_POINTER_CHARS),
                     message: bounded(e.message, MAX_ECHOED_MESSAGE_CHARS),
