@@ -40,6 +40,18 @@ async fn trickling_body(app: &TestApp) -> TcpStream {
     stream
 }
 
+/// `request`'s answer, which must come within `limit`.
+async fn answered_within<T>(limit: Duration, request: impl std::future::Future<Output = T>) -> T {
+    let asked = Instant::now();
+    let answer = request.await;
+    assert!(
+        asked.elapsed() < limit,
+        "answered after {:?}",
+        asked.elapsed()
+    );
+    answer
+}
+
 /// A submission and `/healthz` on `client` are answered, `202` and `200`, within `within`.
 async fn submission_and_healthz_answered(
     app: &TestApp,
@@ -220,17 +232,14 @@ async fn when_every_connection_waits_on_the_service_a_new_one_is_503_with_retry_
         })
     };
     tokio::time::sleep(Duration::from_millis(500)).await;
-    let asked = Instant::now();
-    let refused = fresh_client(Duration::from_secs(3))
-        .get(app.url("/healthz"))
-        .send()
-        .await
-        .expect("a connection beyond the limit is answered");
-    assert!(
-        asked.elapsed() < Duration::from_secs(2),
-        "{:?}",
-        asked.elapsed()
-    );
+    let refused = answered_within(
+        Duration::from_secs(2),
+        fresh_client(Duration::from_secs(3))
+            .get(app.url("/healthz"))
+            .send(),
+    )
+    .await
+    .expect("a connection beyond the limit is answered");
     assert!(refused.headers().contains_key("retry-after"));
     assert_eq!(
         expect_problem(refused, 503).await["type"],
@@ -309,18 +318,15 @@ async fn readers_that_stopped_reading_at_the_connection_limit_give_way_to_a_subm
     let client = fresh_client(Duration::from_secs(3));
     let started = Instant::now();
     loop {
-        let asked = Instant::now();
-        let submitted = client
-            .post(app.url("/v1/analyses"))
-            .json(&json!({ "analysis": "fake", "points": 1 }))
-            .send()
-            .await
-            .expect("a submission at the limit is answered");
-        assert!(
-            asked.elapsed() < Duration::from_secs(2),
-            "{:?}",
-            asked.elapsed()
-        );
+        let submitted = answered_within(
+            Duration::from_secs(2),
+            client
+                .post(app.url("/v1/analyses"))
+                .json(&json!({ "analysis": "fake", "points": 1 }))
+                .send(),
+        )
+        .await
+        .expect("a submission at the limit is answered");
         if submitted.status() == 202 {
             break;
         }

@@ -153,28 +153,41 @@ pub fn finish(doc: &mut Value) -> Result<(), GenerateError> {
     Ok(())
 }
 
-/// Every operation that answers a body may answer `406` (crate::service::negotiate, a layer
-/// on every route): stated on each, as the `/results` operations state it already.
-fn not_acceptable(doc: &mut Value) {
+/// Runs `f` on the `responses` of every operation of `doc`.
+fn each_operations_responses(doc: &mut Value, mut f: impl FnMut(&mut Map<String, Value>)) {
     let Some(paths) = doc.get_mut("paths").and_then(Value::as_object_mut) else {
         return;
     };
     for operation in paths.values_mut().filter_map(Value::as_object_mut) {
         for op in operation.values_mut() {
-            let Some(responses) = op.get_mut("responses").and_then(Value::as_object_mut) else {
-                continue;
-            };
-            let answers_a_body = responses
-                .iter()
-                .any(|(status, r)| status.starts_with('2') && r.get("content").is_some());
-            if answers_a_body && !responses.contains_key("406") {
-                responses.insert(
-                    "406".into(),
-                    json!({ "$ref": "#/components/responses/NotAcceptable" }),
-                );
+            if let Some(responses) = op.get_mut("responses").and_then(Value::as_object_mut) {
+                f(responses);
             }
         }
     }
+}
+
+/// `status` answered as `#/components/responses/{component}`, unless `responses` states it.
+fn stated(responses: &mut Map<String, Value>, status: &str, component: &str) {
+    if !responses.contains_key(status) {
+        responses.insert(
+            status.into(),
+            json!({ "$ref": format!("#/components/responses/{component}") }),
+        );
+    }
+}
+
+/// Every operation that answers a body may answer `406` (crate::service::negotiate, a layer
+/// on every route): stated on each, as the `/results` operations state it already.
+fn not_acceptable(doc: &mut Value) {
+    each_operations_responses(doc, |responses| {
+        let answers_a_body = responses
+            .iter()
+            .any(|(status, r)| status.starts_with('2') && r.get("content").is_some());
+        if answers_a_body {
+            stated(responses, "406", "NotAcceptable");
+        }
+    });
 }
 
 /// What the layers on every route answer, stated on each operation that does not state it
@@ -183,29 +196,16 @@ fn not_acceptable(doc: &mut Value) {
 /// limits; the listener's `503` at its connection limit) and `413` (the body limit, which a
 /// request without a documented body meets too).
 fn layer_answers(doc: &mut Value) {
-    let Some(paths) = doc.get_mut("paths").and_then(Value::as_object_mut) else {
-        return;
-    };
-    for operation in paths.values_mut().filter_map(Value::as_object_mut) {
-        for op in operation.values_mut() {
-            let Some(responses) = op.get_mut("responses").and_then(Value::as_object_mut) else {
-                continue;
-            };
-            for (status, component) in [
-                ("400", "BadRequest"),
-                ("408", "RequestTimeout"),
-                ("413", "PayloadTooLarge"),
-                ("503", "ServerTimeout"),
-            ] {
-                if !responses.contains_key(status) {
-                    responses.insert(
-                        status.into(),
-                        json!({ "$ref": format!("#/components/responses/{component}") }),
-                    );
-                }
-            }
+    each_operations_responses(doc, |responses| {
+        for (status, component) in [
+            ("400", "BadRequest"),
+            ("408", "RequestTimeout"),
+            ("413", "PayloadTooLarge"),
+            ("503", "ServerTimeout"),
+        ] {
+            stated(responses, status, component);
         }
-    }
+    });
 }
 
 /// Info, servers, security, tags and the shared headers and security scheme.
