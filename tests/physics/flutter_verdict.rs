@@ -186,6 +186,40 @@ fn a_fine_grid_checks_and_refines_7ad_likes_divergence_as_a_coarse_grid_does() {
     assert!((fine - coarse).abs() < 0.02, "fine {fine}, coarse {coarse}");
 }
 
+/// 7ad-like with its torsion stiffness raised 10 %, on a coarse grid with 4 modes: the grid
+/// finds its divergence at 181 %, and the refinement converges it (12 and 16 modes) at 201 %,
+/// beyond the sweep's 200 %. The onset takes the converged value and says that it lies beyond
+/// what the sweep shows, instead of passing for a checked onset inside it.
+#[test]
+fn an_onset_the_refinement_converges_beyond_the_sweep_says_so() {
+    let mut doc = example("7ad-like.json");
+    doc["aero_models"] = json!(["wagner"]);
+    doc["blade_phases"] = json!([0]);
+    doc["strip_count"] = json!(4);
+    doc["sweep"] = json!({"unit": "percent_nominal", "from": 40, "to": 200, "count": 5});
+    doc["rotor"]["blade"]["mode_count"] = json!(4);
+    for station in doc["rotor"]["blade"]["stations"].as_array_mut().unwrap() {
+        let gj = station["torsion_stiffness_n_m2"].as_f64().unwrap();
+        station["torsion_stiffness_n_m2"] = json!(gj * 1.1);
+    }
+    let out = run_sweep(doc);
+    let divergence = onsets_of(&out, "wagner")
+        .into_iter()
+        .find(|o| o.kind == InstabilityKind::Divergence)
+        .unwrap_or_else(|| panic!("{:?}", out.onsets));
+    let value = divergence.percent_nominal.unwrap();
+    let check = divergence.discretisation_check.as_ref().unwrap();
+    assert!(value > 200.0, "{value}: {check:?}");
+    assert!(check.warning, "{check:?}");
+    assert!(
+        out.warnings
+            .iter()
+            .any(|w| w.contains("beyond the sweep's range")),
+        "{:?}",
+        out.warnings
+    );
+}
+
 /// 7ad-like swept to 200 % under Wagner: the real root that crosses zero near 184 % is a
 /// divergence onset, with its check; the flutter onset comes first.
 #[test]

@@ -315,6 +315,26 @@ pub(super) fn discretisation_check(
             check.unrefined_value = Some(c.value);
             check.warning = false;
             *refined = Some(v);
+            // Converged beyond the swept range: the sweep's grid saw the event only because
+            // its modes were too few, and nothing of the sweep shows the blade there.
+            let (first, last) = settings
+                .values
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
+                    (lo.min(x), hi.max(x))
+                });
+            if v < first || v > last {
+                check.warning = true;
+                warnings.push(format!(
+                    "{what}: converged in the discretisation at {}, beyond the sweep's range \
+                     ({} to {}); the sweep's own strips and modes put it at {}: extend the \
+                     sweep to see the blade there",
+                    stated(v),
+                    stated(first),
+                    stated(last),
+                    stated(c.value)
+                ));
+            }
         }
         _ => {
             check.warning = true;
