@@ -186,6 +186,34 @@ fn a_fine_grid_checks_and_refines_7ad_likes_divergence_as_a_coarse_grid_does() {
     assert!((fine - coarse).abs() < 0.02, "fine {fine}, coarse {coarse}");
 }
 
+/// 7ad-like at 4 modes and 4 strips, 40-200 % in 5 points under Wagner+: across the last grid
+/// step the tracker files T1 on another root, so T1's root is "untracked" only at 200 %. The
+/// onset is where that root crosses (184.5 %, as a fine sweep shows it), with Re s near zero;
+/// before, the bisection of the untracked count collapsed onto 200 %, an onset with
+/// Re s = +11.5 (crate::aeroelastic::sweep::refine::refine_counted).
+#[test]
+fn a_mode_the_tracker_files_elsewhere_at_a_grid_point_has_its_onset_where_it_crosses() {
+    let mut doc = example("7ad-like.json");
+    doc["aero_models"] = json!(["wagner_inflow"]);
+    doc["blade_phases"] = json!([0]);
+    doc["strip_count"] = json!(4);
+    doc["sweep"] = json!({"unit": "percent_nominal", "from": 40, "to": 200, "count": 5});
+    doc["rotor"]["blade"]["mode_count"] = json!(4);
+    let out = run_sweep(doc);
+    let onsets = onsets_of(&out, "wagner_inflow");
+    assert!(
+        onsets.iter().all(|o| o.percent_nominal.unwrap() < 199.0),
+        "{onsets:?}"
+    );
+    let t1 = onsets
+        .iter()
+        .find(|o| o.coupled_with == "F1-T1")
+        .unwrap_or_else(|| panic!("{onsets:?}"));
+    let value = t1.percent_nominal.unwrap();
+    assert!((value - 184.5).abs() < 0.5, "{value}");
+    assert!(t1.eigenvalue_real.abs() < 0.5, "{}", t1.eigenvalue_real);
+}
+
 /// 7ad-like with its torsion stiffness raised 10 %, on a coarse grid with 4 modes: the grid
 /// finds its divergence at 181 %, and the refinement converges it (12 and 16 modes) at 201 %,
 /// beyond the sweep's 200 %. The onset takes the converged value and says that it lies beyond

@@ -6,7 +6,7 @@
 use super::crossing::{Bracket, counted_crossing, tracked_crossing};
 use super::point::{Evaluated, SweepContext, roots_at, verdict_margin};
 use super::settings::{Crossing, CrossingKind, PointResult};
-use crate::aeroelastic::classification::CountedRoots;
+use crate::aeroelastic::classification::{CountedRoots, is_real, is_unstable};
 use crate::aeroelastic::problem::solution::SolveCounts;
 use crate::aeroelastic::problem::solve::Solver;
 use crate::aeroelastic::tracking::TrackedMode;
@@ -230,16 +230,28 @@ impl Illinois {
     }
 }
 
-/// Bisection of a change of the count `which` between points `a` and `b`.
-pub(crate) fn refine_counted(
+/// A counted bisection's outcome: the final bracket, the modes tracked at its ends, the steps.
+struct CountBisection {
+    kind: CrossingKind,
+    before: usize,
+    lo: f64,
+    hi: f64,
+    lo_modes: Vec<TrackedMode>,
+    hi_modes: Vec<TrackedMode>,
+    bisections: usize,
+}
+
+/// Bisection of a change of `count` between points `a` and `b` (the modes tracked from the
+/// lower end at each midpoint).
+fn bisect_count(
     sweep: &SweepContext,
     (a, b): (&PointResult, &PointResult),
-    which: CountedRoots,
+    count: &dyn Fn(&PointResult) -> usize,
     counts: &mut SolveCounts,
-) -> Result<Crossing, AnalysisError> {
+) -> Result<CountBisection, AnalysisError> {
     let settings = sweep.settings;
-    let before = a.counts().get(which);
-    let kind = if b.counts().get(which) > before {
+    let before = count(a);
+    let kind = if count(b) > before {
         CrossingKind::Onset
     } else {
         CrossingKind::Offset
@@ -253,7 +265,7 @@ pub(crate) fn refine_counted(
         let result = sweep.solve(&point, Some(&lo_modes))?;
         *counts += result.solves;
         bisections += 1;
-        if result.counts().get(which) == before {
+        if count(&result) == before {
             lo = mid;
             lo_modes = result.modes;
         } else {
@@ -261,13 +273,74 @@ pub(crate) fn refine_counted(
             hi_modes = result.modes;
         }
     }
+    Ok(CountBisection {
+        kind,
+        before,
+        lo,
+        hi,
+        lo_modes,
+        hi_modes,
+        bisections,
+    })
+}
+
+/// The unstable oscillatory roots of a point, tracked or not.
+fn unstable_oscillatory(p: &PointResult) -> usize {
+    p.roots
+        .iter()
+        .filter(|r| is_unstable(r.value, p.neutral_bound) && !is_real(r.value, p.neutral_bound))
+        .count()
+}
+
+/// Bisection of a change of the count `which` between points `a` and `b`.
+///
+/// The untracked oscillatory count also changes where the tracker, across a grid step, files
+/// a mode on another root: a mode that went unstable inside the bracket is then "untracked"
+/// at `b` only. The midpoints, tracked in small steps, keep it tracked, so no midpoint shows
+/// the change and the bisection collapses onto `b`, reporting a root unstable for a while as
+/// an onset there (measured: 7ad-like at 4 modes and 4 strips, 40-200 % in 5 points under
+/// Wagner+, T1 at 200 % with Re s = +11.5 where it crosses at 184.5 %). When no midpoint
+/// showed the change and the count of all unstable oscillatory roots, which no tracking
+/// decides, changes across the bracket too, that count is bisected instead, and the onset is
+/// the root that crossed, tracked or not.
+pub(crate) fn refine_counted(
+    sweep: &SweepContext,
+    (a, b): (&PointResult, &PointResult),
+    which: CountedRoots,
+    counts: &mut SolveCounts,
+) -> Result<Crossing, AnalysisError> {
+    let mut run = bisect_count(sweep, (a, b), &|p| p.counts().get(which), counts)?;
+    let mut any_oscillatory = false;
+    if which == CountedRoots::UntrackedOscillatory
+        && run.hi == b.value
+        && run.bisections > 0
+        && unstable_oscillatory(a) != unstable_oscillatory(b)
+    {
+        run = bisect_count(sweep, (a, b), &unstable_oscillatory, counts)?;
+        any_oscillatory = true;
+    }
+    let CountBisection {
+        kind,
+        before,
+        lo,
+        hi,
+        lo_modes,
+        hi_modes,
+        bisections,
+    } = run;
     // The unstable side: after an onset, before an offset.
     let (value, modes) = match kind {
         CrossingKind::Onset => (hi, &hi_modes),
         CrossingKind::Offset => (lo, &lo_modes),
     };
     let point = sweep.evaluate(value)?;
-    let (roots, solution) = roots_at(sweep, &point, modes, counts)?;
+    let (mut roots, solution) = roots_at(sweep, &point, modes, counts)?;
+    if any_oscillatory {
+        // the root that crossed may be a tracked mode's: every oscillatory root is a candidate
+        for r in &mut roots {
+            r.tracked = false;
+        }
+    }
     let bracket = Bracket {
         kind,
         before_value: lo,
