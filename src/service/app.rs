@@ -21,7 +21,6 @@ use super::auth;
 use super::deadline::{self, Deadlines};
 use super::operations::Operations;
 use super::problem::{StorageFailed, ensure_problem_json};
-use super::query_params::Declared;
 use super::routes::{analyses, blades, health, openapi, rotors, studies};
 use super::state::Shared;
 
@@ -147,7 +146,7 @@ pub fn router(shared: Arc<Shared>) -> Router {
         .layer(from_fn_with_state(operations(), super::negotiate::enforce))
         // a query parameter the operation does not take is a 400, not ignored
         .layer(from_fn_with_state(
-            Declared(operations()),
+            operations(),
             super::query_params::enforce,
         ))
         // outside the routes, so that an unauthenticated request learns nothing of them

@@ -17,14 +17,15 @@ pub struct Operation {
     pub serves: Vec<String>,
 }
 
-/// Every operation of the contract: (method, path template) → [`Operation`].
+/// Every operation of the contract: method → path template → [`Operation`] (looked up by
+/// the request's method and matched path without building a key).
 #[derive(Debug, Clone, Default)]
-pub struct Operations(Arc<HashMap<(Method, String), Operation>>);
+pub struct Operations(Arc<HashMap<Method, HashMap<String, Operation>>>);
 
 impl Operations {
     /// The operations of `contract` (the OpenAPI document as JSON).
     pub fn from_contract(contract: &Value) -> Self {
-        let mut operations = HashMap::new();
+        let mut operations: HashMap<Method, HashMap<String, Operation>> = HashMap::new();
         let paths = contract.get("paths").and_then(Value::as_object);
         for (path, item) in paths.into_iter().flatten() {
             let Some(item) = item.as_object() else {
@@ -54,7 +55,10 @@ impl Operations {
                     .map(|media| media.to_ascii_lowercase())
                     .collect();
                 serves.dedup();
-                operations.insert((method, path.clone()), Operation { query, serves });
+                operations
+                    .entry(method)
+                    .or_default()
+                    .insert(path.clone(), Operation { query, serves });
             }
         }
         Self(Arc::new(operations))
@@ -68,7 +72,7 @@ impl Operations {
         } else {
             method
         };
-        self.0.get(&(method.clone(), path.to_string()))
+        self.0.get(method)?.get(path)
     }
 }
 

@@ -17,43 +17,41 @@ use axum::response::{IntoResponse, Response};
 use super::operations::Operations;
 use super::problem::{Kind, Problem};
 
-/// The query parameters of every operation, as the contract states them.
-#[derive(Debug, Clone, Default)]
-pub struct Declared(pub Operations);
-
-impl Declared {
-    /// The first parameter of `query` that `method` on `path` does not take, as a problem.
-    fn refuse(&self, method: &Method, path: &str, query: &str) -> Option<Problem> {
-        let takes = &self.0.of(method, path)?.query;
-        // an undecodable query is left to the handler's extractor, which names the fault
-        let Query(pairs) =
-            Query::<Vec<(String, String)>>::try_from_uri(&format!("/?{query}").parse().ok()?)
-                .ok()?;
-        let (unknown, _) = pairs
-            .iter()
-            .find(|(name, _)| !takes.iter().any(|t| t == name))?;
-        let shown: String = unknown.chars().take(64).collect();
-        let detail = if takes.is_empty() {
-            format!("unknown query parameter {shown:?}: {method} {path} takes none")
-        } else {
-            format!(
-                "unknown query parameter {shown:?}: {method} {path} takes {}",
-                takes.join(", ")
-            )
-        };
-        Some(Problem::new(Kind::BadRequest, detail))
-    }
+/// The first parameter of `query` that `method` on `path` does not take (as `operations`, the
+/// contract's, state it), as a problem.
+fn refuse(operations: &Operations, method: &Method, path: &str, query: &str) -> Option<Problem> {
+    let takes = &operations.of(method, path)?.query;
+    // an undecodable query is left to the handler's extractor, which names the fault
+    let Query(pairs) =
+        Query::<Vec<(String, String)>>::try_from_uri(&format!("/?{query}").parse().ok()?).ok()?;
+    let (unknown, _) = pairs
+        .iter()
+        .find(|(name, _)| !takes.iter().any(|t| t == name))?;
+    let shown: String = unknown.chars().take(64).collect();
+    let detail = if takes.is_empty() {
+        format!("unknown query parameter {shown:?}: {method} {path} takes none")
+    } else {
+        format!(
+            "unknown query parameter {shown:?}: {method} {path} takes {}",
+            takes.join(", ")
+        )
+    };
+    Some(Problem::new(Kind::BadRequest, detail))
 }
 
 /// The layer (on the router, where the matched route is known): a request with a query
 /// parameter its operation does not take is answered `400` before its handler runs.
-pub async fn enforce(State(declared): State<Declared>, request: Request, next: Next) -> Response {
+pub async fn enforce(
+    State(operations): State<Operations>,
+    request: Request,
+    next: Next,
+) -> Response {
     let refused = match (
         request.uri().query(),
         request.extensions().get::<MatchedPath>(),
     ) {
         (Some(query), Some(path)) if !query.is_empty() => {
-            declared.refuse(request.method(), path.as_str(), query)
+            refuse(&operations, request.method(), path.as_str(), query)
         }
         _ => None,
     };
@@ -69,8 +67,8 @@ mod tests {
 
     use super::*;
 
-    fn declared() -> Declared {
-        Declared(Operations::from_contract(&json!({
+    fn declared() -> Operations {
+        Operations::from_contract(&json!({
             "paths": {
                 "/v1/analyses": {
                     "get": { "parameters": [
@@ -86,14 +84,13 @@ mod tests {
                     ]},
                 },
             }
-        })))
+        }))
     }
 
     #[test]
     fn a_parameter_the_operation_does_not_take_is_named_with_those_it_takes() {
         let d = declared();
-        let problem = d
-            .refuse(&Method::GET, "/v1/analyses", "limit=5&limt=5")
+        let problem = refuse(&d, &Method::GET, "/v1/analyses", "limit=5&limt=5")
             .expect("limt is not a parameter of the list");
         assert!(
             problem.detail().contains("\"limt\""),
@@ -101,8 +98,7 @@ mod tests {
             problem.detail()
         );
         assert!(problem.detail().contains("takes limit, before"));
-        let problem = d
-            .refuse(&Method::POST, "/v1/analyses", "wait=3")
+        let problem = refuse(&d, &Method::POST, "/v1/analyses", "wait=3")
             .expect("a submission takes no query");
         assert!(
             problem.detail().contains("takes none"),
@@ -110,24 +106,15 @@ mod tests {
             problem.detail()
         );
         // a path parameter is not a query parameter
-        assert!(
-            d.refuse(&Method::GET, "/v1/analyses/{id}", "id=1")
-                .is_some()
-        );
+        assert!(refuse(&d, &Method::GET, "/v1/analyses/{id}", "id=1").is_some());
     }
 
     #[test]
     fn declared_parameters_and_operations_the_contract_does_not_have_pass() {
         let d = declared();
-        assert!(
-            d.refuse(&Method::GET, "/v1/analyses", "limit=5&before=x")
-                .is_none()
-        );
-        assert!(
-            d.refuse(&Method::HEAD, "/v1/analyses/{id}", "wait=1")
-                .is_none()
-        );
-        assert!(d.refuse(&Method::PUT, "/v1/analyses", "x=1").is_none());
-        assert!(d.refuse(&Method::GET, "/v2/other", "x=1").is_none());
+        assert!(refuse(&d, &Method::GET, "/v1/analyses", "limit=5&before=x").is_none());
+        assert!(refuse(&d, &Method::HEAD, "/v1/analyses/{id}", "wait=1").is_none());
+        assert!(refuse(&d, &Method::PUT, "/v1/analyses", "x=1").is_none());
+        assert!(refuse(&d, &Method::GET, "/v2/other", "x=1").is_none());
     }
 }
