@@ -3,7 +3,8 @@
 //! (the aerodynamic lag roots, and any structural root no mode follows) change nothing in
 //! the point's verdict. Used by the fast solver under `aerodynamic_roots: "onsets"` for the
 //! models without a periodicity factor (Wagner, Wagner+, quasi-steady; airstream problems),
-//! where the dense solve per point was needed only for those other roots.
+//! where the dense solve per point was needed only for those other roots; Loewy's returning
+//! wake takes the same count on Wagner's system (super::returning_wake::track_certified).
 //!
 //! **Continuation.** Each tracked mode's root is found by [`newton_root`] on
 //!
@@ -130,19 +131,36 @@ pub(crate) fn track_certified(
         return Ok((None, counts));
     };
     control.checkpoint()?;
-    let bound = setup.neutral_bound();
-    let zeta_min = modes
-        .iter()
-        .map(|m| verdict_damping_ratio(m.eigenvalue, bound))
-        .fold(f64::INFINITY, f64::min);
     let known: Vec<Complex64> = modes.iter().map(|m| m.eigenvalue).collect();
-    let wedge = Wedge::less_damped_than(certificate_damping_ratio(zeta_min), bound);
     // A line through a root (T(s) singular on the contour) cannot be told either: solved
     // densely like any inconclusive count.
-    let certified = matches!(unknown_roots_in(&sys, &known, wedge), Ok(Some(0)));
-    if !certified {
+    let bound = setup.neutral_bound();
+    if !others_certified(&sys, &known, least_damping_ratio(&modes, bound), bound) {
         return Ok((None, counts));
     }
     counts.certified += 1;
     Ok((Some(CertifiedPoint { modes, roots }), counts))
+}
+
+/// The least verdict damping ratio among `modes` (neutral bound `bound`): ζ_min of the
+/// module documentation.
+pub(crate) fn least_damping_ratio(modes: &[TrackedMode], bound: f64) -> f64 {
+    modes
+        .iter()
+        .map(|m| verdict_damping_ratio(m.eigenvalue, bound))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Whether the argument-principle count over the wedge of `zeta_min` (module documentation)
+/// proves that `sys` has no root outside `known` (conjugates implied) that is unstable,
+/// neutral or less damped than `zeta_min` (to the margin), with neutral bound `bound`: conclusive and 0. An inconclusive count, or a
+/// contour through a root, is not a certificate.
+pub(crate) fn others_certified(
+    sys: &ReducedSystem,
+    known: &[Complex64],
+    zeta_min: f64,
+    bound: f64,
+) -> bool {
+    let wedge = Wedge::less_damped_than(certificate_damping_ratio(zeta_min), bound);
+    matches!(unknown_roots_in(sys, known, wedge), Ok(Some(0)))
 }

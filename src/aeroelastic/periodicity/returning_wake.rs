@@ -23,22 +23,32 @@
 //!   as a fallback.
 //!
 //! Both read the aerodynamic lag roots where the correction vanishes (ω = 0, Wagner's system
-//! at this index) from one dense solve per point, which also gives each mode's start vector;
-//! under the fast solver that solve is Wagner's own, found already done when the sweep solves
-//! Wagner (crate::aeroelastic::problem::solution_cache).
+//! at this index). The dense path and an uncertified fast point take them from one dense
+//! solve, which also gives each mode's start vector (under the fast solver Wagner's own when
+//! the sweep solves Wagner, crate::aeroelastic::problem::solution_cache). Between the reported
+//! points the fast solver certifies them instead, on Wagner's reduced system
+//! ([`track_certified`], docs/MODEL.md §5.9).
 
 use nalgebra::DMatrix;
 
-use super::newton::{JUMP_BOUND, accepted, counted_newton_root, counted_newton_value, settled};
+use num_complex::Complex64;
+
+use super::continuation::{
+    CertifiedPoint, certificate_damping_ratio, least_damping_ratio, others_certified,
+};
+use super::newton::{
+    JUMP_BOUND, SAME_ITERATED_ROOT_TOLERANCES, SAME_ROOT_RELATIVE, accepted, counted_newton_root,
+    counted_newton_value, distinct_or_none, settled,
+};
 use crate::aero::AeroModel;
 use crate::aero::loewy::wake_spacing;
 use crate::aero::strip::ReturningWake;
-use crate::aeroelastic::classification::Root;
+use crate::aeroelastic::classification::{Root, is_real, verdict_damping_ratio};
 use crate::aeroelastic::problem::setup::{PointSetup, RotorContext};
 use crate::aeroelastic::problem::solution::{Solution, SolveCounts, solve_system};
 use crate::aeroelastic::problem::solve::solve_shared;
 use crate::aeroelastic::reduced::{NewtonOptions, ReducedSystem, system_norm_frobenius};
-use crate::aeroelastic::system::assemble_with_wake;
+use crate::aeroelastic::system::{AeroStrip, assemble_with_wake};
 use crate::aeroelastic::tracking::{
     PeriodicityIteration, TrackContext, TrackedMode, all_roots, join, reference_scale, tracked,
 };
@@ -272,98 +282,223 @@ pub(crate) fn track_modes_fast(
 ) -> Result<(Vec<TrackedMode>, Vec<Root>, SolveCounts), AnalysisError> {
     let TrackContext {
         setup,
-        basis,
         model,
         tolerance,
-        max_iterations,
         control,
+        ..
     } = *ctx;
     let rotor = rotor_of(setup)?;
     let s_ref = reference_scale(setup);
     let mut counts = SolveCounts::default();
     control.checkpoint()?;
-    let (at_zero, cost) = solve_shared(setup, basis, model, 1.0)?;
+    let (at_zero, cost) = solve_shared(setup, ctx.basis, model, 1.0)?;
     counts += cost;
     let joins = join(previous, &at_zero, s_ref);
     let roots = all_roots(&at_zero, &joins);
     let strips = setup.strips_for(model, 1.0);
-    let n = setup.structure.mode_count();
     let mut modes: Vec<Option<TrackedMode>> = Vec::with_capacity(previous.len());
     for (k, prev) in previous.iter().enumerate() {
         control.checkpoint()?;
-        let mut secant = FrequencySecant::new(prev.frequency_rad_s());
-        let mut s = prev.eigenvalue;
-        let mut q = at_zero.modal[joins[k].0].clone();
-        let mut x = Vec::new();
-        let mut norm: Option<(f64, f64)> = None;
-        let mut found = None;
-        let mut last = None;
-        let options = NewtonOptions {
-            max_distance: Some(JUMP_BOUND * prev.eigenvalue.norm().max(s_ref)),
-            ..NewtonOptions::default()
-        };
-        for iteration in 1..=max_iterations.max(1) {
-            let omega = secant.frequency_rad_s();
-            let wake = returning_wake(setup, model, omega);
-            let sys = ReducedSystem::with_wake(&setup.structure, &strips, &wake, 1.0)?;
-            // The residual check's scale ‖A‖_F, recomputed when ω has moved by more than
-            // NORM_REUSE (relative) from where it was taken: between nearby frequencies the
-            // correction moves it little and the check is relative at 1e-10, but near Loewy's
-            // wake resonance C' turns quickly with ω. A norm that cannot be computed sends the
-            // mode to the dense fallback.
-            let scale = match norm {
-                Some((at, v)) if (omega - at).abs() <= NORM_REUSE * at.abs() => v,
-                _ => match system_norm_frobenius(&sys) {
-                    Ok(v) => norm.insert((omega, v)).1,
-                    Err(_) => {
-                        found = None;
-                        last = None;
-                        break;
-                    }
-                },
-            };
-            // The eigenvalue alone at each frequency; the last one's vectors and full
-            // residual are checked below.
-            match counted_newton_value(&sys, s, &q, &options, &mut counts) {
-                Some((value, modal)) => {
-                    s = value;
-                    q = modal;
-                }
-                None => {
-                    found = None;
-                    last = None;
-                    break;
-                }
-            }
-            let converged = secant.advance(s.im, tolerance, s_ref);
-            found = Some((loewy_phase_factor(&rotor, omega), iteration, converged));
-            last = Some((sys, scale));
-            if converged {
-                break;
-            }
-        }
-        // The accepted root: its full vectors and the full system's residual at the wake of
-        // its last frequency, from where the iteration ended.
-        if let Some((sys, scale)) = last {
-            match counted_newton_root(&sys, s, q.clone(), &options, scale, &mut counts) {
-                Some(root) => {
-                    s = root.value;
-                    x = root.vector;
-                }
-                None => found = None,
-            }
-        }
-        modes.push(found.and_then(|(factor, iterations, converged)| {
-            let periodicity = PeriodicityIteration {
-                factor,
-                iterations,
-                converged,
-            };
-            accepted(prev, s, &x, n, basis, s_ref, periodicity)
-        }));
+        let start = at_zero.modal[joins[k].0].clone();
+        modes.push(newton_mode(ctx, &rotor, &strips, prev, start, &mut counts)?);
     }
     let out = settled(modes, s_ref, tolerance, &mut counts, |k| {
         mode_iteration(ctx, previous, k)
     })?;
     Ok((out, roots, counts))
+}
+
+/// Mode `prev`'s wake iteration by Newton on T(s; ω) (the secant sequence of
+/// [`FrequencySecant`], each step's eigenvalue alone, the last one's vectors and full residual),
+/// started at the previous point's eigenvalue and the modal vector `start`: the mode when it
+/// passes the fast path's checks (crate::aeroelastic::periodicity::newton::accepted), `None`
+/// otherwise. Its Newton solves and LUs are added to `counts`.
+fn newton_mode(
+    ctx: &TrackContext,
+    rotor: &RotorContext,
+    strips: &[AeroStrip],
+    prev: &TrackedMode,
+    start: Vec<Complex64>,
+    counts: &mut SolveCounts,
+) -> Result<Option<TrackedMode>, AnalysisError> {
+    let TrackContext {
+        setup,
+        basis,
+        model,
+        tolerance,
+        max_iterations,
+        ..
+    } = *ctx;
+    let s_ref = reference_scale(setup);
+    let n = setup.structure.mode_count();
+    let mut secant = FrequencySecant::new(prev.frequency_rad_s());
+    let mut s = prev.eigenvalue;
+    let mut q = start;
+    let mut norm: Option<(f64, f64)> = None;
+    let mut found = None;
+    let mut last = None;
+    let options = NewtonOptions {
+        max_distance: Some(JUMP_BOUND * prev.eigenvalue.norm().max(s_ref)),
+        ..NewtonOptions::default()
+    };
+    for iteration in 1..=max_iterations.max(1) {
+        let omega = secant.frequency_rad_s();
+        let wake = returning_wake(setup, model, omega);
+        let sys = ReducedSystem::with_wake(&setup.structure, strips, &wake, 1.0)?;
+        // The residual check's scale ‖A‖_F, recomputed when ω has moved by more than
+        // NORM_REUSE (relative) from where it was taken: between nearby frequencies the
+        // correction moves it little and the check is relative at 1e-10, but near Loewy's
+        // wake resonance C' turns quickly with ω. A norm that cannot be computed sends the
+        // mode to the dense fallback.
+        let scale = match norm {
+            Some((at, v)) if (omega - at).abs() <= NORM_REUSE * at.abs() => v,
+            _ => match system_norm_frobenius(&sys) {
+                Ok(v) => norm.insert((omega, v)).1,
+                Err(_) => return Ok(None),
+            },
+        };
+        // The eigenvalue alone at each frequency; the last one's vectors and full residual
+        // are checked below.
+        let Some((value, modal)) = counted_newton_value(&sys, s, &q, &options, counts) else {
+            return Ok(None);
+        };
+        s = value;
+        q = modal;
+        let converged = secant.advance(s.im, tolerance, s_ref);
+        found = Some((loewy_phase_factor(rotor, omega), iteration, converged));
+        last = Some((sys, scale));
+        if converged {
+            break;
+        }
+    }
+    // The accepted root: its full vectors and the full system's residual at the wake of its
+    // last frequency, from where the iteration ended.
+    let (Some((factor, iterations, converged)), Some((sys, scale))) = (found, last) else {
+        return Ok(None);
+    };
+    let Some(root) = counted_newton_root(&sys, s, q, &options, scale, counts) else {
+        return Ok(None);
+    };
+    let periodicity = PeriodicityIteration {
+        factor,
+        iterations,
+        converged,
+    };
+    Ok(accepted(
+        prev,
+        root.value,
+        &root.vector,
+        n,
+        basis,
+        s_ref,
+        periodicity,
+    ))
+}
+
+/// A Loewy point without a dense solve (crate::aeroelastic::periodicity::continuation, whose
+/// certificate this is, on Wagner's system):
+///
+/// - the roots of Wagner's system at this index (ω = 0: where the correction vanishes and the
+///   lag roots are read, docs/MODEL.md §3.6b) that the modes stand on, K: each found by Newton
+///   from the previous point's mode, distinct;
+/// - each mode's wake iteration by [`newton_mode`] from the previous point's root and its K
+///   root's modal vector (the start the fast path takes from its dense solve);
+/// - each root of K accepted as the dense path's join would file it under its mode (the
+///   confidence of its MAC and jump from the previous point's mode, as continuation's modes
+///   are), or else harmless: real (counted whether tracked or not), or not less damped than
+///   the least damped mode (ζ_w of continuation), so that leaving it untracked would change
+///   nothing;
+/// - the count that no root of Wagner's system outside K is unstable, neutral or less damped
+///   than ζ_w.
+///
+/// The dense path lists every root of Wagner's system, those its join files under a mode as
+/// tracked; the point's `all_stable`, unstable counts and least damped root are then those of
+/// its modes and K, listed as tracked, as there (a real root among them counts in the
+/// divergence count). `None` when a check fails (the caller then takes the
+/// fast path with its dense solve); the counts are what it cost either way.
+pub(crate) fn track_certified(
+    ctx: &TrackContext,
+    previous: &[TrackedMode],
+) -> Result<(Option<CertifiedPoint>, SolveCounts), AnalysisError> {
+    let TrackContext {
+        setup,
+        tolerance,
+        model,
+        control,
+        ..
+    } = *ctx;
+    let rotor = rotor_of(setup)?;
+    let s_ref = reference_scale(setup);
+    let n = setup.structure.mode_count();
+    let strips = setup.strips_for(model, 1.0);
+    let mut counts = SolveCounts::default();
+    control.checkpoint()?;
+    let wagner = ReducedSystem::new(&setup.structure, &strips, 1.0)?;
+    let norm = system_norm_frobenius(&wagner)?;
+    let mut joined: Vec<Root> = Vec::with_capacity(previous.len());
+    let mut confident_joins = Vec::with_capacity(previous.len());
+    let mut modes = Vec::with_capacity(previous.len());
+    for prev in previous {
+        control.checkpoint()?;
+        // No distance guard: any distinct root of K serves the count, and one the join would
+        // not file under this mode must be harmless (below).
+        let options = NewtonOptions::default();
+        counts.newton += 1;
+        let start = prev.modal.clone();
+        let Some(root) =
+            counted_newton_root(&wagner, prev.eigenvalue, start, &options, norm, &mut counts)
+        else {
+            return Ok((None, counts));
+        };
+        let one_root = |r: &Root| {
+            (r.value - root.value).norm() <= SAME_ROOT_RELATIVE * root.value.norm().max(s_ref)
+        };
+        let unused = PeriodicityIteration {
+            factor: 1.0,
+            iterations: 0,
+            converged: true,
+        };
+        let confident = accepted(prev, root.value, &root.vector, n, ctx.basis, s_ref, unused);
+        if joined.iter().any(one_root) {
+            return Ok((None, counts));
+        }
+        confident_joins.push(confident.is_some());
+        counts.newton += 1;
+        let start = root.vector[..n].to_vec();
+        let Some(mode) = newton_mode(ctx, &rotor, &strips, prev, start, &mut counts)? else {
+            return Ok((None, counts));
+        };
+        modes.push(Some(mode));
+        joined.push(Root {
+            value: root.value,
+            structural_participation: root.structural_participation,
+            tracked: true,
+        });
+    }
+    let same_root = SAME_ROOT_RELATIVE.max(SAME_ITERATED_ROOT_TOLERANCES * tolerance);
+    distinct_or_none(&mut modes, s_ref, same_root);
+    let Some(modes) = modes.into_iter().collect::<Option<Vec<_>>>() else {
+        return Ok((None, counts));
+    };
+    let bound = setup.neutral_bound();
+    let zeta_min = least_damping_ratio(&modes, bound);
+    let zeta_w = certificate_damping_ratio(zeta_min);
+    let harmless =
+        |r: &Root| is_real(r.value, bound) || verdict_damping_ratio(r.value, bound) >= zeta_w;
+    let joins_hold = joined
+        .iter()
+        .zip(&confident_joins)
+        .all(|(r, &confident)| confident || harmless(r));
+    let known: Vec<Complex64> = joined.iter().map(|r| r.value).collect();
+    if !joins_hold || !others_certified(&wagner, &known, zeta_min, bound) {
+        return Ok((None, counts));
+    }
+    counts.certified += 1;
+    Ok((
+        Some(CertifiedPoint {
+            modes,
+            roots: joined,
+        }),
+        counts,
+    ))
 }

@@ -9,6 +9,7 @@ use crate::aero::AeroModel;
 use crate::aeroelastic::classification::{Root, verdict_damping_ratio};
 use crate::aeroelastic::periodicity::continuation::{CertifiedPoint, track_certified};
 use crate::aeroelastic::periodicity::own::{OwnSolution, own_periodicity};
+use crate::aeroelastic::periodicity::returning_wake::{self, has_returning_wake};
 use crate::aeroelastic::periodicity::track_modes;
 use crate::aeroelastic::problem::setup::{PointSetup, SweepProblem};
 use crate::aeroelastic::problem::solution::{Solution, SolveCounts};
@@ -82,27 +83,20 @@ impl SweepContext<'_> {
 }
 
 /// Whether a point of `model` at `setup` may skip its dense solve under `settings`: the fast
-/// solver under `aerodynamic_roots: "onsets"`, a model without a periodicity factor or
-/// returning wake (crate::aeroelastic::periodicity::continuation), and not a system that
-/// Wagner++ or Loewy's model solves densely at this point anyway (their lag roots' and start
-/// vectors' system: Wagner+'s on the collective for Wagner++, Wagner's for Loewy), which
+/// solver under `aerodynamic_roots: "onsets"`, a model without a periodicity factor
+/// (crate::aeroelastic::periodicity::continuation; Loewy's returning wake is certified on
+/// Wagner's system, crate::aeroelastic::periodicity::returning_wake::track_certified), and
+/// not Wagner+'s system on the collective when Wagner++ is in the sweep: Wagner++ solves it
+/// densely at every point anyway (its lag roots' and start vectors' system, P = 1), and
 /// shares that solve (crate::aeroelastic::problem::solution_cache) for nothing.
 fn may_certify(setup: &PointSetup, model: AeroModel, settings: &SweepSettings) -> bool {
     let fast_onsets = settings.solver == Solver::Fast
         && settings.aerodynamic_roots == AerodynamicRoots::Onsets
-        && !model.has_periodicity()
-        && !model.has_returning_wake();
-    let Some(rotor) = setup.rotor else {
-        return fast_onsets;
-    };
-    // The systems that another model solves densely at every point anyway: Wagner++'s at
-    // P = 1 on the collective (Wagner+'s), and Loewy's at ω = 0 (Wagner's).
-    let shared_with_periodic = rotor.drives_uniform_inflow()
+        && !model.has_periodicity();
+    let shared_with_periodic = setup.rotor.is_some_and(|r| r.drives_uniform_inflow())
         && model == AeroModel::WagnerInflow
         && settings.models.iter().any(|m| m.has_periodicity());
-    let shared_with_wake =
-        model == AeroModel::Wagner && settings.models.iter().any(|m| m.has_returning_wake());
-    fast_onsets && !shared_with_periodic && !shared_with_wake
+    fast_onsets && !shared_with_periodic
 }
 
 /// Tracks `previous` into `point` (identifying first when there is no previous). With a
@@ -125,7 +119,11 @@ pub(crate) fn solve_point(
         && may_certify(&point.setup, model, settings)
     {
         let ctx = point.track_context(model, settings, control);
-        let (certified, counts) = track_certified(&ctx, previous)?;
+        let (certified, counts) = if has_returning_wake(&point.setup, model) {
+            returning_wake::track_certified(&ctx, previous)?
+        } else {
+            track_certified(&ctx, previous)?
+        };
         solves += counts;
         match certified {
             Some(CertifiedPoint { modes, roots }) => {
