@@ -314,9 +314,10 @@ fn fast_equals_dense_on_hingeless_rotor_flutter() {
 }
 
 /// Loewy's returning wake is certified on Wagner's system (docs/MODEL.md §5.9): on a grid
-/// fine enough for Newton's continuation, most Loewy points between the reported ones skip
-/// the dense solve, on and off the collective, and every point's verdict, modes and least
-/// damped root are still the dense solver's.
+/// fine enough for Newton's continuation, a third or more of the Loewy points skip the dense
+/// solve, on and off the collective (between the reported ones, and after a failed
+/// certificate its next points are solved densely), and every point's verdict, modes and
+/// least damped root are still the dense solver's.
 #[test]
 fn loewy_points_are_certified_on_wagners_system_and_agree_with_dense() {
     let mut doc = coarse_rotor("erato-like.json", false);
@@ -332,7 +333,7 @@ fn loewy_points_are_certified_on_wagners_system_and_agree_with_dense() {
         let certified = r["certified_points"].as_u64().expect("count");
         let points = items(r, "points").len() as u64;
         assert!(
-            2 * certified > points,
+            3 * certified >= points,
             "index {}: {certified} of {points} points certified",
             r["blade_phase"]["index"]
         );

@@ -38,6 +38,22 @@
 //!
 //! Any failed check, an inconclusive count or a non-zero one returns `None`: the caller
 //! solves the point densely and reports its roots (super::super::sweep::RootCoverage).
+//!
+//! **When it pays.** The certificate replaces one dense solve, about 25·N³ flops (a real
+//! non-symmetric eigenproblem with vectors: Hessenberg reduction, the shifted QR and the
+//! back-substitutions, Golub & Van Loan §7.5.6), by about 3 Newton steps per mode and the
+//! count's 2·PANELS + 1 evaluations. Each of those factors T(s), a complex n × n LU of
+//! (8/3)·n³ flops, after evaluating it strip by strip, S·(24n² + 72n + 400) flops (each strip's
+//! 3 × 3 loads, its rows of Y and their share of the product Φ·Y for T and T′,
+//! crate::aeroelastic::reduced::operator); the count's evaluations also solve T⁻¹T′ for n
+//! right-hand sides (8·n³). With many modes on few strips the modal LUs dominate and the
+//! certificate costs more than the solve it saves: 120 modes on 4 strips (N = 248), five
+//! points of 7ad-like under Wagner, ran 5.70 s of CPU certifying and 1.74 s with every root
+//! solved (`aerodynamic_roots: "all"`, release binary). [`certificate_pays`] is that
+//! comparison (taken anyway below 10⁷ flops, a few milliseconds); where it fails, the fast
+//! solver solves the point densely, which gives the same verdict. By these counts 10 modes on
+//! 20 strips (N = 60) are about even, as measured (docs/PERFORMANCE.md), and 80 strips favour
+//! the certificate eightfold.
 
 use num_complex::Complex64;
 
@@ -47,7 +63,7 @@ use super::newton::{
 use crate::aeroelastic::classification::{Root, verdict_damping_ratio};
 use crate::aeroelastic::problem::solution::SolveCounts;
 use crate::aeroelastic::reduced::{
-    NewtonOptions, ReducedSystem, Wedge, system_norm_frobenius, unknown_roots_in,
+    NewtonOptions, PANELS, ReducedSystem, Wedge, system_norm_frobenius, unknown_roots_in,
 };
 use crate::aeroelastic::tracking::{PeriodicityIteration, TrackContext, TrackedMode};
 use crate::error::AnalysisError;
@@ -55,6 +71,22 @@ use crate::error::AnalysisError;
 /// The certificate's margin below the least damping ratio: relative, and an absolute floor.
 const MARGIN_RELATIVE: f64 = 1e-3;
 const MARGIN_ABSOLUTE: f64 = 1e-6;
+
+/// Whether a certified point's work, by the flop counts of the module documentation, is less
+/// than the dense solve of its N × N system (`mode_count` n, `strip_count` S, `dimension` N),
+/// or negligible either way.
+pub fn certificate_pays(mode_count: usize, strip_count: usize, dimension: usize) -> bool {
+    let (n, strips, big_n) = (mode_count as f64, strip_count as f64, dimension as f64);
+    let evaluations = (2 * PANELS + 1) as f64;
+    let factorisation = 8.0 / 3.0 * n.powi(3) + strips * (24.0 * n * n + 72.0 * n + 400.0);
+    let certificate = (3.0 * n + evaluations) * factorisation + evaluations * 8.0 * n.powi(3);
+    certificate < 25.0 * big_n.powi(3) || certificate < NEGLIGIBLE_FLOPS
+}
+
+/// Flops of a certificate below which it is taken whatever the dense solve costs: a few
+/// milliseconds a point, where the flop counts are least accurate (small systems, whose
+/// overheads they do not count) and either way costs little.
+const NEGLIGIBLE_FLOPS: f64 = 1e7;
 
 /// The damping ratio of the certificate's wedge for known roots whose least verdict damping
 /// ratio is `zeta_min` (module documentation).
@@ -163,4 +195,25 @@ pub(crate) fn others_certified(
 ) -> bool {
     let wedge = Wedge::less_damped_than(certificate_damping_ratio(zeta_min), bound);
     matches!(unknown_roots_in(sys, known, wedge), Ok(Some(0)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::certificate_pays;
+
+    /// The cases of the module documentation: a certificate pays on the shipped blades' sizes
+    /// and on many strips, not on many modes over few strips.
+    #[test]
+    fn the_certificate_is_taken_where_it_costs_less_than_the_dense_solve_or_little() {
+        // typical section (2 modes, 1 strip, Wagner) and erato-like at 8 strips: negligible
+        assert!(certificate_pays(2, 1, 6));
+        assert!(certificate_pays(10, 8, 36));
+        // erato-like at 20 and 80 strips (Wagner: 2 states a strip)
+        assert!(certificate_pays(10, 20, 60));
+        assert!(certificate_pays(10, 80, 180));
+        // 20 modes on 20 strips; 7ad-like with 40 and 120 modes on 4 strips
+        assert!(!certificate_pays(20, 20, 80));
+        assert!(!certificate_pays(40, 4, 88));
+        assert!(!certificate_pays(120, 4, 248));
+    }
 }

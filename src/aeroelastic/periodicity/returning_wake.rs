@@ -43,7 +43,7 @@ use super::newton::{
 use crate::aero::AeroModel;
 use crate::aero::loewy::wake_spacing;
 use crate::aero::strip::ReturningWake;
-use crate::aeroelastic::classification::{Root, is_real, verdict_damping_ratio};
+use crate::aeroelastic::classification::{Root, verdict_damping_ratio};
 use crate::aeroelastic::problem::setup::{PointSetup, RotorContext};
 use crate::aeroelastic::problem::solution::{Solution, SolveCounts, solve_system};
 use crate::aeroelastic::problem::solve::solve_shared;
@@ -403,25 +403,28 @@ fn newton_mode(
 ///   from the previous point's mode, distinct;
 /// - each mode's wake iteration by [`newton_mode`] from the previous point's root and its K
 ///   root's modal vector (the start the fast path takes from its dense solve);
-/// - each root of K accepted as the dense path's join would file it under its mode (the
-///   confidence of its MAC and jump from the previous point's mode, as continuation's modes
-///   are), or else harmless: real (counted whether tracked or not), or not less damped than
-///   the least damped mode (ζ_w of continuation), so that leaving it untracked would change
-///   nothing;
+/// - each root of K either accepted as the join files a root under a mode (the confidence of
+///   its MAC and jump from the previous point's mode, the criterion continuation's modes are
+///   accepted by), or harmless: not less damped than the least damped mode (ζ_w of
+///   continuation), so that leaving it untracked would change nothing;
 /// - the count that no root of Wagner's system outside K is unstable, neutral or less damped
 ///   than ζ_w.
 ///
 /// The dense path lists every root of Wagner's system, those its join files under a mode as
 /// tracked; the point's `all_stable`, unstable counts and least damped root are then those of
 /// its modes and K, listed as tracked, as there (a real root among them counts in the
-/// divergence count). `None` when a check fails (the caller then takes the
-/// fast path with its dense solve); the counts are what it cost either way.
+/// divergence count). That the dense join files the confident roots of K under their modes
+/// is the premise continuation's modes stand on too: the join is one assignment over all
+/// roots, and the criterion is its confidence, not the assignment itself (docs/MODEL.md §5.9).
+/// `None` when a check fails (the caller then takes the fast path with its dense solve); the
+/// counts are what it cost either way.
 pub(crate) fn track_certified(
     ctx: &TrackContext,
     previous: &[TrackedMode],
 ) -> Result<(Option<CertifiedPoint>, SolveCounts), AnalysisError> {
     let TrackContext {
         setup,
+        basis,
         tolerance,
         model,
         control,
@@ -453,17 +456,16 @@ pub(crate) fn track_certified(
         let one_root = |r: &Root| {
             (r.value - root.value).norm() <= SAME_ROOT_RELATIVE * root.value.norm().max(s_ref)
         };
+        if joined.iter().any(one_root) {
+            return Ok((None, counts));
+        }
         let unused = PeriodicityIteration {
             factor: 1.0,
             iterations: 0,
             converged: true,
         };
-        let confident = accepted(prev, root.value, &root.vector, n, ctx.basis, s_ref, unused);
-        if joined.iter().any(one_root) {
-            return Ok((None, counts));
-        }
+        let confident = accepted(prev, root.value, &root.vector, n, basis, s_ref, unused);
         confident_joins.push(confident.is_some());
-        counts.newton += 1;
         let start = root.vector[..n].to_vec();
         let Some(mode) = newton_mode(ctx, &rotor, &strips, prev, start, &mut counts)? else {
             return Ok((None, counts));
@@ -480,11 +482,13 @@ pub(crate) fn track_certified(
     let Some(modes) = modes.into_iter().collect::<Option<Vec<_>>>() else {
         return Ok((None, counts));
     };
+    control.checkpoint()?;
     let bound = setup.neutral_bound();
     let zeta_min = least_damping_ratio(&modes, bound);
     let zeta_w = certificate_damping_ratio(zeta_min);
-    let harmless =
-        |r: &Root| is_real(r.value, bound) || verdict_damping_ratio(r.value, bound) >= zeta_w;
+    // A real root is judged by its damping ratio like any other: an unstable one (−1) left
+    // untracked by the dense join would be that point's least damped root.
+    let harmless = |r: &Root| verdict_damping_ratio(r.value, bound) >= zeta_w;
     let joins_hold = joined
         .iter()
         .zip(&confident_joins)

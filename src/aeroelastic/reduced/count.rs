@@ -31,6 +31,9 @@ pub const PANELS: usize = 16;
 /// Panels of the finest rule tried before the count is given up.
 pub const MAX_PANELS: usize = 64;
 
+/// |Im r| / |r| at or below which a known root is taken as real.
+const NEARLY_REAL: f64 = 1e-8;
+
 /// tr((sI - A)⁻¹) from T(s) and the strip resolvents (module documentation).
 pub fn resolvent_trace(sys: &ReducedSystem, s: Complex64) -> Result<Complex64, AnalysisError> {
     let (t, dt, strips) = sys.modal_operator(s, None)?;
@@ -108,7 +111,10 @@ pub fn unknown_roots_in(
     let mut all_known: Vec<Complex64> = Vec::with_capacity(2 * known.len());
     for r in known {
         all_known.push(*r);
-        if r.im != 0.0 {
+        // A real root that Newton returns with a rounding-level imaginary part is one root,
+        // not a pair: subtracting its "conjugate" too would hide one unknown root. (A genuine
+        // pair that close to the axis is then counted as one unknown: never a certificate.)
+        if r.im.abs() > NEARLY_REAL * r.norm() {
             all_known.push(r.conj());
         }
     }

@@ -47,7 +47,7 @@ pub mod vectors;
 pub use aerodynamic::{
     Coverage, Incomplete, RootSet, SEPARATION, StripPole, all_roots, strip_poles,
 };
-pub use count::{Wedge, resolvent_trace, unknown_roots_in, unknown_roots_right_of};
+pub use count::{PANELS, Wedge, resolvent_trace, unknown_roots_in, unknown_roots_right_of};
 pub use newton::{
     FailureReason, NewtonFailure, NewtonOptions, ReducedRoot, Start, newton_root, newton_value,
 };

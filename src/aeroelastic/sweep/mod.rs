@@ -101,7 +101,8 @@ pub fn run_sweep(
                     .map(|s| s.model.state_space().n_states)
                     .sum::<usize>();
             let previous = sweep.points.last().map(|p| p.modes.as_slice());
-            let result = solve_point(&point, sweep.model, previous, settings, control, audit)?;
+            let dense = audit || !certificate_worth_trying(&sweep.points);
+            let result = solve_point(&point, sweep.model, previous, settings, control, dense)?;
             sweep.solves += result.solves;
             sweep.points.push(result);
             done += 1;
@@ -132,6 +133,28 @@ pub fn run_sweep(
         models: sweeps,
         crossings,
     })
+}
+
+/// Points a model's sweep solves densely after a failed certificate before it tries one
+/// again: a certificate fails where a root of the system lies in its wedge (a lag root less
+/// damped than the modes, say), which holds over a stretch of the sweep, and each failed try
+/// costs about what the dense solve it falls back to costs.
+const RETRY_AFTER_FAILED_CERTIFICATE: usize = 4;
+
+/// Whether the next point of a sweep with `points` so far tries the certificate (and so skips
+/// its dense solve where it holds): unless the last point that tried one failed it, fewer than
+/// [`RETRY_AFTER_FAILED_CERTIFICATE`] points ago.
+fn certificate_worth_trying(points: &[PointResult]) -> bool {
+    match points
+        .iter()
+        .rposition(|p| p.coverage != RootCoverage::Complete)
+    {
+        None => true,
+        Some(k) => {
+            points[k].coverage == RootCoverage::Certified
+                || points.len() - k > RETRY_AFTER_FAILED_CERTIFICATE
+        }
+    }
 }
 
 /// Points between the dense solves of a certified sweep

@@ -7,7 +7,9 @@ use nalgebra::DMatrix;
 use super::settings::{AerodynamicRoots, PointResult, RootCoverage, Solver, SweepSettings};
 use crate::aero::AeroModel;
 use crate::aeroelastic::classification::{Root, verdict_damping_ratio};
-use crate::aeroelastic::periodicity::continuation::{CertifiedPoint, track_certified};
+use crate::aeroelastic::periodicity::continuation::{
+    CertifiedPoint, certificate_pays, track_certified,
+};
 use crate::aeroelastic::periodicity::own::{OwnSolution, own_periodicity};
 use crate::aeroelastic::periodicity::returning_wake::{self, has_returning_wake};
 use crate::aeroelastic::periodicity::track_modes;
@@ -83,7 +85,9 @@ impl SweepContext<'_> {
 }
 
 /// Whether a point of `model` at `setup` may skip its dense solve under `settings`: the fast
-/// solver under `aerodynamic_roots: "onsets"`, a model without a periodicity factor
+/// solver under `aerodynamic_roots: "onsets"`, a certificate that costs less than the dense
+/// solve (crate::aeroelastic::periodicity::continuation::certificate_pays), a model
+/// without a periodicity factor
 /// (crate::aeroelastic::periodicity::continuation; Loewy's returning wake is certified on
 /// Wagner's system, crate::aeroelastic::periodicity::returning_wake::track_certified), and
 /// not Wagner+'s system on the collective when Wagner++ is in the sweep: Wagner++ solves it
@@ -93,10 +97,23 @@ fn may_certify(setup: &PointSetup, model: AeroModel, settings: &SweepSettings) -
     let fast_onsets = settings.solver == Solver::Fast
         && settings.aerodynamic_roots == AerodynamicRoots::Onsets
         && !model.has_periodicity();
+    if !fast_onsets {
+        return false;
+    }
+    let strips = setup.strips_for(model, 1.0);
+    let n = setup.structure.mode_count();
+    let dimension = 2 * n
+        + strips
+            .iter()
+            .map(|s| s.model.state_space().n_states)
+            .sum::<usize>();
+    if !certificate_pays(n, strips.len(), dimension) {
+        return false;
+    }
     let shared_with_periodic = setup.rotor.is_some_and(|r| r.drives_uniform_inflow())
         && model == AeroModel::WagnerInflow
         && settings.models.iter().any(|m| m.has_periodicity());
-    fast_onsets && !shared_with_periodic
+    !shared_with_periodic
 }
 
 /// Tracks `previous` into `point` (identifying first when there is no previous). With a
