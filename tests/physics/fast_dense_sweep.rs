@@ -313,33 +313,6 @@ fn fast_equals_dense_on_hingeless_rotor_flutter() {
     );
 }
 
-/// Loewy's returning wake is certified on Wagner's system (docs/MODEL.md §5.9): on a grid
-/// fine enough for Newton's continuation, a third or more of the Loewy points skip the dense
-/// solve, on and off the collective (between the reported ones, and after a failed
-/// certificate its next points are solved densely), and every point's verdict, modes and
-/// least damped root are still the dense solver's.
-#[test]
-fn loewy_points_are_certified_on_wagners_system_and_agree_with_dense() {
-    let mut doc = coarse_rotor("erato-like.json", false);
-    doc["sweep"]["count"] = 25.into();
-    doc["blade_phases"] = serde_json::json!([0, 1]);
-    doc["aero_models"] = serde_json::json!(["loewy"]);
-    compare("erato-like under Loewy", doc.clone());
-    let fast = run(doc, "fast", "onsets");
-    let results = items(&fast, "results");
-    assert_eq!(results.len(), 2);
-    for r in results {
-        assert_eq!(r["aero_model"], "loewy");
-        let certified = r["certified_points"].as_u64().expect("count");
-        let points = items(r, "points").len() as u64;
-        assert!(
-            3 * certified >= points,
-            "index {}: {certified} of {points} points certified",
-            r["blade_phase"]["index"]
-        );
-    }
-}
-
 /// Airstream sweeps have no periodicity: the fast solver certifies most points (Newton on
 /// T(s) and the argument-principle count) where the dense solver solves each, so it takes
 /// fewer dense solves.

@@ -3,8 +3,7 @@
 //! (the aerodynamic lag roots, and any structural root no mode follows) change nothing in
 //! the point's verdict. Used by the fast solver under `aerodynamic_roots: "onsets"` for the
 //! models without a periodicity factor (Wagner, Wagner+, quasi-steady; airstream problems),
-//! where the dense solve per point was needed only for those other roots; Loewy's returning
-//! wake takes the same count on Wagner's system (super::returning_wake::track_certified).
+//! where the dense solve per point was needed only for those other roots.
 //!
 //! **Continuation.** Each tracked mode's root is found by [`newton_root`] on
 //!
@@ -52,8 +51,10 @@
 //! solved (`aerodynamic_roots: "all"`, release binary). [`certificate_pays`] is that
 //! comparison (taken anyway below 10⁷ flops, a few milliseconds); where it fails, the fast
 //! solver solves the point densely, which gives the same verdict. By these counts 10 modes on
-//! 20 strips (N = 60) are about even, as measured (docs/PERFORMANCE.md), and 80 strips favour
-//! the certificate eightfold.
+//! 20 strips (N = 60) are about even and 80 strips favour the certificate eightfold; in time
+//! the reduced operator's small blocks run far below the dense solver's rate, so it is about
+//! even at both (docs/PERFORMANCE.md): the rule keeps the certificate from the cases where it
+//! loses by far, and does not claim a gain.
 
 use num_complex::Complex64;
 

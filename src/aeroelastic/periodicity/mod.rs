@@ -11,8 +11,7 @@
 //! counted in [`SolveCounts::fallbacks`]. A Wagner++ root that no mode is joined to is judged
 //! at its own periodicity factor by [`own`]. Without a periodicity factor, the fast solver
 //! under `aerodynamic_roots: "onsets"` skips the dense solve where [`continuation`] follows
-//! the modes and certifies the other roots; Loewy's returning wake does the same on Wagner's
-//! system ([`returning_wake::track_certified`]).
+//! the modes and certifies the other roots.
 
 pub mod continuation;
 pub mod dense;

@@ -53,7 +53,7 @@ pub(crate) const SAME_ROOT_RELATIVE: f64 = 1e-8;
 /// than `tolerance` (relative), so two modes that converge onto one self-consistent root end
 /// where their own sequences stopped, up to about that tolerance apart (erato-class under
 /// Loewy at 8 strips, 133 %: L3 and T1 on one root 2·10⁻⁷ apart, tolerance 10⁻⁶).
-pub(crate) const SAME_ITERATED_ROOT_TOLERANCES: f64 = 10.0;
+const SAME_ITERATED_ROOT_TOLERANCES: f64 = 10.0;
 
 /// The fast path's modes, each converged by an iteration on its own frequency to `tolerance`
 /// (relative), settled: two modes on one root are both rejected ([`distinct_or_none`], within

@@ -23,27 +23,20 @@
 //!   as a fallback.
 //!
 //! Both read the aerodynamic lag roots where the correction vanishes (ω = 0, Wagner's system
-//! at this index). The dense path and an uncertified fast point take them from one dense
-//! solve, which also gives each mode's start vector (under the fast solver Wagner's own when
-//! the sweep solves Wagner, crate::aeroelastic::problem::solution_cache). Between the reported
-//! points the fast solver certifies them instead, on Wagner's reduced system
-//! ([`track_certified`], docs/MODEL.md §5.9).
+//! at this index) from one dense solve per point, which also gives each mode's start vector;
+//! under the fast solver that solve is Wagner's own, found already done when the sweep solves
+//! Wagner (crate::aeroelastic::problem::solution_cache). Why it is not certified instead:
+//! docs/MODEL.md §5.9.
 
 use nalgebra::DMatrix;
 
 use num_complex::Complex64;
 
-use super::continuation::{
-    CertifiedPoint, certificate_damping_ratio, least_damping_ratio, others_certified,
-};
-use super::newton::{
-    JUMP_BOUND, SAME_ITERATED_ROOT_TOLERANCES, SAME_ROOT_RELATIVE, accepted, counted_newton_root,
-    counted_newton_value, distinct_or_none, settled,
-};
+use super::newton::{JUMP_BOUND, accepted, counted_newton_root, counted_newton_value, settled};
 use crate::aero::AeroModel;
 use crate::aero::loewy::wake_spacing;
 use crate::aero::strip::ReturningWake;
-use crate::aeroelastic::classification::{Root, verdict_damping_ratio};
+use crate::aeroelastic::classification::Root;
 use crate::aeroelastic::problem::setup::{PointSetup, RotorContext};
 use crate::aeroelastic::problem::solution::{Solution, SolveCounts, solve_system};
 use crate::aeroelastic::problem::solve::solve_shared;
@@ -392,117 +385,5 @@ fn newton_mode(
         basis,
         s_ref,
         periodicity,
-    ))
-}
-
-/// A Loewy point without a dense solve (crate::aeroelastic::periodicity::continuation, whose
-/// certificate this is, on Wagner's system):
-///
-/// - the roots of Wagner's system at this index (ω = 0: where the correction vanishes and the
-///   lag roots are read, docs/MODEL.md §3.6b) that the modes stand on, K: each found by Newton
-///   from the previous point's mode, distinct;
-/// - each mode's wake iteration by [`newton_mode`] from the previous point's root and its K
-///   root's modal vector (the start the fast path takes from its dense solve);
-/// - each root of K either accepted as the join files a root under a mode (the confidence of
-///   its MAC and jump from the previous point's mode, the criterion continuation's modes are
-///   accepted by), or harmless: not less damped than the least damped mode (ζ_w of
-///   continuation), so that leaving it untracked would change nothing;
-/// - the count that no root of Wagner's system outside K is unstable, neutral or less damped
-///   than ζ_w.
-///
-/// The dense path lists every root of Wagner's system, those its join files under a mode as
-/// tracked; the point's `all_stable`, unstable counts and least damped root are then those of
-/// its modes and K, listed as tracked, as there (a real root among them counts in the
-/// divergence count). That the dense join files the confident roots of K under their modes
-/// is the premise continuation's modes stand on too: the join is one assignment over all
-/// roots, and the criterion is its confidence, not the assignment itself (docs/MODEL.md §5.9).
-/// `None` when a check fails (the caller then takes the fast path with its dense solve); the
-/// counts are what it cost either way.
-pub(crate) fn track_certified(
-    ctx: &TrackContext,
-    previous: &[TrackedMode],
-) -> Result<(Option<CertifiedPoint>, SolveCounts), AnalysisError> {
-    let TrackContext {
-        setup,
-        basis,
-        tolerance,
-        model,
-        control,
-        ..
-    } = *ctx;
-    let rotor = rotor_of(setup)?;
-    let s_ref = reference_scale(setup);
-    let n = setup.structure.mode_count();
-    let strips = setup.strips_for(model, 1.0);
-    let mut counts = SolveCounts::default();
-    control.checkpoint()?;
-    let wagner = ReducedSystem::new(&setup.structure, &strips, 1.0)?;
-    let norm = system_norm_frobenius(&wagner)?;
-    let mut joined: Vec<Root> = Vec::with_capacity(previous.len());
-    let mut confident_joins = Vec::with_capacity(previous.len());
-    let mut modes = Vec::with_capacity(previous.len());
-    for prev in previous {
-        control.checkpoint()?;
-        // No distance guard: any distinct root of K serves the count, and one the join would
-        // not file under this mode must be harmless (below).
-        let options = NewtonOptions::default();
-        counts.newton += 1;
-        let start = prev.modal.clone();
-        let Some(root) =
-            counted_newton_root(&wagner, prev.eigenvalue, start, &options, norm, &mut counts)
-        else {
-            return Ok((None, counts));
-        };
-        let one_root = |r: &Root| {
-            (r.value - root.value).norm() <= SAME_ROOT_RELATIVE * root.value.norm().max(s_ref)
-        };
-        if joined.iter().any(one_root) {
-            return Ok((None, counts));
-        }
-        let unused = PeriodicityIteration {
-            factor: 1.0,
-            iterations: 0,
-            converged: true,
-        };
-        let confident = accepted(prev, root.value, &root.vector, n, basis, s_ref, unused);
-        confident_joins.push(confident.is_some());
-        let start = root.vector[..n].to_vec();
-        let Some(mode) = newton_mode(ctx, &rotor, &strips, prev, start, &mut counts)? else {
-            return Ok((None, counts));
-        };
-        modes.push(Some(mode));
-        joined.push(Root {
-            value: root.value,
-            structural_participation: root.structural_participation,
-            tracked: true,
-        });
-    }
-    let same_root = SAME_ROOT_RELATIVE.max(SAME_ITERATED_ROOT_TOLERANCES * tolerance);
-    distinct_or_none(&mut modes, s_ref, same_root);
-    let Some(modes) = modes.into_iter().collect::<Option<Vec<_>>>() else {
-        return Ok((None, counts));
-    };
-    control.checkpoint()?;
-    let bound = setup.neutral_bound();
-    let zeta_min = least_damping_ratio(&modes, bound);
-    let zeta_w = certificate_damping_ratio(zeta_min);
-    // A real root is judged by its damping ratio like any other: an unstable one (−1) left
-    // untracked by the dense join would be that point's least damped root.
-    let harmless = |r: &Root| verdict_damping_ratio(r.value, bound) >= zeta_w;
-    let joins_hold = joined
-        .iter()
-        .zip(&confident_joins)
-        .all(|(r, &confident)| confident || harmless(r));
-    let known: Vec<Complex64> = joined.iter().map(|r| r.value).collect();
-    if !joins_hold || !others_certified(&wagner, &known, zeta_min, bound) {
-        return Ok((None, counts));
-    }
-    counts.certified += 1;
-    Ok((
-        Some(CertifiedPoint {
-            modes,
-            roots: joined,
-        }),
-        counts,
     ))
 }

@@ -11,7 +11,6 @@ use crate::aeroelastic::periodicity::continuation::{
     CertifiedPoint, certificate_pays, track_certified,
 };
 use crate::aeroelastic::periodicity::own::{OwnSolution, own_periodicity};
-use crate::aeroelastic::periodicity::returning_wake::{self, has_returning_wake};
 use crate::aeroelastic::periodicity::track_modes;
 use crate::aeroelastic::problem::setup::{PointSetup, SweepProblem};
 use crate::aeroelastic::problem::solution::{Solution, SolveCounts};
@@ -85,18 +84,18 @@ impl SweepContext<'_> {
 }
 
 /// Whether a point of `model` at `setup` may skip its dense solve under `settings`: the fast
-/// solver under `aerodynamic_roots: "onsets"`, a certificate that costs less than the dense
-/// solve (crate::aeroelastic::periodicity::continuation::certificate_pays), a model
-/// without a periodicity factor
-/// (crate::aeroelastic::periodicity::continuation; Loewy's returning wake is certified on
-/// Wagner's system, crate::aeroelastic::periodicity::returning_wake::track_certified), and
-/// not Wagner+'s system on the collective when Wagner++ is in the sweep: Wagner++ solves it
-/// densely at every point anyway (its lag roots' and start vectors' system, P = 1), and
-/// shares that solve (crate::aeroelastic::problem::solution_cache) for nothing.
+/// solver under `aerodynamic_roots: "onsets"`, a model without a periodicity factor or
+/// returning wake (crate::aeroelastic::periodicity::continuation), a certificate that costs
+/// less than the dense solve (crate::aeroelastic::periodicity::continuation::certificate_pays),
+/// and not a system that Wagner++ or Loewy's model solves densely at this point anyway (their
+/// lag roots' and start vectors' system: Wagner+'s on the collective for Wagner++, Wagner's
+/// for Loewy), which shares that solve (crate::aeroelastic::problem::solution_cache) for
+/// nothing.
 fn may_certify(setup: &PointSetup, model: AeroModel, settings: &SweepSettings) -> bool {
     let fast_onsets = settings.solver == Solver::Fast
         && settings.aerodynamic_roots == AerodynamicRoots::Onsets
-        && !model.has_periodicity();
+        && !model.has_periodicity()
+        && !model.has_returning_wake();
     if !fast_onsets {
         return false;
     }
@@ -110,10 +109,17 @@ fn may_certify(setup: &PointSetup, model: AeroModel, settings: &SweepSettings) -
     if !certificate_pays(n, strips.len(), dimension) {
         return false;
     }
-    let shared_with_periodic = setup.rotor.is_some_and(|r| r.drives_uniform_inflow())
+    let Some(rotor) = setup.rotor else {
+        return true;
+    };
+    // The systems that another model solves densely at every point anyway: Wagner++'s at
+    // P = 1 on the collective (Wagner+'s), and Loewy's at ω = 0 (Wagner's).
+    let shared_with_periodic = rotor.drives_uniform_inflow()
         && model == AeroModel::WagnerInflow
         && settings.models.iter().any(|m| m.has_periodicity());
-    !shared_with_periodic
+    let shared_with_wake =
+        model == AeroModel::Wagner && settings.models.iter().any(|m| m.has_returning_wake());
+    !shared_with_periodic && !shared_with_wake
 }
 
 /// Tracks `previous` into `point` (identifying first when there is no previous). With a
@@ -136,11 +142,7 @@ pub(crate) fn solve_point(
         && may_certify(&point.setup, model, settings)
     {
         let ctx = point.track_context(model, settings, control);
-        let (certified, counts) = if has_returning_wake(&point.setup, model) {
-            returning_wake::track_certified(&ctx, previous)?
-        } else {
-            track_certified(&ctx, previous)?
-        };
+        let (certified, counts) = track_certified(&ctx, previous)?;
         solves += counts;
         match certified {
             Some(CertifiedPoint { modes, roots }) => {
