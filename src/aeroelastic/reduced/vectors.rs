@@ -237,47 +237,65 @@ pub fn apply_system(sys: &ReducedSystem, x: &[Complex64]) -> Result<Vec<Complex6
     Ok(y)
 }
 
-/// ‖A‖_F of the first-order system, blockwise (module documentation); O(S·n²).
+/// ‖A‖_F of the first-order system, blockwise (module documentation); O(S·n²). The strips'
+/// blocks are stacked, E = [E_1 … E_S] (n × Σn_s) and X_k = [X_k,1; …; X_k,S] (Σn_s × n), so
+/// that the work is a few products of whole matrices instead of small ones per strip (this
+/// norm scales every residual check of the fast solver, once per point and periodicity
+/// factor, and per strip its allocations cost more than its arithmetic).
 pub fn system_norm_frobenius(sys: &ReducedSystem) -> Result<f64, AnalysisError> {
     let n = sys.mode_count;
     let lu = sys.mass_total.partial_piv_lu();
     // -M̃⁻¹K̃ and -M̃⁻¹G̃.
     let acc_q = lu.solve(&sys.stiffness_total);
     let acc_qd = lu.solve(&sys.damping_total);
-    // M̃⁻¹E_s per strip (n × n_s) and the Gram matrix Σ_s (M̃⁻¹E_s)(M̃⁻¹E_s)ᵀ of M̃⁻¹E.
-    let mut acc_x: Vec<Mat<f64>> = Vec::with_capacity(sys.strips.len());
-    let mut gram = Mat::<f64>::zeros(n, n);
+    let states: usize = sys.strips.iter().map(|st| st.n_states).sum();
+    let mut e = Mat::<f64>::zeros(n, states);
+    let mut x = [
+        Mat::<f64>::zeros(states, n),
+        Mat::<f64>::zeros(states, n),
+        Mat::<f64>::zeros(states, n),
+    ];
+    let mut offset = 0;
     for st in &sys.strips {
-        let e = Mat::<f64>::from_fn(n, st.n_states, |i, m| {
-            (0..PORTS)
-                .map(|p| st.shape(p)[i] * st.c[(p, m)])
-                .sum::<f64>()
-                * st.weight_m
-        });
-        let ax = lu.solve(&e);
-        gram += &ax * ax.transpose();
-        acc_x.push(ax);
+        let shapes = [st.shape(0), st.shape(1), st.shape(2)];
+        for m in 0..st.n_states {
+            let row = offset + m;
+            for i in 0..n {
+                e[(i, row)] =
+                    (0..PORTS).map(|p| shapes[p][i] * st.c[(p, m)]).sum::<f64>() * st.weight_m;
+                // X_k = B_k Φᵀ, k = 0, 1, 2.
+                for (k, xk) in x.iter_mut().enumerate() {
+                    xk[(row, i)] = (0..PORTS).map(|p| st.b[k][(m, p)] * shapes[p][i]).sum();
+                }
+            }
+        }
+        offset += st.n_states;
     }
+    // M̃⁻¹E and the Gram matrix (M̃⁻¹E)(M̃⁻¹E)ᵀ.
+    let ax = lu.solve(&e);
+    let gram = &ax * ax.transpose();
     let sq = |m: &Mat<f64>| m.squared_norm_l2();
+    let [x0, x1, x2] = &x;
     let mut total = n as f64 + sq(&acc_q) + sq(&acc_qd) + gram.diagonal().column_vector().sum();
-    for (st, ax) in sys.strips.iter().zip(&acc_x) {
-        let ns = st.n_states;
-        // X_k = B_k Φᵀ (n_s × n), k = 0, 1, 2.
-        let x = |k: usize| {
-            Mat::<f64>::from_fn(ns, n, |m, j| {
-                (0..PORTS).map(|p| st.b[k][(m, p)] * st.shape(p)[j]).sum()
-            })
-        };
-        let (x0, x1, x2) = (x(0), x(1), x(2));
-        total += sq(&(&x0 - &x2 * &acc_q)) + sq(&(&x1 - &x2 * &acc_qd));
-        // ‖X2·M̃⁻¹E + [A_s]‖² = tr(X2 Gram X2ᵀ) - ‖diag block‖² + ‖diag block + A_s‖².
-        total += (&x2 * &gram * x2.transpose())
-            .diagonal()
-            .column_vector()
-            .sum();
-        let diag = &x2 * ax;
-        let a = Mat::<f64>::from_fn(ns, ns, |i, j| st.a[(i, j)]);
-        total += sq(&(&diag + &a)) - sq(&diag);
+    total += sq(&(x0 - x2 * &acc_q)) + sq(&(x1 - x2 * &acc_qd));
+    // ‖X2·M̃⁻¹E + blockdiag(A_s)‖² = tr(X2 Gram X2ᵀ) - Σ‖diag block‖² + Σ‖diag block + A_s‖².
+    let x2_gram = x2 * &gram;
+    for j in 0..n {
+        for r in 0..states {
+            total += x2_gram[(r, j)] * x2[(r, j)];
+        }
+    }
+    let mut offset = 0;
+    for st in &sys.strips {
+        for i in 0..st.n_states {
+            for j in 0..st.n_states {
+                let d: f64 = (0..n)
+                    .map(|l| x2[(offset + i, l)] * ax[(l, offset + j)])
+                    .sum();
+                total += (d + st.a[(i, j)]).powi(2) - d * d;
+            }
+        }
+        offset += st.n_states;
     }
     if total.is_finite() {
         Ok(total.max(0.0).sqrt())
