@@ -116,6 +116,16 @@ pub struct PointSetup {
 }
 
 impl PointSetup {
+    /// N, the order of the first-order system for `model`: 2·modes and every strip's states.
+    pub fn system_dimension(&self, model: AeroModel) -> usize {
+        2 * self.structure.mode_count()
+            + self
+                .strips_for(model, 1.0)
+                .iter()
+                .map(|s| s.model.state_space().n_states)
+                .sum::<usize>()
+    }
+
     /// The aerodynamic strips for `model`, with wake periodicity factor `periodicity_factor`
     /// (used by Wagner++ only). A rotor's inter-blade phase index n ≠ 0 does not drive the
     /// uniform inflow: its strips carry no inflow state under any model.

@@ -93,13 +93,7 @@ pub fn run_sweep(
         // The last point's roots are reported: solved densely, as every AUDIT_INTERVAL-th.
         let audit = i % AUDIT_INTERVAL == 0 || i == last;
         for sweep in &mut sweeps {
-            sweep.system_dimension = 2 * point.setup.structure.mode_count()
-                + point
-                    .setup
-                    .strips_for(sweep.model, 1.0)
-                    .iter()
-                    .map(|s| s.model.state_space().n_states)
-                    .sum::<usize>();
+            sweep.system_dimension = point.setup.system_dimension(sweep.model);
             let previous = sweep.points.last().map(|p| p.modes.as_slice());
             let dense = audit || !certificate_worth_trying(&sweep.points);
             let result = solve_point(&point, sweep.model, previous, settings, control, dense)?;

@@ -99,14 +99,8 @@ fn may_certify(setup: &PointSetup, model: AeroModel, settings: &SweepSettings) -
     if !fast_onsets {
         return false;
     }
-    let strips = setup.strips_for(model, 1.0);
     let n = setup.structure.mode_count();
-    let dimension = 2 * n
-        + strips
-            .iter()
-            .map(|s| s.model.state_space().n_states)
-            .sum::<usize>();
-    if !certificate_pays(n, strips.len(), dimension) {
+    if !certificate_pays(n, setup.strips.len(), setup.system_dimension(model)) {
         return false;
     }
     let Some(rotor) = setup.rotor else {
